@@ -1,0 +1,38 @@
+// Back-end interface: corridor + timed reference -> a dynamically feasible trajectory.
+// Implementations register by name in backEndRegistry() (gcopter; later altro).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "quadplan/core/registry.h"
+#include "quadplan/core/result.h"
+#include "quadplan/core/stop_condition.h"
+#include "quadplan/core/types.h"
+#include "quadplan/frontend/frontend.h"
+#include "quadplan/map/voxel_grid.h"
+
+namespace quadplan {
+
+struct BackEndInput {
+  State start;
+  State goal;
+  Path reference;  // front-end path, timed (positions, velocities, accelerations, times)
+  Corridor corridor;
+  DynamicLimits limits;
+  std::shared_ptr<const VoxelGrid> map;  // inflated map, for the post-check
+};
+
+class BackEnd {
+ public:
+  virtual ~BackEnd() = default;
+  virtual std::string name() const = 0;
+  virtual std::string configure(const std::string& yaml) = 0;
+  // Success only if the result passed the back-end's own post-check; stats include
+  // "time" [s], "iterations".
+  virtual Result<Trajectory> optimize(const BackEndInput& input, const StopCondition& stop) = 0;
+};
+
+Registry<BackEnd>& backEndRegistry();
+
+}  // namespace quadplan

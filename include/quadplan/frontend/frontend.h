@@ -1,0 +1,57 @@
+// Front-end interface: start/goal on an inflated voxel map -> a path. Implementations register
+// by name in frontEndRegistry() (jps, rrt_star; later mpl, sst, dispersion).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "quadplan/core/registry.h"
+#include "quadplan/core/result.h"
+#include "quadplan/core/stop_condition.h"
+#include "quadplan/core/types.h"
+#include "quadplan/map/voxel_grid.h"
+
+namespace quadplan {
+
+struct DynamicLimits {
+  double v_max = 3.0;  // [m/s]
+  double a_max = 2.0;  // [m/s^2]
+  template <class V>
+  void visit(V& v) {
+    v("v_max", v_max, "m/s", "maximum speed");
+    v("a_max", a_max, "m/s^2", "maximum acceleration");
+  }
+  std::string validate() const;
+};
+
+struct Problem {
+  State start;
+  State goal;
+  // Map already inflated by robot radius + safety margin (0.2 + 0.3 m by default); the
+  // planner treats every occupied voxel as an obstacle and the box as the bounds.
+  std::shared_ptr<const VoxelGrid> map;
+  DynamicLimits limits;
+  double goal_tolerance = 1.0;  // [m] success when the path ends within this of the goal
+  uint64_t seed = 0;            // for sampling-based planners
+};
+
+class FrontEnd {
+ public:
+  virtual ~FrontEnd() = default;
+  virtual std::string name() const = 0;
+  // Applies parameters from a YAML mapping (keys of the planner's params struct); returns ""
+  // or an error naming the bad key.
+  virtual std::string configure(const std::string& yaml) = 0;
+  // Stats keys used across planners: "time" [s], "expansions", "samples", "collision_checks",
+  // "first_solution_time" [s], "cost" [m].
+  virtual Result<Path> plan(const Problem& problem, const StopCondition& stop) = 0;
+};
+
+Registry<FrontEnd>& frontEndRegistry();
+
+// Shared input checks (map present, start/goal finite, in bounds, not in collision); returns
+// Status::kSuccess when the problem can be attempted.
+Result<bool> checkProblem(const Problem& problem);
+
+}  // namespace quadplan

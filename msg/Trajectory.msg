@@ -1,0 +1,13 @@
+# Piecewise-polynomial trajectory in R^3 (frame in header). Piece i lasts durations[i] and
+# has coefficients for local time tau in [0, durations[i]]:
+#   p(tau) = sum_k c_k tau^k,  k = 0..degree,
+# stored row-major per piece as [x_0..x_degree, y_0..y_degree, z_0..z_degree], so
+# coefficients has len(durations) * 3 * (degree + 1) entries.
+std_msgs/Header header
+uint32 degree
+float64[] durations
+float64[] coefficients
+# Which stage produced it, its status (Status name, "success" when valid) and compute time.
+string source
+string status
+float64 compute_time    # [s]

@@ -1,0 +1,8 @@
+#include "quadplan/backend/backend.h"
+
+namespace quadplan {
+Registry<BackEnd>& backEndRegistry() {
+  static Registry<BackEnd> registry;
+  return registry;
+}
+}  // namespace quadplan

@@ -1,0 +1,253 @@
+#include "quadplan/map/voxel_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace quadplan {
+
+namespace {
+constexpr float kInf = std::numeric_limits<float>::infinity();
+// Dimension along one axis: size/res rounded when it is within 1e-6 voxels of an integer
+// (20 m / 0.1 m must give 200, not 201), else rounded up so the box is covered.
+int axisDim(double size, double res) {
+  const double n = size / res;
+  const double r = std::round(n);
+  return static_cast<int>(std::abs(n - r) < 1e-6 ? r : std::ceil(n));
+}
+}  // namespace
+
+std::string GridSpec::validate() const {
+  std::ostringstream os;
+  if (!std::isfinite(resolution) || resolution <= 0.0) {
+    os << "resolution must be positive and finite (got " << resolution << ")";
+    return os.str();
+  }
+  for (int a = 0; a < 3; ++a) {
+    if (!std::isfinite(origin(a))) return "origin must be finite";
+    if (!std::isfinite(size(a)) || size(a) <= 0.0) {
+      os << "box size must be positive and finite (got " << size.transpose() << ")";
+      return os.str();
+    }
+  }
+  const double voxels = std::ceil(size.x() / resolution) * std::ceil(size.y() / resolution) *
+                        std::ceil(size.z() / resolution);
+  if (voxels > static_cast<double>(max_voxels)) {
+    os << "box too large for memory: " << voxels << " voxels exceeds the limit of " << max_voxels
+       << " (increase resolution or shrink the box)";
+    return os.str();
+  }
+  return "";
+}
+
+Result<VoxelGrid> VoxelGrid::create(const GridSpec& spec) {
+  const std::string err = spec.validate();
+  if (!err.empty()) return Result<VoxelGrid>::failure(Status::kInvalidInput, err);
+  VoxelGrid g;
+  g.spec_ = spec;
+  g.dims_ = Vec3i(axisDim(spec.size.x(), spec.resolution), axisDim(spec.size.y(), spec.resolution),
+                  axisDim(spec.size.z(), spec.resolution));
+  g.occ_.assign(static_cast<size_t>(g.dims_.x()) * g.dims_.y() * g.dims_.z(), 0);
+  return Result<VoxelGrid>::success(std::move(g));
+}
+
+Vec3i VoxelGrid::toIndex(const Vec3& p) const {
+  const Vec3 q = (p - spec_.origin) / spec_.resolution;
+  return Vec3i(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())),
+               static_cast<int>(std::floor(q.z())));
+}
+
+Vec3 VoxelGrid::center(const Vec3i& ijk) const {
+  return spec_.origin + (ijk.cast<double>() + Vec3::Constant(0.5)) * spec_.resolution;
+}
+
+bool VoxelGrid::inBounds(const Vec3& p) const {
+  if (!p.allFinite()) return false;
+  const Vec3 q = (p - spec_.origin) / spec_.resolution;
+  return q.x() >= 0 && q.y() >= 0 && q.z() >= 0 && q.x() < dims_.x() && q.y() < dims_.y() &&
+         q.z() < dims_.z();
+}
+
+Vec3i VoxelGrid::unlinear(int64_t idx) const {
+  const int64_t nx = dims_.x(), ny = dims_.y();
+  return Vec3i(static_cast<int>(idx % nx), static_cast<int>((idx / nx) % ny),
+               static_cast<int>(idx / (nx * ny)));
+}
+
+int64_t VoxelGrid::countOccupied() const {
+  return std::count_if(occ_.begin(), occ_.end(), [](uint8_t v) { return v != 0; });
+}
+
+InsertStats VoxelGrid::insertPoints(const std::vector<Vec3>& points) {
+  InsertStats s;
+  for (const Vec3& p : points) {
+    if (!p.allFinite()) {
+      ++s.non_finite;
+      continue;
+    }
+    const Vec3i ijk = toIndex(p);
+    if (!inBounds(ijk)) {
+      ++s.outside;
+      continue;
+    }
+    occ_[linear(ijk)] = 1;
+    ++s.inserted;
+  }
+  return s;
+}
+
+void distanceTransform1d(const float* f, int n, float* out, int* v, float* z) {
+  // Lower envelope of parabolas rooted at the finite sites.
+  int k = -1;
+  for (int q = 0; q < n; ++q) {
+    if (f[q] == kInf) continue;
+    if (k < 0) {
+      k = 0;
+      v[0] = q;
+      z[0] = -kInf;
+      z[1] = kInf;
+      continue;
+    }
+    float s;
+    while (true) {  // z[0] = -inf ends the loop at k = 0 at the latest
+      const int p = v[k];
+      s = ((f[q] + static_cast<float>(q) * q) - (f[p] + static_cast<float>(p) * p)) /
+          (2.0f * static_cast<float>(q - p));
+      if (s > z[k]) break;
+      --k;
+    }
+    ++k;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = kInf;
+  }
+  if (k < 0) {
+    std::fill(out, out + n, kInf);
+    return;
+  }
+  int j = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[j + 1] < static_cast<float>(q)) ++j;
+    const float d = static_cast<float>(q - v[j]);
+    out[q] = d * d + f[v[j]];
+  }
+}
+
+std::vector<float> VoxelGrid::distanceField() const {
+  const int nx = dims_.x(), ny = dims_.y(), nz = dims_.z();
+  std::vector<float> d(occ_.size());
+  for (size_t i = 0; i < occ_.size(); ++i) d[i] = occ_[i] ? 0.0f : kInf;
+  const int nmax = std::max(nx, std::max(ny, nz));
+  std::vector<float> f(nmax), out(nmax), z(nmax + 1);
+  std::vector<int> v(nmax);
+  // x: contiguous rows.
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j) {
+      float* row = &d[linear(Vec3i(0, j, k))];
+      distanceTransform1d(row, nx, out.data(), v.data(), z.data());
+      std::copy(out.begin(), out.begin() + nx, row);
+    }
+  // y.
+  for (int k = 0; k < nz; ++k)
+    for (int i = 0; i < nx; ++i) {
+      const int64_t base = linear(Vec3i(i, 0, k));
+      for (int j = 0; j < ny; ++j) f[j] = d[base + static_cast<int64_t>(j) * nx];
+      distanceTransform1d(f.data(), ny, out.data(), v.data(), z.data());
+      for (int j = 0; j < ny; ++j) d[base + static_cast<int64_t>(j) * nx] = out[j];
+    }
+  // z.
+  const int64_t plane = static_cast<int64_t>(nx) * ny;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int64_t base = linear(Vec3i(i, j, 0));
+      for (int k = 0; k < nz; ++k) f[k] = d[base + k * plane];
+      distanceTransform1d(f.data(), nz, out.data(), v.data(), z.data());
+      for (int k = 0; k < nz; ++k) d[base + k * plane] = out[k];
+    }
+  const float res = static_cast<float>(spec_.resolution);
+  for (float& x : d) x = (x == kInf) ? kInf : std::sqrt(x) * res;
+  return d;
+}
+
+VoxelGrid VoxelGrid::inflated(double radius) const {
+  VoxelGrid g = *this;
+  if (!(radius > 0.0)) return g;
+  const std::vector<float> dist = distanceField();
+  // Compare in float with a relative epsilon so exact lattice distances (e.g. 3 voxels for
+  // r = 0.3 m at 0.1 m) are included despite rounding.
+  const float r = static_cast<float>(radius) * (1.0f + 1e-5f);
+  for (size_t i = 0; i < dist.size(); ++i) g.occ_[i] = dist[i] <= r ? 1 : 0;
+  return g;
+}
+
+bool VoxelGrid::pointCollides(const Vec3& p) const {
+  if (!inBounds(p)) return true;
+  return occupied(toIndex(p));
+}
+
+bool VoxelGrid::segmentCollides(const Vec3& a, const Vec3& b) const {
+  if (!inBounds(a) || !inBounds(b)) return true;
+  Vec3i cur = toIndex(a);
+  const Vec3i last = toIndex(b);
+  if (occupied(cur)) return true;
+  const Vec3 dir = b - a;
+  Vec3i step;
+  Vec3 t_max, t_delta;
+  for (int ax = 0; ax < 3; ++ax) {
+    if (dir(ax) > 0) {
+      step(ax) = 1;
+      const double boundary = spec_.origin(ax) + (cur(ax) + 1) * spec_.resolution;
+      t_max(ax) = (boundary - a(ax)) / dir(ax);
+      t_delta(ax) = spec_.resolution / dir(ax);
+    } else if (dir(ax) < 0) {
+      step(ax) = -1;
+      const double boundary = spec_.origin(ax) + cur(ax) * spec_.resolution;
+      t_max(ax) = (boundary - a(ax)) / dir(ax);
+      t_delta(ax) = -spec_.resolution / dir(ax);
+    } else {
+      step(ax) = 0;
+      t_max(ax) = std::numeric_limits<double>::infinity();
+      t_delta(ax) = std::numeric_limits<double>::infinity();
+    }
+  }
+  // At most |di|+|dj|+|dk| steps; the bound guards against rounding at exact corners.
+  const int max_steps = (last - cur).cwiseAbs().sum() + 3;
+  for (int n = 0; n < max_steps && cur != last; ++n) {
+    int ax = 0;
+    if (t_max(1) < t_max(ax)) ax = 1;
+    if (t_max(2) < t_max(ax)) ax = 2;
+    if (t_max(ax) > 1.0) break;
+    cur(ax) += step(ax);
+    t_max(ax) += t_delta(ax);
+    if (!inBounds(cur)) return true;
+    if (occupied(cur)) return true;
+  }
+  return occupied(last);
+}
+
+std::vector<Vec3> VoxelGrid::occupiedCenters() const {
+  std::vector<Vec3> out;
+  for (int64_t i = 0; i < numVoxels(); ++i)
+    if (occ_[i]) out.push_back(center(unlinear(i)));
+  return out;
+}
+
+std::vector<Vec3> VoxelGrid::surfaceCenters() const {
+  std::vector<Vec3> out;
+  static const int kN[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (int64_t i = 0; i < numVoxels(); ++i) {
+    if (!occ_[i]) continue;
+    const Vec3i c = unlinear(i);
+    for (const auto& n : kN) {
+      const Vec3i q = c + Vec3i(n[0], n[1], n[2]);
+      if (inBounds(q) && !occupied(q)) {
+        out.push_back(center(c));
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace quadplan

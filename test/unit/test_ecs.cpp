@@ -1,0 +1,79 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "quadplan/ecs/ecs.h"
+
+using namespace quadplan;
+
+namespace {
+VoxelGrid grid(Vec3 size, double res = 0.1) {
+  GridSpec s;
+  s.origin = Vec3::Zero();
+  s.size = size;
+  s.resolution = res;
+  return VoxelGrid::create(s).value;
+}
+}  // namespace
+
+TEST(Ecs, EmptyBox) {
+  Ecs e = computeEcs(grid(Vec3(2, 1, 1)), 0.2);
+  EXPECT_EQ(e.occupied, 0);
+  EXPECT_EQ(e.voxels, 2000);
+  EXPECT_DOUBLE_EQ(e.density, 0.0);
+  EXPECT_DOUBLE_EQ(e.clutter, 0.0);
+  EXPECT_DOUBLE_EQ(e.structure, 0.0);
+}
+
+TEST(Ecs, FullBox) {
+  VoxelGrid g = grid(Vec3(1, 1, 1));
+  for (int64_t i = 0; i < g.numVoxels(); ++i) g.setOccupied(g.unlinear(i));
+  Ecs e = computeEcs(g, 0.2);
+  EXPECT_DOUBLE_EQ(e.density, 1.0);
+  EXPECT_TRUE(std::isinf(e.clutter));
+  EXPECT_DOUBLE_EQ(e.structure, 0.0);  // the box border is not free space
+}
+
+TEST(Ecs, OneVoxel) {
+  VoxelGrid g = grid(Vec3(1, 1, 1));
+  g.setOccupied(Vec3i(0, 0, 0));
+  Ecs e = computeEcs(g, 0.2);
+  EXPECT_EQ(e.occupied, 1);
+  EXPECT_NEAR(e.density, 1e-3, 1e-12);
+  // Farthest free centre is the opposite corner voxel: 9 voxels away on each axis.
+  const double far = std::sqrt(3.0) * 0.9;
+  EXPECT_NEAR(e.max_free_distance, far, 1e-5);
+  EXPECT_NEAR(e.clutter, 0.2 / far, 1e-5);
+  EXPECT_DOUBLE_EQ(e.structure, 1.0);
+}
+
+TEST(Ecs, SlabWall) {
+  // 2 m x 1 m x 1 m box, wall 3 voxels thick across x in [1.0, 1.3).
+  VoxelGrid g = grid(Vec3(2, 1, 1));
+  for (int i = 10; i < 13; ++i)
+    for (int j = 0; j < 10; ++j)
+      for (int k = 0; k < 10; ++k) g.setOccupied(Vec3i(i, j, k));
+  Ecs e = computeEcs(g, 0.2);
+  EXPECT_EQ(e.occupied, 300);
+  EXPECT_NEAR(e.density, 300.0 / 2000.0, 1e-12);
+  // Free voxel farthest from the wall: x index 0 (centre 0.05) vs wall centre 1.05 -> 1.0 m;
+  // on the other side index 19 (1.95) vs 1.25 -> 0.7 m.
+  EXPECT_NEAR(e.max_free_distance, 1.0, 1e-5);
+  EXPECT_NEAR(e.clutter, 0.2, 1e-5);
+  // Only the two faces touch free space; the middle layer does not.
+  EXPECT_NEAR(e.structure, 200.0 / 300.0, 1e-12);
+}
+
+TEST(Ecs, FromPointsDropsOutside) {
+  EcsParams p;
+  p.grid.origin = Vec3::Zero();
+  p.grid.size = Vec3(1, 1, 1);
+  InsertStats st;
+  auto r = computeEcs({Vec3(0.05, 0.05, 0.05), Vec3(5, 5, 5), Vec3(INFINITY, 0, 0)}, p, &st);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.value.occupied, 1);
+  EXPECT_EQ(st.outside, 1);
+  EXPECT_EQ(st.non_finite, 1);
+  p.robot_radius = 0.0;
+  EXPECT_EQ(computeEcs({}, p).status, Status::kInvalidInput);
+}
