@@ -23,6 +23,8 @@ pkg_check_modules(YAMLCPP REQUIRED yaml-cpp)
 # PCL through pkg-config: Debian 12's PCLConfig.cmake drags in VTK, whose exported targets
 # fail to configure without MPI, and we only need common + io.
 pkg_check_modules(PCLIO REQUIRED pcl_io pcl_common)
+pkg_check_modules(OMPL REQUIRED ompl)  # RRT*, SST
+find_package(Ceres REQUIRED)           # L-BFGS (GradientProblemSolver)
 
 file(GLOB QP_MSGS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/msg ${CMAKE_CURRENT_SOURCE_DIR}/msg/*.msg)
 file(GLOB QP_SRVS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/srv ${CMAKE_CURRENT_SOURCE_DIR}/srv/*.srv)
@@ -49,9 +51,10 @@ endforeach()
 add_library(quadplan ${QP_LIB_SOURCES})
 target_include_directories(quadplan PUBLIC include ${OCTOMAP_INCLUDE_DIRS}
   ${YAMLCPP_INCLUDE_DIRS})
-target_include_directories(quadplan PRIVATE ${PCLIO_INCLUDE_DIRS})
+# PCL and OMPL headers are slow to compile: only .cpp files include them (PRIVATE).
+target_include_directories(quadplan PRIVATE ${PCLIO_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
 target_link_libraries(quadplan PUBLIC Eigen3::Eigen ${OCTOMAP_LIBRARIES} ${YAMLCPP_LIBRARIES}
-  PRIVATE ${PCLIO_LIBRARIES})
+  PRIVATE ${PCLIO_LIBRARIES} ${OMPL_LIBRARIES} Ceres::ceres)
 
 # --- ROS layer: conversions, parameter loading, nodelets ----------------------------------
 file(GLOB_RECURSE QP_ROS_SOURCES CONFIGURE_DEPENDS
