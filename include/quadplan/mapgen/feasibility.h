@@ -1,0 +1,65 @@
+// Feasibility filter: a map is kept only if start connects to the goal region on the inflated
+// map. The test is a replaceable predicate (the default is grid reachability; a JPS search can
+// be swapped in without touching the generators).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "quadplan/core/types.h"
+#include "quadplan/map/voxel_grid.h"
+
+namespace quadplan {
+
+struct FeasibilityParams {
+  bool enabled = true;           // false: accept every map (start/goal still checked)
+  double robot_radius = 0.2;     // [m] paper §V-A
+  double inflation_margin = 0.3; // [m] extra inflation against discretisation error (paper)
+  double goal_tolerance = 1.0;   // [m] goal region radius (front-end goal tolerance)
+  int max_attempts = 50;         // [-] maps generated (derived seeds) before kNoSolution
+
+  double inflation() const { return robot_radius + inflation_margin; }
+
+  template <class V>
+  void visit(V& v) {
+    v("enabled", enabled, "", "filter maps by start-goal reachability");
+    v("robot_radius", robot_radius, "m", "robot radius");
+    v("inflation_margin", inflation_margin, "m", "obstacle inflation beyond the robot radius");
+    v("goal_tolerance", goal_tolerance, "m", "radius of the goal region");
+    v("max_attempts", max_attempts, "-", "generation attempts before giving up");
+  }
+  std::string validate() const;
+};
+
+// true iff the goal is reachable from start on the inflated grid.
+using FeasibilityPredicate =
+    std::function<bool(const VoxelGrid& inflated, const Vec3& start, const Vec3& goal)>;
+
+// 26-connected reachability in which a diagonal move needs all axis-aligned intermediate voxels
+// free (no squeezing between occupied voxels). Under that rule every diagonal move can be
+// replaced by axis moves through free voxels, so the reachable set equals the 6-connected one:
+// the implementation is a 6-connected BFS flood fill (a test compares it with a literal
+// 26-connected search). Reached = some free voxel whose centre is within goal_tolerance of goal
+// (or the goal's own voxel). False if start is in collision or out of the box.
+bool gridReachable(const VoxelGrid& inflated, const Vec3& start, const Vec3& goal,
+                   double goal_tolerance);
+
+// Distance field truncated at max_distance: the exact Euclidean distance [m] from each voxel
+// centre to the nearest occupied voxel centre wherever it is <= max_distance (bit-identical to
+// VoxelGrid::distanceField() there), +inf beyond. Squared distances in voxel units are exact
+// integers, so the separable min over offsets |d| <= max_distance / resolution is exact; the
+// passes run over whole rows/planes (vectorisable), several times faster than the full
+// transform for the 0.5-0.6 m radii the filter needs. Falls back to the full transform for
+// caps beyond 100 voxels.
+std::vector<float> truncatedDistanceField(const VoxelGrid& grid, double max_distance);
+
+// raw.inflated(radius) computed from a distance field of raw (full or truncated at >= radius):
+// same rule as VoxelGrid::inflated(), a test checks equality.
+VoxelGrid inflateFromDistance(const VoxelGrid& raw, const std::vector<float>& distance,
+                              double radius);
+
+// gridReachable with a bound tolerance, as a FeasibilityPredicate.
+FeasibilityPredicate makeGridReachability(double goal_tolerance);
+
+}  // namespace quadplan

@@ -1,0 +1,177 @@
+#include "quadplan/mapgen/feasibility.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <vector>
+
+namespace quadplan {
+
+std::string FeasibilityParams::validate() const {
+  std::ostringstream os;
+  if (!std::isfinite(robot_radius) || robot_radius < 0.0)
+    os << "feasibility.robot_radius must be >= 0 (got " << robot_radius << ")";
+  else if (!std::isfinite(inflation_margin) || inflation_margin < 0.0)
+    os << "feasibility.inflation_margin must be >= 0 (got " << inflation_margin << ")";
+  else if (!std::isfinite(goal_tolerance) || goal_tolerance < 0.0)
+    os << "feasibility.goal_tolerance must be >= 0 (got " << goal_tolerance << ")";
+  else if (max_attempts < 1)
+    os << "feasibility.max_attempts must be >= 1 (got " << max_attempts << ")";
+  return os.str();
+}
+
+bool gridReachable(const VoxelGrid& inflated, const Vec3& start, const Vec3& goal,
+                   double goal_tolerance) {
+  if (!start.allFinite() || !goal.allFinite() || !inflated.inBounds(start)) return false;
+  const Vec3i s = inflated.toIndex(start);
+  if (inflated.occupied(s)) return false;
+  // State per voxel of a grid padded by one blocked layer (no bounds checks in the fill):
+  // 0 free, 1 blocked or seen, 2 goal region (free voxels whose centre is within
+  // goal_tolerance of goal, plus the goal's own voxel).
+  const Vec3i& n = inflated.dims();
+  const int px = n.x() + 2, py = n.y() + 2, pz = n.z() + 2;
+  const int64_t sy = px, sz = static_cast<int64_t>(px) * py;
+  std::vector<uint8_t> state(static_cast<size_t>(sz) * pz, 1);
+  for (int k = 0; k < n.z(); ++k)
+    for (int j = 0; j < n.y(); ++j) {
+      const uint8_t* src = &inflated.data()[inflated.linear(Vec3i(0, j, k))];
+      uint8_t* dst = &state[(k + 1) * sz + (j + 1) * sy + 1];
+      for (int i = 0; i < n.x(); ++i) dst[i] = src[i] ? 1 : 0;
+    }
+  auto padded = [&](const Vec3i& c) { return (c.z() + 1) * sz + (c.y() + 1) * sy + c.x() + 1; };
+  const Vec3i g = inflated.toIndex(goal);
+  bool any_goal = false;
+  {
+    const double tol = std::max(0.0, goal_tolerance), tol2 = tol * tol;
+    Vec3i lo, hi;
+    for (int a = 0; a < 3; ++a) {
+      lo(a) = std::max(0, inflated.toIndex(goal - Vec3::Constant(tol))(a));
+      hi(a) = std::min(n(a) - 1, inflated.toIndex(goal + Vec3::Constant(tol))(a));
+    }
+    for (int k = lo.z(); k <= hi.z(); ++k)
+      for (int j = lo.y(); j <= hi.y(); ++j)
+        for (int i = lo.x(); i <= hi.x(); ++i) {
+          const Vec3i c(i, j, k);
+          if (inflated.occupied(c)) continue;
+          if (c == g || (inflated.center(c) - goal).squaredNorm() <= tol2) {
+            state[padded(c)] = 2;
+            any_goal = true;
+          }
+        }
+  }
+  if (!any_goal) return false;
+  const int64_t s_idx = padded(s);
+  if (state[s_idx] == 2) return true;
+  state[s_idx] = 1;
+  std::vector<int64_t> queue;  // FIFO by head index; each voxel enters at most once
+  queue.reserve(1 << 16);
+  queue.push_back(s_idx);
+  const int64_t steps[6] = {1, -1, sy, -sy, sz, -sz};
+  for (size_t head = 0; head < queue.size(); ++head) {
+    const int64_t idx = queue[head];
+    for (int64_t d : steps) {
+      const int64_t nb = idx + d;
+      const uint8_t st = state[nb];
+      if (st == 2) return true;
+      if (st != 0) continue;
+      state[nb] = 1;
+      queue.push_back(nb);
+    }
+  }
+  return false;
+}
+
+std::vector<float> truncatedDistanceField(const VoxelGrid& grid, double max_distance) {
+  // Voxels; keeps squared values (+ offsets) below 2^15: int16 has a SIMD min in plain SSE2.
+  constexpr int kMaxCap = 100;
+  const double cap_voxels = max_distance / grid.resolution();
+  if (!(cap_voxels < kMaxCap)) return grid.distanceField();
+  // Offsets up to C voxels per axis, squared distances exact up to Csq (slightly generous so
+  // 0.6 / 0.1 = 5.999... still means 6 voxels).
+  const double cv = std::max(0.0, cap_voxels) * (1.0 + 1e-9);
+  const int C = static_cast<int>(std::floor(cv));
+  const int Csq = static_cast<int>(std::floor(cv * cv));
+  const int16_t big = static_cast<int16_t>(Csq + 1);  // "farther than the cap"
+  const Vec3i& n = grid.dims();
+  const int nx = n.x(), ny = n.y(), nz = n.z();
+  const int64_t plane = static_cast<int64_t>(nx) * ny, total = plane * nz;
+  std::vector<int16_t> a(static_cast<size_t>(total)), b(static_cast<size_t>(total));
+  const std::vector<uint8_t>& occ = grid.data();
+  // x: squared distance to the nearest occupied voxel in the row (two sweeps), capped.
+  for (int64_t row = 0; row < plane * nz; row += nx) {
+    const uint8_t* o = &occ[row];
+    int16_t* out = &a[row];
+    int last = -(kMaxCap + 2);  // index of the last occupied voxel seen
+    for (int i = 0; i < nx; ++i) {
+      if (o[i]) last = i;
+      const int d = i - last;
+      out[i] = d <= C ? static_cast<int16_t>(d * d) : big;
+    }
+    last = nx + kMaxCap + 2;
+    for (int i = nx - 1; i >= 0; --i) {
+      if (o[i]) last = i;
+      const int d = last - i;
+      if (d <= C && d * d < out[i]) out[i] = static_cast<int16_t>(d * d);
+    }
+  }
+  // y and z: out(c) = min over |d| <= C of in(c + d e) + d^2, computed for whole rows / planes
+  // at once, then capped. A true value <= Csq has all partial sums <= Csq and every offset
+  // component <= C, so capping is exact.
+  auto pass = [&](const std::vector<int16_t>& in, std::vector<int16_t>& out, int count,
+                  int64_t stride, int64_t len, int64_t outer, int64_t outer_stride) {
+    for (int64_t o = 0; o < outer; ++o) {
+      const int64_t base = o * outer_stride;
+      for (int c = 0; c < count; ++c) {
+        int16_t* dst = &out[base + c * stride];
+        const int16_t* src0 = &in[base + c * stride];
+        std::copy(src0, src0 + len, dst);
+        for (int d = 1; d <= C; ++d) {
+          const int16_t dd = static_cast<int16_t>(d * d);
+          for (int sgn : {-1, 1}) {
+            const int cc = c + sgn * d;
+            if (cc < 0 || cc >= count) continue;
+            const int16_t* src = &in[base + cc * stride];
+            for (int64_t i = 0; i < len; ++i) {
+              const int16_t v = static_cast<int16_t>(src[i] + dd);
+              dst[i] = v < dst[i] ? v : dst[i];
+            }
+          }
+        }
+        for (int64_t i = 0; i < len; ++i) dst[i] = dst[i] < big ? dst[i] : big;
+      }
+    }
+  };
+  pass(a, b, ny, nx, nx, nz, plane);  // y: rows of one plane
+  pass(b, a, nz, plane, plane, 1, 0);  // z: whole planes
+  std::vector<float> table(static_cast<size_t>(big) + 1);
+  const float res = static_cast<float>(grid.resolution());
+  for (int v = 0; v < big; ++v) table[v] = std::sqrt(static_cast<float>(v)) * res;
+  table[big] = std::numeric_limits<float>::infinity();
+  std::vector<float> dist(static_cast<size_t>(total));
+  for (int64_t i = 0; i < total; ++i) dist[i] = table[a[i]];
+  return dist;
+}
+
+VoxelGrid inflateFromDistance(const VoxelGrid& raw, const std::vector<float>& distance,
+                              double radius) {
+  VoxelGrid g = raw;
+  if (!(radius > 0.0) || static_cast<int64_t>(distance.size()) != raw.numVoxels()) return g;
+  // Same relative epsilon as VoxelGrid::inflated(): exact lattice distances are included.
+  const float r = static_cast<float>(radius) * (1.0f + 1e-5f);
+  const Vec3i& n = g.dims();
+  int64_t i = 0;  // linear index of (x, y, z), x fastest
+  for (int z = 0; z < n.z(); ++z)
+    for (int y = 0; y < n.y(); ++y)
+      for (int x = 0; x < n.x(); ++x, ++i)
+        if (distance[i] <= r) g.setOccupied(Vec3i(x, y, z));
+  return g;
+}
+
+FeasibilityPredicate makeGridReachability(double goal_tolerance) {
+  return [goal_tolerance](const VoxelGrid& inflated, const Vec3& start, const Vec3& goal) {
+    return gridReachable(inflated, start, goal, goal_tolerance);
+  };
+}
+
+}  // namespace quadplan
