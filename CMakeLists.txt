@@ -14,7 +14,7 @@ endif()
 
 set(QP_ROS_COMPONENTS
   roscpp std_msgs std_srvs geometry_msgs sensor_msgs nav_msgs visualization_msgs
-  tf2_ros nodelet pcl_conversions message_generation)
+  tf2_ros nodelet pluginlib pcl_conversions message_generation)
 find_package(catkin REQUIRED COMPONENTS ${QP_ROS_COMPONENTS})
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(octomap REQUIRED)
@@ -26,8 +26,8 @@ pkg_check_modules(PCLIO REQUIRED pcl_io pcl_common)
 pkg_check_modules(OMPL REQUIRED ompl)  # RRT*, SST
 find_package(Ceres REQUIRED)           # L-BFGS (GradientProblemSolver)
 
-file(GLOB QP_MSGS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/msg ${CMAKE_CURRENT_SOURCE_DIR}/msg/*.msg)
-file(GLOB QP_SRVS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/srv ${CMAKE_CURRENT_SOURCE_DIR}/srv/*.srv)
+file(GLOB QP_MSGS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/msg ${CMAKE_CURRENT_SOURCE_DIR}/msg/*.msg)
+file(GLOB QP_SRVS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/srv ${CMAKE_CURRENT_SOURCE_DIR}/srv/*.srv)
 add_message_files(FILES ${QP_MSGS})
 add_service_files(FILES ${QP_SRVS})
 generate_messages(DEPENDENCIES std_msgs geometry_msgs sensor_msgs nav_msgs)

@@ -22,6 +22,7 @@
   <depend>visualization_msgs</depend>
   <depend>tf2_ros</depend>
   <depend>nodelet</depend>
+  <depend>pluginlib</depend>
   <depend>pcl_conversions</depend>
   <depend>eigen</depend>
   <depend>libpcl-all-dev</depend>
@@ -29,6 +30,7 @@
   <depend>ompl</depend>
   <depend>libceres-dev</depend>
   <depend>yaml-cpp</depend>
+  <depend>nlohmann-json-dev</depend>
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>roslaunch</exec_depend>

@@ -9,3 +9,6 @@ float64 resolution         # [m] ECS voxel size
 float64 robot_radius       # [m]
 geometry_msgs/Point origin # [m] box lower corner
 geometry_msgs/Vector3 size # [m] box extent
+# "success", or the failure status name (e.g. invalid_input) with a reason in message.
+string status
+string message

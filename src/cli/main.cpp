@@ -1,2 +1,30 @@
-// Placeholder replaced below.
-int main() { return 0; }
+// quadplan_cli: the ROS-free command line behind scripts/quadplan generate|ecs|plan|bench.
+#include <cstring>
+#include <string>
+
+#include "common.h"
+
+namespace {
+const char* kUsage =
+    "usage: quadplan_cli <command> [options]\n"
+    "  generate maze|obstacles|real [--seed N] [--p P] [--cloud FILE] [--config YAML]\n"
+    "           --out FILE.pcd [--json]\n"
+    "  ecs CLOUD [--origin x,y,z --size sx,sy,sz] [--resolution 0.1] [--robot-radius 0.2]\n"
+    "           [--json]\n"
+    "  plan --map FILE --start x,y,z --goal x,y,z --frontend NAME [--backend NAME|none]\n"
+    "       [--origin x,y,z --size sx,sy,sz] [--seed N] [--config YAML] [--fly]\n"
+    "       [--samples-dt 0.01] [--json]\n"
+    "  list [--json]          registered front-ends, back-ends, corridors, map types\n";
+}
+
+int main(int argc, char** argv) {
+  using namespace quadplan::cli;
+  if (argc < 2 || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "--help")) {
+    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? kExitBadInput : kExitOk;
+  }
+  const std::string cmd = argv[1];
+  if (cmd == "generate") return cmdGenerate(argc - 2, argv + 2);
+  if (cmd == "ecs") return cmdEcs(argc - 2, argv + 2);
+  return fail("unknown command '" + cmd + "'\n" + kUsage);
+}

@@ -4,6 +4,7 @@
 # stored row-major per piece as [x_0..x_degree, y_0..y_degree, z_0..z_degree], so
 # coefficients has len(durations) * 3 * (degree + 1) entries.
 std_msgs/Header header
+uint64 request_id
 uint32 degree
 float64[] durations
 float64[] coefficients
@@ -11,3 +12,6 @@ float64[] coefficients
 string source
 string status
 float64 compute_time    # [s]
+string message
+string[] stat_names
+float64[] stat_values

@@ -1,0 +1,53 @@
+#include <cstdio>
+#include <vector>
+
+#include "args.h"
+#include "common.h"
+#include "quadplan/core/log.h"
+#include "quadplan/map/cloud_io.h"
+
+namespace quadplan {
+namespace cli {
+
+int cmdEcs(int argc, char** argv) {
+  Args args;
+  OptionSpec spec{{"origin", "size", "resolution", "robot-radius"}, {"json"}};
+  std::string err;
+  if (!args.parse(std::vector<std::string>(argv, argv + argc), spec, &err)) return fail(err);
+  if (args.positional().size() != 1) return fail("ecs: expected exactly one CLOUD file");
+  EcsParams p;  // defaults: the paper's 20 x 10 x 5 m box at (-10, -5, 0), 0.1 m, r = 0.2 m
+  if (!args.getVec3("origin", &p.grid.origin, &err) || !args.getVec3("size", &p.grid.size, &err) ||
+      !args.getDouble("resolution", &p.grid.resolution, &err) ||
+      !args.getDouble("robot-radius", &p.robot_radius, &err))
+    return fail(err);
+  err = p.validate();
+  if (!err.empty()) return fail("ecs: " + err);
+
+  const std::string& path = args.positional()[0];
+  auto cloud = loadCloud(path);
+  if (!cloud.ok()) return fail(cloud.message);
+  InsertStats st;
+  auto ecs = computeEcs(cloud.value, p, &st);
+  if (!ecs.ok()) return fail("ecs: " + ecs.message);
+  if (st.outside > 0)
+    logInfo(path, ": ", st.outside, " of ", cloud.value.size(), " points outside the box dropped");
+
+  const Ecs& e = ecs.value;
+  if (args.flag("json")) {
+    Json j = toJson(e, p);
+    j["cloud"] = path;
+    j["points"] = cloud.value.size();
+    j["points_outside"] = st.outside;
+    j["points_non_finite"] = static_cast<int64_t>(cloud.stats.count("non_finite_dropped") ? cloud.stats.at("non_finite_dropped") : 0.0);
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    std::printf("%-10s %-10s %-10s %-10s %s\n", "density", "clutter", "structure", "occupied",
+                "voxels");
+    std::printf("%-10.5f %-10.5f %-10.5f %-10lld %lld\n", e.density, e.clutter, e.structure,
+                static_cast<long long>(e.occupied), static_cast<long long>(e.voxels));
+  }
+  return kExitOk;
+}
+
+}  // namespace cli
+}  // namespace quadplan
