@@ -7,18 +7,13 @@
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
 #include "quadplan/core/stop_condition.h"
 #include "quadplan/mapgen/mapgen.h"
 
 using namespace quadplan;
 
-namespace {
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
-}
-}  // namespace
+using bench::median;
 
 int main(int argc, char** argv) {
   const int seeds = argc > 1 ? std::max(1, std::atoi(argv[1])) : 20;

@@ -49,10 +49,10 @@ Ecs computeEcs(const VoxelGrid& grid, double robot_radius) {
     e.clutter = std::numeric_limits<double>::infinity();
     e.max_free_distance = 0.0;
   } else {
-    const std::vector<float> dist = grid.distanceField();
+    const std::vector<float> sq = grid.squaredDistanceField();
     float best = 0.0f;
-    for (float x : dist) best = std::max(best, x);
-    e.max_free_distance = best;
+    for (float x : sq) best = std::max(best, x);
+    e.max_free_distance = std::sqrt(static_cast<double>(best)) * grid.resolution();
     e.clutter = robot_radius / e.max_free_distance;
   }
   return e;

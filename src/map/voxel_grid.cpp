@@ -135,18 +135,37 @@ void distanceTransform1d(const float* f, int n, float* out, int* v, float* z) {
 }
 
 std::vector<float> VoxelGrid::distanceField() const {
+  std::vector<float> d = squaredDistanceField();
+  const float res = static_cast<float>(spec_.resolution);
+  for (float& x : d) x = (x == kInf) ? kInf : std::sqrt(x) * res;
+  return d;
+}
+
+std::vector<float> VoxelGrid::squaredDistanceField() const {
   const int nx = dims_.x(), ny = dims_.y(), nz = dims_.z();
   std::vector<float> d(occ_.size());
   for (size_t i = 0; i < occ_.size(); ++i) d[i] = occ_[i] ? 0.0f : kInf;
   const int nmax = std::max(nx, std::max(ny, nz));
   std::vector<float> f(nmax), out(nmax), z(nmax + 1);
   std::vector<int> v(nmax);
-  // x: contiguous rows.
+  // x: on binary input the 1-D transform is the squared distance to the nearest occupied
+  // voxel in the row, found by a forward and a backward sweep (much cheaper than the
+  // parabola envelope used for the next two axes).
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j) {
       float* row = &d[linear(Vec3i(0, j, k))];
-      distanceTransform1d(row, nx, out.data(), v.data(), z.data());
-      std::copy(out.begin(), out.begin() + nx, row);
+      int last = -1;
+      for (int i = 0; i < nx; ++i) {
+        if (row[i] == 0.0f) last = i;
+        out[i] = last < 0 ? kInf : static_cast<float>(i - last);
+      }
+      last = -1;
+      for (int i = nx - 1; i >= 0; --i) {
+        if (row[i] == 0.0f) last = i;
+        const float b = last < 0 ? kInf : static_cast<float>(last - i);
+        const float m = std::min(out[i], b);
+        row[i] = m == kInf ? kInf : m * m;
+      }
     }
   // y.
   for (int k = 0; k < nz; ++k)
@@ -156,17 +175,25 @@ std::vector<float> VoxelGrid::distanceField() const {
       distanceTransform1d(f.data(), ny, out.data(), v.data(), z.data());
       for (int j = 0; j < ny; ++j) d[base + static_cast<int64_t>(j) * nx] = out[j];
     }
-  // z.
+  // z: columns are strided by a whole plane, so gather one x-row slab per j into a small
+  // transposed buffer (rows read contiguously) instead of touching a cache line per voxel.
   const int64_t plane = static_cast<int64_t>(nx) * ny;
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const int64_t base = linear(Vec3i(i, j, 0));
-      for (int k = 0; k < nz; ++k) f[k] = d[base + k * plane];
-      distanceTransform1d(f.data(), nz, out.data(), v.data(), z.data());
-      for (int k = 0; k < nz; ++k) d[base + k * plane] = out[k];
+  std::vector<float> slab(static_cast<size_t>(nx) * nz);
+  for (int j = 0; j < ny; ++j) {
+    for (int k = 0; k < nz; ++k) {
+      const float* row = &d[k * plane + static_cast<int64_t>(j) * nx];
+      for (int i = 0; i < nx; ++i) slab[static_cast<size_t>(i) * nz + k] = row[i];
     }
-  const float res = static_cast<float>(spec_.resolution);
-  for (float& x : d) x = (x == kInf) ? kInf : std::sqrt(x) * res;
+    for (int i = 0; i < nx; ++i) {
+      float* col = &slab[static_cast<size_t>(i) * nz];
+      distanceTransform1d(col, nz, out.data(), v.data(), z.data());
+      std::copy(out.begin(), out.begin() + nz, col);
+    }
+    for (int k = 0; k < nz; ++k) {
+      float* row = &d[k * plane + static_cast<int64_t>(j) * nx];
+      for (int i = 0; i < nx; ++i) row[i] = slab[static_cast<size_t>(i) * nz + k];
+    }
+  }
   return d;
 }
 

@@ -79,6 +79,9 @@ class VoxelGrid {
   // (0 on occupied voxels, +inf everywhere when nothing is occupied). The box boundary is not
   // an obstacle. Felzenszwalb-Huttenlocher separable transform, O(voxels).
   std::vector<float> distanceField() const;
+  // Same in squared voxel units (exact integers in float); cheaper when only comparisons or
+  // a maximum are needed.
+  std::vector<float> squaredDistanceField() const;
 
   // Collision queries. Out-of-box positions count as colliding (the planner must stay in the
   // map).
