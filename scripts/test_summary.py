@@ -22,7 +22,7 @@ def main(folder):
             failed += 1
             failures.append(f"{path}: test did not run")
         for case in cases:
-            name = f"{case.get('classname', '')}.{case.get('name', '')}"
+            name = ".".join(p for p in (case.get("classname"), case.get("name")) if p)
             if case.find("failure") is not None or case.find("error") is not None:
                 failed += 1
                 failures.append(name)

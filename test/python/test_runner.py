@@ -1,0 +1,168 @@
+"""Episode isolation (crash, hang, oom, bad output), resume, retry, map cache."""
+import json
+import os
+import sqlite3
+import sys
+import time
+
+from conftest import read_calls, small_config
+from quadplan_py import distributed, runner, sweep
+
+
+def run(cfg, db_path, cli, **kw):
+    return sweep.run_sweep(sweep.Sweep(cfg), str(db_path), distributed.SerialExecutor(), cli,
+                           progress=False, **kw)
+
+
+def statuses(db_path):
+    conn = sqlite3.connect(str(db_path))
+    rows = conn.execute("SELECT r.seed, r.status, r.wall_s, r.exit_code, r.message FROM runs r"
+                        " ORDER BY r.id").fetchall()
+    conn.close()
+    return rows
+
+
+def test_run_limited_kills_the_whole_group_on_timeout():
+    t0 = time.perf_counter()
+    res = runner.run_limited(["/bin/sh", "-c", "sleep 30 & sleep 30"], 0.5)
+    assert res.timed_out and res.rc == -9
+    assert time.perf_counter() - t0 < 5.0  # the grandchild holding the pipe died too
+
+
+def test_run_limited_reports_peak_rss_and_signals():
+    res = runner.run_limited([sys.executable, "-c", "x = bytearray(50 << 20); print(len(x))"],
+                             30.0)
+    assert res.rc == 0 and res.stdout.strip() == str(50 << 20).encode()
+    assert res.peak_rss_kb > 40 * 1024
+    res = runner.run_limited([sys.executable, "-c", "import os, signal; os.kill(os.getpid(), "
+                              "signal.SIGABRT)"], 30.0)
+    assert runner.classify_process_failure(res)[0] == "crash:SIGABRT"
+    res = runner.run_limited([sys.executable, "-c", "x = bytearray(400 << 20)"], 30.0, 200)
+    assert runner.classify_process_failure(res) is None  # exit 1 with MemoryError ...
+    assert runner._looks_oom(res)                        # ... recognised from stderr
+    res = runner.run_limited(["/nonexistent/cli"], 5.0)
+    assert res.rc == 127
+
+
+def test_misbehaving_episodes_are_recorded_and_the_sweep_goes_on(tmp_path, fake_cli):
+    maps = {"maze": {"count": 3}, "obstacles": {"count": 3}}
+    probe = sweep.Sweep(small_config(maps=maps))
+    seeds = [probe.episode_seeds(m)[0] for m in probe.maps]
+    fake = {"crash": [seeds[0]], "hang": [seeds[1]], "oom": [seeds[2]], "oom_mb": 2048,
+            "bad_output": [seeds[3]], "bad_input": [seeds[4]],
+            "fail": {seeds[5]: "backend:validation_failed"}}
+    cfg = small_config(maps=maps, combos=["jps+gcopter"], planner_config={"fake": fake},
+                       budgets={"episode_timeout_s": 1.5, "generate_timeout_s": 20.0,
+                                "memory_mb": 300})
+    s = run(cfg, tmp_path / "r.db", fake_cli)
+    assert s["episodes_run"] == 6
+    got = {seed: (status, wall) for seed, status, wall, _, _ in statuses(tmp_path / "r.db")}
+    assert got[seeds[0]][0] == "crash:SIGSEGV"
+    assert got[seeds[1]][0] == "timeout" and 1.5 <= got[seeds[1]][1] < 10
+    assert got[seeds[2]][0] == "oom"
+    assert got[seeds[3]][0] == "bad_output"
+    assert got[seeds[4]][0] == "bad_input"
+    assert got[seeds[5]][0] == "backend:validation_failed"
+    conn = sqlite3.connect(str(tmp_path / "r.db"))
+    fs, = conn.execute("SELECT failed_stage FROM runs WHERE seed = ?", (seeds[5],)).fetchone()
+    params, = conn.execute("SELECT params FROM runs LIMIT 1").fetchone()
+    conn.close()
+    assert fs == "backend"
+    assert json.loads(params)["fake"]["oom_mb"] == 2048
+
+
+def test_resume_skips_completed_runs(tmp_path, fake_cli, call_log):
+    cfg = small_config()
+    db_path = tmp_path / "r.db"
+    s = run(cfg, db_path, fake_cli)
+    # 4 maps x 2 combos (jps, rrt_star x gcopter; the 'none' back-end is not in 'all').
+    assert s["episodes_run"] == 8 and s["maps_generated"] == 4
+    assert len(read_calls(call_log, "plan")) == 8
+    assert len(read_calls(call_log, "generate")) == 4
+    before = statuses(db_path)
+    call_log.unlink()
+    s = run(cfg, db_path, fake_cli)
+    assert s["episodes_run"] == 0 and s["episodes_skipped"] == 8 and s["maps_generated"] == 0
+    assert read_calls(call_log, "plan") == [] and read_calls(call_log, "generate") == []
+    # An interrupted sweep: drop three runs, the re-run completes exactly those.
+    conn = sqlite3.connect(str(db_path))
+    conn.execute("DELETE FROM runs WHERE id IN (SELECT id FROM runs ORDER BY id DESC LIMIT 3)")
+    conn.commit()
+    conn.close()
+    s = run(cfg, db_path, fake_cli)
+    assert s["episodes_run"] == 3 and len(read_calls(call_log, "plan")) == 3
+    after = statuses(db_path)
+    assert sorted((r[0], r[1]) for r in after) == sorted((r[0], r[1]) for r in before)
+
+
+def test_retry_reruns_only_matching_statuses(tmp_path, fake_cli, call_log):
+    probe = sweep.Sweep(small_config())
+    crash_seed = probe.episode_seeds(probe.maps[0])[0]
+    cfg = small_config(combos=["jps+gcopter"], planner_config={"fake": {"crash": [crash_seed]}})
+    run(cfg, tmp_path / "r.db", fake_cli)
+    call_log.unlink()
+    s = run(cfg, tmp_path / "r.db", fake_cli, retry=("crash",))
+    assert s["episodes_run"] == 1 and len(read_calls(call_log, "plan")) == 1
+
+
+def test_map_generation_failure_and_cache(tmp_path, fake_cli, call_log):
+    probe = sweep.Sweep(small_config())
+    bad = probe.maps[1].seed
+    gen_cfg = tmp_path / "gen.yaml"
+    gen_cfg.write_text(f"fake: {{gen_fail: [{bad}]}}\n")
+    cfg = small_config(generate_config=str(gen_cfg), combos=["jps+gcopter"])
+    s = run(cfg, tmp_path / "a.db", fake_cli)
+    assert s["maps_failed"] == 1 and s["episodes_run"] == 3
+    conn = sqlite3.connect(str(tmp_path / "a.db"))
+    st, = conn.execute("SELECT status FROM maps WHERE map_seed = ?", (bad,)).fetchone()
+    conn.close()
+    assert st == "generation_failed"
+    # A second database in the same folder reuses the cached maps: no generate calls ...
+    call_log.unlink()
+    s = run(cfg, tmp_path / "b.db", fake_cli)
+    assert [c for c in read_calls(call_log, "generate") if str(bad) not in c] == []
+    # ... and an episode whose map file vanished regenerates it instead of failing.
+    for f in os.listdir(tmp_path / "maps"):
+        if f.endswith(".pcd"):
+            os.remove(tmp_path / "maps" / f)
+    conn = sqlite3.connect(str(tmp_path / "b.db"))
+    conn.execute("DELETE FROM runs")
+    conn.commit()
+    conn.close()
+    s = run(cfg, tmp_path / "b.db", fake_cli)
+    assert s["episodes_run"] == 3
+    assert all(not st.startswith("map_") for _, st, *_ in statuses(tmp_path / "b.db"))
+
+
+def test_record_from_plan_maps_every_field():
+    doc = {"status": "flight:crashed", "failed_stage": "flight",
+           "stages": {"frontend": {"status": "success", "time": 0.004, "message": "",
+                                   "stats": {"expansions": 12}},
+                      "corridor": {"status": "success", "time": 0.001},
+                      "backend": {"status": "success", "time": 0.2, "stats": {"iterations": 9}},
+                      "validation": {"status": "success", "time": 0.01}},
+           "metrics": {"traj_duration": 8.1, "jerk_integral": 4.2, "path_length": 21.0,
+                       "num_polytopes": 5, "distance_to_goal": 0.1, "collision": False,
+                       "max_speed": 2.9, "max_acc": 1.9},
+           "flight": {"tracking_error_mean": 0.02, "tracking_error_max": 0.08,
+                      "energy_rpm3": 7.8e10, "crashed": True, "reached_goal": False,
+                      "duration": 9.0}}
+    r = runner.record_from_plan(doc)
+    assert r["status"] == "flight:crashed" and r["failed_stage"] == "flight"
+    assert r["frontend_ms"] == 4.0 and r["corridor_ms"] == 1.0 and r["backend_ms"] == 200.0
+    assert abs(r["total_ms"] - 205.0) < 1e-9 and r["validation_ms"] == 10.0
+    assert r["collision"] == 0 and r["crashed"] == 1 and r["reached_goal"] == 0
+    assert r["flight_status"] == "crashed" and r["energy_rpm3"] == 7.8e10
+    assert r["stats"] == {"frontend": {"expansions": 12}, "backend": {"iterations": 9}}
+    assert r["num_polytopes"] == 5 and r["traj_duration"] == 8.1
+    r = runner.record_from_plan({"status": "frontend:no_solution",
+                                 "stages": {"frontend": {"status": "no_solution", "time": 0.2,
+                                                         "message": "timeout"}}})
+    assert r["failed_stage"] == "frontend" and r["backend_status"] is None
+    assert r["message"] == "frontend: timeout" and r["total_ms"] == 200.0
+
+
+def test_parse_json_output_tolerates_log_lines():
+    assert runner.parse_json_output(b'[info] x\n{"status": "success"}\n') == {"status": "success"}
+    assert runner.parse_json_output(b"garbage {") is None
+    assert runner.parse_json_output(b"") is None
