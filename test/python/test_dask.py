@@ -44,11 +44,13 @@ def cluster(tmp_path):
               ["--host", "127.0.0.1", "--port", "0", "--no-dashboard",
                "--scheduler-file", str(sched_file)], "scheduler")
         deadline = time.monotonic() + STARTUP_S
-        while not sched_file.exists() and time.monotonic() < deadline:
-            time.sleep(0.1)
-        assert sched_file.exists(), (tmp_path / "scheduler.log").read_text()
-        time.sleep(0.2)  # the file is written in one go, but be safe
-        address = json.loads(sched_file.read_text())["address"]
+        address = None
+        while address is None and time.monotonic() < deadline:
+            try:
+                address = json.loads(sched_file.read_text())["address"]
+            except (OSError, ValueError, KeyError):  # not there yet, or half written
+                time.sleep(0.1)
+        assert address, (tmp_path / "scheduler.log").read_text()
         for i in range(2):
             start(_cmd("dask-worker", "distributed.cli.dask_worker") +
                   [address, "--nworkers", "1", "--nthreads", "1", "--no-dashboard",
