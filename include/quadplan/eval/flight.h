@@ -1,0 +1,101 @@
+// In-process flight: flies a Trajectory on the simulator with the tracker on simulated time
+// and measures tracking error, energy (mean RPM^3), collisions and goal arrival.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "quadplan/control/so3_controller.h"
+#include "quadplan/core/result.h"
+#include "quadplan/core/types.h"
+#include "quadplan/dynamics/vehicle_params.h"
+#include "quadplan/map/voxel_grid.h"
+
+namespace quadplan {
+
+struct FlightOptions {
+  double sim_rate = 1000.0;       // [Hz] RK4 rate
+  double control_rate = 500.0;    // [Hz] tracker rate; sim_rate must be an integer multiple
+  double hover_after = 2.0;       // [s] flown after the trajectory ends, holding its end point
+  double goal_tolerance = 1.0;    // [m] radius of the goal region
+  bool check_collision = true;    // check the vehicle sphere against the raw map
+  double robot_radius = 0.2;      // [m] vehicle sphere radius
+  bool stop_on_crash = true;      // end the flight at the first crash
+  double divergence_error = 5.0;  // [m] tracking error that ends the flight as a crash
+  double log_rate = 0.0;          // [Hz] rate of FlightResult::log samples (0 = no log)
+
+  template <class V>
+  void visit(V& v) {
+    v("sim_rate", sim_rate, "Hz", "simulator integration rate");
+    v("control_rate", control_rate, "Hz", "tracker rate (sim_rate / control_rate integer)");
+    v("hover_after", hover_after, "s", "hold at the end point after the trajectory");
+    v("goal_tolerance", goal_tolerance, "m", "radius of the goal region");
+    v("check_collision", check_collision, "", "check the vehicle sphere against the raw map");
+    v("robot_radius", robot_radius, "m", "vehicle sphere radius for the collision check");
+    v("stop_on_crash", stop_on_crash, "", "end the flight at the first crash");
+    v("divergence_error", divergence_error, "m", "tracking error that counts as a crash");
+    v("log_rate", log_rate, "Hz", "rate of logged samples (0 = none)");
+  }
+  std::string validate() const;
+};
+
+struct FlightSample {
+  double t = 0.0;                                           // [s]
+  Vec3 pos = Vec3::Zero();                                  // [m]
+  Vec3 vel = Vec3::Zero();                                  // [m/s] world
+  Eigen::Quaterniond att = Eigen::Quaterniond::Identity();  // body -> world
+  Vec3 ref_pos = Vec3::Zero();                              // [m]
+  Vec4 rpm = Vec4::Zero();                                  // [RPM] actual
+};
+
+struct FlightResult {
+  // Over the trajectory [0, T] (every simulator step): mean and max |p - p_ref| [m] and the
+  // mean over rotors and time of rpm^3 [RPM^3] (divide by 1e10 for the paper's unit).
+  double tracking_error_mean = 0.0;
+  double tracking_error_max = 0.0;
+  double energy_rpm3 = 0.0;
+  bool crashed = false;      // sphere touched an occupied voxel, went below the map floor,
+                             // diverged or produced a non-finite state
+  std::string crash_reason;  // "" when not crashed
+  double crash_time = -1.0;  // [s] (-1: no crash)
+  Vec3 crash_position = Vec3::Zero();
+  bool left_map = false;  // the body centre left the map box at some point
+  // reached_goal: not crashed and inside the goal region at the end of the flight; duration
+  // [s]: the time from which the vehicle stayed in the goal region until the end (the whole
+  // flight time when the goal was not reached).
+  bool reached_goal = false;
+  double duration = 0.0;
+  double flight_time = 0.0;          // [s] simulated (T + hover_after unless it crashed)
+  double saturation_fraction = 0.0;  // share of control steps with a saturated mixer
+  int64_t sim_steps = 0;
+  std::vector<FlightSample> log;  // at FlightOptions::log_rate
+};
+
+// Flies `traj` from its start state: the vehicle starts exactly on the trajectory (position,
+// velocity, and the attitude, body rates and rotor speeds of the flat-output map; hovering if
+// the trajectory starts at rest), yaw 0, and the tracker (in-process, simulated time) follows
+// it, then holds the end point for hover_after seconds. Crash = the sphere of radius
+// robot_radius contains the centre of an occupied voxel of `raw_map` (the convention of
+// VoxelGrid::inflated), checked at every simulator step; raw_map == nullptr or
+// check_collision = false: no map check. `goal` (nullptr: the trajectory end) is the centre
+// of the goal region. Deterministic. Fails (kInvalidInput) on invalid parameters or
+// trajectory; a crash is a successful run with crashed = true.
+Result<FlightResult> flyTrajectory(const Trajectory& traj, const VoxelGrid* raw_map,
+                                   const VehicleParams& vehicle, const TrackerParams& tracker,
+                                   const FlightOptions& options, const Vec3* goal = nullptr);
+
+// Collision test of a sphere against the occupied voxel centres of a grid (voxels outside the
+// box are free). Precomputes the voxel offsets that can intersect the sphere.
+class SphereCollisionChecker {
+ public:
+  SphereCollisionChecker(const VoxelGrid& grid, double radius);
+  // True if some occupied voxel centre is within `radius` of p.
+  bool collides(const Vec3& p) const;
+
+ private:
+  const VoxelGrid* grid_;
+  double radius_;
+  std::vector<Vec3i> offsets_;
+};
+
+}  // namespace quadplan

@@ -1,0 +1,200 @@
+#include "quadplan/eval/flight.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include "quadplan/control/tracker.h"
+#include "quadplan/core/stop_condition.h"
+#include "quadplan/sim/simulator.h"
+
+namespace quadplan {
+
+std::string FlightOptions::validate() const {
+  if (!std::isfinite(sim_rate) || sim_rate <= 0.0) return "flight.sim_rate must be positive";
+  if (!std::isfinite(control_rate) || control_rate <= 0.0 || control_rate > sim_rate)
+    return "flight.control_rate must be positive and <= sim_rate";
+  const double ratio = sim_rate / control_rate;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9)
+    return "flight.sim_rate must be an integer multiple of flight.control_rate";
+  if (!std::isfinite(hover_after) || hover_after < 0.0) return "flight.hover_after must be >= 0";
+  if (!std::isfinite(goal_tolerance) || goal_tolerance <= 0.0)
+    return "flight.goal_tolerance must be positive";
+  if (!std::isfinite(robot_radius) || robot_radius < 0.0) return "flight.robot_radius must be >= 0";
+  if (!std::isfinite(divergence_error) || divergence_error <= 0.0)
+    return "flight.divergence_error must be positive";
+  if (!std::isfinite(log_rate) || log_rate < 0.0) return "flight.log_rate must be >= 0";
+  return "";
+}
+
+SphereCollisionChecker::SphereCollisionChecker(const VoxelGrid& grid, double radius)
+    : grid_(&grid), radius_(radius) {
+  // A point anywhere in voxel 0 can reach the centre of voxel o only if the distance from the
+  // cell [0,1]^3 to o + 0.5 (in voxel units), sum_a max(0, |o_a| - 1/2)^2, is <= r^2.
+  const double r = radius / grid.resolution();
+  const int n = static_cast<int>(std::ceil(r + 0.5));
+  for (int k = -n; k <= n; ++k)
+    for (int j = -n; j <= n; ++j)
+      for (int i = -n; i <= n; ++i) {
+        double d2 = 0.0;
+        for (int o : {i, j, k}) {
+          const double d = std::max(0.0, std::abs(o) - 0.5);
+          d2 += d * d;
+        }
+        if (d2 <= r * r) offsets_.emplace_back(i, j, k);
+      }
+}
+
+bool SphereCollisionChecker::collides(const Vec3& p) const {
+  const Vec3i c = grid_->toIndex(p);
+  const double r2 = radius_ * radius_;
+  for (const Vec3i& o : offsets_) {
+    const Vec3i v = c + o;
+    if (!grid_->inBounds(v) || !grid_->occupied(v)) continue;
+    if ((grid_->center(v) - p).squaredNorm() <= r2) return true;
+  }
+  return false;
+}
+
+namespace {
+VehicleState measure(const SimState& s) {
+  VehicleState v;
+  v.pos = s.pos;
+  v.vel = s.vel;
+  v.att = s.att;
+  v.omega = s.omega;
+  return v;
+}
+}  // namespace
+
+Result<FlightResult> flyTrajectory(const Trajectory& traj, const VoxelGrid* raw_map,
+                                   const VehicleParams& vehicle, const TrackerParams& tracker,
+                                   const FlightOptions& options, const Vec3* goal) {
+  using R = Result<FlightResult>;
+  Stopwatch watch;
+  for (const std::string& err :
+       {vehicle.validate(), tracker.validate(), options.validate(), checkTrajectory(traj)}) {
+    if (!err.empty()) return R::failure(Status::kInvalidInput, "flyTrajectory: " + err);
+  }
+  if (goal && !goal->allFinite())
+    return R::failure(Status::kInvalidInput, "flyTrajectory: non-finite goal");
+  const bool check_map = raw_map && options.check_collision;
+  if (check_map && raw_map->numVoxels() == 0)
+    return R::failure(Status::kInvalidInput, "flyTrajectory: empty map grid");
+
+  SimParams sp;
+  sp.rate = options.sim_rate;
+  Simulator sim(vehicle, sp);
+  const double dt = sim.dt();
+  const int ratio = static_cast<int>(std::lround(options.sim_rate / options.control_rate));
+  const double T = traj.duration();
+  const int64_t n_steps = static_cast<int64_t>(std::ceil((T + options.hover_after) / dt - 1e-9));
+  const Vec3 goal_pos = goal ? *goal : traj.evaluate(T, 0);
+
+  // Start exactly on the trajectory, in the flat-output state.
+  const Reference ref0 = sampleTrajectory(traj, 0.0);
+  const FlatState flat = flatState(ref0, vehicle);
+  SimState s0;
+  s0.pos = ref0.pos;
+  s0.vel = ref0.vel;
+  s0.att = flat.att;
+  s0.omega = flat.omega;
+  s0.rpm = Mixer(vehicle).mix(flat.thrust, Vec3::Zero()).rpm;
+  sim.setState(s0);
+  sim.setCommand(s0.rpm, true);
+
+  Tracker trk(vehicle, tracker);
+  trk.update(0.0, measure(s0));
+  trk.hover();
+  const auto accepted = trk.followTrajectory(traj, 0.0);
+  if (!accepted.ok())
+    return R::failure(Status::kInternalError, "flyTrajectory: " + accepted.message);
+
+  std::unique_ptr<SphereCollisionChecker> checker;
+  if (check_map) checker = std::make_unique<SphereCollisionChecker>(*raw_map, options.robot_radius);
+
+  FlightResult res;
+  double err_sum = 0.0, energy_sum = 0.0;
+  int64_t traj_samples = 0, control_steps = 0, saturated_steps = 0;
+  double in_goal_since = -1.0;
+  const int64_t log_every =
+      options.log_rate > 0.0
+          ? std::max<int64_t>(1, std::llround(options.sim_rate / options.log_rate))
+          : 0;
+  auto crash = [&](const std::string& why, double t, const Vec3& p) {
+    if (res.crashed) return;
+    res.crashed = true;
+    res.crash_reason = why;
+    res.crash_time = t;
+    res.crash_position = p;
+  };
+
+  for (int64_t k = 0;; ++k) {
+    const double t = k * dt;
+    const SimState& s = sim.state();
+    // --- metrics of the state at time t ---
+    if (!s.pos.allFinite() || !s.vel.allFinite() || !s.att.coeffs().allFinite() ||
+        !s.omega.allFinite()) {
+      crash("non-finite simulator state", t, Vec3::Zero());
+      break;
+    }
+    const Vec3 ref = traj.evaluate(std::min(t, T), 0);
+    const double err = (s.pos - ref).norm();
+    if (t <= T + 1e-12) {
+      err_sum += err;
+      res.tracking_error_max = std::max(res.tracking_error_max, err);
+      energy_sum += s.rpm.array().cube().sum() / 4.0;
+      ++traj_samples;
+    }
+    if (err > options.divergence_error) {
+      std::ostringstream os;
+      os << "diverged: tracking error " << err << " m";
+      crash(os.str(), t, s.pos);
+    }
+    if (raw_map) {
+      if (!raw_map->box().contains(s.pos)) res.left_map = true;
+      if (s.pos.z() < raw_map->box().lo.z()) crash("below the map floor", t, s.pos);
+    }
+    if (checker && checker->collides(s.pos)) crash("collision with the map", t, s.pos);
+    if ((s.pos - goal_pos).norm() <= options.goal_tolerance) {
+      if (in_goal_since < 0.0) in_goal_since = t;
+    } else {
+      in_goal_since = -1.0;
+    }
+    if (log_every > 0 && k % log_every == 0) {
+      FlightSample fs;
+      fs.t = t;
+      fs.pos = s.pos;
+      fs.vel = s.vel;
+      fs.att = s.att;
+      fs.ref_pos = ref;
+      fs.rpm = s.rpm;
+      res.log.push_back(fs);
+    }
+    res.flight_time = t;
+    if (k == n_steps || (res.crashed && options.stop_on_crash)) break;
+    // --- control at the tracker rate, then one simulator step ---
+    if (k % ratio == 0) {
+      const TrackerOutput out = trk.update(t, measure(s));
+      sim.setCommand(out.rpm, out.armed);
+      ++control_steps;
+      if (out.control.mix.saturated) ++saturated_steps;
+    }
+    sim.step();
+  }
+
+  res.tracking_error_mean = traj_samples ? err_sum / traj_samples : 0.0;
+  res.energy_rpm3 = traj_samples ? energy_sum / traj_samples : 0.0;
+  res.reached_goal = !res.crashed && in_goal_since >= 0.0;
+  res.duration = res.reached_goal ? in_goal_since : res.flight_time;
+  res.saturation_fraction =
+      control_steps ? static_cast<double>(saturated_steps) / control_steps : 0.0;
+  res.sim_steps = static_cast<int64_t>(std::llround(res.flight_time / dt));
+  std::map<std::string, double> stats{{"sim_steps", static_cast<double>(res.sim_steps)},
+                                      {"control_steps", static_cast<double>(control_steps)},
+                                      {"flight_wall_time", watch.seconds()}};
+  return R::success(std::move(res), std::move(stats));
+}
+
+}  // namespace quadplan

@@ -1,0 +1,409 @@
+// Closed-loop flights: hover, steps, figure-eight tracking, saturation, collisions, metrics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "quadplan/control/reference.h"
+#include "quadplan/control/tracker.h"
+#include "quadplan/core/rng.h"
+#include "quadplan/core/yaml_params.h"
+#include "quadplan/eval/flight.h"
+#include "quadplan/sim/simulator.h"
+
+using namespace quadplan;
+
+namespace {
+
+// Figure-eight x = a sin(w t), y = b sin(2 w t), z = z0 + c sin(w t) with peak speed
+// `peak_speed` (at t = 0), sampled every `step` seconds and interpolated by quintic Hermite
+// pieces (exact position, velocity and acceleration at the knots).
+Trajectory figureEight(double peak_speed, int periods, double step = 0.1) {
+  const double a = 4.0, b = 2.0, c = 0.5, z0 = 2.0;
+  const double w = peak_speed / std::sqrt(a * a + 4 * b * b + c * c);
+  const double T = periods * 2.0 * M_PI / w;
+  const int n = static_cast<int>(std::ceil(T / step));
+  std::vector<State> states;
+  for (int i = 0; i <= n; ++i) {
+    const double t = T * i / n;
+    State s;
+    s.t = t;
+    const double s1 = std::sin(w * t), c1 = std::cos(w * t);
+    const double s2 = std::sin(2 * w * t), c2 = std::cos(2 * w * t);
+    s.pos = Vec3(a * s1, b * s2, z0 + c * s1);
+    s.vel = Vec3(a * w * c1, 2 * b * w * c2, c * w * c1);
+    s.acc = Vec3(-a * w * w * s1, -4 * b * w * w * s2, -c * w * w * s1);
+    states.push_back(s);
+  }
+  auto r = quinticHermite(states);
+  EXPECT_TRUE(r.ok()) << r.message;
+  return r.value;
+}
+
+Trajectory constantPoint(const Vec3& p, double duration) {
+  Trajectory::Coeffs c = Trajectory::Coeffs::Zero(3, 1);
+  c.col(0) = p;
+  return Trajectory({duration}, {c});
+}
+
+Trajectory line(const Vec3& a, const Vec3& b, double duration) {
+  State s;
+  s.pos = a;
+  return minimumJerkMove(s, b, duration);
+}
+
+VehicleState measure(const SimState& s) { return {s.pos, s.vel, s.att, s.omega}; }
+
+// Closed loop with the bare controller and a fixed reference (a true step, no feed-forward).
+struct StepResponse {
+  double peak = -1e9;      // largest displacement along the step axis [m]
+  double settle_time = 0;  // last time outside the +-2 % band [s]
+  double final_error = 0;  // [m]
+  double max_tilt = 0;     // [rad]
+  bool finite = true;
+  double min_rpm = 1e9, max_rpm = 0;
+  int saturated_steps = 0;  // control steps where the mixer could not meet the request
+};
+StepResponse stepResponse(const VehicleParams& vp, const TrackerParams& tp, const SimState& s0,
+                          const Vec3& target, double duration) {
+  Simulator sim(vp, SimParams());
+  sim.setState(s0);
+  So3Controller ctl(vp, tp);
+  Reference ref;
+  ref.pos = target;
+  const Vec3 dir = (target - s0.pos).normalized();
+  const double mag = (target - s0.pos).norm();
+  StepResponse r;
+  const int n = static_cast<int>(duration * 1000);
+  for (int k = 0; k < n; ++k) {
+    if (k % 2 == 0) {
+      const ControlOutput out = ctl.compute(measure(sim.state()), ref);
+      sim.setCommand(out.mix.rpm, true);
+      r.saturated_steps += out.mix.saturated;
+    }
+    sim.step();
+    const SimState& s = sim.state();
+    if (!s.pos.allFinite() || !s.att.coeffs().allFinite()) {
+      r.finite = false;
+      return r;
+    }
+    const double p = (s.pos - s0.pos).dot(dir);
+    r.peak = std::max(r.peak, p);
+    if ((s.pos - target).norm() > 0.02 * mag) r.settle_time = sim.time();
+    r.max_tilt =
+        std::max(r.max_tilt, std::acos(std::clamp((s.att * Vec3::UnitZ()).z(), -1.0, 1.0)));
+    r.min_rpm = std::min(r.min_rpm, s.rpm.minCoeff());
+    r.max_rpm = std::max(r.max_rpm, s.rpm.maxCoeff());
+  }
+  r.final_error = (sim.state().pos - target).norm();
+  return r;
+}
+
+SimState hoverAt(const Vec3& p, const VehicleParams& vp) {
+  SimState s;
+  s.pos = p;
+  s.rpm = Vec4::Constant(vp.hoverRpm());
+  return s;
+}
+
+}  // namespace
+
+TEST(Flight, HoverHoldsPositionAtHoverEnergy) {
+  VehicleParams vp;
+  auto r = flyTrajectory(constantPoint(Vec3(1, 2, 1.5), 10.0), nullptr, vp, TrackerParams(),
+                         FlightOptions());
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_LT(r.value.tracking_error_max, 0.01);
+  EXPECT_NEAR(r.value.energy_rpm3 / std::pow(vp.hoverRpm(), 3), 1.0, 0.01);
+  EXPECT_FALSE(r.value.crashed);
+  EXPECT_TRUE(r.value.reached_goal);
+  EXPECT_DOUBLE_EQ(r.value.duration, 0.0);  // starts inside the goal region
+  EXPECT_NEAR(r.value.flight_time, 12.0, 1e-9);
+}
+
+TEST(Flight, HoverRecoversFromAPerturbedStartAndSettles) {
+  // Off by 0.5 m, tilted 0.5 rad, spinning, moving: after 5 s the error is < 1 cm and the
+  // rotors are back at the analytic hover speed (mean rpm^3 within 1 %).
+  for (const char* layout : {"x", "+"}) {
+    VehicleParams vp;
+    vp.layout = layout;
+    Simulator sim(vp, SimParams());
+    SimState s0 = hoverAt(Vec3(0.3, -0.3, 1.8), vp);
+    s0.att = Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Vec3(1, 1, 0).normalized()));
+    s0.omega = Vec3(1.0, -0.5, 0.8);
+    s0.vel = Vec3(0.5, 0.2, -0.3);
+    sim.setState(s0);
+    Tracker trk(vp, TrackerParams());
+    trk.update(0.0, measure(s0));
+    ASSERT_TRUE(trk.hover().ok());
+    // Hold the point the hover command would have held if we were there: (0, 0, 2).
+    ASSERT_TRUE(trk.goTo(Vec3(0, 0, 2), 0.0, 0.01).ok());
+    double err_max = 0.0, energy = 0.0;
+    int n = 0;
+    for (int k = 0; k < 10000; ++k) {
+      if (k % 2 == 0) {
+        const TrackerOutput out = trk.update(sim.time(), measure(sim.state()));
+        sim.setCommand(out.rpm, out.armed);
+      }
+      sim.step();
+      if (sim.time() >= 5.0) {
+        err_max = std::max(err_max, (sim.state().pos - Vec3(0, 0, 2)).norm());
+        energy += sim.state().rpm.array().cube().mean();
+        ++n;
+      }
+    }
+    EXPECT_LT(err_max, 0.01) << layout;
+    EXPECT_NEAR(energy / n / std::pow(vp.hoverRpm(), 3), 1.0, 0.01) << layout;
+    EXPECT_TRUE(trk.report().command_done);
+    EXPECT_EQ(trk.report().mode, TrackerMode::kHover);
+  }
+}
+
+TEST(Flight, PositionStepSettlesWithBoundedOvershoot) {
+  // A 1 m reference step (no feed-forward). The position loop alone (kx 6, kv 3) is a
+  // second-order system with damping 0.61, i.e. 8.9 % overshoot; rotor lag and the attitude
+  // loop add a few percent. Bound: overshoot < 15 % of the step, inside +-2 cm within 3 s.
+  VehicleParams vp;
+  TrackerParams tp;
+  for (const Vec3& step : {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)}) {
+    const SimState s0 = hoverAt(Vec3(0, 0, 2), vp);
+    const StepResponse r = stepResponse(vp, tp, s0, s0.pos + step, 8.0);
+    ASSERT_TRUE(r.finite);
+    EXPECT_LT(r.peak - 1.0, 0.15) << step.transpose();
+    EXPECT_GT(r.peak - 1.0, 0.0) << "an underdamped loop overshoots a little";
+    EXPECT_LT(r.settle_time, 3.0) << step.transpose();
+    EXPECT_LT(r.final_error, 1e-4) << step.transpose();
+  }
+}
+
+TEST(Flight, RotorSaturationDoesNotDiverge) {
+  // Steps far beyond the thrust limit (10 m up / down / sideways / diagonal). Three set-ups:
+  // the defaults (tilt limit and thrust ceiling keep the mixer mostly unsaturated), pure
+  // thrust priority (max_thrust_ratio 1: the mixer saturates), and a heavy vehicle with
+  // thrust/weight 1.4 (saturates constantly). The vehicle must stay finite, with rotor
+  // speeds inside the limits, and converge.
+  struct Setup {
+    const char* name;
+    double mass, max_thrust_ratio;
+    bool must_saturate;
+  };
+  for (const Setup& su :
+       {Setup{"default", 1.5, 0.9, false}, Setup{"thrust-priority", 1.5, 1.0, true},
+        Setup{"heavy", 2.2, 0.9, true}}) {
+    VehicleParams vp;
+    vp.mass = su.mass;
+    TrackerParams tp;
+    tp.max_thrust_ratio = su.max_thrust_ratio;
+    const SimState s0 = hoverAt(Vec3(0, 0, 20), vp);
+    int saturated = 0;
+    for (const Vec3& step : {Vec3(10, 0, 0), Vec3(0, 0, 10), Vec3(0, 0, -10), Vec3(7, -7, 7)}) {
+      const StepResponse r = stepResponse(vp, tp, s0, s0.pos + step, 20.0);
+      ASSERT_TRUE(r.finite) << su.name << " " << step.transpose();
+      EXPECT_LT(r.final_error, 0.01) << su.name << " " << step.transpose();
+      EXPECT_GE(r.min_rpm, vp.rpm_min - 1e-6);
+      EXPECT_LE(r.max_rpm, vp.rpm_max + 1e-6);
+      // With thrust/weight 1.4 braking a 4 m/s descent takes metres: bound the overshoot of
+      // the well-powered vehicle only.
+      if (su.mass < 2.0) {
+        EXPECT_LT(r.peak - step.norm(), 0.3 * step.norm()) << su.name << " " << step.transpose();
+      }
+      saturated += r.saturated_steps;
+    }
+    if (su.must_saturate) {
+      EXPECT_GT(saturated, 100) << su.name << ": the mixer must saturate";
+    }
+  }
+}
+
+TEST(Flight, RecoversFromNearlyInverted) {
+  // 150 degree roll, spinning: the thrust floor keeps moment authority, the thrust ceiling
+  // keeps it near full thrust; the vehicle rights itself and returns to the hover point.
+  VehicleParams vp;
+  TrackerParams tp;
+  SimState s0 = hoverAt(Vec3(0, 0, 20), vp);
+  s0.att = Eigen::Quaterniond(Eigen::AngleAxisd(2.6, Vec3::UnitX()));
+  s0.omega = Vec3(3.0, 0.0, 1.0);
+  const StepResponse r = stepResponse(vp, tp, s0, s0.pos, 10.0);
+  ASSERT_TRUE(r.finite);
+  EXPECT_LT(r.final_error, 0.01);
+  EXPECT_GT(r.saturated_steps, 20);
+}
+
+TEST(Flight, FigureEightAt3mps) {
+  for (const char* layout : {"x", "+"}) {
+    VehicleParams vp;
+    vp.layout = layout;
+    const Trajectory traj = figureEight(3.0, 1);
+    // Sanity of the reference itself: peak speed 3 m/s.
+    double vmax = 0.0;
+    for (double t = 0; t < traj.duration(); t += 0.01)
+      vmax = std::max(vmax, traj.evaluate(t, 1).norm());
+    ASSERT_NEAR(vmax, 3.0, 0.01);
+    auto r = flyTrajectory(traj, nullptr, vp, TrackerParams(), FlightOptions());
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_LT(r.value.tracking_error_mean, 0.05) << layout;
+    EXPECT_LT(r.value.tracking_error_max, 0.10) << layout;
+    EXPECT_FALSE(r.value.crashed);
+    EXPECT_TRUE(r.value.reached_goal);
+    // More energy than hover (it has to accelerate), not absurdly more.
+    const double hover3 = std::pow(vp.hoverRpm(), 3);
+    EXPECT_GT(r.value.energy_rpm3, hover3);
+    EXPECT_LT(r.value.energy_rpm3, 1.3 * hover3);
+    RecordProperty(std::string("fig8_mean_error_") + layout,
+                   std::to_string(r.value.tracking_error_mean));
+  }
+}
+
+TEST(Flight, JerkFeedForwardHelps) {
+  TrackerParams with, without;
+  without.jerk_feedforward = false;
+  const Trajectory traj = figureEight(3.0, 1);
+  auto a = flyTrajectory(traj, nullptr, VehicleParams(), with, FlightOptions());
+  auto b = flyTrajectory(traj, nullptr, VehicleParams(), without, FlightOptions());
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_LT(a.value.tracking_error_mean, b.value.tracking_error_mean);
+}
+
+TEST(Flight, InfeasibleTrajectoryStaysFinite) {
+  // 12 m/s figure-eight: accelerations beyond the thrust limit. Metrics must stay finite.
+  auto r = flyTrajectory(figureEight(12.0, 1), nullptr, VehicleParams(), TrackerParams(),
+                         FlightOptions());
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_TRUE(std::isfinite(r.value.tracking_error_mean));
+  EXPECT_TRUE(std::isfinite(r.value.energy_rpm3));
+  EXPECT_GT(r.value.saturation_fraction, 0.0);
+  EXPECT_GT(r.value.tracking_error_max, 0.1);
+}
+
+TEST(Flight, Deterministic) {
+  const Trajectory traj = figureEight(3.0, 1);
+  FlightOptions fo;
+  fo.log_rate = 50.0;
+  auto a = flyTrajectory(traj, nullptr, VehicleParams(), TrackerParams(), fo);
+  auto b = flyTrajectory(traj, nullptr, VehicleParams(), TrackerParams(), fo);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a.value.tracking_error_mean, b.value.tracking_error_mean);
+  EXPECT_EQ(a.value.energy_rpm3, b.value.energy_rpm3);
+  ASSERT_EQ(a.value.log.size(), b.value.log.size());
+  EXPECT_EQ(a.value.log.back().pos, b.value.log.back().pos);
+  EXPECT_NEAR(a.value.log.size(), (traj.duration() + fo.hover_after) * 50.0, 2.0);
+}
+
+TEST(Flight, GoalRegionAndDuration) {
+  const Trajectory traj = line(Vec3(0, 0, 1), Vec3(6, 0, 1), 4.0);
+  auto r = flyTrajectory(traj, nullptr, VehicleParams(), TrackerParams(), FlightOptions());
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r.value.reached_goal);
+  // Minimum-jerk s(t) reaches 5/6 (1 m from the goal) at t/T ~ 0.73.
+  EXPECT_GT(r.value.duration, 2.5);
+  EXPECT_LT(r.value.duration, 3.3);
+  const Vec3 far_goal(20, 0, 1);
+  r = flyTrajectory(traj, nullptr, VehicleParams(), TrackerParams(), FlightOptions(), &far_goal);
+  ASSERT_TRUE(r.ok());
+  EXPECT_FALSE(r.value.reached_goal);
+  EXPECT_NEAR(r.value.duration, r.value.flight_time, 1e-12);
+}
+
+TEST(Flight, CollisionsAgainstTheRawMap) {
+  GridSpec spec;
+  spec.origin = Vec3(0, 0, 0);
+  spec.size = Vec3(10, 4, 3);
+  spec.resolution = 0.1;
+  auto grid = VoxelGrid::create(spec);
+  ASSERT_TRUE(grid.ok());
+  // A wall at x in [5.0, 5.1), y in [0, 2), all z. Centres at x = 5.05, y <= 1.95.
+  for (int j = 0; j < 20; ++j)
+    for (int k = 0; k < 30; ++k) grid.value.setOccupied(Vec3i(50, j, k));
+  const VoxelGrid& map = grid.value;
+  FlightOptions fo;
+  // Through the wall: crash near x = 5.05 - 0.2.
+  auto r = flyTrajectory(line(Vec3(1, 1, 1.5), Vec3(9, 1, 1.5), 5.0), &map, VehicleParams(),
+                         TrackerParams(), fo);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_TRUE(r.value.crashed);
+  EXPECT_EQ(r.value.crash_reason, "collision with the map");
+  EXPECT_NEAR(r.value.crash_position.x(), 4.85, 0.02);
+  EXPECT_FALSE(r.value.reached_goal);
+  // Passing the wall's end (last centre y = 1.95) with 0.3 m clearance: safe; with 0.15 m:
+  // crash.
+  r = flyTrajectory(line(Vec3(1, 2.25, 1.5), Vec3(9, 2.25, 1.5), 5.0), &map, VehicleParams(),
+                    TrackerParams(), fo);
+  ASSERT_TRUE(r.ok());
+  EXPECT_FALSE(r.value.crashed) << r.value.crash_reason;
+  EXPECT_TRUE(r.value.reached_goal);
+  r = flyTrajectory(line(Vec3(1, 2.10, 1.5), Vec3(9, 2.10, 1.5), 5.0), &map, VehicleParams(),
+                    TrackerParams(), fo);
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r.value.crashed);
+  // No map or check disabled: no crash.
+  fo.check_collision = false;
+  r = flyTrajectory(line(Vec3(1, 1, 1.5), Vec3(9, 1, 1.5), 5.0), &map, VehicleParams(),
+                    TrackerParams(), fo);
+  ASSERT_TRUE(r.ok());
+  EXPECT_FALSE(r.value.crashed);
+  // Below the map floor is a crash even without obstacles.
+  fo.check_collision = true;
+  r = flyTrajectory(line(Vec3(1, 3, 0.5), Vec3(3, 3, -0.5), 2.0), &map, VehicleParams(),
+                    TrackerParams(), fo);
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r.value.crashed);
+  EXPECT_EQ(r.value.crash_reason, "below the map floor");
+  EXPECT_TRUE(r.value.left_map);
+}
+
+TEST(SphereCollisionChecker, MatchesBruteForce) {
+  GridSpec spec;
+  spec.origin = Vec3(-1, -1, 0);
+  spec.size = Vec3(2, 2, 1);
+  spec.resolution = 0.1;
+  auto grid = VoxelGrid::create(spec);
+  ASSERT_TRUE(grid.ok());
+  Rng rng(3);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 40; ++i)
+    pts.emplace_back(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(0, 1));
+  grid.value.insertPoints(pts);
+  const std::vector<Vec3> centres = grid.value.occupiedCenters();
+  for (double radius : {0.0, 0.05, 0.2, 0.37}) {
+    SphereCollisionChecker checker(grid.value, radius);
+    int hits = 0;
+    for (int i = 0; i < 3000; ++i) {
+      const Vec3 p(rng.uniform(-1.2, 1.2), rng.uniform(-1.2, 1.2), rng.uniform(-0.2, 1.2));
+      bool brute = false;
+      for (const Vec3& c : centres) brute = brute || (c - p).norm() <= radius;
+      ASSERT_EQ(checker.collides(p), brute) << "radius " << radius << " p " << p.transpose();
+      hits += brute;
+    }
+    if (radius > 0.1) {
+      EXPECT_GT(hits, 50);
+    }
+  }
+}
+
+TEST(Flight, InvalidInputIsAStatus) {
+  FlightOptions fo;
+  EXPECT_EQ(flyTrajectory(Trajectory(), nullptr, VehicleParams(), TrackerParams(), fo).status,
+            Status::kInvalidInput);
+  Trajectory::Coeffs c = Trajectory::Coeffs::Zero(3, 2);
+  c(1, 1) = NAN;
+  EXPECT_EQ(
+      flyTrajectory(Trajectory({1.0}, {c}), nullptr, VehicleParams(), TrackerParams(), fo).status,
+      Status::kInvalidInput);
+  fo.control_rate = 300.0;  // 1000 / 300 is not an integer
+  auto r = flyTrajectory(constantPoint(Vec3(0, 0, 1), 1.0), nullptr, VehicleParams(),
+                         TrackerParams(), fo);
+  EXPECT_EQ(r.status, Status::kInvalidInput);
+  EXPECT_NE(r.message.find("integer multiple"), std::string::npos) << r.message;
+  VehicleParams heavy;
+  heavy.mass = 4.0;  // 39 N > 30.7 N max thrust
+  EXPECT_EQ(flyTrajectory(constantPoint(Vec3(0, 0, 1), 1.0), nullptr, heavy, TrackerParams(),
+                          FlightOptions())
+                .status,
+            Status::kInvalidInput);
+}
+
+TEST(Flight, OptionsConfigLoads) {
+  auto fo = loadYamlFile<FlightOptions>(QP_SOURCE_DIR "/config/tracker.yaml", "flight");
+  ASSERT_TRUE(fo.ok()) << fo.message;
+  EXPECT_DOUBLE_EQ(fo.value.robot_radius, 0.2);
+  EXPECT_DOUBLE_EQ(fo.value.goal_tolerance, 1.0);
+}
