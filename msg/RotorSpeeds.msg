@@ -1,0 +1,10 @@
+# Rotor speeds [RPM] in the rotor order of quadplan::RotorGeometry
+# (layout "x": 0 front-left, 1 back-left, 2 back-right, 3 front-right;
+#  layout "+": 0 front, 1 left, 2 back, 3 right; rotors 0 and 2 spin counter-clockwise).
+# As a command (topic rotor_speed_cmd): armed = false stops the motors, armed = true clamps
+# every entry to [rpm_min, rpm_max]. header.stamp = stamp of the odometry it answers (the
+# simulator's lock-step waits for it). As simulator output (topic rotor_speeds): the actual
+# rotor speeds.
+std_msgs/Header header
+bool armed
+float64[] rpm
