@@ -1,6 +1,6 @@
 <!-- Quadrotor simulator + SO(3) tracker on simulated time.
      roslaunch quadplan sim_tracker.launch [lockstep:=false real_time_factor:=1.0]
-     Then: rosservice call /tracker/takeoff "height: 1.0", publish a quadplan/Trajectory on
+     Then: rosservice call /tracker/takeoff "height: 1.0", publish a quadplan/PolynomialTrajectory on
      /trajectory, rosservice call /tracker/land "{}". Status: /tracker/status. -->
 <launch>
   <arg name="vehicle_config" default="$(find quadplan)/config/falcon250.yaml"/>

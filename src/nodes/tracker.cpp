@@ -111,7 +111,7 @@ class TrackerNode {
     status_pub_.publish(m);
   }
 
-  void onTrajectory(const TrajectoryConstPtr& msg) {
+  void onTrajectory(const PolynomialTrajectoryConstPtr& msg) {
     auto traj = ros_conv::fromTrajectoryMsg(*msg);
     if (!traj.ok()) {
       ROS_ERROR("tracker: trajectory refused: %s", traj.message.c_str());

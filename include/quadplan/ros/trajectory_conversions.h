@@ -1,33 +1,22 @@
-// quadplan::Trajectory (library) <-> quadplan/Trajectory (message), and vehicle state <->
-// nav_msgs/Odometry.
-//
-// Name clash: the message quadplan/Trajectory generates the C++ type quadplan::Trajectory,
-// the same name as the library class in core/types.h, so the two headers cannot meet in one
-// translation unit. Include the message only through this header: it is renamed to
-// quadplan::TrajectoryMsg (same definition, same MD5, same ROS type "quadplan/Trajectory";
-// quadplan::TrajectoryPtr / TrajectoryConstPtr keep their names).
+// quadplan::Trajectory (library) <-> quadplan/PolynomialTrajectory (message), and vehicle
+// state <-> nav_msgs/Odometry.
 #pragma once
 
 #include <string>
 
-// Everything the generated header includes, first, so the rename touches only it.
 #include <nav_msgs/Odometry.h>
-#include <ros/builtin_message_traits.h>
-#include <ros/message_operations.h>
-#include <ros/serialization.h>
 #include <ros/time.h>
-#include <ros/types.h>
-#include <std_msgs/Header.h>
 
-#define Trajectory TrajectoryMsg
-#include "quadplan/Trajectory.h"
-#undef Trajectory
+#include "quadplan/PolynomialTrajectory.h"
 
 #include "quadplan/control/so3_controller.h"
 #include "quadplan/core/result.h"
 #include "quadplan/core/types.h"
 
 namespace quadplan {
+
+using TrajectoryMsg = PolynomialTrajectory;
+
 namespace ros_conv {
 
 // Pieces of lower degree are zero-padded to the largest degree of the trajectory.
