@@ -9,6 +9,7 @@
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <std_srvs/SetBool.h>
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <algorithm>
@@ -87,6 +88,10 @@ class SimulatorNode {
     cmd_sub_ = nh.subscribe("rotor_speed_cmd", 10, &SimulatorNode::onCommand, this, hints);
     map_sub_ = nh.subscribe("map", 1, &SimulatorNode::onMap, this);
     set_state_srv_ = nh.advertiseService("set_state", &SimulatorNode::onSetState, this);
+    // Paused, the simulator neither steps nor publishes (the clock stops), so a benchmark can
+    // plan without a lock-stepped sim + tracker pair competing for the CPU.
+    pnh.param("paused", paused_, false);
+    pause_srv_ = nh.advertiseService("pause", &SimulatorNode::onPause, this);
     ROS_INFO("quadrotor_simulator: %s, %.0f Hz RK4, odometry/control %.0f Hz, %s", config.c_str(),
              sp_.rate, control_rate_,
              lockstep_ ? "lock-step with rotor_speed_cmd"
@@ -99,6 +104,10 @@ class SimulatorNode {
     const double t0 = sim_->time();
     auto* queue = ros::getGlobalCallbackQueue();
     while (ros::ok()) {
+      if (paused_) {
+        queue->callAvailable(ros::WallDuration(0.01));
+        continue;
+      }
       publishClock();
       publishState();
       const ros::WallTime wait_start = ros::WallTime::now();
@@ -140,6 +149,13 @@ class SimulatorNode {
       ground_reported_ = true;
       reportCrash("ground impact at " + std::to_string(sim_->maxImpactSpeed()) + " m/s");
     }
+  }
+
+  bool onPause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+    paused_ = req.data;
+    res.success = true;
+    res.message = paused_ ? "paused" : "running";
+    return true;
   }
 
   void reportCrash(const std::string& why) {
@@ -291,7 +307,8 @@ class SimulatorNode {
   bool crashed_ = false, ground_reported_ = false;
   ros::Publisher clock_pub_, odom_pub_, rotor_pub_, collision_pub_;
   ros::Subscriber cmd_sub_, map_sub_;
-  ros::ServiceServer set_state_srv_;
+  ros::ServiceServer set_state_srv_, pause_srv_;
+  bool paused_ = false;
   tf2_ros::TransformBroadcaster tf_;
 };
 
