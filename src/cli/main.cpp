@@ -26,5 +26,7 @@ int main(int argc, char** argv) {
   const std::string cmd = argv[1];
   if (cmd == "generate") return cmdGenerate(argc - 2, argv + 2);
   if (cmd == "ecs") return cmdEcs(argc - 2, argv + 2);
+  if (cmd == "plan") return cmdPlan(argc - 2, argv + 2);
+  if (cmd == "list") return cmdList(argc - 2, argv + 2);
   return fail("unknown command '" + cmd + "'\n" + kUsage);
 }

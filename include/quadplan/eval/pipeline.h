@@ -1,0 +1,133 @@
+// The two-stage planning pipeline as library functions: map preparation, front-end, time
+// parametrisation, corridor, back-end, independent check, optional flight. The CLI (`plan`),
+// the batch benchmark and the ROS nodes all call these same functions, so the node graph and
+// the in-process runner give the same results on the same seeds.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "quadplan/backend/backend.h"
+#include "quadplan/corridor/corridor_generator.h"
+#include "quadplan/control/so3_controller.h"
+#include "quadplan/dynamics/vehicle_params.h"
+#include "quadplan/eval/flight.h"
+#include "quadplan/eval/trajectory_check.h"
+#include "quadplan/frontend/frontend.h"
+#include "quadplan/map/voxel_grid.h"
+
+namespace quadplan {
+
+struct PipelineParams {
+  GridSpec grid;                  // planning map box and voxel size (0.1 m)
+  double robot_radius = 0.2;      // [m]
+  double inflation = 0.3;         // [m] safety margin added to the robot radius
+  double goal_tolerance = 1.0;    // [m] front-end goal region
+  double frontend_timeout = 0.2;  // [s]
+  double corridor_timeout = 1.0;  // [s]
+  double backend_timeout = 5.0;   // [s]
+  DynamicLimits limits;           // v_max 3 m/s, a_max 2 m/s^2
+  std::string corridor = "ellipsoid";  // corridor generator name
+
+  template <class V>
+  void visit(V& v) {
+    v("grid", grid, "", "planning voxel grid (box and resolution)");
+    v("robot_radius", robot_radius, "m", "vehicle sphere radius");
+    v("inflation", inflation, "m", "extra obstacle inflation beyond the robot radius");
+    v("goal_tolerance", goal_tolerance, "m", "front-end goal region radius");
+    v("frontend_timeout", frontend_timeout, "s", "front-end budget");
+    v("corridor_timeout", corridor_timeout, "s", "corridor budget");
+    v("backend_timeout", backend_timeout, "s", "back-end budget");
+    v("limits", limits, "", "dynamic limits");
+    v("corridor", corridor, "", "corridor generator name");
+  }
+  std::string validate() const;
+};
+
+// Everything configurable for an episode, read from one YAML document whose top-level keys
+// are `pipeline`, `check`, `limits`, `vehicle`, `tracker`, `flight` and one section per
+// planner name (e.g. `jps`, `rrt_star`, `ellipsoid`, `gcopter`) handed to its configure().
+struct PipelineConfig {
+  PipelineParams pipeline;
+  TrajectoryCheckParams check;
+  TrajectoryLimits limits;
+  VehicleParams vehicle;
+  TrackerParams tracker;
+  FlightOptions flight;
+  std::map<std::string, std::string> planner_yaml;  // name -> YAML text of its section
+
+  // Parses the document (empty = defaults). Unknown top-level keys that are not planner names
+  // are errors.
+  static Result<PipelineConfig> fromYaml(const std::string& yaml_text);
+  static Result<PipelineConfig> fromFile(const std::string& path);
+  std::string plannerYaml(const std::string& name) const;
+};
+
+struct PlanningMap {
+  std::shared_ptr<const VoxelGrid> raw;       // occupancy of the points at grid resolution
+  std::shared_ptr<const VoxelGrid> inflated;  // raw inflated by robot_radius + inflation
+  InsertStats insert_stats;
+};
+Result<PlanningMap> buildPlanningMap(const std::vector<Vec3>& points, const PipelineParams& p);
+
+// Stage outcome for records: status, wall time, message, statistics.
+struct StageRecord {
+  Status status = Status::kInternalError;
+  double time = 0.0;  // [s]
+  std::string message;
+  std::map<std::string, double> stats;
+};
+template <class T>
+StageRecord toRecord(const Result<T>& r, double time) {
+  return {r.status, time, r.message, r.stats};
+}
+
+// Front-end by name + time parametrisation of geometric paths. Result path is timed.
+Result<Path> runFrontEndStage(FrontEnd& frontend, const PlanningMap& map, const Vec3& start,
+                              const Vec3& goal, uint64_t seed, const PipelineConfig& cfg);
+Result<Corridor> runCorridorStage(CorridorGenerator& gen, const Path& timed_path,
+                                  const PlanningMap& map, const PipelineConfig& cfg);
+// backend == nullptr ("none"): the timed reference itself becomes the trajectory.
+Result<Trajectory> runBackEndStage(BackEnd* backend, const Path& timed_path,
+                                   const Corridor& corridor, const PlanningMap& map,
+                                   const PipelineConfig& cfg);
+// Independent check on the inflated map (not the corridor: every back-end is judged the
+// same way) against the vehicle limits and the path's end points.
+TrajectoryCheckReport runValidationStage(const Trajectory& traj, const Path& timed_path,
+                                         const PlanningMap& map, const PipelineConfig& cfg);
+
+struct EpisodeRequest {
+  Vec3 start = Vec3::Zero();
+  Vec3 goal = Vec3::Zero();
+  std::string frontend;
+  std::string backend;  // "none" for the timed reference
+  uint64_t seed = 0;
+  bool fly = false;
+};
+
+struct EpisodeResult {
+  std::string status;        // "success" or "<stage>:<status>"
+  std::string failed_stage;  // "" on success
+  std::map<std::string, StageRecord> stages;  // frontend, corridor, backend, validation, flight
+  Path path;                 // timed front-end path
+  Corridor corridor;
+  Trajectory trajectory;
+  std::optional<TrajectoryCheckReport> check;
+  std::optional<FlightResult> flight;
+  double distance_to_goal = -1.0;  // [m] trajectory end (or path end) to the requested goal
+  bool success() const { return status == "success"; }
+};
+
+// Runs one episode; unknown planner names give status "<stage>:unknown_name".
+EpisodeResult runEpisode(const PlanningMap& map, const EpisodeRequest& req,
+                         const PipelineConfig& cfg);
+
+// Names for the CLI's `list` and the sweeps: registries plus "none" for back-ends.
+std::vector<std::string> backEndNames();
+
+}  // namespace quadplan

@@ -1,0 +1,40 @@
+// Time parametrisation of geometric paths: the reference that back-ends track and that the
+// "none" back-end flies. Each polyline segment gets a rest-to-rest minimum-jerk (quintic)
+// profile, the smoothest profile that needs no blending at corners: the velocity is zero at
+// every vertex, so the direction change costs no acceleration, and the duration of each
+// segment is the shortest for which the profile's peak speed (1.875 L/T) stays within v_max and
+// its peak acceleration (10/sqrt(3) L/T^2) within a_max. (The paper authors' version used the
+// corner distance in metres as a speed in m/s.) Knots carry pos/vel/acc, so the timed path is
+// exactly the piecewise quintic returned by timedPathToTrajectory().
+#pragma once
+
+#include <string>
+
+#include "quadplan/core/result.h"
+#include "quadplan/core/types.h"
+#include "quadplan/frontend/frontend.h"
+
+namespace quadplan {
+
+struct TimeParamParams {
+  double min_segment_duration = 0.05;  // [s] floor for very short segments
+  double merge_distance = 1e-6;        // [m] consecutive points closer than this are merged
+
+  template <class V>
+  void visit(V& v) {
+    v("min_segment_duration", min_segment_duration, "s", "shortest duration of one segment");
+    v("merge_distance", merge_distance, "m", "merge consecutive points closer than this");
+  }
+  std::string validate() const;
+};
+
+// Returns the path with times, velocities and accelerations filled. A single-point path gets
+// time 0. Fails (kInvalidInput) on an empty path, non-finite points or invalid limits.
+Result<Path> timeParametrize(const Path& path, const DynamicLimits& limits,
+                             const TimeParamParams& params = TimeParamParams());
+
+// Piecewise quintic Hermite through the knots of a timed path (pos, vel, acc at both ends of
+// each piece; missing vel/acc count as zero). Empty if the path has fewer than 2 timed knots.
+Trajectory timedPathToTrajectory(const Path& timed_path);
+
+}  // namespace quadplan

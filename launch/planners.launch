@@ -1,0 +1,52 @@
+<!-- The planning node graph: map generator, ECS, front-end, corridor and back-end, wired by
+     topics (map -> plan_request -> path -> corridor -> trajectory).
+     nodelets:=true puts the planners in one nodelet manager (zero-copy map and messages). -->
+<launch>
+  <arg name="planner_config" default=""/>   <!-- PipelineConfig YAML (same as plan --config) -->
+  <arg name="mapgen_config" default="$(find quadplan)/config/mapgen.yaml"/>
+  <arg name="frontend" default="jps"/>
+  <arg name="backend" default="gcopter"/>
+  <arg name="map_type" default=""/>        <!-- generate one map at start-up (maze|obstacles|real) -->
+  <arg name="map_seed" default="0"/>
+  <arg name="nodelets" default="true"/>
+
+  <node pkg="quadplan" type="map_generator_node" name="map_generator" output="screen">
+    <param name="config" value="$(arg mapgen_config)"/>
+    <param name="type" value="$(arg map_type)"/>
+    <param name="seed" value="$(arg map_seed)"/>
+  </node>
+  <node pkg="quadplan" type="ecs_node" name="ecs" output="screen">
+    <param name="config" value="$(find quadplan)/config/ecs.yaml"/>
+  </node>
+
+  <group if="$(arg nodelets)">
+    <node pkg="nodelet" type="nodelet" name="planner_manager" args="manager" output="screen"/>
+    <node pkg="nodelet" type="nodelet" name="frontend" output="screen"
+          args="load quadplan/FrontEndNodelet planner_manager">
+      <param name="config" value="$(arg planner_config)"/>
+      <param name="frontend" value="$(arg frontend)"/>
+      <param name="backend" value="$(arg backend)"/>
+    </node>
+    <node pkg="nodelet" type="nodelet" name="corridor" output="screen"
+          args="load quadplan/CorridorNodelet planner_manager">
+      <param name="config" value="$(arg planner_config)"/>
+    </node>
+    <node pkg="nodelet" type="nodelet" name="backend" output="screen"
+          args="load quadplan/BackEndNodelet planner_manager">
+      <param name="config" value="$(arg planner_config)"/>
+    </node>
+  </group>
+  <group unless="$(arg nodelets)">
+    <node pkg="quadplan" type="frontend_node" name="frontend" output="screen">
+      <param name="config" value="$(arg planner_config)"/>
+      <param name="frontend" value="$(arg frontend)"/>
+      <param name="backend" value="$(arg backend)"/>
+    </node>
+    <node pkg="quadplan" type="corridor_node" name="corridor" output="screen">
+      <param name="config" value="$(arg planner_config)"/>
+    </node>
+    <node pkg="quadplan" type="backend_node" name="backend" output="screen">
+      <param name="config" value="$(arg planner_config)"/>
+    </node>
+  </group>
+</launch>

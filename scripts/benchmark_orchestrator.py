@@ -1,0 +1,365 @@
+#!/usr/bin/python3
+"""Benchmark orchestrator node: runs a sweep through the ROS node graph.
+
+For each map of the sweep it asks map_generator for the map (same generator, same seed as the
+batch runner), waits until the frontend, corridor and backend nodes have voxelised it, then for
+every front-end x back-end combination, ONE AT A TIME: publishes a PlanRequest, collects the
+path / corridor / trajectory answers by request_id, and flies each successful trajectory on the
+simulator with the tracker (the simulator is paused while planning so the lock-stepped
+simulator + tracker do not compete with the planners for the CPU). Every run is written to the
+same SQLite schema as the batch runner (mode 'ros', experiment key = sweep key + ':ros').
+
+Parameters (private): ~sweep (YAML), ~out (results.db), ~cli (quadplan_cli, for `list`),
+~plan_timeout [s wall, per episode], ~flight_timeout [s wall], ~goal_tolerance [m],
+~store_trajectories (bool).
+"""
+import json
+import math
+import os
+import sys
+import threading
+import time
+
+import numpy as np
+import rospy
+from nav_msgs.msg import Odometry
+from geometry_msgs.msg import Point, PointStamped, Pose, Vector3
+from std_msgs.msg import Header
+from std_srvs.srv import SetBool, Trigger
+
+from quadplan.msg import (PlanRequest, PlannedPath, PolynomialTrajectory, RotorSpeeds,
+                          SafeCorridor, TrackerStatus)
+from quadplan.srv import GenerateMap, SetState
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from quadplan_py import db, runner, sweep as sweep_mod  # noqa: E402
+
+STAGE_NODES = ("frontend", "corridor", "backend")
+
+
+def poly_eval(traj, t, deriv=0):
+    """Evaluates a PolynomialTrajectory message (see msg/PolynomialTrajectory.msg)."""
+    d = traj.degree + 1
+    n = len(traj.durations)
+    c = np.asarray(traj.coefficients).reshape(n, 3, d)
+    t = min(max(t, 0.0), sum(traj.durations))
+    for i, T in enumerate(traj.durations):
+        if t <= T or i == n - 1:
+            tau = min(t, T)
+            out = np.zeros(3)
+            for k in range(deriv, d):
+                f = math.prod(range(k - deriv + 1, k + 1))
+                out += f * c[i, :, k] * tau ** (k - deriv)
+            return out
+        t -= T
+    return np.zeros(3)
+
+
+def samples(traj, dt=0.01):
+    T = sum(traj.durations)
+    ts = list(np.arange(0.0, T, dt)) + [T]
+    rows = []
+    for t in ts:
+        p, v, a = (poly_eval(traj, t, k) for k in range(3))
+        rows.append([float(t), *map(float, p), *map(float, v), *map(float, a)])
+    return rows
+
+
+class Collector:
+    """Latest messages by request_id, with a condition to wait on."""
+
+    def __init__(self):
+        self.cv = threading.Condition()
+        self.msgs = {}
+
+    def put(self, kind, msg):
+        with self.cv:
+            self.msgs[(kind, msg.request_id)] = msg
+            self.cv.notify_all()
+
+    def wait(self, kind, rid, timeout):
+        end = time.monotonic() + timeout
+        with self.cv:
+            while (kind, rid) not in self.msgs and not rospy.is_shutdown():
+                left = end - time.monotonic()
+                if left <= 0:
+                    return None
+                self.cv.wait(min(left, 0.1))
+            return self.msgs.get((kind, rid))
+
+
+def stage_doc(status, compute_time, message, names, values):
+    return {"status": status.split(":")[-1] if status else "internal_error",
+            "time": compute_time, "message": message,
+            "stats": {n: v for n, v in zip(names, values)}}
+
+
+class Orchestrator:
+    def __init__(self):
+        self.sweep = sweep_mod.Sweep(sweep_mod.load_config(rospy.get_param("~sweep")))
+        self.out = rospy.get_param("~out")
+        self.cli = rospy.get_param("~cli", "") or sweep_mod.default_cli()
+        self.plan_timeout = rospy.get_param("~plan_timeout", 60.0)
+        self.flight_timeout = rospy.get_param("~flight_timeout", 120.0)
+        self.goal_tol = rospy.get_param("~goal_tolerance", 1.0)
+        self.store = rospy.get_param("~store_trajectories", True)
+        self.col = Collector()
+        self.ready = {}
+        self.lock = threading.Lock()
+        self.status = None
+        self.odom = None
+        self.crash = None
+        self.rpm3 = []  # (stamp, mean rpm^3) samples while flying
+        rospy.Subscriber("path", PlannedPath, lambda m: self.col.put("path", m), queue_size=50)
+        rospy.Subscriber("corridor", SafeCorridor, lambda m: self.col.put("corridor", m),
+                         queue_size=50)
+        rospy.Subscriber("trajectory", PolynomialTrajectory,
+                         lambda m: self.col.put("trajectory", m), queue_size=50)
+        for n in STAGE_NODES:
+            rospy.Subscriber(f"{n}/map_ready", Header, self._on_ready, callback_args=n,
+                             queue_size=5)
+        rospy.Subscriber("tracker/status", TrackerStatus, self._on_status, queue_size=50)
+        rospy.Subscriber("odom", Odometry, self._on_odom, queue_size=10)
+        rospy.Subscriber("rotor_speeds", RotorSpeeds, self._on_rpm, queue_size=200)
+        rospy.Subscriber("collision", PointStamped, self._on_crash, queue_size=5)
+        self.req_pub = rospy.Publisher("plan_request", PlanRequest, queue_size=10)
+        self.fly_pub = rospy.Publisher("flight_trajectory", PolynomialTrajectory, queue_size=2,
+                                       latch=True)
+
+    # --- callbacks -----------------------------------------------------------------------
+    def _on_ready(self, msg, node):
+        with self.lock:
+            self.ready[node] = msg.stamp
+
+    def _on_status(self, msg):
+        self.status = msg
+
+    def _on_odom(self, msg):
+        self.odom = msg
+
+    def _on_rpm(self, msg):
+        if self.recording and msg.rpm:
+            self.rpm3.append((msg.header.stamp.to_sec(), float(np.mean(np.asarray(msg.rpm) ** 3))))
+
+    def _on_crash(self, msg):
+        self.crash = msg
+
+    recording = False
+
+    # --- helpers -------------------------------------------------------------------------
+    def _wait(self, pred, timeout):
+        end = time.monotonic() + timeout
+        while not rospy.is_shutdown() and time.monotonic() < end:
+            if pred():
+                return True
+            time.sleep(0.005)
+        return False
+
+    def _service(self, name, cls):
+        rospy.wait_for_service(name, timeout=60.0)
+        return rospy.ServiceProxy(name, cls)
+
+    def run(self):
+        registry = runner.list_registry(self.cli, required=self.sweep.cfg["combos"] == "all")
+        combos = self.sweep.combos(registry)
+        if any(c.params for c in combos):
+            rospy.logwarn("orchestrator: per-combination planner parameters are not applied in "
+                          "ROS mode (the nodes read their ~config); results use the node config")
+        gen = self._service("map_generator/generate", GenerateMap)
+        self.pause = self._service("pause", SetBool)
+        self.set_state = self._service("set_state", SetState)
+        self.hover = self._service("tracker/hover", Trigger)
+        conn = db.connect(self.out)
+        exp_id = db.get_or_create_experiment(conn, self.sweep.key() + ":ros",
+                                             self.sweep.name + " (ros)", self.sweep.config_yaml(),
+                                             sweep_mod.REPO, "roslaunch quadplan benchmark.launch")
+        done = db.completed_runs(conn, exp_id)
+        self.pause(True)
+        rid = 0
+        n_runs = 0
+        for spec in self.sweep.maps:
+            req = spec.request()
+            with self.lock:
+                self.ready = {}
+            cfg_text = ""
+            if req.get("config"):
+                with open(req["config"]) as f:
+                    cfg_text = f.read()
+            t0 = time.monotonic()
+            r = gen(type=req["type"], seed=req["seed"], p=req.get("p", -1.0) if
+                    req.get("p") is not None else -1.0, cloud=req.get("cloud") or "",
+                    config_yaml=cfg_text, save_pcd="")
+            map_rec = self._map_record(spec, r, time.monotonic() - t0)
+            db.upsert_map(conn, exp_id, map_rec)
+            m = db.get_map(conn, exp_id, spec.type, spec.seed)
+            if not r.success:
+                rospy.logwarn(f"orchestrator: map {req}: {r.status}: {r.message}")
+                continue
+            stamp = r.ecs.header.stamp
+            if not self._wait(lambda: all(self.ready.get(n) == stamp for n in STAGE_NODES),
+                              120.0):
+                rospy.logerr("orchestrator: planner nodes did not load the map; skipping it")
+                continue
+            start = [r.start.x, r.start.y, r.start.z]
+            goal = [r.goal.x, r.goal.y, r.goal.z]
+            for seed in self.sweep.episode_seeds(spec):
+                for combo in combos:
+                    if (m["id"], combo.frontend, combo.backend, seed) in done:
+                        continue
+                    rid += 1
+                    rec = self._episode(rid, combo, seed, start, goal)
+                    db.insert_run(conn, exp_id, m["id"], rec)
+                    n_runs += 1
+                    rospy.loginfo(f"orchestrator: {spec.type} seed {spec.seed} "
+                                  f"{combo.name}: {rec['status']}")
+        conn.close()
+        rospy.loginfo(f"orchestrator: {n_runs} runs written to {self.out}")
+        rospy.set_param("~finished", True)
+
+    def _map_record(self, spec, r, wall):
+        rec = {"type": spec.type, "index": spec.index, "seed": spec.seed,
+               "status": "ok" if r.success else (r.status or "failed"), "message": r.message,
+               "params": spec.request(), "gen_wall_s": wall}
+        if r.success:
+            e = r.ecs
+            rec.update(density=e.density, structure=e.structure, occupied=e.occupied,
+                       voxels=e.voxels, clutter=e.clutter if math.isfinite(e.clutter) else None,
+                       resolution=e.resolution, robot_radius=e.robot_radius,
+                       origin=[e.origin.x, e.origin.y, e.origin.z],
+                       size=[e.size.x, e.size.y, e.size.z],
+                       start=[r.start.x, r.start.y, r.start.z],
+                       goal=[r.goal.x, r.goal.y, r.goal.z])
+        return rec
+
+    def _episode(self, rid, combo, seed, start, goal):
+        msg = PlanRequest()
+        msg.header.stamp = rospy.Time.now()
+        msg.request_id = rid
+        msg.start = Point(*start)
+        msg.goal = Point(*goal)
+        msg.seed = seed
+        msg.frontend = combo.frontend
+        msg.backend = combo.backend
+        t0 = time.monotonic()
+        self.req_pub.publish(msg)
+        traj = self.col.wait("trajectory", rid, self.plan_timeout)
+        wall = time.monotonic() - t0
+        base = {"frontend": combo.frontend, "backend": combo.backend, "seed": seed,
+                "params": combo.params, "mode": "ros", "worker": runner.worker_name(),
+                "created": db.now_iso(), "wall_s": wall}
+        if traj is None:
+            base.update(status="timeout", failed_stage="",
+                        message=f"no trajectory answer within {self.plan_timeout} s")
+            return base
+        path = self.col.msgs.get(("path", rid))
+        corridor = self.col.msgs.get(("corridor", rid))
+        doc = {"status": traj.status, "stages": {}}
+        if path is not None:
+            doc["stages"]["frontend"] = stage_doc(path.status if path.status.startswith(
+                "frontend") else "success", path.compute_time, path.message, path.stat_names,
+                path.stat_values)
+        if corridor is not None and path is not None and path.status == "success":
+            doc["stages"]["corridor"] = stage_doc(corridor.status if corridor.status.startswith(
+                "corridor") else "success", corridor.compute_time, corridor.message,
+                corridor.stat_names, corridor.stat_values)
+        if corridor is not None and corridor.status == "success":
+            stats = dict(zip(traj.stat_names, traj.stat_values))
+            be_failed = traj.status.startswith("backend")
+            doc["stages"]["backend"] = {"status": traj.status.split(":")[-1] if be_failed else
+                                        "success", "time": traj.compute_time,
+                                        "message": traj.message if be_failed else "",
+                                        "stats": stats}
+            if not be_failed:
+                doc["stages"]["validation"] = {
+                    "status": "success" if traj.status == "success" else "validation_failed",
+                    "time": stats.get("validation_time", 0.0),
+                    "message": "" if traj.status == "success" else traj.message, "stats": {}}
+        metrics = {}
+        if path is not None and path.positions:
+            pts = np.array([[p.x, p.y, p.z] for p in path.positions])
+            metrics["path_length"] = float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
+        if corridor is not None:
+            metrics["num_polytopes"] = len(corridor.polytopes)
+        stats = dict(zip(traj.stat_names, traj.stat_values))
+        if traj.durations:
+            T = sum(traj.durations)
+            metrics["traj_duration"] = T
+            metrics["jerk_integral"] = stats.get("jerk_integral")
+            metrics["distance_to_goal"] = float(np.linalg.norm(poly_eval(traj, T) - goal))
+            metrics["max_speed"] = stats.get("max_speed")
+            metrics["max_acc"] = stats.get("max_acc")
+            metrics["collision"] = bool(stats.get("collision", 0.0))
+        doc["metrics"] = metrics
+        if traj.status == "success" and self.sweep.fly:
+            doc["flight"] = self._fly(traj, goal)
+        rec = dict(base)
+        rec.update(runner.record_from_plan(doc))
+        if self.store and traj.durations:
+            rec["_trajectory"] = {
+                "path": [[p.x, p.y, p.z] for p in path.positions] if path else None,
+                "corridor": None,
+                "trajectory": {"duration": sum(traj.durations),
+                               "jerk_integral": stats.get("jerk_integral"),
+                               "samples": samples(traj)}}
+        return rec
+
+    def _fly(self, traj, goal):
+        p0 = poly_eval(traj, 0.0)
+        pose = Pose()
+        pose.position = Point(*p0)
+        pose.orientation.w = 1.0
+        self.crash = None
+        self.set_state(pose=pose, linear_velocity=Vector3(), angular_velocity=Vector3(),
+                       hover_rotors=True)
+        self.pause(False)
+        try:
+            h = self.hover()
+            if not h.success:
+                return {"crashed": False, "reached_goal": False, "message": h.message}
+            before = self.status.command_id if self.status else 0
+            self.rpm3 = []
+            fly = PolynomialTrajectory()
+            fly.header = traj.header
+            fly.header.stamp = rospy.Time(0)  # start now
+            fly.degree, fly.durations, fly.coefficients = traj.degree, traj.durations, \
+                traj.coefficients
+            fly.source, fly.status = traj.source, traj.status
+            self.recording = True
+            self.fly_pub.publish(fly)
+            ok = self._wait(lambda: self.crash is not None or (
+                self.status is not None and self.status.command_id > before and
+                self.status.command == "trajectory" and self.status.command_done),
+                self.flight_timeout)
+            self.recording = False
+            st = self.status
+            pos = self.odom.pose.pose.position if self.odom else None
+            end_dist = (math.dist([pos.x, pos.y, pos.z], goal) if pos else float("inf"))
+            T = sum(traj.durations)
+            t_start = st.command_time if st else 0.0
+            window = [e for t, e in self.rpm3 if t_start <= t <= t_start + T]
+            return {"tracking_error_mean": st.tracking_error_mean if st else None,
+                    "tracking_error_max": st.tracking_error_max if st else None,
+                    "energy_rpm3": float(np.mean(window)) if window else None,
+                    "crashed": self.crash is not None, "reached_goal": bool(
+                        ok and self.crash is None and end_dist <= self.goal_tol),
+                    "duration": T}
+        finally:
+            self.recording = False
+            self.pause(True)
+
+
+def main():
+    rospy.init_node("benchmark_orchestrator")
+    try:
+        Orchestrator().run()
+    except Exception as e:  # a failed sweep must say why, then stop the launch
+        rospy.logfatal(f"orchestrator: {type(e).__name__}: {e}")
+        rospy.set_param("~finished", False)
+        raise
+    finally:
+        if rospy.get_param("~shutdown_when_done", True):
+            rospy.signal_shutdown("sweep finished")
+
+
+if __name__ == "__main__":
+    main()

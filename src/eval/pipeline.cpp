@@ -1,0 +1,303 @@
+#include "quadplan/eval/pipeline.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "quadplan/core/log.h"
+#include "quadplan/core/yaml_params.h"
+#include "quadplan/frontend/time_parametrization.h"
+
+namespace quadplan {
+
+std::string PipelineParams::validate() const {
+  std::string e = grid.validate();
+  if (!e.empty()) return e;
+  e = limits.validate();
+  if (!e.empty()) return e;
+  if (!(robot_radius > 0.0)) return "robot_radius must be positive";
+  if (!(inflation >= 0.0)) return "inflation must be >= 0";
+  if (!(goal_tolerance >= 0.0)) return "goal_tolerance must be >= 0";
+  if (!(frontend_timeout > 0.0) || !(corridor_timeout > 0.0) || !(backend_timeout > 0.0))
+    return "stage timeouts must be positive";
+  if (corridor.empty()) return "corridor generator name is empty";
+  return "";
+}
+
+namespace {
+const char* kFixedSections[] = {"pipeline", "check", "limits", "vehicle", "tracker", "flight"};
+
+template <class P>
+bool readSection(const YAML::Node& root, const char* key, P* p, std::string* err) {
+  if (!readYaml(root[key], p, err)) {
+    *err = std::string(key) + "." + *err;
+    return false;
+  }
+  *err = p->validate();
+  if (!err->empty()) *err = std::string(key) + ": " + *err;
+  return err->empty();
+}
+
+bool isPlannerName(const std::string& n) {
+  return frontEndRegistry().has(n) || corridorRegistry().has(n) || backEndRegistry().has(n);
+}
+}  // namespace
+
+Result<PipelineConfig> PipelineConfig::fromYaml(const std::string& text) {
+  using R = Result<PipelineConfig>;
+  PipelineConfig c;
+  if (text.empty()) return R::success(c);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    return R::failure(Status::kInvalidInput, std::string("config: ") + e.what());
+  }
+  if (root.IsNull()) return R::success(c);
+  if (!root.IsMap()) return R::failure(Status::kInvalidInput, "config: expected a mapping");
+  std::string err;
+  if (!readSection(root, "pipeline", &c.pipeline, &err) ||
+      !readSection(root, "check", &c.check, &err) ||
+      !readSection(root, "limits", &c.limits, &err) ||
+      !readSection(root, "vehicle", &c.vehicle, &err) ||
+      !readSection(root, "tracker", &c.tracker, &err) ||
+      !readSection(root, "flight", &c.flight, &err))
+    return R::failure(Status::kInvalidInput, "config: " + err);
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    bool fixed = false;
+    for (const char* s : kFixedSections) fixed = fixed || key == s;
+    if (fixed) continue;
+    if (!isPlannerName(key))
+      return R::failure(Status::kInvalidInput,
+                        "config: unknown section '" + key +
+                            "' (not a parameter group or a registered planner)");
+    YAML::Emitter out;
+    out << kv.second;
+    c.planner_yaml[key] = out.c_str();
+  }
+  return R::success(c);
+}
+
+Result<PipelineConfig> PipelineConfig::fromFile(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    return Result<PipelineConfig>::failure(Status::kIoError,
+                                           "cannot read config '" + path + "': " + e.what());
+  }
+  YAML::Emitter out;
+  out << root;
+  return fromYaml(out.c_str());
+}
+
+std::string PipelineConfig::plannerYaml(const std::string& name) const {
+  auto it = planner_yaml.find(name);
+  return it == planner_yaml.end() ? std::string() : it->second;
+}
+
+Result<PlanningMap> buildPlanningMap(const std::vector<Vec3>& points, const PipelineParams& p) {
+  const std::string err = p.validate();
+  if (!err.empty()) return Result<PlanningMap>::failure(Status::kInvalidInput, err);
+  auto grid = VoxelGrid::create(p.grid);
+  if (!grid.ok()) return Result<PlanningMap>::failureFrom(grid);
+  PlanningMap m;
+  m.insert_stats = grid.value.insertPoints(points);
+  auto raw = std::make_shared<VoxelGrid>(std::move(grid.value));
+  m.inflated = std::make_shared<VoxelGrid>(raw->inflated(p.robot_radius + p.inflation));
+  m.raw = raw;
+  return Result<PlanningMap>::success(m);
+}
+
+Result<Path> runFrontEndStage(FrontEnd& frontend, const PlanningMap& map, const Vec3& start,
+                              const Vec3& goal, uint64_t seed, const PipelineConfig& cfg) {
+  Problem prob;
+  prob.start.pos = start;
+  prob.goal.pos = goal;
+  prob.map = map.inflated;
+  prob.limits = cfg.pipeline.limits;
+  prob.goal_tolerance = cfg.pipeline.goal_tolerance;
+  prob.seed = seed;
+  Stopwatch sw;
+  Result<Path> r = frontend.plan(prob, StopCondition::afterSeconds(cfg.pipeline.frontend_timeout));
+  r.stats["time"] = sw.seconds();
+  if (!r.ok()) return r;
+  if (r.value.empty())
+    return Result<Path>::failure(Status::kInternalError,
+                                 frontend.name() + " returned an empty path");
+  if (!r.value.timed()) {
+    auto timed = timeParametrize(r.value, cfg.pipeline.limits);
+    if (!timed.ok()) {
+      Result<Path> f = Result<Path>::failureFrom(timed);
+      f.stats = r.stats;
+      f.message = "time parametrisation: " + timed.message;
+      return f;
+    }
+    r.value = timed.value;
+  }
+  return r;
+}
+
+Result<Corridor> runCorridorStage(CorridorGenerator& gen, const Path& timed_path,
+                                  const PlanningMap& map, const PipelineConfig& cfg) {
+  Stopwatch sw;
+  Result<Corridor> r = gen.generate(timed_path, *map.inflated,
+                                    StopCondition::afterSeconds(cfg.pipeline.corridor_timeout));
+  r.stats["time"] = sw.seconds();
+  if (r.ok()) r.stats["polytopes"] = static_cast<double>(r.value.size());
+  return r;
+}
+
+Result<Trajectory> runBackEndStage(BackEnd* backend, const Path& timed_path,
+                                   const Corridor& corridor, const PlanningMap& map,
+                                   const PipelineConfig& cfg) {
+  Stopwatch sw;
+  if (!backend) {
+    Trajectory t = timedPathToTrajectory(timed_path);
+    auto r = t.empty() ? Result<Trajectory>::failure(Status::kInvalidInput,
+                                                     "reference has fewer than two timed points")
+                       : Result<Trajectory>::success(t);
+    r.stats["time"] = sw.seconds();
+    return r;
+  }
+  BackEndInput in;
+  in.start.pos = timed_path.positions.front();
+  in.goal.pos = timed_path.positions.back();
+  in.reference = timed_path;
+  in.corridor = corridor;
+  in.limits = cfg.pipeline.limits;
+  in.map = map.inflated;
+  Result<Trajectory> r =
+      backend->optimize(in, StopCondition::afterSeconds(cfg.pipeline.backend_timeout));
+  r.stats["time"] = sw.seconds();
+  return r;
+}
+
+TrajectoryCheckReport runValidationStage(const Trajectory& traj, const Path& timed_path,
+                                         const PlanningMap& map, const PipelineConfig& cfg) {
+  CheckTarget target;
+  target.start.pos = timed_path.positions.front();
+  target.goal.pos = timed_path.positions.back();
+  target.map = map.inflated.get();
+  TrajectoryLimits limits = cfg.limits;
+  limits.v_max = cfg.pipeline.limits.v_max;
+  return checkTrajectory(traj, target, limits, cfg.check);
+}
+
+std::vector<std::string> backEndNames() {
+  std::vector<std::string> n = backEndRegistry().names();
+  n.push_back("none");
+  return n;
+}
+
+namespace {
+void failStage(EpisodeResult* e, const std::string& stage, Status s) {
+  e->failed_stage = stage;
+  e->status = stage + ":" + toString(s);
+}
+template <class T>
+void record(EpisodeResult* e, const std::string& stage, const Result<T>& r) {
+  auto it = r.stats.find("time");
+  e->stages[stage] = toRecord(r, it == r.stats.end() ? 0.0 : it->second);
+}
+}  // namespace
+
+EpisodeResult runEpisode(const PlanningMap& map, const EpisodeRequest& req,
+                         const PipelineConfig& cfg) {
+  EpisodeResult e;
+  auto frontend = frontEndRegistry().create(req.frontend);
+  if (!frontend) {
+    e.stages["frontend"] = {Status::kUnknownName, 0.0,
+                            "unknown front-end '" + req.frontend + "' (known: " +
+                                frontEndRegistry().namesJoined() + ")",
+                            {}};
+    failStage(&e, "frontend", Status::kUnknownName);
+    return e;
+  }
+  std::unique_ptr<BackEnd> backend;
+  if (req.backend != "none") {
+    backend = backEndRegistry().create(req.backend);
+    if (!backend) {
+      e.stages["backend"] = {Status::kUnknownName, 0.0,
+                             "unknown back-end '" + req.backend + "' (known: " +
+                                 backEndRegistry().namesJoined() + ", none)",
+                             {}};
+      failStage(&e, "backend", Status::kUnknownName);
+      return e;
+    }
+  }
+  auto corridor_gen = corridorRegistry().create(cfg.pipeline.corridor);
+  if (!corridor_gen) {
+    e.stages["corridor"] = {Status::kUnknownName, 0.0,
+                            "unknown corridor generator '" + cfg.pipeline.corridor + "'", {}};
+    failStage(&e, "corridor", Status::kUnknownName);
+    return e;
+  }
+  // configure() errors are bad input for that stage.
+  const std::pair<std::string, std::string> cfg_errors[] = {
+      {"frontend", frontend->configure(cfg.plannerYaml(req.frontend))},
+      {"corridor", corridor_gen->configure(cfg.plannerYaml(cfg.pipeline.corridor))},
+      {"backend", backend ? backend->configure(cfg.plannerYaml(req.backend)) : std::string()}};
+  for (const auto& ce : cfg_errors)
+    if (!ce.second.empty()) {
+      e.stages[ce.first] = {Status::kInvalidInput, 0.0, ce.second, {}};
+      failStage(&e, ce.first, Status::kInvalidInput);
+      return e;
+    }
+
+  auto path = runFrontEndStage(*frontend, map, req.start, req.goal, req.seed, cfg);
+  record(&e, "frontend", path);
+  if (!path.ok()) {
+    failStage(&e, "frontend", path.status);
+    return e;
+  }
+  e.path = path.value;
+  e.distance_to_goal = (e.path.positions.back() - req.goal).norm();
+
+  auto corridor = runCorridorStage(*corridor_gen, e.path, map, cfg);
+  record(&e, "corridor", corridor);
+  if (!corridor.ok()) {
+    failStage(&e, "corridor", corridor.status);
+    return e;
+  }
+  e.corridor = corridor.value;
+
+  auto traj = runBackEndStage(backend.get(), e.path, e.corridor, map, cfg);
+  record(&e, "backend", traj);
+  if (!traj.ok()) {
+    failStage(&e, "backend", traj.status);
+    return e;
+  }
+  e.trajectory = traj.value;
+  e.distance_to_goal = (e.trajectory.evaluate(e.trajectory.duration()) - req.goal).norm();
+
+  Stopwatch sw;
+  e.check = runValidationStage(e.trajectory, e.path, map, cfg);
+  StageRecord v{e.check->ok ? Status::kSuccess : Status::kValidationFailed,
+                sw.seconds(),
+                e.check->message,
+                {{"samples", static_cast<double>(e.check->samples)},
+                 {"max_speed", e.check->max_speed},
+                 {"max_acc", e.check->max_acc}}};
+  e.stages["validation"] = v;
+  if (!e.check->ok) {
+    failStage(&e, "validation", Status::kValidationFailed);
+    return e;
+  }
+  e.status = "success";
+
+  if (req.fly) {
+    Stopwatch fw;
+    auto flight = flyTrajectory(e.trajectory, map.raw.get(), cfg.vehicle, cfg.tracker,
+                                cfg.flight, &req.goal);
+    StageRecord f{flight.status, fw.seconds(), flight.message, flight.stats};
+    if (flight.ok()) {
+      e.flight = flight.value;
+      if (flight.value.crashed) f.message = "crashed: " + flight.value.crash_reason;
+    }
+    e.stages["flight"] = f;
+  }
+  return e;
+}
+
+}  // namespace quadplan

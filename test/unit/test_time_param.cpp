@@ -1,0 +1,69 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "quadplan/frontend/time_parametrization.h"
+
+using namespace quadplan;
+
+namespace {
+Path polyline(std::vector<Vec3> pts) {
+  Path p;
+  p.positions = std::move(pts);
+  return p;
+}
+}  // namespace
+
+TEST(TimeParam, StraightLineMatchesClosedForm) {
+  DynamicLimits lim;  // 3 m/s, 2 m/s^2
+  auto r = timeParametrize(polyline({Vec3(0, 0, 1), Vec3(10, 0, 1)}), lim);
+  ASSERT_TRUE(r.ok()) << r.message;
+  // T = max(1.875 * 10 / 3, sqrt(5.7735 * 10 / 2)) = max(6.25, 5.373) = 6.25 s.
+  EXPECT_NEAR(r.value.times.back(), 6.25, 1e-12);
+  const Trajectory t = timedPathToTrajectory(r.value);
+  // Minimum-jerk closed form at the midpoint: position 5, speed 1.875 * 10 / 6.25 = 3.
+  EXPECT_NEAR(t.evaluate(3.125).x(), 5.0, 1e-9);
+  EXPECT_NEAR(t.evaluate(3.125, 1).x(), 3.0, 1e-9);
+}
+
+TEST(TimeParam, LimitsRespectedStartsAndEndsAtRest) {
+  DynamicLimits lim;
+  const Path path = polyline({Vec3(0, 0, 1), Vec3(0.3, 0, 1), Vec3(2, 1.5, 1.5), Vec3(2, 1.5, 4),
+                              Vec3(-3, 0, 2)});
+  auto r = timeParametrize(path, lim);
+  ASSERT_TRUE(r.ok());
+  const Path& p = r.value;
+  ASSERT_EQ(p.size(), path.size());
+  for (size_t i = 1; i < p.size(); ++i) EXPECT_GT(p.times[i], p.times[i - 1]);
+  const Trajectory t = timedPathToTrajectory(p);
+  double vmax = 0, amax = 0;
+  for (double s = 0; s <= t.duration(); s += 1e-3) {
+    vmax = std::max(vmax, t.evaluate(s, 1).norm());
+    amax = std::max(amax, t.evaluate(s, 2).norm());
+  }
+  EXPECT_LE(vmax, lim.v_max + 1e-9);
+  EXPECT_LE(amax, lim.a_max + 1e-6);
+  EXPECT_NEAR(t.evaluate(0, 1).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(t.evaluate(t.duration(), 1).norm(), 0.0, 1e-9);
+  // The trajectory passes through every vertex at its time stamp.
+  for (size_t i = 0; i < p.size(); ++i)
+    EXPECT_NEAR((t.evaluate(p.times[i]) - p.positions[i]).norm(), 0.0, 1e-9);
+  // The short first segment is acceleration-limited: T = sqrt(5.7735 * 0.3 / 2).
+  EXPECT_NEAR(p.times[1], std::sqrt(10.0 / std::sqrt(3.0) * 0.3 / 2.0), 1e-12);
+}
+
+TEST(TimeParam, EdgeCasesAndBadInput) {
+  DynamicLimits lim;
+  auto one = timeParametrize(polyline({Vec3(1, 2, 3)}), lim);
+  ASSERT_TRUE(one.ok());
+  EXPECT_EQ(one.value.times, std::vector<double>{0.0});
+  EXPECT_TRUE(timedPathToTrajectory(one.value).empty());
+  auto dup = timeParametrize(polyline({Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(1, 0, 0)}), lim);
+  ASSERT_TRUE(dup.ok());
+  EXPECT_EQ(dup.value.size(), 2u);
+  EXPECT_EQ(timeParametrize(Path(), lim).status, Status::kInvalidInput);
+  EXPECT_EQ(timeParametrize(polyline({Vec3(NAN, 0, 0)}), lim).status, Status::kInvalidInput);
+  lim.v_max = 0;
+  EXPECT_EQ(timeParametrize(polyline({Vec3(0, 0, 0), Vec3(1, 0, 0)}), lim).status,
+            Status::kInvalidInput);
+}
