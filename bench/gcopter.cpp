@@ -1,0 +1,167 @@
+// Benchmark of the GCOPTER back-end on synthetic maze-like and obstacle-like corridors.
+//
+//   bench_gcopter [--runs N] [--seed S] [--optimizer lbfgs|ceres|both]
+//                 [--piece-length L|inf|sweep] [--width W]
+//
+// Prints per set: success rate, median back-end time (wall and thread CPU time; the machine
+// may be shared, CPU time is the less noisy one), median trajectory duration, jerk integral
+// and iterations, failure statuses, and whether the time targets (maze <= 30 ms, obstacle
+// <= 20 ms median wall time) are met. Every reported success is re-validated here with the
+// shared post-check at a finer step (0.5 ms) than the back-end's own.
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "quadplan/backend/gcopter/gcopter.h"
+#include "quadplan/backend/gcopter/synthetic_corridors.h"
+#include "quadplan/core/log.h"
+#include "quadplan/core/rng.h"
+#include "quadplan/eval/trajectory_check.h"
+
+using namespace quadplan;
+using namespace quadplan::gcopter;
+
+namespace {
+
+double threadCpuSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+struct SetResult {
+  int runs = 0, successes = 0, recheck_failures = 0;
+  std::vector<double> wall, cpu, duration, jerk, iterations, attempts;
+  std::map<std::string, int> failures;
+};
+
+SetResult runSet(const std::vector<BackEndInput>& inputs, const GcopterParams& params) {
+  SetResult r;
+  GcopterBackEnd be;
+  if (!be.setParams(params).empty()) std::abort();
+  TrajectoryCheckParams fine = params.check;
+  fine.sample_dt = 5e-4;
+  for (const BackEndInput& in : inputs) {
+    ++r.runs;
+    const double c0 = threadCpuSeconds();
+    const auto res = be.optimize(in, StopCondition());
+    const double cpu = threadCpuSeconds() - c0;
+    if (!res.ok()) {
+      ++r.failures[std::string(toString(res.status)) + " (" +
+                   res.message.substr(0, res.message.find(" at t =")) + ")"];
+      continue;
+    }
+    CheckTarget t;
+    t.start = in.start;
+    t.goal = in.goal;
+    t.corridor = &in.corridor;
+    t.map = in.map.get();
+    const auto check = checkTrajectory(res.value, t, be.checkLimits(in), fine);
+    if (!check.ok) {
+      ++r.recheck_failures;
+      logWarn("bench: success failed the independent re-check: ", check.message);
+      continue;
+    }
+    ++r.successes;
+    r.wall.push_back(res.stats.at("time"));
+    r.cpu.push_back(cpu);
+    r.duration.push_back(res.value.duration());
+    r.jerk.push_back(res.value.integralSquaredDerivative(3));
+    r.iterations.push_back(res.stats.at("iterations"));
+    r.attempts.push_back(res.stats.at("attempts"));
+  }
+  return r;
+}
+
+void print(const char* set, const char* config, const SetResult& r, double target_ms) {
+  const double wall_ms = 1e3 * median(r.wall);
+  std::printf(
+      "%-9s %-22s success %3d/%3d  time %6.2f ms (cpu %6.2f)  duration %6.2f s  jerk %7.2f  "
+      "iters %5.0f  retried %d  target %s (<= %.0f ms)%s\n",
+      set, config, r.successes, r.runs, wall_ms, 1e3 * median(r.cpu), median(r.duration),
+      median(r.jerk), median(r.iterations),
+      static_cast<int>(std::count_if(r.attempts.begin(), r.attempts.end(),
+                                     [](double a) { return a > 1.0; })),
+      wall_ms <= target_ms ? "MET" : "NOT MET", target_ms,
+      r.recheck_failures ? "  RECHECK FAILURES!" : "");
+  for (const auto& kv : r.failures) std::printf("%12s failure x%d: %s\n", "", kv.second, kv.first.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int runs = 50;
+  uint64_t seed = 1;
+  std::string optimizer = "both", piece = "default";
+  double width = 1.0;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string k = argv[i], v = argv[i + 1];
+    if (k == "--runs") runs = std::atoi(v.c_str());
+    else if (k == "--seed") seed = std::strtoull(v.c_str(), nullptr, 10);
+    else if (k == "--optimizer") optimizer = v;
+    else if (k == "--piece-length") piece = v;
+    else if (k == "--width") width = std::atof(v.c_str());
+    else {
+      std::fprintf(stderr, "unknown option %s\n", k.c_str());
+      return 2;
+    }
+  }
+  setLogLevel(LogLevel::kWarn);
+
+  Rng rng(seed);
+  std::vector<BackEndInput> maze, obstacle;
+  int maze_polys = 0, obstacle_polys = 0;
+  for (int i = 0; i < runs; ++i) {
+    MazeCorridorSpec ms;
+    ms.polytopes = static_cast<int>(rng.integer(10, 20));
+    ms.width = width;
+    maze.push_back(makeMazeCorridor(rng, ms));
+    maze_polys += ms.polytopes;
+    ObstacleCorridorSpec os;
+    os.polytopes = static_cast<int>(rng.integer(4, 10));
+    obstacle.push_back(makeObstacleCorridor(rng, os));
+    obstacle_polys += os.polytopes;
+  }
+  std::printf("bench_gcopter: %d maze-like corridors (2 m cells, %.2f m free width, mean %.1f "
+              "boxes, a turn at every box) and %d obstacle-like corridors (mean %.1f random "
+              "polytopes of 20 faces), seed %llu\n",
+              runs, width, static_cast<double>(maze_polys) / runs, runs,
+              static_cast<double>(obstacle_polys) / runs, static_cast<unsigned long long>(seed));
+
+  std::vector<std::string> optimizers =
+      optimizer == "both" ? std::vector<std::string>{"lbfgs", "ceres"}
+                          : std::vector<std::string>{optimizer};
+  std::vector<double> lengths;
+  if (piece == "sweep") {
+    lengths = {std::numeric_limits<double>::infinity(), 4.0, 3.0, 2.0};
+  } else if (piece == "default") {
+    lengths = {GcopterParams().max_piece_length};
+  } else {
+    lengths = {piece == "inf" ? std::numeric_limits<double>::infinity() : std::atof(piece.c_str())};
+  }
+  for (const std::string& opt : optimizers) {
+    for (double len : lengths) {
+      GcopterParams p;
+      p.optimizer = opt;
+      p.max_piece_length = len;
+      char config[64];
+      std::snprintf(config, sizeof(config), "%s L=%g", opt.c_str(), len);
+      print("maze", config, runSet(maze, p), 30.0);
+      print("obstacle", config, runSet(obstacle, p), 20.0);
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,44 @@
+// GCOPTER-style back-end (Wang et al., T-RO 2022), registered as "gcopter": MINCO minimum-jerk
+// pieces, one per corridor polytope, waypoints and durations optimised by L-BFGS against
+// smoothed time-integrated penalties, followed by an independent post-check (GCOPTER itself
+// has none). If the check fails, the optimisation is resumed from its result with every
+// penalty weight multiplied by retry_weight_factor, up to max_retries times; if all fail, the
+// problem is rebuilt once with polytopes split into pieces of at most retry_piece_length
+// (stage 2) and retried the same way. The result is a success only if a check passes.
+//
+// Statuses: kInvalidInput (bad params/input), kInfeasible (empty overlap, start/goal outside
+// the corridor), kTimeout / kCancelled (StopCondition), kNumericalFailure, kValidationFailed
+// (post-check; the message names the constraint and its worst value).
+// Stats: time, setup_time (geometry + initial guess), opt_time, check_time [s], iterations,
+// evaluations, init_iterations, attempts, stage (0 or 1), polytopes, pruned, pieces,
+// variables, cost, energy, duration [s], jerk_integral [m^2/s^5], max_speed [m/s].
+#pragma once
+
+#include <string>
+
+#include "quadplan/backend/backend.h"
+#include "quadplan/backend/gcopter/params.h"
+#include "quadplan/eval/trajectory_check.h"
+
+namespace quadplan {
+namespace gcopter {
+
+class GcopterBackEnd : public BackEnd {
+ public:
+  std::string name() const override { return "gcopter"; }
+  // YAML mapping with GcopterParams keys; "" on success, else the error (params unchanged).
+  std::string configure(const std::string& yaml) override;
+  Result<Trajectory> optimize(const BackEndInput& input, const StopCondition& stop) override;
+
+  const GcopterParams& params() const { return params_; }
+  // Returns validate()'s message; params are only replaced when valid.
+  std::string setParams(const GcopterParams& params);
+  // The limits the post-check applies to a result for `input`.
+  TrajectoryLimits checkLimits(const BackEndInput& input) const;
+
+ private:
+  GcopterParams params_;
+};
+
+}  // namespace gcopter
+}  // namespace quadplan

@@ -1,0 +1,101 @@
+// Parameters of the GCOPTER-style back-end (defaults: GUIDE §5, Wang et al. T-RO 2022).
+// Mirrored with comments in config/gcopter.yaml.
+#pragma once
+
+#include <limits>
+#include <string>
+
+#include "quadplan/dynamics/flatness.h"
+#include "quadplan/eval/trajectory_check.h"
+
+namespace quadplan {
+namespace gcopter {
+
+struct GcopterParams {
+  // --- cost -------------------------------------------------------------------------------
+  double time_weight = 20.0;      // rho [1/s]: cost of one second of flight
+  int samples_per_piece = 16;     // K: quadrature intervals per piece for the penalties
+  double smoothing = 1e-2;        // mu of the C^2 smoothed exact penalty (violation units)
+  double weight_corridor = 1e4;   // [1/(m s)]
+  double weight_speed = 1e4;      // [s/m^2]
+  double weight_thrust = 1e5;     // [1/(N s)]
+  double weight_body_rate = 1e4;  // [s]
+  double weight_tilt = 1e4;       // [1/s]
+  double sphere_norm_weight = 1.0;  // keeps |xi| ~ 1 (the waypoint map ignores |xi|)
+  // Pieces per polytope: 1 + floor(initial path length inside it / max_piece_length);
+  // infinity = exactly one piece per polytope (public GCOPTER's setting).
+  double max_piece_length = std::numeric_limits<double>::infinity();  // [m]
+  // --- limits (v_max comes from BackEndInput::limits) ---------------------------------------
+  // Minimum thrust: 2 N keeps the collective thrust well away from free fall, where the
+  // attitude is undefined (physically 4 x 2.63e-8 N/RPM^2 x 1500^2 RPM^2 ~ 0.24 N).
+  double min_thrust = 2.0;      // [N]
+  double max_thrust = 31.0;     // [N] (Falcon 250 v2, 4 x 17096 RPM)
+  double max_body_rate = 2.1;   // [rad/s]
+  double max_tilt = 1.05;       // [rad]
+  FlatnessParams vehicle;
+  // --- optimiser --------------------------------------------------------------------------
+  std::string optimizer = "lbfgs";  // "lbfgs" (hand-written, Lewis-Overton) or "ceres"
+  double rel_cost_tol = 1e-5;       // relative cost decrease that counts as converged
+  int max_iterations = 5000;        // per optimisation attempt
+  int lbfgs_memory = 16;            // L-BFGS history length
+  int lbfgs_past = 3;               // relative decrease measured over this many iterations
+  // --- initial guess ----------------------------------------------------------------------
+  double init_speed_ratio = 1.0;    // initial durations = distance / (ratio * v_max)
+  double init_min_duration = 0.05;  // [s] floor on initial piece durations
+  double init_rel_cost_tol = 1e-6;  // shortest-path optimisation tolerance
+  double init_length_smoothing = 1e-3;  // [m] sqrt(|d|^2 + eps^2) in the path length
+  // --- geometry ---------------------------------------------------------------------------
+  double vertex_tol = 1e-9;         // [m] half-space tolerance of vertex enumeration
+  double bounding_margin = 20.0;    // [m] box around start/goal/path closing open polytopes
+  double endpoint_tol = 1e-3;       // [m] start/goal may lie this far outside their polytope
+  // Drop a polytope that the initial shortest path crosses for less than this if its
+  // neighbours overlap (conservative: the usable corridor only shrinks); 0 disables.
+  double prune_length = 0.1;        // [m]
+  // --- post-check and retries -------------------------------------------------------------
+  TrajectoryCheckParams check;      // independent sampler (tolerances stated there)
+  int max_retries = 2;              // re-optimise with heavier penalties after a failed check
+  double retry_weight_factor = 10.0;  // penalty weights are multiplied by this per retry
+  // If every retry fails, rebuild once with max_piece_length = retry_piece_length (if that is
+  // shorter) and retry again: splitting adds the freedom that weights cannot.
+  double retry_piece_length = 2.0;  // [m]
+
+  template <class V>
+  void visit(V& v) {
+    v("time_weight", time_weight, "1/s", "rho: weight of total duration");
+    v("samples_per_piece", samples_per_piece, "-", "K: penalty quadrature intervals per piece");
+    v("smoothing", smoothing, "-", "mu of the C2 smoothed exact penalty");
+    v("weight_corridor", weight_corridor, "-", "corridor penalty weight");
+    v("weight_speed", weight_speed, "-", "speed penalty weight");
+    v("weight_thrust", weight_thrust, "-", "thrust penalty weight");
+    v("weight_body_rate", weight_body_rate, "-", "body-rate penalty weight");
+    v("weight_tilt", weight_tilt, "-", "tilt penalty weight");
+    v("sphere_norm_weight", sphere_norm_weight, "-", "weight of (|xi|^2 - 1)^2");
+    v("max_piece_length", max_piece_length, "m", "split polytopes into pieces of this length");
+    v("min_thrust", min_thrust, "N", "minimum collective thrust");
+    v("max_thrust", max_thrust, "N", "maximum collective thrust");
+    v("max_body_rate", max_body_rate, "rad/s", "maximum body-rate norm");
+    v("max_tilt", max_tilt, "rad", "maximum tilt angle");
+    v("vehicle", vehicle, "", "flatness-map vehicle parameters");
+    v("optimizer", optimizer, "-", "lbfgs (hand-written) or ceres");
+    v("rel_cost_tol", rel_cost_tol, "-", "relative cost tolerance");
+    v("max_iterations", max_iterations, "-", "iteration limit per attempt");
+    v("lbfgs_memory", lbfgs_memory, "-", "L-BFGS history length");
+    v("lbfgs_past", lbfgs_past, "-", "window of the relative cost decrease test");
+    v("init_speed_ratio", init_speed_ratio, "-", "initial durations from distance/(r v_max)");
+    v("init_min_duration", init_min_duration, "s", "floor on initial piece durations");
+    v("init_rel_cost_tol", init_rel_cost_tol, "-", "shortest-path init tolerance");
+    v("init_length_smoothing", init_length_smoothing, "m", "smoothing of segment lengths");
+    v("vertex_tol", vertex_tol, "m", "vertex enumeration tolerance");
+    v("bounding_margin", bounding_margin, "m", "box closing unbounded polytopes");
+    v("endpoint_tol", endpoint_tol, "m", "start/goal allowed outside their polytope");
+    v("prune_length", prune_length, "m", "drop polytopes the initial path crosses for less");
+    v("check", check, "", "post-check sampler");
+    v("max_retries", max_retries, "-", "re-optimisations with heavier penalties");
+    v("retry_weight_factor", retry_weight_factor, "-", "penalty weight multiplier per retry");
+    v("retry_piece_length", retry_piece_length, "m", "max_piece_length of the fallback stage");
+  }
+  std::string validate() const;
+};
+
+}  // namespace gcopter
+}  // namespace quadplan

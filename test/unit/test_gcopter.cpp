@@ -1,0 +1,243 @@
+// GCOPTER back-end on hand-made corridors: success + independent post-check, infeasible and
+// malformed input, determinism, stop conditions, parameters.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "quadplan/backend/gcopter/gcopter.h"
+#include "quadplan/backend/gcopter/synthetic_corridors.h"
+#include "quadplan/core/rng.h"
+#include "quadplan/core/yaml_params.h"
+#include "quadplan/eval/trajectory_check.h"
+
+using namespace quadplan;
+using namespace quadplan::gcopter;
+
+namespace {
+
+// Independent verification with the shared post-check, at a finer step than the back-end's.
+void expectValid(const BackEndInput& in, const Trajectory& traj, const GcopterBackEnd& be,
+                 const std::string& what) {
+  CheckTarget t;
+  t.start = in.start;
+  t.goal = in.goal;
+  t.corridor = &in.corridor;
+  t.map = in.map.get();
+  TrajectoryCheckParams p = be.params().check;
+  p.sample_dt = 5e-4;
+  const auto rep = checkTrajectory(traj, t, be.checkLimits(in), p);
+  EXPECT_TRUE(rep.ok) << what << ": " << rep.message;
+  for (size_t i = 0; i < traj.numPieces(); ++i) {
+    EXPECT_TRUE(traj.coeffs()[i].allFinite());
+    EXPECT_GT(traj.durations()[i], 0.0);
+  }
+}
+
+std::unique_ptr<GcopterBackEnd> makeBackEnd(const std::string& optimizer = "lbfgs") {
+  auto be = std::make_unique<GcopterBackEnd>();
+  EXPECT_EQ(be->configure("optimizer: " + optimizer), "");
+  return be;
+}
+
+}  // namespace
+
+TEST(Gcopter, RegisteredAndConfigurable) {
+  auto be = backEndRegistry().create("gcopter");
+  ASSERT_NE(be, nullptr);
+  EXPECT_EQ(be->name(), "gcopter");
+  EXPECT_EQ(be->configure("time_weight: 10\ncheck: {sample_dt: 0.002}"), "");
+  EXPECT_NE(be->configure("no_such_key: 1").find("no_such_key"), std::string::npos);
+  EXPECT_NE(be->configure("smoothing: -1"), "");
+  EXPECT_NE(be->configure("optimizer: newton"), "");
+  EXPECT_NE(be->configure("[1, 2"), "");
+  // The shipped config parses, validates and equals the struct defaults.
+  auto loaded = loadYamlFile<GcopterParams>(std::string(QP_SOURCE_DIR) + "/config/gcopter.yaml",
+                                            "");
+  ASSERT_TRUE(loaded.ok()) << loaded.message;
+  EXPECT_EQ(toYaml(loaded.value), toYaml(GcopterParams()));
+}
+
+TEST(Gcopter, SingleBoxStraightLine) {
+  const BackEndInput in =
+      makeBoxCorridor({{Vec3(-1, -1, 0), Vec3(11, 1, 3)}}, Vec3(0, 0, 1), Vec3(10, 0, 1));
+  auto be = makeBackEnd();
+  const auto r = be->optimize(in, StopCondition());
+  ASSERT_TRUE(r.ok()) << r.message;
+  expectValid(in, r.value, *be, "single box");
+  EXPECT_EQ(r.value.numPieces(), 1u);
+  // Speed-limited: at least 10 m / 3 m/s, and not absurdly slow.
+  EXPECT_GT(r.value.duration(), 10.0 / 3.0);
+  EXPECT_LT(r.value.duration(), 10.0);
+  EXPECT_GT(r.stats.at("iterations"), 0.0);
+  EXPECT_GT(r.stats.at("time"), 0.0);
+}
+
+TEST(Gcopter, LShapedCorridor) {
+  // 1 m wide corridor along x then along y, 8 m legs; the overlap is the 1 m x 1 m corner.
+  // One quintic per leg cannot stay inside (the optimum bulges 0.2 m out of the first leg):
+  // without the split fallback the post-check must reject it, with it (default) the problem
+  // is rebuilt with pieces of <= 2 m and succeeds.
+  const BackEndInput in =
+      makeBoxCorridor({{Vec3(-0.5, -0.5, 0.5), Vec3(8.5, 0.5, 2.5)},
+                       {Vec3(7.5, -0.5, 0.5), Vec3(8.5, 8.5, 2.5)}},
+                      Vec3(0, 0, 1), Vec3(8, 8, 1));
+  auto strict = makeBackEnd();
+  ASSERT_EQ(strict->configure("retry_piece_length: .inf"), "");
+  const auto rs = strict->optimize(in, StopCondition());
+  EXPECT_EQ(rs.status, Status::kValidationFailed);
+  EXPECT_NE(rs.message.find("corridor"), std::string::npos) << rs.message;
+  EXPECT_EQ(rs.stats.at("attempts"), 3.0);
+  for (const char* opt : {"lbfgs", "ceres"}) {
+    auto be = makeBackEnd(opt);
+    const auto r = be->optimize(in, StopCondition());
+    ASSERT_TRUE(r.ok()) << opt << ": " << r.message;
+    expectValid(in, r.value, *be, opt);
+    EXPECT_EQ(r.stats.at("stage"), 1.0);
+    EXPECT_GE(r.value.numPieces(), 8u);  // 1 + floor(~7.5 m / 2 m) per leg
+  }
+}
+
+TEST(Gcopter, ZigZagMazeCorridors) {
+  // 10-20 box chains with a turn at every box (maze-like), both optimisers.
+  int successes = 0, runs = 0;
+  for (uint64_t seed = 0; seed < 6; ++seed) {
+    Rng rng(seed);
+    MazeCorridorSpec spec;
+    spec.polytopes = 10 + static_cast<int>(rng.integer(0, 10));
+    const BackEndInput in = makeMazeCorridor(rng, spec);
+    ASSERT_EQ(in.corridor.size(), static_cast<size_t>(spec.polytopes));
+    for (const char* opt : {"lbfgs", "ceres"}) {
+      auto be = makeBackEnd(opt);
+      const auto r = be->optimize(in, StopCondition());
+      ++runs;
+      if (!r.ok()) {
+        ADD_FAILURE() << "seed " << seed << " " << opt << ": " << toString(r.status) << " "
+                      << r.message;
+        continue;
+      }
+      ++successes;
+      expectValid(in, r.value, *be, "maze seed " + std::to_string(seed) + " " + opt);
+      EXPECT_EQ(r.value.numPieces(), in.corridor.size());
+    }
+  }
+  EXPECT_EQ(successes, runs);
+}
+
+TEST(Gcopter, ObstacleLikeRandomPolytopes) {
+  for (uint64_t seed = 100; seed < 106; ++seed) {
+    Rng rng(seed);
+    ObstacleCorridorSpec spec;
+    spec.polytopes = 4 + static_cast<int>(rng.integer(0, 6));
+    const BackEndInput in = makeObstacleCorridor(rng, spec);
+    auto be = makeBackEnd();
+    const auto r = be->optimize(in, StopCondition());
+    ASSERT_TRUE(r.ok()) << "seed " << seed << ": " << r.message;
+    expectValid(in, r.value, *be, "obstacle seed " + std::to_string(seed));
+  }
+}
+
+TEST(Gcopter, PrunesPolytopesThePathBarelyCrosses) {
+  // A 6 cm thick box between two overlapping boxes: the shortest path crosses it for less
+  // than prune_length, and the neighbours overlap, so it is dropped.
+  const BackEndInput in = makeBoxCorridor({{Vec3(0, -1, 0), Vec3(4, 1, 2)},
+                                           {Vec3(3.97, -0.5, 0.5), Vec3(4.03, 0.5, 1.5)},
+                                           {Vec3(3.5, -1, 0), Vec3(8, 1, 2)}},
+                                          Vec3(1, 0, 1), Vec3(7, 0, 1));
+  auto be = makeBackEnd();
+  const auto r = be->optimize(in, StopCondition());
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.stats.at("pruned"), 1.0);
+  EXPECT_EQ(r.value.numPieces(), 2u);
+  expectValid(in, r.value, *be, "pruned");
+}
+
+TEST(Gcopter, SplitsLongPolytopesIntoSeveralPieces) {
+  const BackEndInput in =
+      makeBoxCorridor({{Vec3(-0.5, -0.5, 0.5), Vec3(8.5, 0.5, 2.5)},
+                       {Vec3(7.5, -0.5, 0.5), Vec3(8.5, 8.5, 2.5)}},
+                      Vec3(0, 0, 1), Vec3(8, 8, 1));
+  auto be = makeBackEnd();
+  ASSERT_EQ(be->configure("max_piece_length: 2.0"), "");
+  const auto r = be->optimize(in, StopCondition());
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_GT(r.value.numPieces(), 4u);
+  expectValid(in, r.value, *be, "split");
+}
+
+TEST(Gcopter, InfeasibleAndMalformedInputFailCleanly) {
+  auto be = makeBackEnd();
+  // Gap of 0.2 m between the boxes: the overlap is empty.
+  BackEndInput gap = makeBoxCorridor({{Vec3(0, -1, 0), Vec3(4, 1, 2)},
+                                      {Vec3(4.2, -1, 0), Vec3(8, 1, 2)}},
+                                     Vec3(1, 0, 1), Vec3(7, 0, 1));
+  auto r = be->optimize(gap, StopCondition());
+  EXPECT_EQ(r.status, Status::kInfeasible);
+  EXPECT_NE(r.message.find("do not overlap"), std::string::npos) << r.message;
+  EXPECT_TRUE(r.value.empty());
+  // Start outside the first polytope.
+  BackEndInput out = makeBoxCorridor({{Vec3(0, -1, 0), Vec3(4, 1, 2)}}, Vec3(-1, 0, 1),
+                                     Vec3(3, 0, 1));
+  EXPECT_EQ(be->optimize(out, StopCondition()).status, Status::kInfeasible);
+  // Empty corridor, NaN start, NaN polytope.
+  BackEndInput empty = out;
+  empty.corridor.polytopes.clear();
+  EXPECT_EQ(be->optimize(empty, StopCondition()).status, Status::kInvalidInput);
+  BackEndInput nan = makeBoxCorridor({{Vec3(0, -1, 0), Vec3(4, 1, 2)}}, Vec3(1, 0, 1),
+                                     Vec3(3, 0, 1));
+  nan.start.vel.x() = std::nan("");
+  EXPECT_EQ(be->optimize(nan, StopCondition()).status, Status::kInvalidInput);
+  nan = makeBoxCorridor({{Vec3(0, -1, 0), Vec3(4, 1, 2)}}, Vec3(1, 0, 1), Vec3(3, 0, 1));
+  nan.corridor.polytopes[0].b(2) = std::nan("");
+  EXPECT_EQ(be->optimize(nan, StopCondition()).status, Status::kInvalidInput);
+  nan.corridor.polytopes[0].b(2) = 1.0;
+  nan.limits.v_max = -1.0;
+  EXPECT_EQ(be->optimize(nan, StopCondition()).status, Status::kInvalidInput);
+}
+
+TEST(Gcopter, PostCheckFailureNamesTheConstraint) {
+  // Without a speed penalty and without retries the time weight drives the speed past the
+  // limit: the post-check must refuse the result and say so.
+  const BackEndInput in =
+      makeBoxCorridor({{Vec3(-1, -1, 0), Vec3(31, 1, 3)}}, Vec3(0, 0, 1), Vec3(30, 0, 1));
+  GcopterParams p;
+  p.weight_speed = 0.0;
+  p.max_retries = 0;
+  p.time_weight = 1000.0;
+  GcopterBackEnd be;
+  ASSERT_EQ(be.setParams(p), "");
+  const auto r = be.optimize(in, StopCondition());
+  EXPECT_EQ(r.status, Status::kValidationFailed);
+  EXPECT_NE(r.message.find("speed"), std::string::npos) << r.message;
+  EXPECT_TRUE(r.value.empty());
+}
+
+TEST(Gcopter, DeterministicBitwise) {
+  Rng rng(42);
+  MazeCorridorSpec spec;
+  spec.polytopes = 12;
+  const BackEndInput in = makeMazeCorridor(rng, spec);
+  for (const char* opt : {"lbfgs", "ceres"}) {
+    auto a = makeBackEnd(opt)->optimize(in, StopCondition());
+    auto b = makeBackEnd(opt)->optimize(in, StopCondition());
+    ASSERT_TRUE(a.ok() && b.ok()) << a.message << " / " << b.message;
+    ASSERT_EQ(a.value.numPieces(), b.value.numPieces());
+    EXPECT_EQ(a.stats.at("iterations"), b.stats.at("iterations"));
+    for (size_t i = 0; i < a.value.numPieces(); ++i) {
+      EXPECT_EQ(std::memcmp(&a.value.durations()[i], &b.value.durations()[i], sizeof(double)), 0);
+      const auto& ca = a.value.coeffs()[i];
+      const auto& cb = b.value.coeffs()[i];
+      EXPECT_EQ(std::memcmp(ca.data(), cb.data(), sizeof(double) * ca.size()), 0) << opt;
+    }
+  }
+}
+
+TEST(Gcopter, StopConditionIsHonoured) {
+  Rng rng(1);
+  const BackEndInput in = makeMazeCorridor(rng);
+  auto be = makeBackEnd();
+  EXPECT_EQ(be->optimize(in, StopCondition::afterSeconds(-1.0)).status, Status::kTimeout);
+  StopCondition c;
+  c.cancel();
+  EXPECT_EQ(be->optimize(in, c).status, Status::kCancelled);
+}

@@ -1,0 +1,227 @@
+// Finite-difference checks of every GCOPTER gradient: each penalty alone (partials w.r.t.
+// coefficients and durations), then the full unconstrained cost w.r.t. (tau, xi), and the
+// shortest-path objective of the initial guess.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "quadplan/backend/gcopter/penalty.h"
+#include "quadplan/backend/gcopter/problem.h"
+#include "quadplan/backend/gcopter/synthetic_corridors.h"
+#include "quadplan/core/rng.h"
+
+using namespace quadplan;
+using namespace quadplan::gcopter;
+
+TEST(GcopterPenalty, SmoothedL1IsC2) {
+  const double mu = 1e-2;
+  double g = 0;
+  EXPECT_EQ(smoothedL1(-1.0, mu, &g), 0.0);
+  EXPECT_EQ(g, 0.0);
+  EXPECT_NEAR(smoothedL1(mu, mu, &g), 0.5 * mu, 1e-15);
+  EXPECT_NEAR(g, 1.0, 1e-12);
+  EXPECT_NEAR(smoothedL1(2.0, mu, &g), 2.0 - 0.5 * mu, 1e-15);
+  const double h = 1e-7;
+  for (double x : {1e-3, 5e-3, 9.9e-3, 0.5}) {
+    double g1, g2, g3;
+    const double fd = (smoothedL1(x + h, mu, &g2) - smoothedL1(x - h, mu, &g3)) / (2 * h);
+    smoothedL1(x, mu, &g1);
+    EXPECT_NEAR(g1, fd, 1e-6);
+  }
+  // Second derivative continuous at 0 and mu: slope of the derivative tends to 0 at both.
+  double a, b;
+  smoothedL1(1e-6, mu, &a);
+  smoothedL1(mu - 1e-6, mu, &b);
+  EXPECT_LT(a, 1e-6);
+  EXPECT_GT(b, 1.0 - 1e-6);
+}
+
+namespace {
+
+struct PieceCase {
+  Eigen::MatrixX3d c;
+  Eigen::VectorXd T;
+  std::vector<Polytope> polys;
+};
+
+// Two random quintic pieces with large derivatives in a small box, so every constraint is
+// violated somewhere.
+PieceCase violatingCase(Rng& rng) {
+  PieceCase pc;
+  pc.c = Eigen::MatrixX3d::Zero(12, 3);
+  for (int r = 0; r < 12; ++r)
+    for (int k = 0; k < 3; ++k) pc.c(r, k) = rng.uniform(-3.0, 3.0);
+  pc.T.resize(2);
+  pc.T << 1.3, 0.9;
+  Polytope box = Polytope::fromBox({Vec3(-1, -1, -1), Vec3(1, 1, 1)});
+  box.addHalfspace(Vec3(1, 1, 0), 0.5);
+  pc.polys = {box, Polytope::fromBox({Vec3(-2, -0.5, -1), Vec3(0.5, 2, 3)})};
+  return pc;
+}
+
+void checkPenaltyGradient(const PenaltySetup& s, const PieceCase& pc, const char* what) {
+  Eigen::MatrixX3d gc = Eigen::MatrixX3d::Zero(12, 3);
+  Eigen::VectorXd gt = Eigen::VectorXd::Zero(2);
+  PenaltyTerms terms;
+  const double f0 = addSampledPenalties(s, pc.polys, pc.c, pc.T, &gc, &gt, &terms);
+  EXPECT_GT(f0, 0.0) << what << " penalty not active";
+  EXPECT_NEAR(terms.total(), f0, 1e-9 * f0);
+  auto f = [&](const Eigen::MatrixX3d& c, const Eigen::VectorXd& T) {
+    Eigen::MatrixX3d a = Eigen::MatrixX3d::Zero(12, 3);
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(2);
+    return addSampledPenalties(s, pc.polys, c, T, &a, &b);
+  };
+  const double h = 1e-7;
+  for (int r = 0; r < 12; ++r)
+    for (int k = 0; k < 3; ++k) {
+      Eigen::MatrixX3d cp = pc.c, cm = pc.c;
+      cp(r, k) += h;
+      cm(r, k) -= h;
+      const double fd = (f(cp, pc.T) - f(cm, pc.T)) / (2 * h);
+      EXPECT_NEAR(gc(r, k), fd, 2e-5 * (1.0 + std::abs(fd))) << what << " c(" << r << "," << k << ")";
+    }
+  for (int i = 0; i < 2; ++i) {
+    Eigen::VectorXd Tp = pc.T, Tm = pc.T;
+    Tp(i) += h;
+    Tm(i) -= h;
+    const double fd = (f(pc.c, Tp) - f(pc.c, Tm)) / (2 * h);
+    EXPECT_NEAR(gt(i), fd, 2e-5 * (1.0 + std::abs(fd))) << what << " T" << i;
+  }
+}
+
+PenaltySetup only(const char* which) {
+  PenaltySetup s;
+  s.w_corridor = s.w_speed = s.w_thrust = s.w_body_rate = s.w_tilt = 0.0;
+  const std::string w(which);
+  // Unit weights keep finite differences well scaled; limits low enough to be violated.
+  if (w == "corridor") s.w_corridor = 1.0;
+  if (w == "speed") s.w_speed = 1.0;
+  if (w == "thrust_max") s.w_thrust = 1.0, s.thrust_max = 20.0;
+  if (w == "thrust_min") s.w_thrust = 1.0, s.thrust_min = 30.0, s.thrust_max = 1e3;
+  if (w == "body_rate") s.w_body_rate = 1.0, s.body_rate_max = 0.3;
+  if (w == "tilt") s.w_tilt = 1.0, s.tilt_max = 0.4;
+  s.vehicle.drag_h = 0.1;  // exercise the drag terms of the flatness backward pass
+  s.vehicle.drag_v = 0.05;
+  return s;
+}
+
+}  // namespace
+
+TEST(GcopterPenalty, EachPenaltyGradientMatchesFiniteDifferences) {
+  Rng rng(17);
+  for (int trial = 0; trial < 4; ++trial) {
+    const PieceCase pc = violatingCase(rng);
+    for (const char* which :
+         {"corridor", "speed", "thrust_max", "thrust_min", "body_rate", "tilt"}) {
+      checkPenaltyGradient(only(which), pc, which);
+    }
+    checkPenaltyGradient(PenaltySetup(), pc, "all");
+  }
+}
+
+namespace {
+
+// Full problem on a maze corridor: FD of cost(x) along every coordinate.
+void checkProblemGradient(GcopterParams params, uint64_t seed, const char* what) {
+  Rng rng(seed);
+  MazeCorridorSpec spec;
+  spec.polytopes = 4;
+  BackEndInput in = makeMazeCorridor(rng, spec);
+  in.start.vel = Vec3(0.5, 0.1, 0.0);
+  in.goal.acc = Vec3(0.0, 0.2, 0.1);
+  GcopterProblem prob;
+  ASSERT_TRUE(prob.setup(in, params).ok());
+  if (std::isfinite(params.max_piece_length)) {
+    EXPECT_GT(prob.pieces(), prob.polytopes()) << what;
+  } else {
+    EXPECT_EQ(prob.pieces(), prob.polytopes()) << what;
+  }
+  Eigen::VectorXd x = prob.initialGuess();
+  for (int i = 0; i < x.size(); ++i) x(i) += rng.uniform(-0.3, 0.3);  // off the init path
+  Eigen::VectorXd g(x.size()), tmp(x.size());
+  const double f0 = prob.cost(x, &g);
+  ASSERT_TRUE(std::isfinite(f0));
+  const double h = 1e-6;
+  for (int i = 0; i < x.size(); ++i) {
+    Eigen::VectorXd xp = x, xm = x;
+    xp(i) += h;
+    xm(i) -= h;
+    const double fd = (prob.cost(xp, &tmp) - prob.cost(xm, &tmp)) / (2 * h);
+    EXPECT_NEAR(g(i), fd, 1e-5 * (1.0 + std::abs(fd))) << what << " variable " << i;
+  }
+}
+
+}  // namespace
+
+TEST(GcopterProblem, CostGradientMatchesFiniteDifferences) {
+  GcopterParams p;
+  // Energy only, time only, each penalty alone (unit weights), then the defaults.
+  GcopterParams energy = p;
+  energy.time_weight = 0;
+  energy.weight_corridor = energy.weight_speed = energy.weight_thrust = 0;
+  energy.weight_body_rate = energy.weight_tilt = 0;
+  checkProblemGradient(energy, 1, "energy");
+  GcopterParams time = energy;
+  time.time_weight = 20;
+  checkProblemGradient(time, 2, "time");
+  const char* names[] = {"corridor", "speed", "thrust", "body_rate", "tilt"};
+  for (int w = 0; w < 5; ++w) {
+    GcopterParams one = energy;
+    double* weights[] = {&one.weight_corridor, &one.weight_speed, &one.weight_thrust,
+                         &one.weight_body_rate, &one.weight_tilt};
+    *weights[w] = 1.0;
+    one.max_tilt = 0.2;
+    one.max_body_rate = 0.3;
+    one.max_thrust = 15.0;
+    checkProblemGradient(one, 3 + w, names[w]);
+  }
+  checkProblemGradient(p, 10, "defaults");
+  // Several pieces per polytope: waypoints parametrised inside the polytopes themselves.
+  GcopterParams split = p;
+  split.max_piece_length = 1.0;
+  checkProblemGradient(split, 11, "split");
+}
+
+TEST(GcopterProblem, PieceSplittingFollowsThePathLength) {
+  const BackEndInput in = makeBoxCorridor(
+      {{Vec3(-0.5, -0.5, 0.5), Vec3(8.5, 0.5, 2.5)}, {Vec3(7.5, -0.5, 0.5), Vec3(8.5, 4.5, 2.5)}},
+      Vec3(0, 0, 1), Vec3(8, 4, 1));
+  GcopterParams p;
+  GcopterProblem one;
+  ASSERT_TRUE(one.setup(in, p).ok());
+  EXPECT_EQ(one.pieces(), 2);
+  p.max_piece_length = 2.0;
+  GcopterProblem split;
+  ASSERT_TRUE(split.setup(in, p).ok());
+  // Shortest path: ~7.5 m to the corner square, then ~3.5 m: 1 + floor(L / 2) pieces each.
+  EXPECT_EQ(split.pieces(), 4 + 2);
+  EXPECT_EQ(split.piecePolytope(), (std::vector<int>{0, 0, 0, 0, 1, 1}));
+  // The initial intra-polytope waypoints are spread along the path, not at the centroid.
+  Eigen::Matrix3Xd q;
+  Eigen::VectorXd T;
+  Trajectory traj;
+  ASSERT_TRUE(split.trajectory(split.initialGuess(), &traj));
+  EXPECT_NEAR(traj.durations()[0], traj.durations()[1], 0.05);
+}
+
+TEST(GcopterProblem, PathLengthGradientMatchesFiniteDifferences) {
+  Rng rng(31);
+  MazeCorridorSpec spec;
+  spec.polytopes = 5;
+  const BackEndInput in = makeMazeCorridor(rng, spec);
+  GcopterProblem prob;
+  ASSERT_TRUE(prob.setup(in, GcopterParams()).ok());
+  const int n = prob.pieces();
+  Eigen::VectorXd xi(prob.numVariables() - n);
+  for (int i = 0; i < xi.size(); ++i) xi(i) = rng.uniform(-1, 1);
+  Eigen::VectorXd g, tmp;
+  prob.pathLength(xi, &g);
+  const double h = 1e-6;
+  for (int i = 0; i < xi.size(); ++i) {
+    Eigen::VectorXd xp = xi, xm = xi;
+    xp(i) += h;
+    xm(i) -= h;
+    const double fd = (prob.pathLength(xp, &tmp) - prob.pathLength(xm, &tmp)) / (2 * h);
+    EXPECT_NEAR(g(i), fd, 1e-6 * (1.0 + std::abs(fd)));
+  }
+}
