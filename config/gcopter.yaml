@@ -36,7 +36,7 @@ lbfgs_past: 3              # [-] window of the relative decrease test (lbfgs onl
 
 # --- initial guess --------------------------------------------------------------------------
 init_speed_ratio: 1.0      # [-] durations = distance / (ratio * v_max)
-init_min_duration: 0.05    # [s]
+init_min_duration: 0.5     # [s] floor: tiny initial pieces are very stiff (energy ~ T^-5)
 init_rel_cost_tol: 1.0e-6  # [-] shortest path through the overlaps
 init_length_smoothing: 0.001  # [m]
 

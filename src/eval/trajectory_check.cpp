@@ -69,8 +69,7 @@ double violationOf(const Polytope& p, const Vec3& x) {
 }
 
 // Derivatives 0..3 of a polynomial piece (3 x n coefficients, column k multiplies tau^k).
-void evalDerivatives(const Trajectory::Coeffs& c, double tau, Vec3* p, Vec3* v, Vec3* a,
-                     Vec3* j) {
+void evalDerivatives(const Trajectory::Coeffs& c, double tau, Vec3* p, Vec3* v, Vec3* a, Vec3* j) {
   p->setZero();
   v->setZero();
   a->setZero();
@@ -89,8 +88,8 @@ void evalDerivatives(const Trajectory::Coeffs& c, double tau, Vec3* p, Vec3* v, 
 std::string describe(const ConstraintCheck& c) {
   char buf[256];
   if (c.name == "map") {
-    std::snprintf(buf, sizeof(buf), "map: %.0f samples in collision, first at t = %.3f s",
-                  c.worst, c.time);
+    std::snprintf(buf, sizeof(buf), "map: %.0f samples in collision, first at t = %.3f s", c.worst,
+                  c.time);
   } else if (c.name == "finite") {
     std::snprintf(buf, sizeof(buf), "finite: trajectory has non-finite or empty data");
   } else {

@@ -52,8 +52,8 @@ TEST(Gcopter, RegisteredAndConfigurable) {
   EXPECT_NE(be->configure("optimizer: newton"), "");
   EXPECT_NE(be->configure("[1, 2"), "");
   // The shipped config parses, validates and equals the struct defaults.
-  auto loaded = loadYamlFile<GcopterParams>(std::string(QP_SOURCE_DIR) + "/config/gcopter.yaml",
-                                            "");
+  auto loaded =
+      loadYamlFile<GcopterParams>(std::string(QP_SOURCE_DIR) + "/config/gcopter.yaml", "");
   ASSERT_TRUE(loaded.ok()) << loaded.message;
   EXPECT_EQ(toYaml(loaded.value), toYaml(GcopterParams()));
 }
@@ -78,10 +78,9 @@ TEST(Gcopter, LShapedCorridor) {
   // One quintic per leg cannot stay inside (the optimum bulges 0.2 m out of the first leg):
   // without the split fallback the post-check must reject it, with it (default) the problem
   // is rebuilt with pieces of <= 2 m and succeeds.
-  const BackEndInput in =
-      makeBoxCorridor({{Vec3(-0.5, -0.5, 0.5), Vec3(8.5, 0.5, 2.5)},
-                       {Vec3(7.5, -0.5, 0.5), Vec3(8.5, 8.5, 2.5)}},
-                      Vec3(0, 0, 1), Vec3(8, 8, 1));
+  const BackEndInput in = makeBoxCorridor(
+      {{Vec3(-0.5, -0.5, 0.5), Vec3(8.5, 0.5, 2.5)}, {Vec3(7.5, -0.5, 0.5), Vec3(8.5, 8.5, 2.5)}},
+      Vec3(0, 0, 1), Vec3(8, 8, 1));
   auto strict = makeBackEnd();
   ASSERT_EQ(strict->configure("retry_piece_length: .inf"), "");
   const auto rs = strict->optimize(in, StopCondition());
@@ -137,6 +136,20 @@ TEST(Gcopter, ObstacleLikeRandomPolytopes) {
   }
 }
 
+TEST(Gcopter, MovingStartState) {
+  // Replanning from a moving state: 2 m/s along the corridor, a little acceleration.
+  Rng rng(77);
+  BackEndInput in = makeMazeCorridor(rng);
+  in.start.vel = 2.0 * (in.reference.positions[1] - in.reference.positions[0]).normalized();
+  in.start.acc = Vec3(0.0, 0.0, 0.5);
+  auto be = makeBackEnd();
+  const auto r = be->optimize(in, StopCondition());
+  ASSERT_TRUE(r.ok()) << r.message;
+  expectValid(in, r.value, *be, "moving start");
+  EXPECT_NEAR((r.value.evaluate(0.0, 1) - in.start.vel).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((r.value.evaluate(0.0, 2) - in.start.acc).norm(), 0.0, 1e-9);
+}
+
 TEST(Gcopter, PrunesPolytopesThePathBarelyCrosses) {
   // A 6 cm thick box between two overlapping boxes: the shortest path crosses it for less
   // than prune_length, and the neighbours overlap, so it is dropped.
@@ -153,10 +166,9 @@ TEST(Gcopter, PrunesPolytopesThePathBarelyCrosses) {
 }
 
 TEST(Gcopter, SplitsLongPolytopesIntoSeveralPieces) {
-  const BackEndInput in =
-      makeBoxCorridor({{Vec3(-0.5, -0.5, 0.5), Vec3(8.5, 0.5, 2.5)},
-                       {Vec3(7.5, -0.5, 0.5), Vec3(8.5, 8.5, 2.5)}},
-                      Vec3(0, 0, 1), Vec3(8, 8, 1));
+  const BackEndInput in = makeBoxCorridor(
+      {{Vec3(-0.5, -0.5, 0.5), Vec3(8.5, 0.5, 2.5)}, {Vec3(7.5, -0.5, 0.5), Vec3(8.5, 8.5, 2.5)}},
+      Vec3(0, 0, 1), Vec3(8, 8, 1));
   auto be = makeBackEnd();
   ASSERT_EQ(be->configure("max_piece_length: 2.0"), "");
   const auto r = be->optimize(in, StopCondition());
@@ -168,23 +180,23 @@ TEST(Gcopter, SplitsLongPolytopesIntoSeveralPieces) {
 TEST(Gcopter, InfeasibleAndMalformedInputFailCleanly) {
   auto be = makeBackEnd();
   // Gap of 0.2 m between the boxes: the overlap is empty.
-  BackEndInput gap = makeBoxCorridor({{Vec3(0, -1, 0), Vec3(4, 1, 2)},
-                                      {Vec3(4.2, -1, 0), Vec3(8, 1, 2)}},
-                                     Vec3(1, 0, 1), Vec3(7, 0, 1));
+  BackEndInput gap =
+      makeBoxCorridor({{Vec3(0, -1, 0), Vec3(4, 1, 2)}, {Vec3(4.2, -1, 0), Vec3(8, 1, 2)}},
+                      Vec3(1, 0, 1), Vec3(7, 0, 1));
   auto r = be->optimize(gap, StopCondition());
   EXPECT_EQ(r.status, Status::kInfeasible);
   EXPECT_NE(r.message.find("do not overlap"), std::string::npos) << r.message;
   EXPECT_TRUE(r.value.empty());
   // Start outside the first polytope.
-  BackEndInput out = makeBoxCorridor({{Vec3(0, -1, 0), Vec3(4, 1, 2)}}, Vec3(-1, 0, 1),
-                                     Vec3(3, 0, 1));
+  BackEndInput out =
+      makeBoxCorridor({{Vec3(0, -1, 0), Vec3(4, 1, 2)}}, Vec3(-1, 0, 1), Vec3(3, 0, 1));
   EXPECT_EQ(be->optimize(out, StopCondition()).status, Status::kInfeasible);
   // Empty corridor, NaN start, NaN polytope.
   BackEndInput empty = out;
   empty.corridor.polytopes.clear();
   EXPECT_EQ(be->optimize(empty, StopCondition()).status, Status::kInvalidInput);
-  BackEndInput nan = makeBoxCorridor({{Vec3(0, -1, 0), Vec3(4, 1, 2)}}, Vec3(1, 0, 1),
-                                     Vec3(3, 0, 1));
+  BackEndInput nan =
+      makeBoxCorridor({{Vec3(0, -1, 0), Vec3(4, 1, 2)}}, Vec3(1, 0, 1), Vec3(3, 0, 1));
   nan.start.vel.x() = std::nan("");
   EXPECT_EQ(be->optimize(nan, StopCondition()).status, Status::kInvalidInput);
   nan = makeBoxCorridor({{Vec3(0, -1, 0), Vec3(4, 1, 2)}}, Vec3(1, 0, 1), Vec3(3, 0, 1));
@@ -210,6 +222,30 @@ TEST(Gcopter, PostCheckFailureNamesTheConstraint) {
   EXPECT_EQ(r.status, Status::kValidationFailed);
   EXPECT_NE(r.message.find("speed"), std::string::npos) << r.message;
   EXPECT_TRUE(r.value.empty());
+}
+
+TEST(Gcopter, PostCheckUsesTheInflatedMap) {
+  // The corridor claims free space that the map says is occupied (an inconsistent corridor):
+  // the optimiser is happy, the post-check is not.
+  BackEndInput in =
+      makeBoxCorridor({{Vec3(-1, -1, 0.5), Vec3(11, 1, 2.5)}}, Vec3(0, 0, 1), Vec3(10, 0, 1));
+  GridSpec spec;
+  spec.origin = Vec3(-2, -2, 0);
+  spec.size = Vec3(14, 4, 3);
+  auto grid = VoxelGrid::create(spec);
+  ASSERT_TRUE(grid.ok());
+  auto be = makeBackEnd();
+  in.map = std::make_shared<VoxelGrid>(grid.value);
+  const auto free_run = be->optimize(in, StopCondition());
+  ASSERT_TRUE(free_run.ok()) << free_run.message;
+  std::vector<Vec3> wall;
+  for (double y = -1.0; y <= 1.0; y += 0.05)
+    for (double z = 0.5; z <= 2.5; z += 0.05) wall.emplace_back(5.0, y, z);
+  grid.value.insertPoints(wall);
+  in.map = std::make_shared<VoxelGrid>(grid.value);
+  const auto r = be->optimize(in, StopCondition());
+  EXPECT_EQ(r.status, Status::kValidationFailed);
+  EXPECT_NE(r.message.find("map"), std::string::npos) << r.message;
 }
 
 TEST(Gcopter, DeterministicBitwise) {
@@ -240,4 +276,9 @@ TEST(Gcopter, StopConditionIsHonoured) {
   StopCondition c;
   c.cancel();
   EXPECT_EQ(be->optimize(in, c).status, Status::kCancelled);
+  // A 100 us budget expires during setup or optimisation (a 14-box problem needs tens of
+  // iterations of ~50 us each): a clean timeout, no trajectory.
+  const auto r = be->optimize(in, StopCondition::afterSeconds(1e-4));
+  EXPECT_EQ(r.status, Status::kTimeout) << r.message;
+  EXPECT_TRUE(r.value.empty());
 }

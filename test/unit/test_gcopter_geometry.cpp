@@ -1,8 +1,7 @@
 #include <gtest/gtest.h>
 
-#include <cmath>
-
 #include <Eigen/Dense>
+#include <cmath>
 
 #include "quadplan/backend/gcopter/geometry.h"
 #include "quadplan/core/rng.h"

@@ -78,7 +78,8 @@ void checkPenaltyGradient(const PenaltySetup& s, const PieceCase& pc, const char
       cp(r, k) += h;
       cm(r, k) -= h;
       const double fd = (f(cp, pc.T) - f(cm, pc.T)) / (2 * h);
-      EXPECT_NEAR(gc(r, k), fd, 2e-5 * (1.0 + std::abs(fd))) << what << " c(" << r << "," << k << ")";
+      EXPECT_NEAR(gc(r, k), fd, 2e-5 * (1.0 + std::abs(fd)))
+          << what << " c(" << r << "," << k << ")";
     }
   for (int i = 0; i < 2; ++i) {
     Eigen::VectorXd Tp = pc.T, Tm = pc.T;

@@ -49,8 +49,8 @@ double smoothedAbs(const Eigen::VectorXd& x, Eigen::VectorXd* g) {
   return f;
 }
 
-using Minimizer = MinimizerReport (*)(const Objective&, Eigen::VectorXd*,
-                                      const MinimizerOptions&, const StopCondition&);
+using Minimizer = MinimizerReport (*)(const Objective&, Eigen::VectorXd*, const MinimizerOptions&,
+                                      const StopCondition&);
 
 class MinimizerTest : public ::testing::TestWithParam<int> {
  protected:

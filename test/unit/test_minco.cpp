@@ -1,8 +1,7 @@
 #include <gtest/gtest.h>
 
-#include <cmath>
-
 #include <Eigen/Dense>
+#include <cmath>
 
 #include "quadplan/backend/gcopter/minco.h"
 #include "quadplan/core/rng.h"
@@ -75,8 +74,8 @@ TEST(Minco, OnePieceRestToRestClosedForm) {
   const Trajectory traj = m.toTrajectory();
   for (int k = 0; k <= 20; ++k) {
     const double t = T * k / 20.0, s = t / T;
-    const Vec3 expect = p0 + (p1 - p0) * (10 * std::pow(s, 3) - 15 * std::pow(s, 4) +
-                                          6 * std::pow(s, 5));
+    const Vec3 expect =
+        p0 + (p1 - p0) * (10 * std::pow(s, 3) - 15 * std::pow(s, 4) + 6 * std::pow(s, 5));
     EXPECT_NEAR((traj.evaluate(t) - expect).norm(), 0.0, 1e-12);
   }
   // Jerk integral of the closed form: 720 |p1 - p0|^2 / T^5.
@@ -179,8 +178,8 @@ TEST(Minco, EnergyPartialGradient) {
     return Trajectory(d, cs).integralSquaredDerivative(3);
   };
   const double h = 1e-6;
-  const double fd = (energyOf(m.coeffs() + h * dir, c.T) - energyOf(m.coeffs() - h * dir, c.T)) /
-                    (2 * h);
+  const double fd =
+      (energyOf(m.coeffs() + h * dir, c.T) - energyOf(m.coeffs() - h * dir, c.T)) / (2 * h);
   EXPECT_NEAR((gc.array() * dir.array()).sum(), fd, 1e-6 * (1 + std::abs(fd)));
   for (int i = 0; i < 4; ++i) {
     Eigen::VectorXd Tp = c.T, Tm = c.T;

@@ -140,6 +140,5 @@ TEST(TrajectoryCheck, CatchesMapCollisionGoalAndNonFinite) {
   EXPECT_EQ(rep.failed, "finite");
   EXPECT_FALSE(checkTrajectory(Trajectory(), f.target, f.limits, f.params).ok);
   f.params.sample_dt = 0.0;
-  EXPECT_EQ(checkTrajectory(restToRest(a, b, 10.0), f.target, f.limits, f.params).failed,
-            "params");
+  EXPECT_EQ(checkTrajectory(restToRest(a, b, 10.0), f.target, f.limits, f.params).failed, "params");
 }

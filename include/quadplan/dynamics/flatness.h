@@ -20,19 +20,18 @@
 // inputs (velocity, acceleration, jerk, yaw, yaw rate).
 #pragma once
 
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 #include "quadplan/core/types.h"
 
 namespace quadplan {
 
 struct FlatnessParams {
-  double mass = 1.5;        // [kg] vehicle mass (Falcon 250 v2)
-  double gravity = 9.81;    // [m/s^2]
-  double drag_h = 0.0;      // [kg/s] linear drag on horizontal world velocity
-  double drag_v = 0.0;      // [kg/s] linear drag on vertical world velocity
+  double mass = 1.5;               // [kg] vehicle mass (Falcon 250 v2)
+  double gravity = 9.81;           // [m/s^2]
+  double drag_h = 0.0;             // [kg/s] linear drag on horizontal world velocity
+  double drag_v = 0.0;             // [kg/s] linear drag on vertical world velocity
   double min_thrust_norm = 1e-9;   // [N] floor on |z| so zb stays defined in free fall
   double min_one_plus_cos = 1e-6;  // [-] floor on 1 + cos(tilt) (Hopf singularity)
 
@@ -50,11 +49,11 @@ struct FlatnessParams {
 
 // Outputs of the flatness map at one instant.
 struct FlatState {
-  double thrust = 0.0;                                          // [N] collective thrust
-  Vec3 z_body = Vec3::UnitZ();                                  // body z axis in world
+  double thrust = 0.0;                                         // [N] collective thrust
+  Vec3 z_body = Vec3::UnitZ();                                 // body z axis in world
   Eigen::Vector4d quat = Eigen::Vector4d(1.0, 0.0, 0.0, 0.0);  // (w, x, y, z) body->world
-  Vec3 body_rate = Vec3::Zero();                                // [rad/s] body frame
-  double cosTilt() const { return z_body.z(); }                 // cos of angle to world z
+  Vec3 body_rate = Vec3::Zero();                               // [rad/s] body frame
+  double cosTilt() const { return z_body.z(); }                // cos of angle to world z
 };
 
 class FlatnessMap {
@@ -76,13 +75,13 @@ class FlatnessMap {
  private:
   FlatnessParams p_;
   // Intermediates of the last forward().
-  Vec3 z_ = Vec3::Zero();   // thrust vector m (a + g e3) + D v
-  Vec3 dz_ = Vec3::Zero();  // its time derivative
-  double f_ = 0.0;          // max(|z|, min_thrust_norm)
-  Vec3 n_ = Vec3::UnitZ();  // z_ / f_
-  Vec3 dn_ = Vec3::Zero();  // d n / dt
-  double opc_ = 2.0;        // max(1 + n_z, min_one_plus_cos)
-  double s_ = 2.0;          // sqrt(2 opc_)
+  Vec3 z_ = Vec3::Zero();                             // thrust vector m (a + g e3) + D v
+  Vec3 dz_ = Vec3::Zero();                            // its time derivative
+  double f_ = 0.0;                                    // max(|z|, min_thrust_norm)
+  Vec3 n_ = Vec3::UnitZ();                            // z_ / f_
+  Vec3 dn_ = Vec3::Zero();                            // d n / dt
+  double opc_ = 2.0;                                  // max(1 + n_z, min_one_plus_cos)
+  double s_ = 2.0;                                    // sqrt(2 opc_)
   double cy_ = 1.0, sy_ = 0.0, ch_ = 1.0, sh_ = 0.0;  // cos/sin of yaw and yaw/2
   Vec3 w_ = Vec3::Zero();
 };

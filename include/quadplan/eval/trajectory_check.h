@@ -18,13 +18,13 @@ namespace quadplan {
 
 // What the trajectory must respect (GUIDE §5 defaults).
 struct TrajectoryLimits {
-  double v_max = 3.0;              // [m/s]
-  double a_max = 2.0;              // [m/s^2] only checked if check_acceleration
+  double v_max = 3.0;               // [m/s]
+  double a_max = 2.0;               // [m/s^2] only checked if check_acceleration
   bool check_acceleration = false;  // GCOPTER bounds thrust/tilt, not |a|
-  double thrust_min = 2.0;         // [N] collective
-  double thrust_max = 31.0;        // [N] collective
-  double body_rate_max = 2.1;      // [rad/s] norm of the body rate
-  double tilt_max = 1.05;          // [rad] angle between body z and world z
+  double thrust_min = 2.0;          // [N] collective
+  double thrust_max = 31.0;         // [N] collective
+  double body_rate_max = 2.1;       // [rad/s] norm of the body rate
+  double tilt_max = 1.05;           // [rad] angle between body z and world z
   FlatnessParams vehicle;
 
   template <class V>
@@ -42,13 +42,13 @@ struct TrajectoryLimits {
 };
 
 struct TrajectoryCheckParams {
-  double sample_dt = 1e-3;      // [s] sampling step (knots are sampled too)
-  double corridor_tol = 0.01;   // [m] allowed distance outside the corridor
-  double relative_tol = 0.05;   // [-] allowed relative excess of speed/acc/thrust/rate/tilt
-  double endpoint_tol = 0.05;   // [m] start/goal position error
+  double sample_dt = 1e-3;        // [s] sampling step (knots are sampled too)
+  double corridor_tol = 0.01;     // [m] allowed distance outside the corridor
+  double relative_tol = 0.05;     // [-] allowed relative excess of speed/acc/thrust/rate/tilt
+  double endpoint_tol = 0.05;     // [m] start/goal position error
   double endpoint_vel_tol = 0.1;  // [m/s] start/goal velocity error
-  bool check_map = true;        // pointCollides on the inflated map, if one is given
-  int max_samples = 2000000;    // refuse (fail) longer checks instead of running for minutes
+  bool check_map = true;          // pointCollides on the inflated map, if one is given
+  int max_samples = 2000000;      // refuse (fail) longer checks instead of running for minutes
 
   template <class V>
   void visit(V& v) {
@@ -72,12 +72,12 @@ struct CheckTarget {
 };
 
 struct ConstraintCheck {
-  std::string name;   // finite, start, goal, corridor, map, speed, acceleration, thrust_max,
-                      // thrust_min, body_rate, tilt
-  double worst = 0.0;  // worst sampled value (see unit); for "map": colliding samples
-  double limit = 0.0;  // nominal limit (tolerance not included)
+  std::string name;      // finite, start, goal, corridor, map, speed, acceleration, thrust_max,
+                         // thrust_min, body_rate, tilt
+  double worst = 0.0;    // worst sampled value (see unit); for "map": colliding samples
+  double limit = 0.0;    // nominal limit (tolerance not included)
   double allowed = 0.0;  // limit including tolerance
-  double time = 0.0;   // [s] where the worst value occurs
+  double time = 0.0;     // [s] where the worst value occurs
   bool ok = true;
   std::string unit;
 };

@@ -84,8 +84,7 @@ Status stopStatus(const StopCondition& stop) {
 }
 }  // namespace
 
-Result<Trajectory> GcopterBackEnd::optimize(const BackEndInput& input,
-                                            const StopCondition& stop) {
+Result<Trajectory> GcopterBackEnd::optimize(const BackEndInput& input, const StopCondition& stop) {
   using R = Result<Trajectory>;
   Stopwatch total;
   std::map<std::string, double> stats;
@@ -187,8 +186,7 @@ Result<Trajectory> GcopterBackEnd::optimize(const BackEndInput& input,
       last_message = check.message;
       logDebug("gcopter: post-check failed (stage ", stage, ", attempt ", retry + 1,
                "): ", check.message);
-      if (stop.shouldStop())
-        return fail(stopStatus(stop), "gcopter: stopped after a failed check");
+      if (stop.shouldStop()) return fail(stopStatus(stop), "gcopter: stopped after a failed check");
     }
   }
   return fail(Status::kValidationFailed, "gcopter: post-check failed after " +

@@ -1,10 +1,9 @@
 #include "quadplan/backend/gcopter/geometry.h"
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Dense>
 
 namespace quadplan {
 namespace gcopter {
@@ -37,7 +36,8 @@ Polytope clipToBox(const Polytope& p, const Box& box) {
 Result<Eigen::Matrix3Xd> enumerateVertices(const Polytope& p, double tol, double merge_tol) {
   using R = Result<Eigen::Matrix3Xd>;
   const int m = p.numFaces();
-  if (m == 0 || p.A.rows() != p.b.size()) return R::failure(Status::kInvalidInput, "polytope has no faces");
+  if (m == 0 || p.A.rows() != p.b.size())
+    return R::failure(Status::kInvalidInput, "polytope has no faces");
   if (!p.A.allFinite() || !p.b.allFinite())
     return R::failure(Status::kInvalidInput, "polytope has non-finite entries");
   {
@@ -104,8 +104,8 @@ Vec3 sphereToHull(const Eigen::Matrix3Xd& V, const Eigen::VectorXd& xi) {
   return q;
 }
 
-void sphereToHullGradient(const Eigen::Matrix3Xd& V, const Eigen::VectorXd& xi,
-                          const Vec3& grad_q, Eigen::Ref<Eigen::VectorXd> grad_xi) {
+void sphereToHullGradient(const Eigen::Matrix3Xd& V, const Eigen::VectorXd& xi, const Vec3& grad_q,
+                          Eigen::Ref<Eigen::VectorXd> grad_xi) {
   // q = v0 + sum_j w_j e_j with w_j = xi_j^2 / |xi|^2:
   //   dw_j/dxi_i = 2 xi_j delta_ij / |xi|^2 - 2 xi_j^2 xi_i / |xi|^4.
   const int k = static_cast<int>(V.cols());

@@ -11,11 +11,16 @@ namespace gcopter {
 
 const char* toString(MinimizerStatus s) {
   switch (s) {
-    case MinimizerStatus::kConverged: return "converged";
-    case MinimizerStatus::kMaxIterations: return "max_iterations";
-    case MinimizerStatus::kLineSearchFailed: return "line_search_failed";
-    case MinimizerStatus::kStopped: return "stopped";
-    case MinimizerStatus::kNumericalFailure: return "numerical_failure";
+    case MinimizerStatus::kConverged:
+      return "converged";
+    case MinimizerStatus::kMaxIterations:
+      return "max_iterations";
+    case MinimizerStatus::kLineSearchFailed:
+      return "line_search_failed";
+    case MinimizerStatus::kStopped:
+      return "stopped";
+    case MinimizerStatus::kNumericalFailure:
+      return "numerical_failure";
   }
   return "unknown";
 }
@@ -30,8 +35,8 @@ bool gradientSmall(const Eigen::VectorXd& g, const Eigen::VectorXd& x, double to
 // (until bracketed) after a curvature failure. Returns true with x, f, g at the accepted
 // step.
 bool weakWolfe(const Objective& obj, const Eigen::VectorXd& x0, double f0, double g0d,
-               const Eigen::VectorXd& d, double step, const MinimizerOptions& o,
-               Eigen::VectorXd* x, double* f, Eigen::VectorXd* g, int* evals) {
+               const Eigen::VectorXd& d, double step, const MinimizerOptions& o, Eigen::VectorXd* x,
+               double* f, Eigen::VectorXd* g, int* evals) {
   double lo = 0.0, hi = std::numeric_limits<double>::infinity();
   for (int it = 0; it < o.max_line_search; ++it) {
     *x = x0 + step * d;
@@ -52,8 +57,8 @@ bool weakWolfe(const Objective& obj, const Eigen::VectorXd& x0, double f0, doubl
 
 }  // namespace
 
-MinimizerReport minimizeLbfgs(const Objective& obj, Eigen::VectorXd* xp,
-                              const MinimizerOptions& o, const StopCondition& stop) {
+MinimizerReport minimizeLbfgs(const Objective& obj, Eigen::VectorXd* xp, const MinimizerOptions& o,
+                              const StopCondition& stop) {
   MinimizerReport rep;
   Eigen::VectorXd& x = *xp;
   const int n = static_cast<int>(x.size());

@@ -156,9 +156,8 @@ void MincoS3::addEnergyGradient(Eigen::MatrixX3d* grad_c, Eigen::VectorXd* grad_
   }
 }
 
-void MincoS3::propagateGradient(const Eigen::MatrixX3d& partial_c,
-                                const Eigen::VectorXd& partial_t, Eigen::Matrix3Xd* grad_q,
-                                Eigen::VectorXd* grad_t) const {
+void MincoS3::propagateGradient(const Eigen::MatrixX3d& partial_c, const Eigen::VectorXd& partial_t,
+                                Eigen::Matrix3Xd* grad_q, Eigen::VectorXd* grad_t) const {
   Eigen::MatrixX3d g = partial_c;
   m_.solveTranspose(&g);  // adjoint: M^T G = dK/dc
   grad_q->resize(3, n_ - 1);

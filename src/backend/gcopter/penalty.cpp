@@ -21,8 +21,7 @@ double smoothedL1(double x, double mu, double* grad) {
 
 double addSampledPenalties(const PenaltySetup& s, const std::vector<Polytope>& polys,
                            const Eigen::MatrixX3d& coeffs, const Eigen::VectorXd& T,
-                           Eigen::MatrixX3d* grad_c, Eigen::VectorXd* grad_t,
-                           PenaltyTerms* terms) {
+                           Eigen::MatrixX3d* grad_c, Eigen::VectorXd* grad_t, PenaltyTerms* terms) {
   PenaltyTerms acc_terms;
   const int n = static_cast<int>(T.size());
   const int K = s.samples;
@@ -120,8 +119,8 @@ double addSampledPenalties(const PenaltySetup& s, const std::vector<Polytope>& p
       }
       if (P == 0.0) continue;
       const double w = (j == 0 || j == K) ? 0.5 : 1.0;
-      gc.noalias() += (w * h) * (b0 * gp.transpose() + b1 * gv.transpose() +
-                                 b2 * ga.transpose() + b3 * gj.transpose());
+      gc.noalias() += (w * h) * (b0 * gp.transpose() + b1 * gv.transpose() + b2 * ga.transpose() +
+                                 b3 * gj.transpose());
       gT += w * (P / K + h * (static_cast<double>(j) / K) *
                              (gp.dot(vel) + gv.dot(acc) + ga.dot(jer) + gj.dot(snp)));
     }

@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <utility>
 
 #include "quadplan/backend/gcopter/geometry.h"
 
@@ -108,9 +109,8 @@ Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& 
       } else {
         os << ": " << v.message;
       }
-      return R::failure(v.status == Status::kInfeasible ? Status::kInfeasible
-                                                        : Status::kInvalidInput,
-                        os.str());
+      return R::failure(
+          v.status == Status::kInfeasible ? Status::kInfeasible : Status::kInvalidInput, os.str());
     }
   }
 
@@ -122,6 +122,7 @@ Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& 
   std::vector<int> kept(n_);
   for (int i = 0; i < n_; ++i) kept[i] = i;
   const std::vector<Polytope> all_polys = polys_;
+  std::map<std::pair<int, int>, Eigen::VectorXd> warm;  // overlap coordinates of the last pass
   Eigen::VectorXd xi;
   std::vector<Vec3> path;
   init_report_ = MinimizerReport();
@@ -140,7 +141,8 @@ Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& 
     xi.resize(overlap_dim);
     for (int i = 0; i + 1 < n_; ++i) {
       const int k = static_cast<int>(overlap_vertices_[i].cols());
-      xi.segment(overlap_offset_[i], k) = centroidSphereCoords(k);
+      auto it = warm.find({kept[i], kept[i + 1]});
+      xi.segment(overlap_offset_[i], k) = it != warm.end() ? it->second : centroidSphereCoords(k);
     }
     if (overlap_dim > 0) {
       MinimizerOptions o;
@@ -163,14 +165,24 @@ Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& 
     for (int i = 0; i + 1 < n_; ++i) {
       const int k = static_cast<int>(overlap_vertices_[i].cols());
       path.push_back(sphereToHull(overlap_vertices_[i], xi.segment(overlap_offset_[i], k)));
+      warm[{kept[i], kept[i + 1]}] = xi.segment(overlap_offset_[i], k);
     }
     path.push_back(goal_.pos);
     if (!(params_.prune_length > 0.0) || n_ < 2) break;
-    int best = -1;
-    double best_len = params_.prune_length;
+    // Candidates, shortest crossing first; non-adjacent ones can go in the same pass because
+    // each one's neighbours stay.
+    std::vector<std::pair<double, int>> cand;
     for (int i = 0; i < n_; ++i) {
       const double len = (path[i + 1] - path[i]).norm();
-      if (len >= best_len) continue;
+      if (len < params_.prune_length) cand.emplace_back(len, i);
+    }
+    std::sort(cand.begin(), cand.end());
+    std::vector<bool> drop(n_, false);
+    int dropped = 0;
+    for (const auto& c : cand) {
+      const int i = c.second;
+      if ((i > 0 && drop[i - 1]) || (i + 1 < n_ && drop[i + 1])) continue;
+      if (n_ - dropped < 2) break;
       bool ok;
       if (i == 0) {
         ok = all_polys[kept[1]].violation(start_.pos) <= params_.endpoint_tol;
@@ -180,13 +192,16 @@ Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& 
         ok = overlap(kept[i - 1], kept[i + 1]).ok();
       }
       if (ok) {
-        best = i;
-        best_len = len;
+        drop[i] = true;
+        ++dropped;
       }
     }
-    if (best < 0) break;
-    kept.erase(kept.begin() + best);
-    ++pruned_;
+    if (dropped == 0) break;
+    std::vector<int> next;
+    for (int i = 0; i < n_; ++i)
+      if (!drop[i]) next.push_back(kept[i]);
+    kept.swap(next);
+    pruned_ += dropped;
   }
   polys_.clear();
   for (int i : kept) polys_.push_back(all_polys[i]);
@@ -201,9 +216,9 @@ Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& 
     if (split[i] > 1) {
       auto v = enumerateVertices(polys_[i], params_.vertex_tol);
       if (!v.ok())
-        return R::failure(v.status == Status::kInfeasible ? Status::kInfeasible
-                                                          : Status::kInvalidInput,
-                          "gcopter: polytope " + std::to_string(i) + ": " + v.message);
+        return R::failure(
+            v.status == Status::kInfeasible ? Status::kInfeasible : Status::kInvalidInput,
+            "gcopter: polytope " + std::to_string(i) + ": " + v.message);
       poly_vertices_[i] = std::move(v.value);
     }
   }
@@ -240,9 +255,9 @@ Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& 
   points.push_back(goal_.pos);
   x0_.resize(numVariables());
   for (int j = 0; j < m_; ++j) {
-    const double T = std::max((points[j + 1] - points[j]).norm() /
-                                  (params_.init_speed_ratio * pen_.v_max),
-                              params_.init_min_duration);
+    const double T =
+        std::max((points[j + 1] - points[j]).norm() / (params_.init_speed_ratio * pen_.v_max),
+                 params_.init_min_duration);
     x0_(j) = tauFromTime(T);
   }
   for (size_t w = 0; w < waypoints_.size(); ++w)
@@ -310,7 +325,8 @@ double GcopterProblem::pathLength(const Eigen::VectorXd& xi, Eigen::VectorXd* gr
   for (int i = 0; i + 1 < n_; ++i) {
     const int k = static_cast<int>(overlap_vertices_[i].cols());
     const auto seg = xi.segment(overlap_offset_[i], k);
-    sphereToHullGradient(overlap_vertices_[i], seg, gp[i + 1], grad->segment(overlap_offset_[i], k));
+    sphereToHullGradient(overlap_vertices_[i], seg, gp[i + 1],
+                         grad->segment(overlap_offset_[i], k));
     const double r = seg.squaredNorm() - 1.0;
     len += params_.sphere_norm_weight * r * r;
     grad->segment(overlap_offset_[i], k) += params_.sphere_norm_weight * 4.0 * r * seg;

@@ -24,8 +24,7 @@ BackEndInput makeBoxCorridor(const std::vector<Box>& boxes, const Vec3& start, c
 
 BackEndInput makeMazeCorridor(Rng& rng, const MazeCorridorSpec& s) {
   auto centre = [&](int cx, int cy) {
-    return Vec3(s.origin.x() + (cx + 0.5) * s.cell, s.origin.y() + (cy + 0.5) * s.cell,
-                s.flight_z);
+    return Vec3(s.origin.x() + (cx + 0.5) * s.cell, s.origin.y() + (cy + 0.5) * s.cell, s.flight_z);
   };
   int cx = 0, cy = 0;
   std::vector<Box> boxes;
@@ -91,8 +90,8 @@ BackEndInput makeObstacleCorridor(Rng& rng, const ObstacleCorridorSpec& s) {
       Vec3 n(rng.normal(), rng.normal(), rng.normal());
       if (n.norm() < 1e-6) n = Vec3::UnitX();
       n.normalize();
-      p.addHalfspace(n, std::max(n.dot(a), n.dot(b)) +
-                            rng.uniform(s.clearance_min, s.clearance_max));
+      p.addHalfspace(n,
+                     std::max(n.dot(a), n.dot(b)) + rng.uniform(s.clearance_min, s.clearance_max));
     }
     const Vec3 d = (b - a).norm() > 1e-9 ? Vec3((b - a).normalized()) : Vec3::UnitX();
     p.addHalfspace(d, d.dot(b) + s.cap);

@@ -36,8 +36,8 @@ Result<Eigen::Matrix3Xd> enumerateVertices(const Polytope& p, double tol = 1e-9,
 // invariant to |xi|, which a separate norm term keeps near 1.
 Vec3 sphereToHull(const Eigen::Matrix3Xd& V, const Eigen::VectorXd& xi);
 // Adds dL/dxi given dL/dq to *grad_xi (size k).
-void sphereToHullGradient(const Eigen::Matrix3Xd& V, const Eigen::VectorXd& xi,
-                          const Vec3& grad_q, Eigen::Ref<Eigen::VectorXd> grad_xi);
+void sphereToHullGradient(const Eigen::Matrix3Xd& V, const Eigen::VectorXd& xi, const Vec3& grad_q,
+                          Eigen::Ref<Eigen::VectorXd> grad_xi);
 // xi with q(xi) = vertex centroid (every weight 1/k).
 Eigen::VectorXd centroidSphereCoords(int k);
 

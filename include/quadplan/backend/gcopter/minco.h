@@ -12,9 +12,8 @@
 // rows by the lowest derivative that appears keeps every entry within 6 of the diagonal.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "quadplan/core/types.h"
 

@@ -13,14 +13,14 @@ namespace gcopter {
 
 struct GcopterParams {
   // --- cost -------------------------------------------------------------------------------
-  double time_weight = 20.0;      // rho [1/s]: cost of one second of flight
-  int samples_per_piece = 16;     // K: quadrature intervals per piece for the penalties
-  double smoothing = 1e-2;        // mu of the C^2 smoothed exact penalty (violation units)
-  double weight_corridor = 1e4;   // [1/(m s)]
-  double weight_speed = 1e4;      // [s/m^2]
-  double weight_thrust = 1e5;     // [1/(N s)]
-  double weight_body_rate = 1e4;  // [s]
-  double weight_tilt = 1e4;       // [1/s]
+  double time_weight = 20.0;        // rho [1/s]: cost of one second of flight
+  int samples_per_piece = 16;       // K: quadrature intervals per piece for the penalties
+  double smoothing = 1e-2;          // mu of the C^2 smoothed exact penalty (violation units)
+  double weight_corridor = 1e4;     // [1/(m s)]
+  double weight_speed = 1e4;        // [s/m^2]
+  double weight_thrust = 1e5;       // [1/(N s)]
+  double weight_body_rate = 1e4;    // [s]
+  double weight_tilt = 1e4;         // [1/s]
   double sphere_norm_weight = 1.0;  // keeps |xi| ~ 1 (the waypoint map ignores |xi|)
   // Pieces per polytope: 1 + floor(initial path length inside it / max_piece_length);
   // infinity = exactly one piece per polytope (public GCOPTER's setting).
@@ -28,10 +28,10 @@ struct GcopterParams {
   // --- limits (v_max comes from BackEndInput::limits) ---------------------------------------
   // Minimum thrust: 2 N keeps the collective thrust well away from free fall, where the
   // attitude is undefined (physically 4 x 2.63e-8 N/RPM^2 x 1500^2 RPM^2 ~ 0.24 N).
-  double min_thrust = 2.0;      // [N]
-  double max_thrust = 31.0;     // [N] (Falcon 250 v2, 4 x 17096 RPM)
-  double max_body_rate = 2.1;   // [rad/s]
-  double max_tilt = 1.05;       // [rad]
+  double min_thrust = 2.0;     // [N]
+  double max_thrust = 31.0;    // [N] (Falcon 250 v2, 4 x 17096 RPM)
+  double max_body_rate = 2.1;  // [rad/s]
+  double max_tilt = 1.05;      // [rad]
   FlatnessParams vehicle;
   // --- optimiser --------------------------------------------------------------------------
   std::string optimizer = "lbfgs";  // "lbfgs" (hand-written, Lewis-Overton) or "ceres"
@@ -40,20 +40,21 @@ struct GcopterParams {
   int lbfgs_memory = 16;            // L-BFGS history length
   int lbfgs_past = 3;               // relative decrease measured over this many iterations
   // --- initial guess ----------------------------------------------------------------------
-  double init_speed_ratio = 1.0;    // initial durations = distance / (ratio * v_max)
-  double init_min_duration = 0.05;  // [s] floor on initial piece durations
-  double init_rel_cost_tol = 1e-6;  // shortest-path optimisation tolerance
+  double init_speed_ratio = 1.0;        // initial durations = distance / (ratio * v_max)
+  double init_min_duration = 0.5;       // [s] floor on initial piece durations (tiny pieces
+                                        // start very stiff: energy ~ T^-5)
+  double init_rel_cost_tol = 1e-6;      // shortest-path optimisation tolerance
   double init_length_smoothing = 1e-3;  // [m] sqrt(|d|^2 + eps^2) in the path length
   // --- geometry ---------------------------------------------------------------------------
-  double vertex_tol = 1e-9;         // [m] half-space tolerance of vertex enumeration
-  double bounding_margin = 20.0;    // [m] box around start/goal/path closing open polytopes
-  double endpoint_tol = 1e-3;       // [m] start/goal may lie this far outside their polytope
+  double vertex_tol = 1e-9;       // [m] half-space tolerance of vertex enumeration
+  double bounding_margin = 20.0;  // [m] box around start/goal/path closing open polytopes
+  double endpoint_tol = 1e-3;     // [m] start/goal may lie this far outside their polytope
   // Drop a polytope that the initial shortest path crosses for less than this if its
   // neighbours overlap (conservative: the usable corridor only shrinks); 0 disables.
-  double prune_length = 0.1;        // [m]
+  double prune_length = 0.1;  // [m]
   // --- post-check and retries -------------------------------------------------------------
-  TrajectoryCheckParams check;      // independent sampler (tolerances stated there)
-  int max_retries = 2;              // re-optimise with heavier penalties after a failed check
+  TrajectoryCheckParams check;        // independent sampler (tolerances stated there)
+  int max_retries = 2;                // re-optimise with heavier penalties after a failed check
   double retry_weight_factor = 10.0;  // penalty weights are multiplied by this per retry
   // If every retry fails, rebuild once with max_piece_length = retry_piece_length (if that is
   // shorter) and retry again: splitting adds the freedom that weights cannot.

@@ -14,9 +14,8 @@
 // caller's buffers; d/dT includes the motion of the sample instants (t_j = j T / K).
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "quadplan/core/types.h"
 #include "quadplan/dynamics/flatness.h"
@@ -28,12 +27,12 @@ namespace gcopter {
 double smoothedL1(double x, double mu, double* grad);
 
 struct PenaltySetup {
-  int samples = 16;          // K: intervals per piece
-  double smoothing = 1e-2;   // mu
+  int samples = 16;         // K: intervals per piece
+  double smoothing = 1e-2;  // mu
   double w_corridor = 1e4, w_speed = 1e4, w_thrust = 1e5, w_body_rate = 1e4, w_tilt = 1e4;
-  double v_max = 3.0;        // [m/s]
-  double thrust_min = 2.0;   // [N]
-  double thrust_max = 31.0;  // [N]
+  double v_max = 3.0;          // [m/s]
+  double thrust_min = 2.0;     // [N]
+  double thrust_max = 31.0;    // [N]
   double body_rate_max = 2.1;  // [rad/s]
   double tilt_max = 1.05;      // [rad]
   FlatnessParams vehicle;

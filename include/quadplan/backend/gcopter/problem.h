@@ -13,9 +13,8 @@
 // against the polytope it belongs to.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "quadplan/backend/backend.h"
 #include "quadplan/backend/gcopter/lbfgs.h"
@@ -90,7 +89,7 @@ class GcopterProblem {
   std::vector<Eigen::Matrix3Xd> poly_vertices_;     // P_i (only when pieces are split)
   std::vector<Waypoint> waypoints_;                 // M - 1 interior waypoints
   std::vector<int> piece_poly_;
-  std::vector<Polytope> piece_polys_;               // polytope of each piece
+  std::vector<Polytope> piece_polys_;  // polytope of each piece
   Eigen::VectorXd x0_;
   MinimizerReport init_report_;
   MincoS3 minco_;
