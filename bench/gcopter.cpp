@@ -95,17 +95,27 @@ SetResult runSet(const std::vector<BackEndInput>& inputs, const GcopterParams& p
   return r;
 }
 
-void print(const char* set, const char* config, const SetResult& r, double target_ms) {
+// target_ms <= 0: no time target; paper_success < 0: no success reference.
+void print(const char* set, const char* config, const SetResult& r, double target_ms,
+           double paper_success) {
   const double wall_ms = 1e3 * median(r.wall), cpu_ms = 1e3 * median(r.cpu);
+  char target[96] = "no target";
+  if (target_ms > 0.0)
+    std::snprintf(target, sizeof(target), "target %s (cpu <= %.0f ms)",
+                  cpu_ms <= target_ms ? "MET" : "NOT MET", target_ms);
   std::printf(
       "%-9s %-22s success %3d/%3d  time %6.2f ms (cpu %6.2f)  duration %6.2f s  jerk %7.2f  "
-      "iters %5.0f  retried %d  target %s (cpu <= %.0f ms)%s\n",
+      "iters %5.0f  retried %d  %s%s\n",
       set, config, r.successes, r.runs, wall_ms, cpu_ms, median(r.duration), median(r.jerk),
       median(r.iterations),
       static_cast<int>(
           std::count_if(r.attempts.begin(), r.attempts.end(), [](double a) { return a > 1.0; })),
-      cpu_ms <= target_ms ? "MET" : "NOT MET", target_ms,
-      r.recheck_failures ? "  RECHECK FAILURES!" : "");
+      target, r.recheck_failures ? "  RECHECK FAILURES!" : "");
+  if (paper_success >= 0.0) {
+    const double rate = 100.0 * r.successes / std::max(1, r.runs);
+    std::printf("%32s success %.1f%% vs paper Table I JPS+GCOPTER %.1f%%: %s\n", "", rate,
+                paper_success, rate >= paper_success ? "MET" : "NOT MET");
+  }
   std::printf(
       "%32s evaluations %5.0f  final cost %8.2f  setup %5.2f ms  optimise %6.2f ms  "
       "post-check %5.2f ms (medians)\n",
@@ -145,8 +155,8 @@ int main(int argc, char** argv) {
   setLogLevel(LogLevel::kWarn);
 
   Rng rng(seed);
-  std::vector<BackEndInput> maze, obstacle;
-  int maze_polys = 0, obstacle_polys = 0;
+  std::vector<BackEndInput> maze, obstacle, dense;
+  int maze_polys = 0, obstacle_polys = 0, dense_polys = 0;
   for (int i = 0; i < runs; ++i) {
     MazeCorridorSpec ms;
     ms.polytopes = static_cast<int>(rng.integer(10, 20));
@@ -157,13 +167,25 @@ int main(int argc, char** argv) {
     os.polytopes = static_cast<int>(rng.integer(4, 10));
     obstacle.push_back(makeObstacleCorridor(rng, os));
     obstacle_polys += os.polytopes;
+    // Harder, informational: 10-20 short segments with 0.3-1.0 m clearances.
+    ObstacleCorridorSpec ds = os;
+    ds.polytopes = static_cast<int>(rng.integer(10, 20));
+    ds.clearance_min = 0.3;
+    ds.clearance_max = 1.0;
+    ds.segment_min = 1.0;
+    ds.segment_max = 3.0;
+    ds.cap = 0.4;
+    dense.push_back(makeObstacleCorridor(rng, ds));
+    dense_polys += ds.polytopes;
   }
   std::printf(
-      "bench_gcopter: %d maze-like corridors (2 m cells, %.2f m free width, mean %.1f "
-      "boxes, a turn at every box) and %d obstacle-like corridors (mean %.1f random "
-      "polytopes of 20 faces), seed %llu\n",
-      runs, width, static_cast<double>(maze_polys) / runs, runs,
-      static_cast<double>(obstacle_polys) / runs, static_cast<unsigned long long>(seed));
+      "bench_gcopter: seed %llu\n  maze:     %d maze-like corridors (2 m cells, %.2f m free "
+      "width, mean %.1f boxes, a turn at every box)\n  obstacle: %d obstacle-like corridors "
+      "(mean %.1f random polytopes of 20 faces, 0.5-2 m clearance)\n  dense:    %d dense "
+      "obstacle-like corridors (mean %.1f polytopes, 0.3-1 m clearance, 1-3 m segments)\n",
+      static_cast<unsigned long long>(seed), runs, width, static_cast<double>(maze_polys) / runs,
+      runs, static_cast<double>(obstacle_polys) / runs, runs,
+      static_cast<double>(dense_polys) / runs);
 
   GcopterParams base;
   if (!config_yaml.empty()) {
@@ -194,8 +216,9 @@ int main(int argc, char** argv) {
       p.max_piece_length = len;
       char config[64];
       std::snprintf(config, sizeof(config), "%s L=%g", opt.c_str(), len);
-      print("maze", config, runSet(maze, p), 30.0);
-      print("obstacle", config, runSet(obstacle, p), 20.0);
+      print("maze", config, runSet(maze, p), 30.0, 87.1);
+      print("obstacle", config, runSet(obstacle, p), 20.0, 69.8);
+      print("dense", config, runSet(dense, p), 0.0, -1.0);
     }
   }
   return 0;

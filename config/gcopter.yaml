@@ -31,11 +31,11 @@ vehicle:
 optimizer: lbfgs           # lbfgs (hand-written, Lewis-Overton weak Wolfe) | ceres
 rel_cost_tol: 1.0e-5       # [-] relative cost decrease that counts as converged
 max_iterations: 5000       # [-] per attempt
-lbfgs_memory: 16           # [-] L-BFGS history
+lbfgs_memory: 32           # [-] L-BFGS history
 lbfgs_past: 3              # [-] window of the relative decrease test (lbfgs only)
 
 # --- initial guess --------------------------------------------------------------------------
-init_speed_ratio: 1.0      # [-] durations = distance / (ratio * v_max)
+init_speed_ratio: 0.5      # [-] durations = distance / (ratio * v_max)
 init_min_duration: 0.5     # [s] floor: tiny initial pieces are very stiff (energy ~ T^-5)
 init_rel_cost_tol: 1.0e-6  # [-] shortest path through the overlaps
 init_length_smoothing: 0.001  # [m]

@@ -154,6 +154,7 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
   FlatnessMap flat(limits.vehicle);
   size_t last_poly = 0;
   double hits = 0.0, first_hit = 0.0;
+  double min_cos = 1.0, min_cos_t = 0.0;
   double t0 = 0.0;
   int samples = 0;
   for (size_t piece = 0; piece < traj.numPieces(); ++piece) {
@@ -191,11 +192,15 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
       thr_max.add(fs.thrust, t);
       thr_min.add(fs.thrust, t);
       rate.add(fs.body_rate.norm(), t);
-      tilt.add(std::acos(std::clamp(fs.cosTilt(), -1.0, 1.0)), t);
+      if (fs.cosTilt() < min_cos) {  // acos is monotone: convert the worst sample only
+        min_cos = fs.cosTilt();
+        min_cos_t = t;
+      }
     }
     t0 += T;
   }
   map_hits.add(hits, first_hit);
+  tilt.add(std::acos(std::clamp(min_cos, -1.0, 1.0)), min_cos_t);
 
   rep.samples = samples;
   rep.max_speed = speed.c.worst;

@@ -127,7 +127,11 @@ Result<Trajectory> GcopterBackEnd::optimize(const BackEndInput& input, const Sto
     setup_time += phase.seconds();
     stats["setup_time"] = setup_time;
     stats["polytopes"] = static_cast<double>(input.corridor.size());
-    if (!setup.ok()) return fail(setup.status, setup.message);
+    if (!setup.ok()) {
+      if (stage == 0) return fail(setup.status, setup.message);
+      last_message += " (split stage: " + setup.message + ")";
+      break;  // keep reporting the stage-1 post-check failure
+    }
     stats["stage"] = static_cast<double>(stage);
     stats["pieces"] = prob.pieces();
     stats["pruned"] = prob.pruned();

@@ -1,10 +1,17 @@
-// GCOPTER-style back-end (Wang et al., T-RO 2022), registered as "gcopter": MINCO minimum-jerk
-// pieces, one per corridor polytope, waypoints and durations optimised by L-BFGS against
-// smoothed time-integrated penalties, followed by an independent post-check (GCOPTER itself
-// has none). If the check fails, the optimisation is resumed from its result with every
-// penalty weight multiplied by retry_weight_factor, up to max_retries times; if all fail, the
-// problem is rebuilt once with polytopes split into pieces of at most retry_piece_length
-// (stage 2) and retried the same way. The result is a success only if a check passes.
+// GCOPTER-style back-end (Wang et al., T-RO 2022), registered as "gcopter".
+//
+// Pipeline: (1) close the polytopes with a bounding box, enumerate the overlap vertices
+// (empty overlap -> kInfeasible); (2) shortest path start -> overlaps -> goal, dropping
+// polytopes the path crosses for less than prune_length when their neighbours overlap;
+// (3) MINCO minimum-jerk pieces (one per remaining polytope by default), durations from
+// distance / (init_speed_ratio v_max); (4) L-BFGS on the unconstrained (tau, xi) problem of
+// problem.h; (5) independent post-check (GCOPTER itself has none). If the check fails, the
+// optimisation resumes from its result with every penalty weight multiplied by
+// retry_weight_factor, up to max_retries times; if all fail, the problem is rebuilt once with
+// polytopes split into pieces of at most retry_piece_length (stage 1; one quintic per long
+// polytope can be geometrically unable to stay inside, which weights cannot fix) and retried
+// the same way. The result is a success only if a check passes. Only the corridor, start and
+// goal drive the optimisation; the reference path only sizes the bounding box.
 //
 // Statuses: kInvalidInput (bad params/input), kInfeasible (empty overlap, start/goal outside
 // the corridor), kTimeout / kCancelled (StopCondition), kNumericalFailure, kValidationFailed

@@ -37,10 +37,10 @@ struct GcopterParams {
   std::string optimizer = "lbfgs";  // "lbfgs" (hand-written, Lewis-Overton) or "ceres"
   double rel_cost_tol = 1e-5;       // relative cost decrease that counts as converged
   int max_iterations = 5000;        // per optimisation attempt
-  int lbfgs_memory = 16;            // L-BFGS history length
+  int lbfgs_memory = 32;            // L-BFGS history length
   int lbfgs_past = 3;               // relative decrease measured over this many iterations
   // --- initial guess ----------------------------------------------------------------------
-  double init_speed_ratio = 1.0;        // initial durations = distance / (ratio * v_max)
+  double init_speed_ratio = 0.5;        // initial durations = distance / (ratio * v_max)
   double init_min_duration = 0.5;       // [s] floor on initial piece durations (tiny pieces
                                         // start very stiff: energy ~ T^-5)
   double init_rel_cost_tol = 1e-6;      // shortest-path optimisation tolerance
