@@ -85,8 +85,8 @@ Eigen::Matrix3d attitudeFromThrust(const Vec3& b3, double yaw) {
   return R;
 }
 
-FlatState flatState(const Reference& ref, const VehicleParams& vehicle) {
-  FlatState f;
+ControlFlatState flatState(const Reference& ref, const VehicleParams& vehicle) {
+  ControlFlatState f;
   Vec3 a = ref.acc + Vec3(0.0, 0.0, vehicle.gravity);
   const double c = a.norm();
   const Vec3 b3 = c > 1e-9 ? Vec3(a / c) : Vec3::UnitZ();

@@ -94,7 +94,7 @@ Result<FlightResult> flyTrajectory(const Trajectory& traj, const VoxelGrid* raw_
 
   // Start exactly on the trajectory, in the flat-output state.
   const Reference ref0 = sampleTrajectory(traj, 0.0);
-  const FlatState flat = flatState(ref0, vehicle);
+  const ControlFlatState flat = flatState(ref0, vehicle);
   SimState s0;
   s0.pos = ref0.pos;
   s0.vel = ref0.vel;

@@ -117,18 +117,18 @@ TEST(Reference, HermiteAndSampling) {
   EXPECT_FALSE(checkTrajectory(Trajectory({-1.0}, {Trajectory::Coeffs::Zero(3, 2)})).empty());
 }
 
-TEST(FlatState, KnownTiltAndThrust) {
+TEST(ControlFlatState, KnownTiltAndThrust) {
   VehicleParams vp;
   Reference ref;
   ref.acc = Vec3(vp.gravity, 0, 0);  // 45 degree pitch forward
-  const FlatState f = flatState(ref, vp);
+  const ControlFlatState f = flatState(ref, vp);
   const Vec3 b3 = f.att * Vec3::UnitZ();
   EXPECT_LT((b3 - Vec3(1, 0, 1).normalized()).norm(), 1e-12);
   EXPECT_NEAR(f.thrust, vp.mass * vp.gravity * std::sqrt(2.0), 1e-12);
   EXPECT_LT((f.att * Vec3::UnitX()).y(), 1e-12);  // yaw 0 keeps body x in the x-z plane
 }
 
-TEST(FlatState, BodyRatesMatchFiniteDifferences) {
+TEST(ControlFlatState, BodyRatesMatchFiniteDifferences) {
   // Body rates from jerk (differential flatness) vs. finite differences of the attitude.
   VehicleParams vp;
   auto refAt = [](double t) {

@@ -123,12 +123,12 @@ Eigen::Matrix3d attitudeFromThrust(const Vec3& b3, double yaw);
 
 // Flat-output state of a vehicle following `ref` exactly (attitude, body rates, hover-like
 // rotor speeds for the required thrust): used to start a simulation on a trajectory.
-struct FlatState {
+struct ControlFlatState {
   Eigen::Quaterniond att = Eigen::Quaterniond::Identity();
   Vec3 omega = Vec3::Zero();  // [rad/s] body
   double thrust = 0.0;        // [N]
 };
-FlatState flatState(const Reference& ref, const VehicleParams& vehicle);
+ControlFlatState flatState(const Reference& ref, const VehicleParams& vehicle);
 
 class So3Controller {
  public:
