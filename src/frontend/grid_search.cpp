@@ -1,0 +1,524 @@
+#include "grid_search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "quadplan/frontend/jps.h"
+#include "quadplan/frontend/path_utils.h"
+
+namespace quadplan {
+
+std::string GridSearchParams::validate() const {
+  if (heuristic != "euclidean" && heuristic != "octile")
+    return "heuristic must be 'euclidean' or 'octile' (got '" + heuristic + "')";
+  if (max_expansions < 0) return "max_expansions must be >= 0";
+  return "";
+}
+
+namespace detail {
+
+namespace {
+// The stop condition reads the clock; checking it every expansion would cost more than a JPS
+// expansion in open space.
+constexpr int64_t kStopCheckInterval = 256;
+constexpr double kSqrt2 = 1.4142135623730951;
+constexpr double kSqrt3 = 1.7320508075688772;
+// Collinearity tolerance of the post-processing [m] (pure floating-point noise level).
+constexpr double kCollinearTol = 1e-9;
+
+bool heapWorse(const std::pair<double, double>& a, const std::pair<double, double>& b) {
+  return a.first > b.first || (a.first == b.first && a.second < b.second);
+}
+}  // namespace
+
+GridSearch::GridSearch(bool use_jps) : use_jps_(use_jps), tables_(jpsTables()) {
+  for (int b = 0; b < kNumBlockBits; ++b) {
+    const Vec3i e = jps::bitOffset(b);
+    offset_[b] = e;
+    // Exact constants (not sqrt of the offset) keep A* and JPS sums bit-comparable.
+    const int r2 = e.squaredNorm();
+    step_len_[b] = r2 == 1 ? 1.0 : r2 == 2 ? kSqrt2 : r2 == 3 ? kSqrt3 : 0.0;
+    if (r2 == 1) {
+      AxisMove& am = axis_move_[b];
+      am.axis = e.x() != 0 ? 0 : e.y() != 0 ? 1 : 2;
+      am.sign = e(am.axis);
+      am.p1 = am.axis == 0 ? 1 : 0;
+      am.p2 = am.axis == 2 ? 1 : 2;
+    }
+  }
+}
+
+int64_t GridSearch::padIndex(const Vec3i& ijk) const {
+  return (static_cast<int64_t>(ijk.z()) + 1) * stride_z_ +
+         (static_cast<int64_t>(ijk.y()) + 1) * stride_y_ + (ijk.x() + 1);
+}
+
+Vec3i GridSearch::padCoords(int64_t idx) const {
+  return Vec3i(static_cast<int>(idx % stride_y_), static_cast<int>((idx / stride_y_) % pdims_.y()),
+               static_cast<int>(idx / stride_z_));
+}
+
+uint64_t GridSearch::fingerprint(const VoxelGrid& map) {
+  // FNV-1a style over 8-byte words of the occupancy plus the geometry; ~0.1 ms per 1e6 voxels.
+  uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](uint64_t w) { h = (h ^ w) * 1099511628211ull; };
+  const Vec3i& d = map.dims();
+  mix(static_cast<uint64_t>(d.x()) | static_cast<uint64_t>(d.y()) << 21 |
+      static_cast<uint64_t>(d.z()) << 42);
+  for (double v : {map.origin().x(), map.origin().y(), map.origin().z(), map.resolution()}) {
+    uint64_t w;
+    std::memcpy(&w, &v, sizeof w);
+    mix(w);
+  }
+  const std::vector<uint8_t>& occ = map.data();
+  const size_t n = occ.size();
+  size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    uint64_t w;
+    std::memcpy(&w, &occ[i], sizeof w);
+    mix(w);
+  }
+  for (; i < n; ++i) mix(occ[i]);
+  return h;
+}
+
+void GridSearch::buildGrid(const VoxelGrid& map) {
+  const uint64_t fp = fingerprint(map);
+  if (built_ && fp == map_fingerprint_ && dims_ == map.dims()) return;
+  built_ = true;
+  map_fingerprint_ = fp;
+  dims_ = map.dims();
+  pdims_ = dims_ + Vec3i::Constant(2);
+  stride_y_ = pdims_.x();
+  stride_z_ = static_cast<int64_t>(pdims_.x()) * pdims_.y();
+  for (int b = 0; b < kNumBlockBits; ++b)
+    off_[b] = offset_[b].x() + offset_[b].y() * stride_y_ + offset_[b].z() * stride_z_;
+  const size_t n = static_cast<size_t>(stride_z_ * pdims_.z());
+  if (nodes_.size() != n) {
+    nodes_.assign(n, Node{0.0, 0, 0});
+    run_ = 0;
+  }
+  if (use_jps_)
+    buildBits(map);
+  else
+    buildBytes(map);
+}
+
+void GridSearch::buildBytes(const VoxelGrid& map) {
+  blocked_.assign(static_cast<size_t>(stride_z_ * pdims_.z()), 1);
+  const std::vector<uint8_t>& occ = map.data();
+  for (int k = 0; k < dims_.z(); ++k)
+    for (int j = 0; j < dims_.y(); ++j) {
+      const uint8_t* src = &occ[(static_cast<int64_t>(k) * dims_.y() + j) * dims_.x()];
+      uint8_t* dst = &blocked_[padIndex(Vec3i(0, j, k))];
+      for (int i = 0; i < dims_.x(); ++i) dst[i] = src[i] ? 1 : 0;
+    }
+}
+
+namespace {
+// Packs 8 bytes holding 0 or 1 into 8 bits (byte k -> bit k). The products' partial terms
+// land on distinct bit positions, so no carry reaches the top byte.
+inline uint64_t pack8(uint64_t w) {
+  return ((w & 0x0101010101010101ull) * 0x0102040810204080ull) >> 56;
+}
+
+// In-place 64x64 bit-matrix transpose (bit c of a[r] <-> bit r of a[c]) by recursive block
+// swaps (Hacker's Delight, 7-3, least-significant-bit-first convention).
+void transpose64(uint64_t a[64]) {
+  uint64_t m = 0x00000000FFFFFFFFull;
+  for (int j = 32; j != 0; j >>= 1, m ^= m << j) {
+    for (int k = 0; k < 64; k = ((k | j) + 1) & ~j) {
+      const uint64_t t = ((a[k] >> j) ^ a[k | j]) & m;
+      a[k | j] ^= t;
+      a[k] ^= t << j;
+    }
+  }
+}
+}  // namespace
+
+void GridSearch::buildBits(const VoxelGrid& map) {
+  const int px = pdims_.x(), py = pdims_.y(), pz = pdims_.z();
+  for (int a = 0; a < 3; ++a) {
+    words_[a] = (pdims_(a) + 63) / 64;
+    row_stride_[a] = 3 * words_[a];
+    const int64_t rows = static_cast<int64_t>(px) * py * pz / pdims_(a);
+    bits_[a].assign(static_cast<size_t>(rows * row_stride_[a]), 0ull);
+    cand_ready_[a].assign(static_cast<size_t>(rows), 0);
+  }
+  const int wx = words_[0], wy = words_[1], wz = words_[2];
+  const int sx = row_stride_[0], sy = row_stride_[1], sz = row_stride_[2];
+  for (int dz = -1, r = 0; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy, ++r) gather_row_off_[r] = (dz * py + dy) * sx;
+  uint64_t* bx = bits_[0].data();
+  // x-rows: pack the occupancy bytes (0/1 by VoxelGrid's invariant) 8 at a time, shifted by
+  // one voxel for the padding; border rows and the two end voxels blocked.
+  const std::vector<uint8_t>& occ = map.data();
+  const int nx = dims_.x();
+  std::vector<uint64_t> tmp(static_cast<size_t>(wx), 0ull);
+  for (int k = 0; k < pz; ++k)
+    for (int j = 0; j < py; ++j) {
+      uint64_t* row = bx + (static_cast<int64_t>(k) * py + j) * sx;
+      if (k == 0 || j == 0 || k == pz - 1 || j == py - 1) {
+        for (int i = 0; i < px; ++i) row[i >> 6] |= 1ull << (i & 63);
+        continue;
+      }
+      const uint8_t* src = &occ[(static_cast<int64_t>(k - 1) * dims_.y() + (j - 1)) * nx];
+      std::fill(tmp.begin(), tmp.end(), 0ull);
+      int i = 0;
+      for (; i + 8 <= nx; i += 8) {
+        uint64_t w;
+        std::memcpy(&w, src + i, sizeof w);
+        tmp[i >> 6] |= pack8(w) << (i & 63);
+      }
+      for (; i < nx; ++i) tmp[i >> 6] |= static_cast<uint64_t>(src[i] != 0) << (i & 63);
+      for (int w = 0; w < wx; ++w) row[w] = (tmp[w] << 1) | (w > 0 ? tmp[w - 1] >> 63 : 0ull);
+      row[0] |= 1ull;
+      row[(px - 1) >> 6] |= 1ull << ((px - 1) & 63);
+    }
+  // y- and z-rows: 64x64 transposes of x-row blocks.
+  uint64_t blk[64];
+  uint64_t* by = bits_[1].data();
+  for (int k = 0; k < pz; ++k)
+    for (int jb = 0; jb < wy; ++jb)
+      for (int ib = 0; ib < wx; ++ib) {
+        for (int r = 0; r < 64; ++r) {
+          const int j = 64 * jb + r;
+          blk[r] = j < py ? bx[(static_cast<int64_t>(k) * py + j) * sx + ib] : 0ull;
+        }
+        transpose64(blk);
+        for (int c = 0; c < 64 && 64 * ib + c < px; ++c)
+          by[(static_cast<int64_t>(k) * px + 64 * ib + c) * sy + jb] = blk[c];
+      }
+  uint64_t* bz = bits_[2].data();
+  for (int j = 0; j < py; ++j)
+    for (int kb = 0; kb < wz; ++kb)
+      for (int ib = 0; ib < wx; ++ib) {
+        for (int r = 0; r < 64; ++r) {
+          const int k = 64 * kb + r;
+          blk[r] = k < pz ? bx[(static_cast<int64_t>(k) * py + j) * sx + ib] : 0ull;
+        }
+        transpose64(blk);
+        for (int c = 0; c < 64 && 64 * ib + c < px; ++c)
+          bz[(static_cast<int64_t>(j) * px + 64 * ib + c) * sz + kb] = blk[c];
+      }
+}
+
+const uint64_t* GridSearch::computeCandRow(int a, int sgn, int64_t row) {
+  const int W = words_[a], S = row_stride_[a];
+  uint64_t* out = &bits_[a][row * S + W * (1 + sgn)];
+  cand_ready_[a][row] |= static_cast<uint8_t>(1 << sgn);
+  const int p1 = a == 0 ? 1 : 0;
+  const int64_t n1 = pdims_(p1);
+  const uint64_t* base = bits_[a].data();
+  for (int w = 0; w < W; ++w) out[w] = 0;
+  for (int dv = -1; dv <= 1; ++dv)
+    for (int du = -1; du <= 1; ++du) {
+      if (du == 0 && dv == 0) continue;
+      const uint64_t* r = base + (row + dv * n1 + du) * S;
+      for (int w = 0; w < W; ++w) {
+        const uint64_t back = sgn == 0 ? (r[w] << 1) | (w > 0 ? r[w - 1] >> 63 : 0)
+                                       : (r[w] >> 1) | (w + 1 < W ? r[w + 1] << 63 : 0);
+        out[w] |= back & ~r[w];
+      }
+    }
+  return out;
+}
+
+double GridSearch::heuristic(const Vec3i& c) const {
+  const Vec3 d = c.cast<double>() - target_;
+  switch (heuristic_) {
+    case HeuristicKind::kEuclidean:
+      return d.norm();
+    case HeuristicKind::kOctile: {
+      double a[3] = {std::abs(d.x()), std::abs(d.y()), std::abs(d.z())};
+      std::sort(a, a + 3);  // a[0] <= a[1] <= a[2]
+      return kSqrt3 * a[0] + kSqrt2 * (a[1] - a[0]) + (a[2] - a[1]);
+    }
+    case HeuristicKind::kBall:
+      return std::max(0.0, d.norm() - tol_vox_);
+  }
+  return 0.0;
+}
+
+void GridSearch::relax(int64_t from, int64_t to, double g, int dir_bit, const Vec3i& to_coords) {
+  Node& n = nodes_[to];
+  const uint32_t st = n.tag >> 8;
+  if (st == run_ + 1) return;  // closed: final under a consistent heuristic
+  if (st == run_ && g >= n.g) return;
+  n.g = g;
+  n.parent = static_cast<uint32_t>(from);
+  n.tag = (run_ << 8) | static_cast<uint32_t>(dir_bit);
+  heap_.push_back({g + heuristic(to_coords), g, to});
+  std::push_heap(heap_.begin(), heap_.end(), [](const HeapEntry& a, const HeapEntry& b) {
+    return heapWorse({a.f, a.g}, {b.f, b.g});
+  });
+  ++pushes_;
+}
+
+void GridSearch::expandAStar(int64_t v, const Vec3i& c) {
+  const uint32_t m = gatherMaskBytes(v);
+  const double g = nodes_[v].g;
+  for (int b = 0; b < kNumBlockBits; ++b) {
+    if (b == kCentreBit || (m & tables_.move_req[b])) continue;
+    relax(v, v + off_[b], g + step_len_[b], b, c + offset_[b]);
+  }
+}
+
+int GridSearch::jump(int64_t x, const Vec3i& c, int d_bit) {
+  return tables_.dir[d_bit].rank == 1 ? jumpStraight(c, d_bit) : jumpDiagonal(x, c, d_bit);
+}
+
+// Axis jump, 64 voxels per word. Along the row, the stop candidates are the first blocked
+// voxel, goal voxels, and every position where the ring filter fails (precomputed in cand_);
+// candidates get the exact forced-neighbour test.
+int GridSearch::jumpStraight(const Vec3i& c, int d_bit) {
+  const AxisMove& am = axis_move_[d_bit];
+  const int a = am.axis, p1 = am.p1, p2 = am.p2, s = am.sign;
+  // Goal positions on this row: [goal_lo, goal_hi] (empty if goal_lo > goal_hi).
+  int goal_lo = 1, goal_hi = 0;
+  if (heuristic_ == HeuristicKind::kBall) {
+    const double du = c(p1) - target_(p1), dv = c(p2) - target_(p2);
+    const double h2 = tol_vox_ * tol_vox_ - du * du - dv * dv;
+    if (h2 >= 0.0) {
+      const double h = std::sqrt(h2);
+      goal_lo = static_cast<int>(std::ceil(target_(a) - h));
+      goal_hi = static_cast<int>(std::floor(target_(a) + h));
+      // Agree exactly with inBall() (used by A*) at the rounded ends.
+      Vec3i ct = c;
+      auto in = [&](int t) {
+        ct(a) = t;
+        return inBall(ct);
+      };
+      while (in(goal_lo - 1)) --goal_lo;
+      while (goal_lo <= goal_hi && !in(goal_lo)) ++goal_lo;
+      while (in(goal_hi + 1)) ++goal_hi;
+      while (goal_hi >= goal_lo && !in(goal_hi)) --goal_hi;
+    }
+  } else if (goal_pad_(p1) == c(p1) && goal_pad_(p2) == c(p2)) {
+    goal_lo = goal_hi = goal_pad_(a);
+  }
+  const int64_t row = static_cast<int64_t>(c(p2)) * pdims_(p1) + c(p1);
+  const uint64_t* axis = &bits_[a][row * row_stride_[a]];
+  const uint64_t* cand = candRow(a, s > 0 ? 0 : 1, row);
+  const int start = c(a);
+  const int first = start + s;
+  for (int w = first >> 6;; w += s) {
+    const uint64_t blocked = axis[w];
+    uint64_t goal_bits = 0;
+    const int lo = std::max(goal_lo, w << 6), hi = std::min(goal_hi, (w << 6) + 63);
+    if (lo <= hi) {
+      const int n = hi - lo + 1;
+      goal_bits = (n == 64 ? ~0ull : ((1ull << n) - 1)) << (lo - (w << 6));
+    }
+    uint64_t bits = blocked | cand[w] | goal_bits;
+    if (w == (first >> 6)) {
+      const int o = first & 63;
+      bits &= s > 0 ? (~0ull << o) : (o == 63 ? ~0ull : ((1ull << (o + 1)) - 1));
+    }
+    while (bits) {
+      const int o = s > 0 ? __builtin_ctzll(bits) : 63 - __builtin_clzll(bits);
+      const uint64_t bit = 1ull << o;
+      bits &= ~bit;
+      const int steps = ((w << 6) + o - start) * s;
+      if (blocked & bit) {
+        jump_steps_ += steps;
+        return 0;
+      }
+      Vec3i ct = c;
+      ct(a) += steps * s;
+      if ((goal_bits & bit) || tables_.forced(d_bit, gatherMaskBits(ct))) {
+        jump_steps_ += steps;
+        return steps;
+      }
+    }
+  }
+}
+
+int GridSearch::jumpDiagonal(int64_t x, const Vec3i& c0, int d_bit) {
+  const JpsDirTable& t = tables_.dir[d_bit];
+  const int64_t step = off_[d_bit];
+  const Vec3i d = offset_[d_bit];
+  Vec3i c = c0;
+  uint32_t m = gatherMaskBits(c);
+  for (int k = 1;; ++k) {
+    if (m & tables_.move_req[d_bit]) return 0;
+    x += step;
+    c += d;
+    ++jump_steps_;
+    if (isGoal(x, c)) return k;
+    m = gatherMaskBits(c);
+    if (!tables_.quickNoForced(d_bit, m) && tables_.forced(d_bit, m)) return k;
+    for (int sd : t.sub_dirs) {
+      if (m & tables_.move_req[sd]) continue;
+      if (tables_.dir[sd].rank == 1 ? jumpStraight(c, sd) : jumpDiagonal(x, c, sd)) return k;
+    }
+  }
+}
+
+void GridSearch::expandJps(int64_t v, const Vec3i& c) {
+  const uint32_t m = gatherMaskBits(c);
+  const int d = dirOf(v);
+  uint32_t succ;
+  if (d == kCentreBit) {
+    succ = ((1u << kNumBlockBits) - 1) & ~(1u << kCentreBit);  // start: every direction
+  } else {
+    succ = tables_.dir[d].natural;
+    if (!tables_.quickNoForced(d, m)) succ |= tables_.forced(d, m);
+  }
+  const double g = nodes_[v].g;
+  for (int b = 0; b < kNumBlockBits; ++b) {
+    if (!(succ & (1u << b)) || (m & tables_.move_req[b])) continue;
+    const int steps = jump(v, c, b);
+    if (steps == 0) continue;
+    relax(v, v + steps * off_[b], g + steps * step_len_[b], b, c + steps * offset_[b]);
+  }
+}
+
+GridSearch::Outcome GridSearch::search(int64_t start, const StopCondition& stop,
+                                       int64_t max_expansions, int64_t* reached) {
+  if (run_ >= (1u << 23)) {  // the stamp has 24 bits
+    for (Node& n : nodes_) n.tag = 0;
+    run_ = 0;
+  }
+  run_ += 2;  // open = run_, closed = run_ + 1; 0 = never seen
+  heap_.clear();
+  const auto cmp = [](const HeapEntry& a, const HeapEntry& b) {
+    return heapWorse({a.f, a.g}, {b.f, b.g});
+  };
+  nodes_[start] = Node{0.0, static_cast<uint32_t>(start),
+                       (run_ << 8) | static_cast<uint32_t>(kCentreBit)};
+  heap_.push_back({heuristic(padCoords(start)), 0.0, start});
+  ++pushes_;
+  int64_t local = 0;
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), cmp);
+    const HeapEntry top = heap_.back();
+    heap_.pop_back();
+    const int64_t v = top.idx;
+    Node& n = nodes_[v];
+    if ((n.tag >> 8) == run_ + 1 || top.g > n.g) continue;  // stale entry
+    n.tag = ((run_ + 1) << 8) | (n.tag & 0xff);
+    ++expansions_;
+    ++local;
+    const Vec3i c = padCoords(v);
+    if (isGoal(v, c)) {
+      *reached = v;
+      return Outcome::kFound;
+    }
+    if (local % kStopCheckInterval == 0 && stop.shouldStop()) return Outcome::kStopped;
+    if (max_expansions > 0 && local > max_expansions) return Outcome::kLimit;
+    if (use_jps_)
+      expandJps(v, c);
+    else
+      expandAStar(v, c);
+  }
+  return Outcome::kExhausted;
+}
+
+Result<Path> GridSearch::plan(const Problem& problem, const StopCondition& stop,
+                              const GridSearchParams& params) {
+  using R = Result<Path>;
+  Stopwatch watch;
+  const Result<bool> check = checkProblem(problem);
+  if (!check.ok()) return R::failureFrom(check);
+  const std::string perr = params.validate();
+  if (!perr.empty()) return R::failure(Status::kInvalidInput, perr);
+  const VoxelGrid& map = *problem.map;
+  const Vec3i pd = map.dims() + Vec3i::Constant(2);
+  if (static_cast<double>(pd.x()) * pd.y() * pd.z() >=
+      static_cast<double>(std::numeric_limits<uint32_t>::max()))
+    return R::failure(Status::kInvalidInput, "map too large for grid search (32-bit indices)");
+  buildGrid(map);
+  const double setup_time = watch.seconds();
+  expansions_ = pushes_ = jump_steps_ = 0;
+
+  const Vec3i start_ijk = map.toIndex(problem.start.pos);
+  const Vec3i goal_ijk = map.toIndex(problem.goal.pos);
+  const int64_t start = padIndex(start_ijk);
+  const double res = map.resolution();
+
+  // Search 1: the goal voxel.
+  goal_pad_ = goal_ijk + Vec3i::Ones();
+  goal_index_ = padIndex(goal_ijk);
+  heuristic_ = params.heuristic == "octile" ? HeuristicKind::kOctile : HeuristicKind::kEuclidean;
+  target_ = goal_pad_.cast<double>();
+  int searches = 1;
+  int64_t reached = -1;
+  Outcome out = search(start, stop, params.max_expansions, &reached);
+  bool exact = true;
+
+  // Search 2: any free voxel centre within the goal tolerance.
+  if (out == Outcome::kExhausted && params.tolerance_fallback && problem.goal_tolerance > 0.0) {
+    heuristic_ = HeuristicKind::kBall;
+    target_ = (problem.goal.pos - map.origin()) / res + Vec3::Constant(0.5);
+    tol_vox_ = problem.goal_tolerance / res;
+    const int r = static_cast<int>(std::ceil(tol_vox_)) + 1;
+    int goal_voxels = 0;
+    for (int dz = -r; dz <= r; ++dz)
+      for (int dy = -r; dy <= r; ++dy)
+        for (int dx = -r; dx <= r; ++dx) {
+          const Vec3i q = goal_ijk + Vec3i(dx, dy, dz);
+          if (map.inBounds(q) && !map.occupied(q) && inBall(q + Vec3i::Ones())) ++goal_voxels;
+        }
+    if (goal_voxels > 0) {
+      ++searches;
+      exact = false;
+      out = search(start, stop, params.max_expansions, &reached);
+    }
+  }
+
+  std::map<std::string, double> stats;
+  stats["expansions"] = static_cast<double>(expansions_);
+  stats["pushes"] = static_cast<double>(pushes_);
+  stats["searches"] = searches;
+  stats["setup_time"] = setup_time;
+  if (use_jps_) stats["jump_steps"] = static_cast<double>(jump_steps_);
+  auto fail = [&](Status s, const std::string& msg) {
+    R r = R::failure(s, msg);
+    stats["time"] = watch.seconds();
+    r.stats = stats;
+    return r;
+  };
+  switch (out) {
+    case Outcome::kFound:
+      break;
+    case Outcome::kStopped:
+      return stop.cancelled() ? fail(Status::kCancelled, "grid search cancelled")
+                              : fail(Status::kTimeout, "grid search deadline reached");
+    case Outcome::kLimit:
+      return fail(Status::kNoSolution, "grid search expansion limit reached");
+    case Outcome::kExhausted: {
+      std::ostringstream os;
+      os << "no grid path from " << problem.start.pos.transpose() << " to within "
+         << problem.goal_tolerance << " m of " << problem.goal.pos.transpose();
+      return fail(Status::kNoSolution, os.str());
+    }
+  }
+
+  std::vector<int64_t> nodes;
+  for (int64_t v = reached;; v = nodes_[v].parent) {
+    nodes.push_back(v);
+    if (v == start) break;
+  }
+  std::reverse(nodes.begin(), nodes.end());
+  Path path;
+  path.positions.push_back(problem.start.pos);
+  for (int64_t v : nodes) path.positions.push_back(map.center(padCoords(v) - Vec3i::Ones()));
+  if (exact) path.positions.push_back(problem.goal.pos);
+  stats["grid_cost"] = nodes_[reached].g * res;
+
+  int64_t checks = 0;
+  if (params.simplify) path = removeCollinear(path, kCollinearTol);
+  if (params.shortcut) path = shortcutPath(path, map, &checks);
+  stats["collision_checks"] = static_cast<double>(checks);
+  stats["cost"] = path.length();
+  stats["time"] = watch.seconds();
+  return R::success(std::move(path), std::move(stats));
+}
+
+}  // namespace detail
+}  // namespace quadplan

@@ -1,0 +1,138 @@
+// Internal: the grid search engine behind "astar" and "jps" (see astar.h / jps.h).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "jps_tables.h"
+#include "quadplan/frontend/astar.h"
+
+namespace quadplan::detail {
+
+class GridSearch {
+ public:
+  explicit GridSearch(bool use_jps);
+  Result<Path> plan(const Problem& problem, const StopCondition& stop,
+                    const GridSearchParams& params);
+
+ private:
+  enum class Outcome { kFound, kExhausted, kStopped, kLimit };
+  enum class HeuristicKind { kEuclidean, kOctile, kBall };
+
+  // --- map copies (rebuilt only when the map's fingerprint changes) ---
+  void buildGrid(const VoxelGrid& map);
+  void buildBytes(const VoxelGrid& map);  // A*
+  void buildBits(const VoxelGrid& map);   // JPS
+  static uint64_t fingerprint(const VoxelGrid& map);
+  int64_t padIndex(const Vec3i& ijk) const;  // unpadded voxel index -> padded linear index
+  Vec3i padCoords(int64_t idx) const;        // padded linear index -> padded coordinates
+
+  // Blocked mask of the 3x3x3 block around a voxel (bit layout of jps::cellBit).
+  uint32_t gatherMaskBytes(int64_t idx) const {
+    uint32_t m = 0;
+    for (int b = 0; b < kNumBlockBits; ++b) m |= static_cast<uint32_t>(blocked_[idx + off_[b]]) << b;
+    return m & ~(1u << kCentreBit);
+  }
+  uint32_t gatherMaskBits(const Vec3i& c) const {
+    const int w = (c.x() - 1) >> 6, o = (c.x() - 1) & 63;
+    const uint64_t* centre =
+        &bits_[0][(static_cast<int64_t>(c.z()) * pdims_.y() + c.y()) * row_stride_[0] + w];
+    uint32_t m = 0;
+    if (o <= 61) {
+      for (int r = 0; r < 9; ++r)
+        m |= static_cast<uint32_t>((centre[gather_row_off_[r]] >> o) & 7u) << (3 * r);
+    } else {
+      for (int r = 0; r < 9; ++r) {
+        const uint64_t* row = centre + gather_row_off_[r];
+        m |= static_cast<uint32_t>(((row[0] >> o) | (row[1] << (64 - o))) & 7u) << (3 * r);
+      }
+    }
+    return m & ~(1u << kCentreBit);
+  }
+
+  // --- goal and heuristic (identical for A* and JPS) ---
+  bool inBall(const Vec3i& c) const {
+    return (c.cast<double>() - target_).squaredNorm() <= tol_vox_ * tol_vox_;
+  }
+  bool isGoal(int64_t idx, const Vec3i& c) const {
+    return heuristic_ == HeuristicKind::kBall ? inBall(c) : idx == goal_index_;
+  }
+  double heuristic(const Vec3i& c) const;
+
+  // --- search ---
+  Outcome search(int64_t start, const StopCondition& stop, int64_t max_expansions,
+                 int64_t* reached);
+  void expandAStar(int64_t v, const Vec3i& c);
+  void expandJps(int64_t v, const Vec3i& c);
+  void relax(int64_t from, int64_t to, double g, int dir_bit, const Vec3i& to_coords);
+  // Jumps from voxel x (padded coordinates c) along d; returns the number of steps to the jump
+  // point, 0 if there is none.
+  int jump(int64_t x, const Vec3i& c, int d_bit);
+  int jumpStraight(const Vec3i& c, int d_bit);
+  int jumpDiagonal(int64_t x, const Vec3i& c, int d_bit);
+
+  const bool use_jps_;
+  const JpsTables& tables_;
+
+  Vec3i dims_ = Vec3i::Zero();   // map voxels
+  Vec3i pdims_ = Vec3i::Zero();  // padded by one blocked voxel on every side: no bounds checks
+  int64_t stride_y_ = 0, stride_z_ = 0;
+  uint64_t map_fingerprint_ = 0;
+  bool built_ = false;
+  int64_t off_[kNumBlockBits] = {};  // linear offset of each block bit / direction
+  Vec3i offset_[kNumBlockBits];
+  double step_len_[kNumBlockBits] = {};
+
+  // A*: one byte per padded voxel (1 = blocked).
+  std::vector<uint8_t> blocked_;
+  // JPS: per axis a, rows along a indexed by the two other padded coordinates (lower axis
+  // fastest); each row holds 3 x words_[a] words (one cache line or two): the blocked bits (bit
+  // t = voxel at coordinate t), then per direction (+, -) the candidate bits: bit t set where
+  // one of the 8 rows around is blocked one step back (t - s) and free at t, i.e. where the ring
+  // filter of jps.h fails. Axis jumps test 64 voxels at once. Candidates are computed lazily
+  // per row (cand_ready_ bit per direction): most rows are never jumped along.
+  std::vector<uint64_t> bits_[3];
+  std::vector<uint8_t> cand_ready_[3];
+  const uint64_t* candRow(int a, int sgn, int64_t row) {
+    if (cand_ready_[a][row] & (1 << sgn))
+      return &bits_[a][row * row_stride_[a] + words_[a] * (1 + sgn)];
+    return computeCandRow(a, sgn, row);
+  }
+  const uint64_t* computeCandRow(int a, int sgn, int64_t row);
+  int words_[3] = {0, 0, 0};
+  int row_stride_[3] = {0, 0, 0};
+  int64_t gather_row_off_[9] = {};  // x-row offsets (words) of the 9 rows of a 3x3x3 block
+  struct AxisMove {
+    int axis = 0, sign = 0, p1 = 0, p2 = 0;
+  };
+  AxisMove axis_move_[kNumBlockBits];
+
+  // Per-voxel search state in one 16-byte record (one cache line per touched voxel). `tag`
+  // holds (stamp << 8) | incoming direction; stamp == run_ open, run_ + 1 closed.
+  struct Node {
+    double g;
+    uint32_t parent;
+    uint32_t tag;
+  };
+  std::vector<Node> nodes_;
+  uint32_t run_ = 0;
+  uint32_t stampOf(int64_t v) const { return nodes_[v].tag >> 8; }
+  int dirOf(int64_t v) const { return static_cast<int>(nodes_[v].tag & 0xff); }
+
+  struct HeapEntry {
+    double f;
+    double g;
+    int64_t idx;
+  };
+  std::vector<HeapEntry> heap_;
+
+  HeuristicKind heuristic_ = HeuristicKind::kEuclidean;
+  Vec3 target_ = Vec3::Zero();  // padded voxel coordinates (voxel centres are integers)
+  double tol_vox_ = 0.0;
+  Vec3i goal_pad_ = Vec3i::Zero();
+  int64_t goal_index_ = -1;
+
+  int64_t expansions_ = 0, pushes_ = 0, jump_steps_ = 0;
+};
+
+}  // namespace quadplan::detail
