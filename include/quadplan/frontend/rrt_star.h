@@ -1,0 +1,72 @@
+// RRT* front-end ("rrt_star") on OMPL's ompl::geometric::RRTstar (OMPL headers stay in the
+// .cpp): R^3 bounded by the map box, state validity = the voxel of the point is free on the
+// inflated map, motions checked exactly voxel by voxel (segmentCollidesConservative, i.e. finer
+// than any sampling resolution), path-length objective, goal = OMPL GoalState with threshold
+// (the goal tolerance). Anytime: it runs for the whole budget and reports the best path.
+//
+// Determinism: OMPL's global RNG::setSeed() works only before the first RNG is created in the
+// process, so instead every random decision of a run is taken from RNGs seeded locally from
+// Problem::seed (RNG::setLocalSeed): the uniform state sampler (our allocator) and the
+// planner's own RNG (goal biasing). GNAT's internal RNG only shapes its tree, not the exact
+// nearest-neighbour answers, and OMPL's PathSimplifier (private RNG) is not used: the optional
+// simplification is our deterministic collinear + line-of-sight pass. With a time budget the
+// number of iterations depends on the machine, so exact reproducibility needs
+// `max_iterations` > 0 with a time budget that does not bind first.
+//
+// Stats: "time", "samples" (iterations), "expansions" (tree vertices), "collision_checks"
+// (state + motion checks), "first_solution_time" [s] (if any), "planner_cost" [m] (OMPL's best
+// cost), "cost" [m] (returned path length).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "quadplan/frontend/frontend.h"
+
+namespace quadplan {
+
+struct RrtStarParams {
+  double time_budget = 0.2;     // [s] planning time (the run's StopCondition may cut it)
+  int64_t max_iterations = 0;   // 0 = unlimited; > 0 also stops after this many iterations
+  double range = 0.0;           // [m] maximum motion length, 0 = OMPL's automatic choice
+  double goal_bias = 0.05;      // probability of sampling the goal
+  double rewire_factor = 1.1;   // scales the RRT* rewiring radius / k
+  bool k_nearest = true;        // k-nearest (true) or radius rewiring
+  bool delay_collision_checking = true;
+  double goal_threshold = 0.0;  // [m] OMPL goal threshold; 0 = Problem::goal_tolerance
+  bool simplify = true;         // drop collinear points + line-of-sight shortcut
+  bool connect_goal = true;     // append the exact goal when visible from the path end
+
+  template <class V>
+  void visit(V& v) {
+    v("time_budget", time_budget, "s", "planning time budget (anytime: uses all of it)");
+    v("max_iterations", max_iterations, "",
+      "iteration limit, 0 = none; > 0 with a non-binding time budget is reproducible");
+    v("range", range, "m", "maximum motion length (0 = OMPL default, 20% of the box extent)");
+    v("goal_bias", goal_bias, "", "probability of sampling the goal state");
+    v("rewire_factor", rewire_factor, "", "RRT* rewiring factor (> 1 for asymptotic optimality)");
+    v("k_nearest", k_nearest, "", "k-nearest rewiring instead of a radius");
+    v("delay_collision_checking", delay_collision_checking, "",
+      "check collisions of rewiring candidates lazily");
+    v("goal_threshold", goal_threshold, "m",
+      "distance to the goal that counts as reached (0 = Problem::goal_tolerance; clamped to it)");
+    v("simplify", simplify, "", "drop collinear points and shortcut by line of sight");
+    v("connect_goal", connect_goal, "", "append the exact goal if the last segment is free");
+  }
+  std::string validate() const;
+};
+
+class RrtStarFrontEnd : public FrontEnd {
+ public:
+  std::string name() const override { return "rrt_star"; }
+  std::string configure(const std::string& yaml) override;
+  Result<Path> plan(const Problem& problem, const StopCondition& stop) override;
+
+  const RrtStarParams& params() const { return params_; }
+  void setParams(const RrtStarParams& p) { params_ = p; }
+
+ private:
+  RrtStarParams params_;
+};
+
+}  // namespace quadplan

@@ -1,0 +1,263 @@
+#include "quadplan/frontend/rrt_star.h"
+
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <sstream>
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/StateValidityChecker.h>
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+
+#include "configure_yaml.h"
+#include "quadplan/core/log.h"
+#include "quadplan/core/rng.h"
+#include "quadplan/frontend/path_utils.h"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace quadplan {
+
+std::string RrtStarParams::validate() const {
+  if (!(time_budget > 0.0) || !std::isfinite(time_budget)) return "time_budget must be > 0";
+  if (max_iterations < 0) return "max_iterations must be >= 0";
+  if (!(range >= 0.0) || !std::isfinite(range)) return "range must be >= 0";
+  if (!(goal_bias >= 0.0 && goal_bias <= 1.0)) return "goal_bias must be in [0, 1]";
+  if (!(rewire_factor >= 1.0) || !std::isfinite(rewire_factor)) return "rewire_factor must be >= 1";
+  if (!(goal_threshold >= 0.0) || !std::isfinite(goal_threshold))
+    return "goal_threshold must be >= 0";
+  return "";
+}
+
+namespace {
+
+// Collinearity tolerance of the post-processing [m] (floating-point noise level).
+constexpr double kCollinearTol = 1e-9;
+
+// OMPL prints planner progress to stdout; libraries log through our sink only.
+class OmplToLog : public ompl::msg::OutputHandler {
+ public:
+  void log(const std::string& text, ompl::msg::LogLevel level, const char*, int) override {
+    logMessage(level >= ompl::msg::LOG_ERROR ? LogLevel::kWarn : LogLevel::kDebug,
+               "ompl: " + text);
+  }
+};
+
+void installOmplLogging() {
+  static std::once_flag once;
+  static OmplToLog handler;
+  std::call_once(once, [] {
+    ompl::msg::useOutputHandler(&handler);
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  });
+}
+
+uint32_t ompl32(uint64_t x) {  // OMPL seeds are 32-bit and must be non-zero
+  return static_cast<uint32_t>(x % 0xFFFFFFFEull) + 1u;
+}
+
+Vec3 toVec(const ob::State* s) {
+  const auto* r = s->as<ob::RealVectorStateSpace::StateType>();
+  return Vec3(r->values[0], r->values[1], r->values[2]);
+}
+
+class VoxelValidityChecker : public ob::StateValidityChecker {
+ public:
+  VoxelValidityChecker(const ob::SpaceInformationPtr& si, const VoxelGrid& map,
+                       std::atomic<int64_t>* checks)
+      : ob::StateValidityChecker(si), map_(map), checks_(checks) {}
+  bool isValid(const ob::State* s) const override {
+    ++*checks_;
+    return !map_.pointCollides(toVec(s));
+  }
+
+ private:
+  const VoxelGrid& map_;
+  std::atomic<int64_t>* checks_;
+};
+
+// Exact voxel traversal: every voxel the segment touches is free (no sampling resolution).
+class VoxelMotionValidator : public ob::MotionValidator {
+ public:
+  VoxelMotionValidator(const ob::SpaceInformationPtr& si, const VoxelGrid& map,
+                       std::atomic<int64_t>* checks)
+      : ob::MotionValidator(si), map_(map), checks_(checks) {}
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    ++*checks_;
+    const bool ok = !segmentCollidesConservative(map_, toVec(s1), toVec(s2));
+    (ok ? valid_ : invalid_)++;
+    return ok;
+  }
+
+  // Last valid state by stepping a quarter voxel at a time (RRT* itself does not call this).
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    if (checkMotion(s1, s2)) return true;
+    const Vec3 a = toVec(s1), b = toVec(s2);
+    const double len = (b - a).norm();
+    const int n = std::max(1, static_cast<int>(std::ceil(4.0 * len / map_.resolution())));
+    double t_ok = 0.0;
+    for (int k = 1; k <= n; ++k) {
+      const double t = static_cast<double>(k) / n;
+      if (segmentCollidesConservative(map_, a, a + t * (b - a))) break;
+      t_ok = t;
+    }
+    if (last_valid.first) si_->getStateSpace()->interpolate(s1, s2, t_ok, last_valid.first);
+    last_valid.second = t_ok;
+    return false;
+  }
+
+ private:
+  const VoxelGrid& map_;
+  std::atomic<int64_t>* checks_;
+};
+
+// Seeds OMPL's uniform sampling locally (see rrt_star.h).
+class SeededSampler : public ob::RealVectorStateSampler {
+ public:
+  SeededSampler(const ob::StateSpace* space, uint32_t seed) : ob::RealVectorStateSampler(space) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+// RRT* whose goal-bias RNG is seeded locally and whose tree size is visible.
+class SeededRrtStar : public og::RRTstar {
+ public:
+  SeededRrtStar(const ob::SpaceInformationPtr& si, uint32_t seed) : og::RRTstar(si) {
+    rng_.setLocalSeed(seed);
+  }
+  size_t treeSize() const { return nn_ ? nn_->size() : 0; }
+};
+
+}  // namespace
+
+std::string RrtStarFrontEnd::configure(const std::string& yaml) {
+  return detail::configureFromYaml(yaml, &params_);
+}
+
+Result<Path> RrtStarFrontEnd::plan(const Problem& problem, const StopCondition& stop) {
+  using R = Result<Path>;
+  Stopwatch watch;
+  const Result<bool> check = checkProblem(problem);
+  if (!check.ok()) return R::failureFrom(check);
+  const std::string perr = params_.validate();
+  if (!perr.empty()) return R::failure(Status::kInvalidInput, perr);
+  installOmplLogging();
+  const VoxelGrid& map = *problem.map;
+  const RrtStarParams& p = params_;
+
+  auto space = std::make_shared<ob::RealVectorStateSpace>(3);
+  ob::RealVectorBounds bounds(3);
+  const Box box = map.box();
+  for (int a = 0; a < 3; ++a) {
+    bounds.setLow(a, box.lo(a));
+    // The upper face is outside the map (voxel index = floor): stay just below it.
+    bounds.setHigh(a, std::nextafter(box.hi(a), box.lo(a)));
+  }
+  space->setBounds(bounds);
+  Rng rng(problem.seed);
+  const uint32_t sampler_seed = ompl32(rng.next());
+  const uint32_t planner_seed = ompl32(rng.next());
+  space->setStateSamplerAllocator([sampler_seed](const ob::StateSpace* s) {
+    return std::make_shared<SeededSampler>(s, sampler_seed);
+  });
+
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  std::atomic<int64_t> checks{0};
+  si->setStateValidityChecker(std::make_shared<VoxelValidityChecker>(si, map, &checks));
+  si->setMotionValidator(std::make_shared<VoxelMotionValidator>(si, map, &checks));
+  si->setup();
+
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<ob::RealVectorStateSpace> start(space), goal(space);
+  for (int a = 0; a < 3; ++a) {
+    start[a] = problem.start.pos(a);
+    goal[a] = problem.goal.pos(a);
+  }
+  pdef->addStartState(start);
+  auto goal_region = std::make_shared<ob::GoalState>(si);
+  goal_region->setState(goal);
+  const double threshold = p.goal_threshold > 0.0
+                               ? std::min(p.goal_threshold, problem.goal_tolerance)
+                               : problem.goal_tolerance;
+  // OMPL tests distance < threshold; a zero tolerance still needs an (epsilon) region.
+  goal_region->setThreshold(std::max(threshold, std::numeric_limits<double>::epsilon()));
+  pdef->setGoal(goal_region);
+  pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+  double first_solution_time = -1.0;
+  pdef->setIntermediateSolutionCallback(
+      [&](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost) {
+        if (first_solution_time < 0.0) first_solution_time = watch.seconds();
+      });
+
+  auto planner = std::make_shared<SeededRrtStar>(si, planner_seed);
+  if (p.range > 0.0) planner->setRange(p.range);
+  planner->setGoalBias(p.goal_bias);
+  planner->setRewireFactor(p.rewire_factor);
+  planner->setKNearest(p.k_nearest);
+  planner->setDelayCC(p.delay_collision_checking);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+
+  const double budget = std::min(p.time_budget, stop.remaining());
+  bool hit_time = false, hit_iterations = false;
+  ob::PlannerTerminationCondition ptc([&] {
+    if (stop.shouldStop() || watch.seconds() >= budget) return hit_time = true;
+    if (p.max_iterations > 0 && static_cast<int64_t>(planner->numIterations()) >= p.max_iterations)
+      return hit_iterations = true;
+    return false;
+  });
+  const ob::PlannerStatus status = planner->solve(ptc);
+
+  std::map<std::string, double> stats;
+  stats["samples"] = planner->numIterations();
+  stats["expansions"] = static_cast<double>(planner->treeSize());
+  if (first_solution_time >= 0.0) stats["first_solution_time"] = first_solution_time;
+  auto finish = [&](R r) {
+    stats["collision_checks"] = static_cast<double>(checks.load());
+    stats["time"] = watch.seconds();
+    r.stats = stats;
+    return r;
+  };
+  if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
+    if (stop.cancelled()) return finish(R::failure(Status::kCancelled, "RRT* cancelled"));
+    std::ostringstream os;
+    os << "RRT* found no path within " << threshold << " m of the goal after "
+       << planner->numIterations() << " iterations";
+    if (hit_time || !hit_iterations)
+      return finish(R::failure(Status::kTimeout, os.str() + " (time budget)"));
+    return finish(R::failure(Status::kNoSolution, os.str() + " (iteration limit)"));
+  }
+  stats["planner_cost"] = planner->bestCost().value();
+
+  Path path;
+  const auto* solution = pdef->getSolutionPath()->as<og::PathGeometric>();
+  for (size_t i = 0; i < solution->getStateCount(); ++i)
+    path.positions.push_back(toVec(solution->getState(i)));
+  if (path.positions.empty() || path.positions.front() != problem.start.pos)
+    path.positions.insert(path.positions.begin(), problem.start.pos);
+  if (p.connect_goal && path.positions.back() != problem.goal.pos &&
+      !segmentCollidesConservative(map, path.positions.back(), problem.goal.pos)) {
+    ++checks;
+    path.positions.push_back(problem.goal.pos);
+  }
+  if (p.simplify) {
+    int64_t n = 0;
+    path = shortcutPath(removeCollinear(path, kCollinearTol), map, &n);
+    checks += n;
+  }
+  stats["cost"] = path.length();
+  return finish(R::success(std::move(path)));
+}
+
+QP_REGISTER(frontEndRegistry(), "rrt_star", RrtStarFrontEnd);
+
+}  // namespace quadplan
