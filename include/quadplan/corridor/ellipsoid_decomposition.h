@@ -1,0 +1,86 @@
+// Safe flight corridor by ellipsoid-based convex decomposition ("ellipsoid"), after Liu et al.,
+// "Planning Dynamically Feasible Trajectories for Quadrotors Using Safe Flight Corridors in 3-D
+// Complex Environments", RA-L 2017 (the paper's [10]).
+//
+// For a seed segment [a, b] of the path:
+//  1. Local box: the segment's bounding box grown by local_xy_half (x, y), local_z_down and
+//     local_z_up, clipped to the map box. Obstacles: centres of the *surface* voxels of the
+//     inflated map (occupied, with a free 6-neighbour in the map) whose voxel meets the box.
+//  2. Ellipsoid: start from the ball with diameter [a, b]; shrink the second axis (rotated
+//     towards it) until the closest obstacle inside lies on the boundary, then the third axis
+//     (or the second again, whichever keeps the larger cross-section) for every obstacle
+//     still inside. A point seed uses the largest obstacle-free ball.
+//  3. Polytope: take obstacles in increasing ellipsoid distance; each one not yet cut off
+//     adds the plane tangent to the ellipsoid scaled through it (moved 1e-6 m inwards so the
+//     centre is strictly outside). With voxel_margin the plane is moved inwards by the voxel's
+//     half-size support (h |n|_1) so the whole voxel stays out, but never past the seed
+//     segment. Planes that cut nothing inside the box are dropped, the six box faces added.
+//     voxel_margin is off by default: line-of-sight paths graze voxel corners, the clamped
+//     planes then pass through path vertices and consecutive overlaps become very thin
+//     (measured: inscribed radius down to 4e-5 m on obstacle maps, vs >= 4 cm with centres).
+//     Without it a polytope may contain up to half a boundary voxel of the *inflated* map,
+//     i.e. it keeps >= inflation - sqrt(3)/2 resolution from real obstacle centres.
+//
+// Along the path: greedy seeding (a polytope is grown for the first segment not contained in
+// the previous polytope, so each polytope covers a maximal run of the path), then pruning:
+// polytope k is removed when its neighbours overlap (Chebyshev radius >= min_overlap_radius)
+// and together cover its part of the path. Guarantees (tested): every path point/segment lies
+// in its polytope, consecutive polytopes share an interior ball of radius
+// >= min_overlap_radius (else the result is kInfeasible), no polytope contains an occupied
+// voxel centre of the inflated map (with voxel_margin no occupied voxel at all meets one's
+// interior, up to the seed clamp).
+// Seeds are the segments of the geometric polyline (collinear points of a densely sampled,
+// timed reference are dropped first; geometry and arclength are unchanged). Time windows come from the timed reference: the time at the
+// arclength where the path passes from one polytope to the next.
+//
+// Stats: "time" [s], "polytopes", "polytopes_unpruned", "faces" (total), "obstacles" (surface
+// voxel centres used, summed over seeds), "min_overlap_radius" [m].
+#pragma once
+
+#include <string>
+
+#include "quadplan/corridor/corridor_generator.h"
+
+namespace quadplan {
+
+struct EllipsoidDecompositionParams {
+  double local_xy_half = 2.0;  // [m] local box half-size in x and y around each seed segment
+  double local_z_up = 1.0;     // [m] local box extent above the seed segment
+  double local_z_down = 1.0;   // [m] local box extent below the seed segment
+  bool voxel_margin = false;   // keep whole obstacle voxels out, not only their centres
+  bool prune = true;           // remove polytopes whose neighbours already cover the path
+  double min_overlap_radius = 0.01;  // [m] required inscribed ball of consecutive overlaps
+
+  template <class V>
+  void visit(V& v) {
+    v("local_xy_half", local_xy_half, "m", "local box half-size in x and y");
+    v("local_z_up", local_z_up, "m", "local box extent above the seed segment");
+    v("local_z_down", local_z_down, "m", "local box extent below the seed segment");
+    v("voxel_margin", voxel_margin, "",
+      "shift planes by the voxel half-size support so whole voxels stay outside");
+    v("prune", prune, "", "remove redundant polytopes");
+    v("min_overlap_radius", min_overlap_radius, "m",
+      "minimum inscribed-ball radius of consecutive polytope overlaps");
+  }
+  std::string validate() const;
+};
+
+class EllipsoidDecomposition : public CorridorGenerator {
+ public:
+  std::string name() const override { return "ellipsoid"; }
+  std::string configure(const std::string& yaml) override;
+  Result<Corridor> generate(const Path& path, const VoxelGrid& map,
+                            const StopCondition& stop) override;
+
+  // One polytope around the seed segment [a, b] (a == b allowed), exposed for tests.
+  Polytope decomposeSegment(const Vec3& a, const Vec3& b, const VoxelGrid& map,
+                            int* obstacles = nullptr) const;
+
+  const EllipsoidDecompositionParams& params() const { return params_; }
+  void setParams(const EllipsoidDecompositionParams& p) { params_ = p; }
+
+ private:
+  EllipsoidDecompositionParams params_;
+};
+
+}  // namespace quadplan

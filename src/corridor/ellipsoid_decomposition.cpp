@@ -1,0 +1,399 @@
+#include "quadplan/corridor/ellipsoid_decomposition.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "../frontend/configure_yaml.h"
+#include "quadplan/corridor/polytope_utils.h"
+#include "quadplan/frontend/path_utils.h"
+
+namespace quadplan {
+
+std::string EllipsoidDecompositionParams::validate() const {
+  for (double v : {local_xy_half, local_z_up, local_z_down})
+    if (!(v > 0.0) || !std::isfinite(v)) return "local box sizes must be positive";
+  if (!(min_overlap_radius >= 0.0) || !std::isfinite(min_overlap_radius))
+    return "min_overlap_radius must be >= 0";
+  return "";
+}
+
+namespace {
+
+constexpr double kInsideEps = 1e-12;    // ellipsoid distance^2 below 1 - eps counts as inside
+constexpr double kPointSeed = 1e-9;     // [m] seed segments shorter than this are points
+constexpr double kContainTol = 1e-9;    // [m] path containment tolerance
+constexpr double kCollinearTol = 1e-9;  // [m] sampled points this close to a line are on it
+constexpr double kCentreClearance = 1e-6;  // [m] planes pass this far inside obstacle centres
+constexpr double kRadiusCapFactor = 1.0;  // Chebyshev cap: the local box half-size (xy)
+
+struct Ellipsoid {
+  Vec3 c = Vec3::Zero();
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // columns: axes
+  Vec3 r = Vec3::Ones();                              // semi-axes
+  Vec3 local(const Vec3& p) const { return R.transpose() * (p - c); }
+  double dist2(const Vec3& p) const { return local(p).cwiseQuotient(r).squaredNorm(); }
+};
+
+// Centres of the occupied voxels meeting `box`: surface ones (some in-map 6-neighbour free)
+// and, separately, interior ones.
+void collectOccupied(const VoxelGrid& map, const Box& box, std::vector<Vec3>* surface,
+                     std::vector<Vec3>* interior) {
+  surface->clear();
+  interior->clear();
+  const Vec3i& dims = map.dims();
+  const Vec3i lo = map.toIndex(box.lo).cwiseMax(Vec3i::Zero());
+  const Vec3i hi = map.toIndex(box.hi).cwiseMin(dims - Vec3i::Ones());
+  const std::vector<uint8_t>& occ = map.data();
+  const int64_t sy = dims.x(), sz = static_cast<int64_t>(dims.x()) * dims.y();
+  const double res = map.resolution();
+  const Vec3 c0 = map.origin() + Vec3::Constant(0.5 * res);
+  for (int k = lo.z(); k <= hi.z(); ++k)
+    for (int j = lo.y(); j <= hi.y(); ++j) {
+      const int64_t row = k * sz + j * sy;
+      const double y = c0.y() + j * res, z = c0.z() + k * res;
+      for (int i = lo.x(); i <= hi.x(); ++i) {
+        const int64_t v = row + i;
+        if (!occ[v]) continue;
+        const bool surf = (i > 0 && !occ[v - 1]) || (i + 1 < dims.x() && !occ[v + 1]) ||
+                          (j > 0 && !occ[v - sy]) || (j + 1 < dims.y() && !occ[v + sy]) ||
+                          (k > 0 && !occ[v - sz]) || (k + 1 < dims.z() && !occ[v + sz]);
+        (surf ? surface : interior)->emplace_back(c0.x() + i * res, y, z);
+      }
+    }
+}
+
+// Liu et al.'s ellipsoid: the ball on [a, b], shrunk until no obstacle is strictly inside.
+Ellipsoid fitEllipsoid(const Vec3& a, const Vec3& b, const std::vector<Vec3>& obs,
+                       double default_radius) {
+  Ellipsoid E;
+  E.c = 0.5 * (a + b);
+  const double len = (b - a).norm();
+  if (len < kPointSeed) {
+    double rmin = default_radius;
+    for (const Vec3& o : obs) rmin = std::min(rmin, (o - E.c).norm());
+    E.r = Vec3::Constant(std::max(rmin, kPointSeed));
+    return E;
+  }
+  const Vec3 e1 = (b - a) / len;
+  Vec3 e2 = e1.unitOrthogonal();
+  E.R.col(0) = e1;
+  E.R.col(1) = e2;
+  E.R.col(2) = e1.cross(e2);
+  E.r = Vec3::Constant(0.5 * len);
+  std::vector<int> inside;
+  for (int i = 0; i < static_cast<int>(obs.size()); ++i)
+    if (E.dist2(obs[i]) < 1.0 - kInsideEps) inside.push_back(i);
+  auto closest = [&]() {
+    int best = inside[0];
+    double bd = E.dist2(obs[best]);
+    for (int i : inside) {
+      const double d = E.dist2(obs[i]);
+      if (d < bd) {
+        bd = d;
+        best = i;
+      }
+    }
+    return best;
+  };
+  auto refilter = [&](int drop) {
+    std::vector<int> keep;
+    for (int i : inside)
+      if (i != drop && E.dist2(obs[i]) < 1.0 - kInsideEps) keep.push_back(i);
+    inside.swap(keep);
+  };
+  if (!inside.empty()) {
+    // Axis 2 towards the closest obstacle, shrunk to put it on the boundary.
+    const int p = closest();
+    const Vec3 q = E.local(obs[p]);
+    const double rho = std::max(std::hypot(q.y(), q.z()), kPointSeed);
+    e2 = (q.y() * E.R.col(1) + q.z() * E.R.col(2)) / rho;
+    E.R.col(1) = e2;
+    E.R.col(2) = e1.cross(e2);
+    const double r2 = rho / std::sqrt(std::max(1.0 - (q.x() / E.r(0)) * (q.x() / E.r(0)), 1e-18));
+    E.r(1) = E.r(2) = std::min(r2, E.r(0));
+    refilter(p);
+  }
+  while (!inside.empty()) {
+    // Shrink axis 3 (or axis 2, whichever keeps the larger cross-section r2 r3).
+    const int p = closest();
+    const Vec3 q = E.local(obs[p]);
+    const double ux = (q.x() / E.r(0)) * (q.x() / E.r(0));
+    const double d12 = 1.0 - ux - (q.y() / E.r(1)) * (q.y() / E.r(1));
+    const double d13 = 1.0 - ux - (q.z() / E.r(2)) * (q.z() / E.r(2));
+    const double r3 = d12 > 0.0 ? std::abs(q.z()) / std::sqrt(d12) : 0.0;
+    const double r2 = d13 > 0.0 ? std::abs(q.y()) / std::sqrt(d13) : 0.0;
+    if (E.r(1) * r3 >= r2 * E.r(2))
+      E.r(2) = std::max(std::min(r3, E.r(2)), kPointSeed);
+    else
+      E.r(1) = std::max(std::min(r2, E.r(1)), kPointSeed);
+    refilter(p);
+  }
+  return E;
+}
+
+}  // namespace
+
+std::string EllipsoidDecomposition::configure(const std::string& yaml) {
+  return detail::configureFromYaml(yaml, &params_);
+}
+
+Polytope EllipsoidDecomposition::decomposeSegment(const Vec3& a, const Vec3& b,
+                                                  const VoxelGrid& map, int* obstacles) const {
+  const EllipsoidDecompositionParams& p = params_;
+  Box box;
+  box.lo = a.cwiseMin(b) - Vec3(p.local_xy_half, p.local_xy_half, p.local_z_down);
+  box.hi = a.cwiseMax(b) + Vec3(p.local_xy_half, p.local_xy_half, p.local_z_up);
+  const Box mb = map.box();
+  box.lo = box.lo.cwiseMax(mb.lo);
+  box.hi = box.hi.cwiseMin(mb.hi);
+  std::vector<Vec3> obs, interior;
+  collectOccupied(map, box, &obs, &interior);
+  if (obstacles) *obstacles = static_cast<int>(obs.size());
+  const Ellipsoid E = fitEllipsoid(a, b, obs, 0.5 * box.size().minCoeff());
+
+  const double h = 0.5 * map.resolution();
+  const Eigen::Matrix3d M = E.R * E.r.cwiseInverse().cwiseAbs2().asDiagonal() * E.R.transpose();
+  std::vector<Vec3> normals;
+  std::vector<double> offsets, supports;
+  // Repeatedly the closest obstacle (ellipsoid distance, then index) not cut off yet adds a
+  // plane; each plane typically cuts off most of the rest, so this beats sorting.
+  auto addPlanes = [&](const std::vector<Vec3>& pts) {
+    std::vector<std::pair<double, int>> live(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) live[i] = {E.dist2(pts[i]), static_cast<int>(i)};
+    while (!live.empty()) {
+      size_t best = 0;
+      for (size_t i = 1; i < live.size(); ++i)
+        if (live[i].first < live[best].first) best = i;
+      const Vec3 o = pts[live[best].second];
+      live[best] = live.back();
+      live.pop_back();
+      Vec3 n = M * (o - E.c);
+      const double nn = n.norm();
+      if (!(nn > 0.0)) continue;
+      n /= nn;
+      // Half-cube support along n (voxel_margin), or a hair so the centre is strictly
+      // outside; never cut the seed segment.
+      const double support = p.voxel_margin ? h * n.cwiseAbs().sum() : kCentreClearance;
+      const double off = std::max(n.dot(o) - support, std::max(n.dot(a), n.dot(b)));
+      normals.push_back(n);
+      offsets.push_back(off);
+      supports.push_back(support);
+      size_t k = 0;
+      for (size_t i = 0; i < live.size(); ++i)
+        if (n.dot(pts[live[i].second]) - support < off - kInsideEps) live[k++] = live[i];
+      live.resize(k);
+    }
+  };
+  addPlanes(obs);
+  // Interior voxels are normally behind the surface planes, but a sliver polytope can reach
+  // one through a staircase edge between two surface voxels: cut those off as well.
+  std::vector<Vec3> reached;
+  for (const Vec3& q : interior) {
+    bool inside = true;
+    for (size_t f = 0; f < normals.size() && inside; ++f)
+      inside = normals[f].dot(q) - supports[f] < offsets[f] - kInsideEps;
+    if (inside && box.contains(q)) reached.push_back(q);
+  }
+  addPlanes(reached);
+  Polytope poly;
+  for (size_t f = 0; f < normals.size(); ++f) {
+    // Drop planes that do not cut the local box (every corner satisfies them).
+    bool cuts = false;
+    for (int c = 0; c < 8 && !cuts; ++c) {
+      const Vec3 corner((c & 1) ? box.hi.x() : box.lo.x(), (c & 2) ? box.hi.y() : box.lo.y(),
+                        (c & 4) ? box.hi.z() : box.lo.z());
+      cuts = normals[f].dot(corner) > offsets[f];
+    }
+    if (cuts) poly.addHalfspace(normals[f], offsets[f]);
+  }
+  const Polytope bp = Polytope::fromBox(box);
+  return intersect(poly, bp);
+}
+
+Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelGrid& map,
+                                                  const StopCondition& stop) {
+  using R = Result<Corridor>;
+  Stopwatch watch;
+  const std::string perr = params_.validate();
+  if (!perr.empty()) return R::failure(Status::kInvalidInput, perr);
+  if (path.empty()) return R::failure(Status::kInvalidInput, "corridor: empty path");
+  std::vector<Vec3> pts;
+  for (size_t i = 0; i < path.size(); ++i) {
+    const Vec3& q = path.positions[i];
+    std::ostringstream os;
+    if (!q.allFinite()) return R::failure(Status::kInvalidInput, "corridor: non-finite point");
+    if (!map.inBounds(q)) {
+      os << "corridor: path point " << i << " " << q.transpose() << " is outside the map";
+      return R::failure(Status::kOutOfBounds, os.str());
+    }
+    if (map.pointCollides(q)) {
+      os << "corridor: path point " << i << " " << q.transpose() << " is in collision";
+      return R::failure(Status::kInvalidInput, os.str());
+    }
+    if (!pts.empty() && map.segmentCollides(pts.back(), q)) {
+      os << "corridor: path segment ending at point " << i << " collides with the map";
+      return R::failure(Status::kInvalidInput, os.str());
+    }
+    if (pts.empty() || (q - pts.back()).norm() > kPointSeed) pts.push_back(q);
+  }
+  // Seeds come from the geometric polyline: a densely sampled (timed) reference would seed
+  // many small polytopes. Dropping collinear points keeps the geometry and the arclength.
+  {
+    Path poly;
+    poly.positions = pts;
+    pts = removeCollinear(poly, kCollinearTol).positions;
+  }
+  const int nseg = static_cast<int>(pts.size()) - 1;
+  std::vector<double> cum(pts.size(), 0.0);
+  for (int i = 0; i < nseg; ++i) cum[i + 1] = cum[i] + (pts[i + 1] - pts[i]).norm();
+  auto pointAt = [&](double s) -> Vec3 {
+    if (nseg <= 0) return pts[0];
+    const int i = std::clamp(static_cast<int>(std::upper_bound(cum.begin(), cum.end(), s) -
+                                              cum.begin()) - 1,
+                             0, nseg - 1);
+    const double L = cum[i + 1] - cum[i];
+    const double t = L > 0.0 ? std::clamp((s - cum[i]) / L, 0.0, 1.0) : 0.0;
+    return pts[i] + t * (pts[i + 1] - pts[i]);
+  };
+
+  std::map<std::string, double> stats;
+  auto stopped = [&]() -> R {
+    R r = stop.cancelled() ? R::failure(Status::kCancelled, "corridor cancelled")
+                           : R::failure(Status::kTimeout, "corridor deadline reached");
+    stats["time"] = watch.seconds();
+    r.stats = stats;
+    return r;
+  };
+
+  // Greedy seeding: polytope k covers the path on [s_lo[k], s_hi[k]].
+  std::vector<Polytope> polys;
+  std::vector<double> s_lo, s_hi;
+  int total_obstacles = 0;
+  if (nseg == 0) {
+    int no = 0;
+    polys.push_back(decomposeSegment(pts[0], pts[0], map, &no));
+    total_obstacles += no;
+    s_lo.push_back(0.0);
+    s_hi.push_back(0.0);
+  }
+  for (int i = 0; i < nseg;) {
+    if (stop.shouldStop()) return stopped();
+    int no = 0;
+    Polytope P = decomposeSegment(pts[i], pts[i + 1], map, &no);
+    total_obstacles += no;
+    int j = i + 1;
+    while (j < nseg && P.contains(pts[j + 1], kContainTol)) ++j;
+    polys.push_back(std::move(P));
+    s_lo.push_back(cum[i]);
+    s_hi.push_back(cum[j]);
+    i = j;
+  }
+  const int unpruned = static_cast<int>(polys.size());
+
+  // How far the path stays inside P going forward from s (inside) / backward from s.
+  auto reach = [&](const Polytope& P, double s, bool forward) {
+    if (nseg <= 0) return s;
+    int i = std::clamp(static_cast<int>(std::upper_bound(cum.begin(), cum.end(), s) -
+                                        cum.begin()) - 1,
+                       0, nseg - 1);
+    double cur = s;
+    while (i >= 0 && i < nseg) {
+      const double L = cum[i + 1] - cum[i];
+      double t0, t1;
+      if (!clipSegment(P, pts[i], pts[i + 1], &t0, &t1, kContainTol)) break;
+      const double a = cum[i] + t0 * L, b = cum[i] + t1 * L;
+      if (a > cur + kContainTol || b < cur - kContainTol) break;  // not connected to cur
+      if (forward) {
+        cur = std::max(cur, b);
+        if (t1 < 1.0) break;
+        ++i;
+      } else {
+        cur = std::min(cur, a);
+        if (t0 > 0.0) break;
+        --i;
+      }
+    }
+    return cur;
+  };
+  const double cap = kRadiusCapFactor * params_.local_xy_half;
+  if (params_.prune) {
+    for (size_t k = 1; k + 1 < polys.size();) {
+      if (stop.shouldStop()) return stopped();
+      const double r = reach(polys[k - 1], s_hi[k - 1], true);
+      const double l = reach(polys[k + 1], s_lo[k + 1], false);
+      bool removed = false;
+      if (l <= r) {
+        // The new switch point: covered by both, inside both assigned ranges.
+        const double lo = std::max(l, s_lo[k - 1]), hi = std::min(r, s_hi[k + 1]);
+        const double split = 0.5 * (lo + hi);
+        const ChebyshevBall ball =
+            chebyshevCenter(intersect(polys[k - 1], polys[k + 1]), cap, pointAt(split));
+        if (ball.ok && ball.radius >= params_.min_overlap_radius) {
+          s_hi[k - 1] = split;
+          s_lo[k + 1] = split;
+          polys.erase(polys.begin() + k);
+          s_lo.erase(s_lo.begin() + k);
+          s_hi.erase(s_hi.begin() + k);
+          removed = true;
+        }
+      }
+      if (!removed) ++k;
+    }
+  }
+
+  double min_overlap = std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k + 1 < polys.size(); ++k) {
+    const ChebyshevBall ball =
+        chebyshevCenter(intersect(polys[k], polys[k + 1]), cap, pointAt(s_hi[k]));
+    min_overlap = std::min(min_overlap, ball.ok ? ball.radius : -1.0);
+  }
+  int faces = 0;
+  for (const Polytope& P : polys) faces += P.numFaces();
+  stats["polytopes"] = static_cast<double>(polys.size());
+  stats["polytopes_unpruned"] = unpruned;
+  stats["faces"] = faces;
+  stats["obstacles"] = total_obstacles;
+  stats["min_overlap_radius"] = std::isfinite(min_overlap) ? min_overlap : 0.0;
+  if (polys.size() > 1 && min_overlap < params_.min_overlap_radius) {
+    std::ostringstream os;
+    os << "corridor: consecutive polytopes overlap only by an inscribed radius of "
+       << min_overlap << " m (< " << params_.min_overlap_radius << ")";
+    R r = R::failure(Status::kInfeasible, os.str());
+    stats["time"] = watch.seconds();
+    r.stats = stats;
+    return r;
+  }
+
+  Corridor corridor;
+  corridor.polytopes = std::move(polys);
+  if (path.timed()) {
+    // Time at arclength s along the (original) timed path; the earliest time on a rest.
+    std::vector<double> ocum(path.size(), 0.0);
+    for (size_t i = 1; i < path.size(); ++i)
+      ocum[i] = ocum[i - 1] + (path.positions[i] - path.positions[i - 1]).norm();
+    auto timeAt = [&](double s) {
+      const size_t i = std::lower_bound(ocum.begin(), ocum.end(), s) - ocum.begin();
+      if (i == 0) return path.times.front();
+      if (i >= ocum.size()) return path.times.back();
+      const double L = ocum[i] - ocum[i - 1];
+      const double t = L > 0.0 ? (s - ocum[i - 1]) / L : 1.0;
+      return path.times[i - 1] + t * (path.times[i] - path.times[i - 1]);
+    };
+    const size_t n = corridor.polytopes.size();
+    for (size_t k = 0; k < n; ++k) {
+      const double t0 = k == 0 ? path.times.front() : timeAt(s_lo[k]);
+      const double t1 = k + 1 == n ? path.times.back() : timeAt(s_hi[k]);
+      corridor.time_windows.emplace_back(t0, t1);
+    }
+  }
+  stats["time"] = watch.seconds();
+  return R::success(std::move(corridor), std::move(stats));
+}
+
+QP_REGISTER(corridorRegistry(), "ellipsoid", EllipsoidDecomposition);
+
+}  // namespace quadplan

@@ -1,0 +1,300 @@
+// Safe flight corridor: LP helper, ellipsoid decomposition guarantees, edge cases.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "../../bench/bench_maps.h"
+#include "quadplan/core/rng.h"
+#include "quadplan/corridor/ellipsoid_decomposition.h"
+#include "quadplan/corridor/polytope_utils.h"
+#include "quadplan/frontend/frontend.h"
+#include "quadplan/frontend/time_parametrization.h"
+
+using namespace quadplan;
+
+namespace {
+Box box(const Vec3& lo, const Vec3& hi) { return Box{lo, hi}; }
+
+VoxelGrid emptyMap(const Vec3& size, double res = 0.1, const Vec3& origin = Vec3::Zero()) {
+  GridSpec s;
+  s.origin = origin;
+  s.size = size;
+  s.resolution = res;
+  return VoxelGrid::create(s).value;
+}
+
+// Brute force: no occupied voxel centre strictly inside any polytope (centres on a face count
+// as inside too: violation must be > 0).
+int occupiedCentresInside(const Corridor& c, const VoxelGrid& map) {
+  int bad = 0;
+  for (int64_t i = 0; i < map.numVoxels(); ++i) {
+    if (!map.occupiedLinear(i)) continue;
+    const Vec3 q = map.center(map.unlinear(i));
+    for (const Polytope& P : c.polytopes) {
+      bool inside = true;
+      for (int f = 0; f < P.numFaces() && inside; ++f) inside = P.A.row(f).dot(q) - P.b(f) <= 0.0;
+      if (inside) ++bad;
+    }
+  }
+  return bad;
+}
+
+// Checks every guarantee of ellipsoid_decomposition.h for a timed path.
+void checkCorridor(const Corridor& c, const Path& timed, const VoxelGrid& map,
+                   double min_overlap) {
+  ASSERT_GE(c.size(), 1u);
+  ASSERT_EQ(c.time_windows.size(), c.size());
+  EXPECT_EQ(c.time_windows.front().first, timed.times.front());
+  EXPECT_EQ(c.time_windows.back().second, timed.times.back());
+  for (size_t k = 0; k < c.size(); ++k) {
+    const auto [t0, t1] = c.time_windows[k];
+    EXPECT_LE(t0, t1);
+    if (k + 1 < c.size()) {
+      EXPECT_EQ(t1, c.time_windows[k + 1].first);
+    }
+  }
+  // Each sample of the reference lies in the polytope of its time window; so do the switch
+  // points (interpolated), which therefore lie in both neighbours.
+  auto posAt = [&](double t) {
+    size_t i = std::upper_bound(timed.times.begin(), timed.times.end(), t) - timed.times.begin();
+    if (i == 0) return timed.positions.front();
+    if (i >= timed.size()) return timed.positions.back();
+    const double a = (t - timed.times[i - 1]) / (timed.times[i] - timed.times[i - 1]);
+    return Vec3(timed.positions[i - 1] + a * (timed.positions[i] - timed.positions[i - 1]));
+  };
+  for (size_t i = 0; i < timed.size(); ++i) {
+    const double t = timed.times[i];
+    bool in_some = false;
+    for (size_t k = 0; k < c.size(); ++k)
+      if (t >= c.time_windows[k].first && t <= c.time_windows[k].second) {
+        EXPECT_TRUE(c.polytopes[k].contains(timed.positions[i], 1e-7))
+            << "sample " << i << " t=" << t << " polytope " << k << " violation "
+            << c.polytopes[k].violation(timed.positions[i]);
+        in_some = true;
+      }
+    EXPECT_TRUE(in_some);
+  }
+  for (size_t k = 0; k + 1 < c.size(); ++k) {
+    const Vec3 q = posAt(c.time_windows[k].second);
+    EXPECT_TRUE(c.polytopes[k].contains(q, 1e-6));
+    EXPECT_TRUE(c.polytopes[k + 1].contains(q, 1e-6));
+    const ChebyshevBall ball = chebyshevCenter(intersect(c.polytopes[k], c.polytopes[k + 1]));
+    ASSERT_TRUE(ball.ok);
+    EXPECT_GE(ball.radius, min_overlap) << "overlap " << k;
+  }
+  for (const Polytope& P : c.polytopes)
+    for (int f = 0; f < P.numFaces(); ++f) EXPECT_NEAR(P.A.row(f).norm(), 1.0, 1e-12);
+  EXPECT_EQ(occupiedCentresInside(c, map), 0);
+}
+
+Path plannedPath(std::shared_ptr<const VoxelGrid> map, const Vec3& s, const Vec3& g) {
+  auto fe = frontEndRegistry().create("jps");
+  Problem p;
+  p.map = map;
+  p.start.pos = s;
+  p.goal.pos = g;
+  p.goal_tolerance = 1.0;
+  auto r = fe->plan(p, StopCondition());
+  EXPECT_TRUE(r.ok()) << r.message;
+  return r.value;
+}
+
+Path timed(const Path& geometric) {
+  auto r = timeParametrize(geometric, DynamicLimits());
+  EXPECT_TRUE(r.ok()) << r.message;
+  return r.value;
+}
+}  // namespace
+
+TEST(PolytopeUtils, ChebyshevCenterOfBoxes) {
+  auto b = chebyshevCenter(Polytope::fromBox(box(Vec3(0, 0, 0), Vec3(4, 2, 1))));
+  ASSERT_TRUE(b.ok);
+  EXPECT_NEAR(b.radius, 0.5, 1e-12);
+  EXPECT_NEAR(b.center.z(), 0.5, 1e-12);
+  EXPECT_TRUE(Polytope::fromBox(box(Vec3(0.5, 0.5, 0.5), Vec3(3.5, 1.5, 0.5))).contains(b.center));
+  // Overlapping boxes: the intersection [2,3] x [0,2] x [0,1].
+  const Polytope a = Polytope::fromBox(box(Vec3(0, 0, 0), Vec3(3, 2, 1)));
+  const Polytope c = Polytope::fromBox(box(Vec3(2, -1, -1), Vec3(6, 3, 2)));
+  b = chebyshevCenter(intersect(a, c), 10.0, Vec3(5, 5, 5));  // infeasible hint is fine
+  EXPECT_NEAR(b.radius, 0.5, 1e-12);
+  EXPECT_NEAR(b.center.x(), 2.5, 1e-12);
+  // Touching (shared face) and disjoint: no interior.
+  const Polytope d = Polytope::fromBox(box(Vec3(3, 0, 0), Vec3(4, 2, 1)));
+  EXPECT_LE(chebyshevCenter(intersect(a, d)).radius, 1e-12);
+  const Polytope e = Polytope::fromBox(box(Vec3(3.5, 0, 0), Vec3(4, 2, 1)));
+  EXPECT_LT(chebyshevCenter(intersect(a, e)).radius, -0.1);
+  // Unbounded (one half-space): the cap.
+  Polytope h;
+  h.addHalfspace(Vec3(0, 0, 1), 0.0);
+  EXPECT_NEAR(chebyshevCenter(h, 7.0).radius, 7.0, 1e-12);
+}
+
+TEST(PolytopeUtils, ChebyshevCenterBeatsSampling) {
+  Rng rng(2);
+  for (int it = 0; it < 50; ++it) {
+    Polytope P = Polytope::fromBox(box(Vec3(-1, -1, -1), Vec3(1, 1, 1)));
+    for (int f = 0; f < 8; ++f) {
+      Vec3 n(rng.normal(), rng.normal(), rng.normal());
+      P.addHalfspace(n, rng.uniform(0.1, 1.0) * n.norm());
+    }
+    const ChebyshevBall b = chebyshevCenter(P);
+    ASSERT_TRUE(b.ok);
+    EXPECT_NEAR(b.radius, -P.violation(b.center), 1e-12);
+    double best = -1e9;
+    for (int s = 0; s < 2000; ++s) {
+      const Vec3 q(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+      best = std::max(best, -P.violation(q));
+    }
+    EXPECT_GE(b.radius, best - 1e-9);
+  }
+}
+
+TEST(PolytopeUtils, ClipSegment) {
+  const Polytope P = Polytope::fromBox(box(Vec3(0, 0, 0), Vec3(1, 1, 1)));
+  double t0, t1;
+  ASSERT_TRUE(clipSegment(P, Vec3(-1, 0.5, 0.5), Vec3(3, 0.5, 0.5), &t0, &t1, 0.0));
+  EXPECT_NEAR(t0, 0.25, 1e-12);
+  EXPECT_NEAR(t1, 0.5, 1e-12);
+  EXPECT_FALSE(clipSegment(P, Vec3(-1, 2, 0.5), Vec3(3, 2, 0.5), &t0, &t1));
+}
+
+TEST(Corridor, RegisteredAndConfigurable) {
+  auto g = corridorRegistry().create("ellipsoid");
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->name(), "ellipsoid");
+  EXPECT_EQ(g->configure("{local_xy_half: 1.5, prune: false}"), "");
+  EXPECT_NE(g->configure("{local_xy_half: -1}"), "");
+  EXPECT_NE(g->configure("{local_xy: 1}"), "");
+}
+
+TEST(Corridor, EmptyMapIsTheLocalBox) {
+  const VoxelGrid map = emptyMap(Vec3(10, 6, 4));
+  EllipsoidDecomposition gen;
+  Path path;
+  path.positions = {Vec3(1, 1, 1), Vec3(4, 2, 1.5)};
+  auto r = gen.generate(path, map, StopCondition());
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.value.size(), 1u);
+  EXPECT_TRUE(r.value.time_windows.empty());  // untimed input
+  const Polytope& P = r.value.polytopes[0];
+  EXPECT_EQ(P.numFaces(), 6);
+  // Local box: [1-2, 4+2] x [1-2, 2+2] x [1-1, 1.5+1] clipped to the map [0,10]x[0,6]x[0,4].
+  EXPECT_TRUE(P.contains(Vec3(0, 0, 0)));
+  EXPECT_TRUE(P.contains(Vec3(6, 4, 2.5)));
+  EXPECT_FALSE(P.contains(Vec3(6.01, 3, 1)));
+  EXPECT_FALSE(P.contains(Vec3(3, 3, 2.51)));
+  EXPECT_EQ(r.stats["obstacles"], 0.0);
+}
+
+TEST(Corridor, SinglePointPath) {
+  VoxelGrid map = emptyMap(Vec3(4, 4, 2));
+  for (int j = 0; j < 40; ++j)
+    for (int k = 0; k < 20; ++k) map.setOccupied(Vec3i(25, j, k));  // wall at x = 2.5
+  EllipsoidDecomposition gen;
+  Path path;
+  path.positions = {Vec3(2.0, 2.0, 1.0)};
+  path.times = {3.0};
+  path.velocities = {Vec3::Zero()};
+  path.accelerations = {Vec3::Zero()};
+  auto r = gen.generate(path, map, StopCondition());
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.value.size(), 1u);
+  EXPECT_TRUE(r.value.polytopes[0].contains(path.positions[0]));
+  EXPECT_GT(-r.value.polytopes[0].violation(path.positions[0]), 0.2);  // not degenerate
+  EXPECT_EQ(r.value.time_windows[0], std::make_pair(3.0, 3.0));
+  EXPECT_EQ(occupiedCentresInside(r.value, map), 0);
+}
+
+TEST(Corridor, PathTouchingTheMapBorder) {
+  VoxelGrid map = emptyMap(Vec3(8, 4, 2));
+  for (int i = 30; i < 50; ++i)
+    for (int k = 0; k < 20; ++k)
+      for (int j = 8; j < 40; ++j) map.setOccupied(Vec3i(i, j, k));  // block, gap along y = 0
+  EllipsoidDecomposition gen;
+  Path path;
+  // Along the lower y face (y = 0 is inside the box) and the lowest voxel layer.
+  path.positions = {Vec3(0.5, 0.0, 0.0), Vec3(2.0, 0.05, 0.05), Vec3(6.0, 0.05, 0.05),
+                    Vec3(7.5, 1.0, 1.0)};
+  const Path t = timed(path);
+  auto r = gen.generate(t, map, StopCondition());
+  ASSERT_TRUE(r.ok()) << r.message;
+  checkCorridor(r.value, t, map, gen.params().min_overlap_radius);
+}
+
+TEST(Corridor, RejectsBadPaths) {
+  VoxelGrid map = emptyMap(Vec3(4, 4, 2));
+  map.setOccupied(Vec3i(20, 20, 10));
+  EllipsoidDecomposition gen;
+  EXPECT_EQ(gen.generate(Path(), map, StopCondition()).status, Status::kInvalidInput);
+  Path out;
+  out.positions = {Vec3(1, 1, 1), Vec3(5, 1, 1)};
+  EXPECT_EQ(gen.generate(out, map, StopCondition()).status, Status::kOutOfBounds);
+  Path hit;
+  hit.positions = {Vec3(1, 2.05, 1.05), Vec3(3, 2.05, 1.05)};
+  EXPECT_EQ(gen.generate(hit, map, StopCondition()).status, Status::kInvalidInput);
+  Path nan;
+  nan.positions = {Vec3(1, 1, 1), Vec3(NAN, 1, 1)};
+  EXPECT_EQ(gen.generate(nan, map, StopCondition()).status, Status::kInvalidInput);
+}
+
+TEST(Corridor, SegmentPolytopeContainsSeedAndNoObstacle) {
+  Rng rng(4);
+  VoxelGrid map = emptyMap(Vec3(6, 6, 3));
+  for (int64_t i = 0; i < map.numVoxels(); ++i)
+    if (rng.bernoulli(0.002)) map.setOccupied(map.unlinear(i));
+  const VoxelGrid infl = map.inflated(0.2);
+  EllipsoidDecomposition gen;
+  int tested = 0;
+  for (int it = 0; it < 200 && tested < 30; ++it) {
+    const Vec3 a(rng.uniform(0.5, 5.5), rng.uniform(0.5, 5.5), rng.uniform(0.5, 2.5));
+    const Vec3 b = a + Vec3(rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5), rng.uniform(-.5, .5));
+    if (!infl.inBounds(b) || infl.pointCollides(a) || infl.segmentCollides(a, b)) continue;
+    ++tested;
+    Corridor c;
+    c.polytopes.push_back(gen.decomposeSegment(a, b, infl));
+    EXPECT_TRUE(c.polytopes[0].contains(a, 1e-9));
+    EXPECT_TRUE(c.polytopes[0].contains(b, 1e-9));
+    EXPECT_EQ(occupiedCentresInside(c, infl), 0);
+  }
+  EXPECT_GE(tested, 20);
+}
+
+TEST(Corridor, GuaranteesOnMazeMaps) {
+  EllipsoidDecomposition gen;
+  for (uint64_t seed : {1u, 2u, 3u}) {
+    benchmaps::MazeSpec ms;
+    auto map = std::make_shared<VoxelGrid>(benchmaps::buildMaze(ms, seed).inflated(0.5));
+    const Path t = timed(plannedPath(map, Vec3(-9, -4, 1), Vec3(9, 4, 1)));
+    auto r = gen.generate(t, *map, StopCondition());
+    ASSERT_TRUE(r.ok()) << r.message;
+    checkCorridor(r.value, t, *map, gen.params().min_overlap_radius);
+    EXPECT_LT(r.stats["polytopes"], r.stats["polytopes_unpruned"]);
+    // Unpruned corridor: same guarantees, more polytopes.
+    EllipsoidDecomposition raw;
+    EllipsoidDecompositionParams p;
+    p.prune = false;
+    raw.setParams(p);
+    auto u = raw.generate(t, *map, StopCondition());
+    ASSERT_TRUE(u.ok()) << u.message;
+    EXPECT_EQ(u.value.size(), static_cast<size_t>(r.stats["polytopes_unpruned"]));
+  }
+}
+
+TEST(Corridor, GuaranteesOnObstacleMaps) {
+  EllipsoidDecomposition gen;
+  int checked = 0;
+  for (uint64_t seed = 10; seed < 40 && checked < 4; ++seed) {
+    GridSpec spec;
+    auto map =
+        std::make_shared<VoxelGrid>(benchmaps::buildObstacles(spec, 0.08, seed).inflated(0.5));
+    const Vec3 s(-9, -4, 1.5), g(9, 4, 2.5);
+    if (map->pointCollides(s) || map->pointCollides(g)) continue;
+    const Path t = timed(plannedPath(map, s, g));
+    auto r = gen.generate(t, *map, StopCondition());
+    ASSERT_TRUE(r.ok()) << r.message;
+    checkCorridor(r.value, t, *map, gen.params().min_overlap_radius);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 4);
+}

@@ -1,0 +1,54 @@
+// config/frontend.yaml and config/corridor.yaml mirror the parameter structs exactly.
+#include <gtest/gtest.h>
+
+#include <yaml-cpp/yaml.h>
+
+#include "quadplan/core/yaml_params.h"
+#include "quadplan/corridor/corridor_generator.h"
+#include "quadplan/corridor/ellipsoid_decomposition.h"
+#include "quadplan/frontend/astar.h"
+#include "quadplan/frontend/rrt_star.h"
+#include "quadplan/frontend/time_parametrization.h"
+
+using namespace quadplan;
+
+namespace {
+const std::string kDir = std::string(QP_SOURCE_DIR) + "/config/";
+
+// Loads a section, then checks that it lists every key of the struct (a complete mirror).
+template <class P>
+void expectMirror(const std::string& file, const std::string& section) {
+  auto r = loadYamlFile<P>(kDir + file, section);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const YAML::Node node = YAML::LoadFile(kDir + file)[section];
+  for (const ParamInfo& info : describeParams(P()))
+    EXPECT_TRUE(node[info.name]) << file << ": section " << section << " lacks " << info.name;
+  // The file's values are the struct defaults.
+  EXPECT_EQ(toYaml(r.value), toYaml(P())) << file << ": " << section;
+}
+}  // namespace
+
+TEST(FrontEndConfig, FilesMirrorTheStructs) {
+  expectMirror<GridSearchParams>("frontend.yaml", "astar");
+  expectMirror<GridSearchParams>("frontend.yaml", "jps");
+  expectMirror<RrtStarParams>("frontend.yaml", "rrt_star");
+  expectMirror<TimeParametrizationParams>("frontend.yaml", "time_parametrization");
+  expectMirror<EllipsoidDecompositionParams>("corridor.yaml", "ellipsoid");
+}
+
+TEST(FrontEndConfig, SectionsConfigureTheRegisteredObjects) {
+  const YAML::Node fe = YAML::LoadFile(kDir + "frontend.yaml");
+  for (const char* name : {"astar", "jps", "rrt_star"}) {
+    auto p = frontEndRegistry().create(name);
+    ASSERT_TRUE(p) << name;
+    YAML::Emitter out;
+    out << fe[name];
+    EXPECT_EQ(p->configure(out.c_str()), "") << name;
+  }
+  const YAML::Node co = YAML::LoadFile(kDir + "corridor.yaml");
+  auto g = corridorRegistry().create("ellipsoid");
+  ASSERT_TRUE(g);
+  YAML::Emitter out;
+  out << co["ellipsoid"];
+  EXPECT_EQ(g->configure(out.c_str()), "");
+}
