@@ -13,11 +13,11 @@
 namespace quadplan::benchmaps {
 
 struct MazeSpec {
-  GridSpec grid;               // paper box: origin (-10,-5,0), 20 x 10 x 5 m, 0.1 m voxels
-  double cell = 2.0;           // [m] maze cell size
+  GridSpec grid;                // paper box: origin (-10,-5,0), 20 x 10 x 5 m, 0.1 m voxels
+  double cell = 2.0;            // [m] maze cell size
   double wall_thickness = 0.1;  // [m]
-  double delete_p = 0.1;       // probability of deleting each wall left by Kruskal
-  bool border = true;          // walls around the box
+  double delete_p = 0.1;        // probability of deleting each wall left by Kruskal
+  bool border = true;           // walls around the box
 };
 
 // Kruskal maze: a random spanning tree over the cells (walls removed between merged cells),

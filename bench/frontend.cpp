@@ -1,6 +1,8 @@
 // Front-end benchmark: JPS, A* and RRT* on maze-like and obstacle-like maps (paper setup:
 // 20 x 10 x 5 m at 0.1 m, inflation 0.2 + 0.3 m, goal tolerance 1 m). Prints medians.
 //   bench_frontend [--maps N] [--repeats R] [--only NAME] [--config YAML]
+#include "quadplan/frontend/frontend.h"
+
 #include <time.h>
 
 #include <algorithm>
@@ -14,7 +16,6 @@
 
 #include "bench_maps.h"
 #include "quadplan/core/log.h"
-#include "quadplan/frontend/frontend.h"
 
 using namespace quadplan;
 
@@ -90,8 +91,8 @@ int main(int argc, char** argv) {
   const std::vector<Case> cases = makeCases(maps);
   const std::vector<std::string> planners = {"jps", "astar", "rrt_star"};
   std::printf("%-10s %-9s %5s %9s %8s %9s %9s %11s %8s %9s %9s\n", "planner", "maps", "ok",
-              "wall[ms]", "cpu[ms]", "cold[ms]", "setup[ms]", "expansions", "cost[m]",
-              "first[ms]", "samples");
+              "wall[ms]", "cpu[ms]", "cold[ms]", "setup[ms]", "expansions", "cost[m]", "first[ms]",
+              "samples");
   for (const char* kind : {"maze", "obstacles"}) {
     for (const std::string& name : planners) {
       if (!only.empty() && name != only) continue;
@@ -120,7 +121,8 @@ int main(int argc, char** argv) {
           const double cpu = cpuSeconds() - c0;
           if (r == 0) {
             cold_cpu = cpu;
-            if (res.stats.count("setup_time")) s.cold_setup.push_back(res.stats["setup_time"] * 1e3);
+            if (res.stats.count("setup_time"))
+              s.cold_setup.push_back(res.stats["setup_time"] * 1e3);
           }
           best_cpu = std::min(best_cpu, cpu);
           if (res.stats["time"] < best_time) {
@@ -142,9 +144,9 @@ int main(int argc, char** argv) {
         if (best.stats.count("samples")) s.samples.push_back(best.stats["samples"]);
       }
       std::printf("%-10s %-9s %2d/%-2d %9.2f %8.2f %9.2f %9.2f %11.0f %8.2f %9.2f %9.0f\n",
-                  name.c_str(), kind, s.ok, s.runs, median(s.time), median(s.cpu),
-                  median(s.cold), median(s.cold_setup), median(s.expansions), median(s.cost),
-                  median(s.first), median(s.samples));
+                  name.c_str(), kind, s.ok, s.runs, median(s.time), median(s.cpu), median(s.cold),
+                  median(s.cold_setup), median(s.expansions), median(s.cost), median(s.first),
+                  median(s.samples));
     }
   }
   std::printf("targets: JPS median <= 10 ms on mazes (public jps3d ~50 ms, its A* ~240 ms)\n");

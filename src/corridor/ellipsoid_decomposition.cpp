@@ -1,11 +1,10 @@
 #include "quadplan/corridor/ellipsoid_decomposition.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "../frontend/configure_yaml.h"
 #include "quadplan/corridor/polytope_utils.h"
@@ -23,17 +22,17 @@ std::string EllipsoidDecompositionParams::validate() const {
 
 namespace {
 
-constexpr double kInsideEps = 1e-12;    // ellipsoid distance^2 below 1 - eps counts as inside
-constexpr double kPointSeed = 1e-9;     // [m] seed segments shorter than this are points
-constexpr double kContainTol = 1e-9;    // [m] path containment tolerance
-constexpr double kCollinearTol = 1e-9;  // [m] sampled points this close to a line are on it
+constexpr double kInsideEps = 1e-12;       // ellipsoid distance^2 below 1 - eps counts as inside
+constexpr double kPointSeed = 1e-9;        // [m] seed segments shorter than this are points
+constexpr double kContainTol = 1e-9;       // [m] path containment tolerance
+constexpr double kCollinearTol = 1e-9;     // [m] sampled points this close to a line are on it
 constexpr double kCentreClearance = 1e-6;  // [m] planes pass this far inside obstacle centres
-constexpr double kRadiusCapFactor = 1.0;  // Chebyshev cap: the local box half-size (xy)
+constexpr double kRadiusCapFactor = 1.0;   // Chebyshev cap: the local box half-size (xy)
 
 struct Ellipsoid {
   Vec3 c = Vec3::Zero();
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // columns: axes
-  Vec3 r = Vec3::Ones();                              // semi-axes
+  Vec3 r = Vec3::Ones();                            // semi-axes
   Vec3 local(const Vec3& p) const { return R.transpose() * (p - c); }
   double dist2(const Vec3& p) const { return local(p).cwiseQuotient(r).squaredNorm(); }
 };
@@ -252,9 +251,9 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
   for (int i = 0; i < nseg; ++i) cum[i + 1] = cum[i] + (pts[i + 1] - pts[i]).norm();
   auto pointAt = [&](double s) -> Vec3 {
     if (nseg <= 0) return pts[0];
-    const int i = std::clamp(static_cast<int>(std::upper_bound(cum.begin(), cum.end(), s) -
-                                              cum.begin()) - 1,
-                             0, nseg - 1);
+    const int i =
+        std::clamp(static_cast<int>(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin()) - 1,
+                   0, nseg - 1);
     const double L = cum[i + 1] - cum[i];
     const double t = L > 0.0 ? std::clamp((s - cum[i]) / L, 0.0, 1.0) : 0.0;
     return pts[i] + t * (pts[i + 1] - pts[i]);
@@ -297,9 +296,9 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
   // How far the path stays inside P going forward from s (inside) / backward from s.
   auto reach = [&](const Polytope& P, double s, bool forward) {
     if (nseg <= 0) return s;
-    int i = std::clamp(static_cast<int>(std::upper_bound(cum.begin(), cum.end(), s) -
-                                        cum.begin()) - 1,
-                       0, nseg - 1);
+    int i =
+        std::clamp(static_cast<int>(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin()) - 1,
+                   0, nseg - 1);
     double cur = s;
     while (i >= 0 && i < nseg) {
       const double L = cum[i + 1] - cum[i];
@@ -360,8 +359,8 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
   stats["min_overlap_radius"] = std::isfinite(min_overlap) ? min_overlap : 0.0;
   if (polys.size() > 1 && min_overlap < params_.min_overlap_radius) {
     std::ostringstream os;
-    os << "corridor: consecutive polytopes overlap only by an inscribed radius of "
-       << min_overlap << " m (< " << params_.min_overlap_radius << ")";
+    os << "corridor: consecutive polytopes overlap only by an inscribed radius of " << min_overlap
+       << " m (< " << params_.min_overlap_radius << ")";
     R r = R::failure(Status::kInfeasible, os.str());
     stats["time"] = watch.seconds();
     r.stats = stats;

@@ -92,7 +92,8 @@ ChebyshevBall chebyshevCenter(const Polytope& poly, double radius_cap, const Vec
       const double a = at(i, enter);
       if (a <= kPivotEps) continue;
       const double ratio = at(i, rhs) / a;
-      if (ratio < best - 1e-15 || (ratio <= best + 1e-15 && leave >= 0 && basis[i] < basis[leave])) {
+      if (ratio < best - 1e-15 ||
+          (ratio <= best + 1e-15 && leave >= 0 && basis[i] < basis[leave])) {
         best = std::min(best, ratio);
         leave = i;
       }

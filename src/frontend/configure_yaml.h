@@ -1,9 +1,9 @@
 // Internal: FrontEnd/CorridorGenerator::configure() from a YAML mapping string.
 #pragma once
 
-#include <string>
-
 #include <yaml-cpp/yaml.h>
+
+#include <string>
 
 #include "quadplan/core/yaml_params.h"
 

@@ -389,8 +389,8 @@ GridSearch::Outcome GridSearch::search(int64_t start, const StopCondition& stop,
   const auto cmp = [](const HeapEntry& a, const HeapEntry& b) {
     return heapWorse({a.f, a.g}, {b.f, b.g});
   };
-  nodes_[start] = Node{0.0, static_cast<uint32_t>(start),
-                       (run_ << 8) | static_cast<uint32_t>(kCentreBit)};
+  nodes_[start] =
+      Node{0.0, static_cast<uint32_t>(start), (run_ << 8) | static_cast<uint32_t>(kCentreBit)};
   heap_.push_back({heuristic(padCoords(start)), 0.0, start});
   ++pushes_;
   int64_t local = 0;

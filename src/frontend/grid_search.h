@@ -30,7 +30,8 @@ class GridSearch {
   // Blocked mask of the 3x3x3 block around a voxel (bit layout of jps::cellBit).
   uint32_t gatherMaskBytes(int64_t idx) const {
     uint32_t m = 0;
-    for (int b = 0; b < kNumBlockBits; ++b) m |= static_cast<uint32_t>(blocked_[idx + off_[b]]) << b;
+    for (int b = 0; b < kNumBlockBits; ++b)
+      m |= static_cast<uint32_t>(blocked_[idx + off_[b]]) << b;
     return m & ~(1u << kCentreBit);
   }
   uint32_t gatherMaskBits(const Vec3i& c) const {

@@ -19,8 +19,8 @@ struct JpsRule {
 };
 
 struct JpsDirTable {
-  int rank = 0;              // non-zero components of d (0 for the unused centre slot)
-  uint32_t natural = 0;      // natural successor directions
+  int rank = 0;          // non-zero components of d (0 for the unused centre slot)
+  uint32_t natural = 0;  // natural successor directions
   std::vector<JpsRule> rules;
   std::vector<int> sub_dirs;  // natural sub-directions except d, axis moves first
   // Quick filter. Rank 1: every voxel of `filter_src` (the ring beside the parent) that is

@@ -1,10 +1,9 @@
 #include "quadplan/frontend/path_utils.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <Eigen/Geometry>
 
 namespace quadplan {
 

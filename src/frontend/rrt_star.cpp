@@ -1,11 +1,5 @@
 #include "quadplan/frontend/rrt_star.h"
 
-#include <atomic>
-#include <cmath>
-#include <limits>
-#include <mutex>
-#include <sstream>
-
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/StateValidityChecker.h>
 #include <ompl/base/goals/GoalState.h>
@@ -14,6 +8,12 @@
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
+
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <sstream>
 
 #include "configure_yaml.h"
 #include "quadplan/core/log.h"
@@ -45,8 +45,7 @@ constexpr double kCollinearTol = 1e-9;
 class OmplToLog : public ompl::msg::OutputHandler {
  public:
   void log(const std::string& text, ompl::msg::LogLevel level, const char*, int) override {
-    logMessage(level >= ompl::msg::LOG_ERROR ? LogLevel::kWarn : LogLevel::kDebug,
-               "ompl: " + text);
+    logMessage(level >= ompl::msg::LOG_ERROR ? LogLevel::kWarn : LogLevel::kDebug, "ompl: " + text);
   }
 };
 

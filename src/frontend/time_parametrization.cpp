@@ -7,9 +7,9 @@
 namespace quadplan {
 
 namespace {
-constexpr double kDuplicateTol = 1e-12;   // [m] consecutive points closer than this are merged
-constexpr double kStraightTol = 1e-12;    // 1 - cos(turn) below this: no corner
-constexpr double kTimeMergeTol = 1e-9;    // [s] sample times closer than this are merged
+constexpr double kDuplicateTol = 1e-12;  // [m] consecutive points closer than this are merged
+constexpr double kStraightTol = 1e-12;   // 1 - cos(turn) below this: no corner
+constexpr double kTimeMergeTol = 1e-9;   // [s] sample times closer than this are merged
 }  // namespace
 
 std::string TimeParametrizationParams::validate() const {
@@ -63,8 +63,10 @@ Result<SpeedProfile> SpeedProfile::build(const Path& path, const DynamicLimits& 
     v[i] = std::min(vmax, std::sqrt(amax * radius));
   }
   // Reachability: backward (braking) then forward (accelerating) passes.
-  for (int i = n - 2; i >= 0; --i) v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2 * amax * len[i]));
-  for (int i = 0; i + 1 < n; ++i) v[i + 1] = std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2 * amax * len[i]));
+  for (int i = n - 2; i >= 0; --i)
+    v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2 * amax * len[i]));
+  for (int i = 0; i + 1 < n; ++i)
+    v[i + 1] = std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2 * amax * len[i]));
 
   double t = 0.0;
   p.vertex_t_.assign(n, 0.0);
@@ -116,7 +118,8 @@ State SpeedProfile::stateAt(double t) const {
   const double speed = std::max(0.0, ph.v0 + ph.a * tau);
   const double arc = ph.s0 + ph.v0 * tau + 0.5 * ph.a * tau * tau;
   const Vec3& u = dirs_[ph.seg];
-  s.pos = points_[ph.seg] + u * std::clamp(arc - cum_s_[ph.seg], 0.0, cum_s_[ph.seg + 1] - cum_s_[ph.seg]);
+  s.pos = points_[ph.seg] +
+          u * std::clamp(arc - cum_s_[ph.seg], 0.0, cum_s_[ph.seg + 1] - cum_s_[ph.seg]);
   s.vel = u * speed;
   s.acc = u * ph.a;
   return s;

@@ -41,8 +41,7 @@ int occupiedCentresInside(const Corridor& c, const VoxelGrid& map) {
 }
 
 // Checks every guarantee of ellipsoid_decomposition.h for a timed path.
-void checkCorridor(const Corridor& c, const Path& timed, const VoxelGrid& map,
-                   double min_overlap) {
+void checkCorridor(const Corridor& c, const Path& timed, const VoxelGrid& map, double min_overlap) {
   ASSERT_GE(c.size(), 1u);
   ASSERT_EQ(c.time_windows.size(), c.size());
   EXPECT_EQ(c.time_windows.front().first, timed.times.front());

@@ -1,6 +1,5 @@
 // config/frontend.yaml and config/corridor.yaml mirror the parameter structs exactly.
 #include <gtest/gtest.h>
-
 #include <yaml-cpp/yaml.h>
 
 #include "quadplan/core/yaml_params.h"

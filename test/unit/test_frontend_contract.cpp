@@ -93,8 +93,8 @@ class FrontEndContract : public ::testing::TestWithParam<std::string> {
 
 TEST_P(FrontEndContract, OpenSpaceSucceeds) {
   auto fe = make();
-  const Problem p = makeProblem(makeMap(Vec3(6, 4, 3), 0.1), Vec3(0.5, 0.5, 1.0),
-                                Vec3(5.5, 3.5, 2.0));
+  const Problem p =
+      makeProblem(makeMap(Vec3(6, 4, 3), 0.1), Vec3(0.5, 0.5, 1.0), Vec3(5.5, 3.5, 2.0));
   expectValidPath(p, fe->plan(p, StopCondition::afterSeconds(5.0)));
 }
 
@@ -163,8 +163,8 @@ TEST_P(FrontEndContract, DeadlineHonoured) {
   for (int dz = -3; dz <= 3; ++dz)
     for (int dy = -3; dy <= 3; ++dy)
       for (int dx = -3; dx <= 3; ++dx)
-        map->setOccupied(c + Vec3i(dx, dy, dz), std::max({std::abs(dx), std::abs(dy),
-                                                           std::abs(dz)}) >= 2);
+        map->setOccupied(c + Vec3i(dx, dy, dz),
+                         std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) >= 2);
   map->setOccupied(map->toIndex(Vec3(-9.05, -4.05, 2.05)), false);
   const Problem p = makeProblem(map, Vec3(-9.05, -4.05, 2.05), goal, 0.1);
   const double budget = 0.1;

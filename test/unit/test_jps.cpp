@@ -143,11 +143,11 @@ TEST(JpsRules, AxisMoveForcedNeighbours) {
                          {Vec3i(0, 0, 1), Vec3i(0, 1, 0), Vec3i(0, 1, 1), Vec3i(1, -1, 1),
                           Vec3i(1, 0, 1), Vec3i(1, 1, -1), Vec3i(1, 1, 0), Vec3i(1, 1, 1)});
   // A wall alongside the whole move (same voxels blocked beside p and x): nothing forced.
-  expectForcedEverywhere(d,
-                         {Vec3i(-1, 1, -1), Vec3i(-1, 1, 0), Vec3i(-1, 1, 1), Vec3i(0, 1, -1),
-                          Vec3i(0, 1, 0), Vec3i(0, 1, 1), Vec3i(1, 1, -1), Vec3i(1, 1, 0),
-                          Vec3i(1, 1, 1)},
-                         {});
+  expectForcedEverywhere(
+      d,
+      {Vec3i(-1, 1, -1), Vec3i(-1, 1, 0), Vec3i(-1, 1, 1), Vec3i(0, 1, -1), Vec3i(0, 1, 0),
+       Vec3i(0, 1, 1), Vec3i(1, 1, -1), Vec3i(1, 1, 0), Vec3i(1, 1, 1)},
+      {});
 }
 
 // Planar diagonal (1,1,0), parent (-1,-1,0). In-plane obstacles never force anything (the

@@ -74,8 +74,8 @@ TEST(TimeParam, StraightLineMatchesClosedFormTrapezoid) {
   EXPECT_NEAR(tri.value.duration(), 2 * std::sqrt(0.5), 1e-12);
   EXPECT_NEAR(tri.value.stateAt(std::sqrt(0.5)).vel.norm(), std::sqrt(2.0), 1e-12);
   // Collinear interior points change nothing.
-  auto col = SpeedProfile::build(poly({Vec3(0, 0, 0), Vec3(3, 0, 0), Vec3(4, 0, 0), Vec3(10, 0, 0)}),
-                                 lim);
+  auto col =
+      SpeedProfile::build(poly({Vec3(0, 0, 0), Vec3(3, 0, 0), Vec3(4, 0, 0), Vec3(10, 0, 0)}), lim);
   ASSERT_TRUE(col.ok());
   EXPECT_NEAR(col.value.duration(), prof.value.duration(), 1e-12);
 }
@@ -89,9 +89,7 @@ TEST(TimeParam, StopModeRestsAtCorners) {
   ASSERT_TRUE(prof.ok());
   for (double v : prof.value.vertexSpeeds()) EXPECT_EQ(v, 0.0);
   // Sum of independent rest-to-rest segments.
-  auto seg = [&](double L) {
-    return L >= 9.0 / 2.0 ? L / 3.0 + 1.5 : 2 * std::sqrt(L / 2.0);
-  };
+  auto seg = [&](double L) { return L >= 9.0 / 2.0 ? L / 3.0 + 1.5 : 2 * std::sqrt(L / 2.0); };
   EXPECT_NEAR(prof.value.duration(), seg(4) + seg(1) + seg(5), 1e-12);
   checkProfile(path, lim, prof.value);
 }
@@ -181,7 +179,8 @@ TEST(TimeParam, EdgeCases) {
   EXPECT_EQ(one.value.velocities[0], Vec3::Zero());
   EXPECT_EQ(one.value.positions[0], Vec3(1, 2, 3));
   // Duplicated interior points are merged, not divided by zero.
-  auto dup = timeParametrize(poly({Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(2, 0, 0), Vec3(2, 2, 0)}), lim);
+  auto dup =
+      timeParametrize(poly({Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(2, 0, 0), Vec3(2, 2, 0)}), lim);
   ASSERT_TRUE(dup.ok());
   for (size_t i = 0; i < dup.value.size(); ++i) ASSERT_TRUE(dup.value.velocities[i].allFinite());
 }

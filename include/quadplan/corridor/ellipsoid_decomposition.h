@@ -30,8 +30,9 @@
 // voxel centre of the inflated map (with voxel_margin no occupied voxel at all meets one's
 // interior, up to the seed clamp).
 // Seeds are the segments of the geometric polyline (collinear points of a densely sampled,
-// timed reference are dropped first; geometry and arclength are unchanged). Time windows come from the timed reference: the time at the
-// arclength where the path passes from one polytope to the next.
+// timed reference are dropped first; geometry and arclength are unchanged). Time windows come from
+// the timed reference: the time at the arclength where the path passes from one polytope to the
+// next.
 //
 // Stats: "time" [s], "polytopes", "polytopes_unpruned", "faces" (total), "obstacles" (surface
 // voxel centres used, summed over seeds), "min_overlap_radius" [m].
@@ -44,11 +45,11 @@
 namespace quadplan {
 
 struct EllipsoidDecompositionParams {
-  double local_xy_half = 2.0;  // [m] local box half-size in x and y around each seed segment
-  double local_z_up = 1.0;     // [m] local box extent above the seed segment
-  double local_z_down = 1.0;   // [m] local box extent below the seed segment
-  bool voxel_margin = false;   // keep whole obstacle voxels out, not only their centres
-  bool prune = true;           // remove polytopes whose neighbours already cover the path
+  double local_xy_half = 2.0;        // [m] local box half-size in x and y around each seed segment
+  double local_z_up = 1.0;           // [m] local box extent above the seed segment
+  double local_z_down = 1.0;         // [m] local box extent below the seed segment
+  bool voxel_margin = false;         // keep whole obstacle voxels out, not only their centres
+  bool prune = true;                 // remove polytopes whose neighbours already cover the path
   double min_overlap_radius = 0.01;  // [m] required inscribed ball of consecutive overlaps
 
   template <class V>

@@ -26,12 +26,12 @@
 namespace quadplan {
 
 struct RrtStarParams {
-  double time_budget = 0.2;     // [s] planning time (the run's StopCondition may cut it)
-  int64_t max_iterations = 0;   // 0 = unlimited; > 0 also stops after this many iterations
-  double range = 0.0;           // [m] maximum motion length, 0 = OMPL's automatic choice
-  double goal_bias = 0.05;      // probability of sampling the goal
-  double rewire_factor = 1.1;   // scales the RRT* rewiring radius / k
-  bool k_nearest = true;        // k-nearest (true) or radius rewiring
+  double time_budget = 0.2;    // [s] planning time (the run's StopCondition may cut it)
+  int64_t max_iterations = 0;  // 0 = unlimited; > 0 also stops after this many iterations
+  double range = 0.0;          // [m] maximum motion length, 0 = OMPL's automatic choice
+  double goal_bias = 0.05;     // probability of sampling the goal
+  double rewire_factor = 1.1;  // scales the RRT* rewiring radius / k
+  bool k_nearest = true;       // k-nearest (true) or radius rewiring
   bool delay_collision_checking = true;
   double goal_threshold = 0.0;  // [m] OMPL goal threshold; 0 = Problem::goal_tolerance
   bool simplify = true;         // drop collinear points + line-of-sight shortcut

@@ -65,15 +65,15 @@ class SpeedProfile {
   Trajectory toTrajectory() const;
 
  private:
-  struct Phase {  // constant tangential acceleration on one segment
+  struct Phase {    // constant tangential acceleration on one segment
     double t0, dt;  // start time, duration [s]
     double s0;      // arclength at the start [m]
     double v0, a;   // speed at the start [m/s], tangential acceleration [m/s^2]
     int seg;        // segment index
   };
-  std::vector<Vec3> points_;    // deduplicated vertices
-  std::vector<double> cum_s_;   // arclength at each vertex
-  std::vector<Vec3> dirs_;      // unit direction per segment
+  std::vector<Vec3> points_;   // deduplicated vertices
+  std::vector<double> cum_s_;  // arclength at each vertex
+  std::vector<Vec3> dirs_;     // unit direction per segment
   std::vector<Phase> phases_;
   std::vector<double> vertex_t_, vertex_v_;
   double length_ = 0.0;
