@@ -98,7 +98,7 @@ void GridSearch::buildGrid(const VoxelGrid& map) {
   for (int b = 0; b < kNumBlockBits; ++b)
     off_[b] = offset_[b].x() + offset_[b].y() * stride_y_ + offset_[b].z() * stride_z_;
   const size_t n = static_cast<size_t>(stride_z_ * pdims_.z());
-  if (nodes_.size() != n) {
+  if (!use_jps_ && nodes_.size() != n) {
     nodes_.assign(n, Node{0.0, 0, 0});
     run_ = 0;
   }
@@ -245,7 +245,7 @@ double GridSearch::heuristic(const Vec3i& c) const {
 }
 
 void GridSearch::relax(int64_t from, int64_t to, double g, int dir_bit, const Vec3i& to_coords) {
-  Node& n = nodes_[to];
+  Node& n = node(to);
   const uint32_t st = n.tag >> 8;
   if (st == run_ + 1) return;  // closed: final under a consistent heuristic
   if (st == run_ && g >= n.g) return;
@@ -261,7 +261,7 @@ void GridSearch::relax(int64_t from, int64_t to, double g, int dir_bit, const Ve
 
 void GridSearch::expandAStar(int64_t v, const Vec3i& c) {
   const uint32_t m = gatherMaskBytes(v);
-  const double g = nodes_[v].g;
+  const double g = node(v).g;
   for (int b = 0; b < kNumBlockBits; ++b) {
     if (b == kCentreBit || (m & tables_.move_req[b])) continue;
     relax(v, v + off_[b], g + step_len_[b], b, c + offset_[b]);
@@ -361,7 +361,7 @@ int GridSearch::jumpDiagonal(int64_t x, const Vec3i& c0, int d_bit) {
 
 void GridSearch::expandJps(int64_t v, const Vec3i& c) {
   const uint32_t m = gatherMaskBits(c);
-  const int d = dirOf(v);
+  const int d = static_cast<int>(node(v).tag & 0xff);
   uint32_t succ;
   if (d == kCentreBit) {
     succ = ((1u << kNumBlockBits) - 1) & ~(1u << kCentreBit);  // start: every direction
@@ -369,7 +369,7 @@ void GridSearch::expandJps(int64_t v, const Vec3i& c) {
     succ = tables_.dir[d].natural;
     if (!tables_.quickNoForced(d, m)) succ |= tables_.forced(d, m);
   }
-  const double g = nodes_[v].g;
+  const double g = node(v).g;
   for (int b = 0; b < kNumBlockBits; ++b) {
     if (!(succ & (1u << b)) || (m & tables_.move_req[b])) continue;
     const int steps = jump(v, c, b);
@@ -389,7 +389,8 @@ GridSearch::Outcome GridSearch::search(int64_t start, const StopCondition& stop,
   const auto cmp = [](const HeapEntry& a, const HeapEntry& b) {
     return heapWorse({a.f, a.g}, {b.f, b.g});
   };
-  nodes_[start] =
+  if (use_jps_) table_.clear();
+  node(start) =
       Node{0.0, static_cast<uint32_t>(start), (run_ << 8) | static_cast<uint32_t>(kCentreBit)};
   heap_.push_back({heuristic(padCoords(start)), 0.0, start});
   ++pushes_;
@@ -399,7 +400,7 @@ GridSearch::Outcome GridSearch::search(int64_t start, const StopCondition& stop,
     const HeapEntry top = heap_.back();
     heap_.pop_back();
     const int64_t v = top.idx;
-    Node& n = nodes_[v];
+    Node& n = node(v);
     if ((n.tag >> 8) == run_ + 1 || top.g > n.g) continue;  // stale entry
     n.tag = ((run_ + 1) << 8) | (n.tag & 0xff);
     ++expansions_;
@@ -500,7 +501,7 @@ Result<Path> GridSearch::plan(const Problem& problem, const StopCondition& stop,
   }
 
   std::vector<int64_t> nodes;
-  for (int64_t v = reached;; v = nodes_[v].parent) {
+  for (int64_t v = reached;; v = node(v).parent) {
     nodes.push_back(v);
     if (v == start) break;
   }
@@ -509,7 +510,7 @@ Result<Path> GridSearch::plan(const Problem& problem, const StopCondition& stop,
   path.positions.push_back(problem.start.pos);
   for (int64_t v : nodes) path.positions.push_back(map.center(padCoords(v) - Vec3i::Ones()));
   if (exact) path.positions.push_back(problem.goal.pos);
-  stats["grid_cost"] = nodes_[reached].g * res;
+  stats["grid_cost"] = node(reached).g * res;
 
   int64_t checks = 0;
   if (params.simplify) path = removeCollinear(path, kCollinearTol);

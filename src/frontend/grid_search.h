@@ -1,6 +1,7 @@
 // Internal: the grid search engine behind "astar" and "jps" (see astar.h / jps.h).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -108,17 +109,71 @@ class GridSearch {
   };
   AxisMove axis_move_[kNumBlockBits];
 
-  // Per-voxel search state in one 16-byte record (one cache line per touched voxel). `tag`
-  // holds (stamp << 8) | incoming direction; stamp == run_ open, run_ + 1 closed.
+  // Per-voxel search state in one 16-byte record. `tag` holds (stamp << 8) | incoming
+  // direction; stamp == run_ open, run_ + 1 closed, anything else unseen.
   struct Node {
     double g;
     uint32_t parent;
     uint32_t tag;
   };
-  std::vector<Node> nodes_;
+  // JPS touches only jump points (thousands, not millions): an open-addressing table keyed by
+  // the voxel index stays in cache where a 16-byte-per-voxel array (17 MB for the paper box)
+  // misses on nearly every access. Entries of older searches are invalidated by generation.
+  class NodeTable {
+   public:
+    void clear() {
+      if (++gen_ == 0) {  // wrapped: forget everything
+        std::fill(gens_.begin(), gens_.end(), 0u);
+        gen_ = 1;
+      }
+      size_ = 0;
+      if (keys_.empty()) rehash(1u << 12);
+    }
+    Node& get(uint32_t key) {
+      for (size_t i = slot(key);; i = (i + 1) & mask_) {
+        if (gens_[i] != gen_) {
+          if (2 * (size_ + 1) > keys_.size()) {
+            rehash(2 * keys_.size());
+            return get(key);
+          }
+          gens_[i] = gen_;
+          keys_[i] = key;
+          vals_[i] = Node{0.0, 0, 0};
+          ++size_;
+          return vals_[i];
+        }
+        if (keys_[i] == key) return vals_[i];
+      }
+    }
+
+   private:
+    size_t slot(uint32_t key) const { return (key * 2654435761u) & mask_; }
+    void rehash(size_t capacity) {
+      std::vector<uint32_t> keys(capacity), gens(capacity, 0u);
+      std::vector<Node> vals(capacity);
+      const size_t mask = capacity - 1;
+      for (size_t i = 0; i < keys_.size(); ++i) {
+        if (gens_[i] != gen_) continue;
+        size_t j = (keys_[i] * 2654435761u) & mask;
+        while (gens[j] == gen_) j = (j + 1) & mask;
+        gens[j] = gen_;
+        keys[j] = keys_[i];
+        vals[j] = vals_[i];
+      }
+      keys_.swap(keys);
+      gens_.swap(gens);
+      vals_.swap(vals);
+      mask_ = mask;
+    }
+    std::vector<uint32_t> keys_, gens_;
+    std::vector<Node> vals_;
+    uint32_t gen_ = 0;
+    size_t size_ = 0, mask_ = 0;
+  };
+  std::vector<Node> nodes_;  // A*: flat, indexed by padded voxel index
+  NodeTable table_;          // JPS
   uint32_t run_ = 0;
-  uint32_t stampOf(int64_t v) const { return nodes_[v].tag >> 8; }
-  int dirOf(int64_t v) const { return static_cast<int>(nodes_[v].tag & 0xff); }
+  Node& node(int64_t v) { return use_jps_ ? table_.get(static_cast<uint32_t>(v)) : nodes_[v]; }
 
   struct HeapEntry {
     double f;

@@ -41,13 +41,14 @@ bool isNatural(const Vec3i& d, const Vec3i& e) {
   return true;
 }
 
-// Enumerates the requirement sets of all paths p -> target inside the block that avoid the
-// centre and beat the reference (length C, rank sequence ref).
+// Enumerates, in one depth-first pass from the parent p, every simple path inside the block
+// that avoids the centre, and records for each end cell n the requirement set of the paths
+// that beat the reference p -> x -> n (length C[n], rank sequence ref[n]).
 struct AltSearch {
-  Vec3i target;
-  double C = 0.0;
-  std::vector<int> ref;
-  std::vector<uint32_t> found;
+  double C[detail::kNumBlockBits] = {};
+  std::vector<int> ref[detail::kNumBlockBits];
+  std::vector<uint32_t> found[detail::kNumBlockBits];
+  double max_len = 0.0;
 
   void run(const Vec3i& cur, double len, uint32_t req, uint32_t visited, std::vector<int>& seq) {
     for (int b = 0; b < detail::kNumBlockBits; ++b) {
@@ -58,15 +59,11 @@ struct AltSearch {
       const int nb = jps::cellBit(next);
       if (nb == detail::kCentreBit || (visited & (1u << nb))) continue;
       const double l = len + s.cast<double>().norm();
-      if (l > C + kTieEps) continue;
+      if (l > max_len + kTieEps) continue;
       const uint32_t r = req | requirementFrom(cur, s);
       seq.push_back(rankOf(s));
-      if (next == target) {
-        const bool shorter = l < C - kTieEps;
-        if (shorter || seq > ref) found.push_back(r);
-      } else {
-        run(next, l, r, visited | (1u << nb), seq);
-      }
+      if (l <= C[nb] + kTieEps && (l < C[nb] - kTieEps || seq > ref[nb])) found[nb].push_back(r);
+      run(next, l, r, visited | (1u << nb), seq);
       seq.pop_back();
     }
   }
@@ -102,6 +99,15 @@ JpsTables buildTables() {
     dt.rank = rankOf(d);
     // Free by construction: the parent and every voxel its move into the centre needed.
     const uint32_t known_free = requirementFrom(-d, d) | (1u << jps::cellBit(-d));
+    AltSearch search;
+    for (int eb = 0; eb < detail::kNumBlockBits; ++eb) {
+      const Vec3i e = jps::bitOffset(eb);
+      search.C[eb] = d.cast<double>().norm() + e.cast<double>().norm();
+      search.ref[eb] = {rankOf(d), rankOf(e)};
+      search.max_len = std::max(search.max_len, search.C[eb]);
+    }
+    std::vector<int> seq;
+    search.run(-d, 0.0, 0, 1u << jps::cellBit(-d), seq);
     for (int eb = 0; eb < detail::kNumBlockBits; ++eb) {
       if (eb == detail::kCentreBit) continue;
       const Vec3i e = jps::bitOffset(eb);
@@ -114,14 +120,8 @@ JpsTables buildTables() {
       JpsRule rule;
       rule.e_bit = eb;
       rule.legal = t.move_req[eb] & ~centre;
-      AltSearch s;
-      s.target = e;
-      s.C = d.cast<double>().norm() + e.cast<double>().norm();
-      s.ref = {rankOf(d), rankOf(e)};
-      std::vector<int> seq;
-      s.run(-d, 0.0, 0, 1u << jps::cellBit(-d), seq);
-      for (uint32_t& a : s.found) a &= ~centre;
-      rule.alts = minimalSets(s.found);
+      for (uint32_t a : search.found[eb]) rule.alts.push_back(a & ~centre);
+      rule.alts = minimalSets(rule.alts);
       bool never = false;  // an alternative that is always available when e is legal
       for (uint32_t a : rule.alts)
         if ((a & ~(rule.legal | known_free)) == 0) never = true;

@@ -19,7 +19,9 @@
 //
 // Stats: "time" [s], "expansions", "pushes", "cost" [m] final path length, "grid_cost" [m]
 // optimal grid length between the start and end voxel centres, "collision_checks" (shortcut
-// segment queries), "searches" (1 or 2), and for JPS "jump_steps".
+// segment queries), "searches" (1 or 2), "setup_time" [s] (map copy; skipped when the same
+// map is planned on again by the same instance: its fingerprint is compared), and for JPS
+// "jump_steps". Instances keep their buffers between calls: reuse them.
 #pragma once
 
 #include <cstdint>
