@@ -33,4 +33,5 @@ rrt_star:
 # From a geometric path to a timed reference (rest-to-rest minimum-jerk profile per segment).
 time_parametrization:
   min_segment_duration: 0.05  # [s] shortest duration of one segment
+  max_jerk: 10.0              # [m/s^3] peak jerk of each segment's profile (body rate ~ jerk/g)
   merge_distance: 1.0e-06     # [m] merge consecutive points closer than this

@@ -17,6 +17,7 @@ std::string EllipsoidDecompositionParams::validate() const {
     if (!(v > 0.0) || !std::isfinite(v)) return "local box sizes must be positive";
   if (!(min_overlap_radius >= 0.0) || !std::isfinite(min_overlap_radius))
     return "min_overlap_radius must be >= 0";
+  if (!(map_margin >= 0.0) || !std::isfinite(map_margin)) return "map_margin must be >= 0";
   return "";
 }
 
@@ -146,9 +147,12 @@ Polytope EllipsoidDecomposition::decomposeSegment(const Vec3& a, const Vec3& b,
   Box box;
   box.lo = a.cwiseMin(b) - Vec3(p.local_xy_half, p.local_xy_half, p.local_z_down);
   box.hi = a.cwiseMax(b) + Vec3(p.local_xy_half, p.local_xy_half, p.local_z_up);
+  // Clamp to the map box shrunk by map_margin (but never cutting off the segment), so a
+  // trajectory that a back-end lets leave the corridor by its tolerance stays in the map.
   const Box mb = map.box();
-  box.lo = box.lo.cwiseMax(mb.lo);
-  box.hi = box.hi.cwiseMin(mb.hi);
+  const Vec3 m = Vec3::Constant(p.map_margin);
+  box.lo = box.lo.cwiseMax((mb.lo + m).cwiseMin(a.cwiseMin(b)));
+  box.hi = box.hi.cwiseMin((mb.hi - m).cwiseMax(a.cwiseMax(b)));
   std::vector<Vec3> obs, interior;
   collectOccupied(map, box, &obs, &interior);
   if (obstacles) *obstacles = static_cast<int>(obs.size());

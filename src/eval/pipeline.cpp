@@ -6,6 +6,7 @@
 #include "quadplan/core/log.h"
 #include "quadplan/core/yaml_params.h"
 #include "quadplan/frontend/time_parametrization.h"
+#include "quadplan/mapgen/feasibility.h"
 
 namespace quadplan {
 
@@ -104,7 +105,10 @@ Result<PlanningMap> buildPlanningMap(const std::vector<Vec3>& points, const Pipe
   PlanningMap m;
   m.insert_stats = grid.value.insertPoints(points);
   auto raw = std::make_shared<VoxelGrid>(std::move(grid.value));
-  m.inflated = std::make_shared<VoxelGrid>(raw->inflated(p.robot_radius + p.inflation));
+  // One distance transform (exact up to the larger radius) serves both inflations.
+  const std::vector<float> dist = truncatedDistanceField(*raw, p.robot_radius + p.inflation);
+  m.inflated = std::make_shared<VoxelGrid>(raw->inflated(p.robot_radius + p.inflation, dist));
+  m.collision = std::make_shared<VoxelGrid>(raw->inflated(p.robot_radius, dist));
   m.raw = raw;
   return Result<PlanningMap>::success(m);
 }
@@ -166,7 +170,7 @@ Result<Trajectory> runBackEndStage(BackEnd* backend, const Path& timed_path,
   in.reference = timed_path;
   in.corridor = corridor;
   in.limits = cfg.pipeline.limits;
-  in.map = map.inflated;
+  in.map = map.collision;
   Result<Trajectory> r =
       backend->optimize(in, StopCondition::afterSeconds(cfg.pipeline.backend_timeout));
   r.stats["time"] = sw.seconds();
@@ -178,7 +182,7 @@ TrajectoryCheckReport runValidationStage(const Trajectory& traj, const Path& tim
   CheckTarget target;
   target.start.pos = timed_path.positions.front();
   target.goal.pos = timed_path.positions.back();
-  target.map = map.inflated.get();
+  target.map = map.collision.get();
   TrajectoryLimits limits = cfg.limits;
   limits.v_max = cfg.pipeline.limits.v_max;
   return checkTrajectory(traj, target, limits, cfg.check);

@@ -9,10 +9,12 @@ namespace {
 // Peak speed and acceleration of s(u) = L (10u^3 - 15u^4 + 6u^5), u = t/T.
 constexpr double kPeakSpeedFactor = 1.875;                // max ds/dt = 1.875 L / T
 const double kPeakAccFactor = 10.0 / std::sqrt(3.0);      // max d2s/dt2 = 5.7735 L / T^2
+constexpr double kPeakJerkFactor = 60.0;                  // max d3s/dt3 = 60 L / T^3 (at u = 0, 1)
 }  // namespace
 
 std::string TimeParamParams::validate() const {
   if (!(min_segment_duration > 0.0)) return "min_segment_duration must be positive";
+  if (!(max_jerk > 0.0)) return "max_jerk must be positive";
   if (!(merge_distance >= 0.0)) return "merge_distance must be >= 0";
   return "";
 }
@@ -36,6 +38,7 @@ Result<Path> timeParametrize(const Path& path, const DynamicLimits& limits,
     const double L = (out.positions[i] - out.positions[i - 1]).norm();
     const double T = std::max({kPeakSpeedFactor * L / limits.v_max,
                                std::sqrt(kPeakAccFactor * L / limits.a_max),
+                               std::cbrt(kPeakJerkFactor * L / params.max_jerk),
                                params.min_segment_duration});
     t += T;
     out.times.push_back(t);

@@ -198,13 +198,17 @@ std::vector<float> VoxelGrid::squaredDistanceField() const {
 }
 
 VoxelGrid VoxelGrid::inflated(double radius) const {
+  if (!(radius > 0.0)) return *this;
+  return inflated(radius, distanceField());
+}
+
+VoxelGrid VoxelGrid::inflated(double radius, const std::vector<float>& distance) const {
   VoxelGrid g = *this;
-  if (!(radius > 0.0)) return g;
-  const std::vector<float> dist = distanceField();
+  if (!(radius > 0.0) || static_cast<int64_t>(distance.size()) != numVoxels()) return g;
   // Compare in float with a relative epsilon so exact lattice distances (e.g. 3 voxels for
   // r = 0.3 m at 0.1 m) are included despite rounding.
   const float r = static_cast<float>(radius) * (1.0f + 1e-5f);
-  for (size_t i = 0; i < dist.size(); ++i) g.occ_[i] = dist[i] <= r ? 1 : 0;
+  for (size_t i = 0; i < distance.size(); ++i) g.occ_[i] = distance[i] <= r ? 1 : 0;
   return g;
 }
 

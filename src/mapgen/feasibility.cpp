@@ -153,20 +153,6 @@ std::vector<float> truncatedDistanceField(const VoxelGrid& grid, double max_dist
   return dist;
 }
 
-VoxelGrid inflateFromDistance(const VoxelGrid& raw, const std::vector<float>& distance,
-                              double radius) {
-  VoxelGrid g = raw;
-  if (!(radius > 0.0) || static_cast<int64_t>(distance.size()) != raw.numVoxels()) return g;
-  // Same relative epsilon as VoxelGrid::inflated(): exact lattice distances are included.
-  const float r = static_cast<float>(radius) * (1.0f + 1e-5f);
-  const Vec3i& n = g.dims();
-  int64_t i = 0;  // linear index of (x, y, z), x fastest
-  for (int z = 0; z < n.z(); ++z)
-    for (int y = 0; y < n.y(); ++y)
-      for (int x = 0; x < n.x(); ++x, ++i)
-        if (distance[i] <= r) g.setOccupied(Vec3i(x, y, z));
-  return g;
-}
 
 FeasibilityPredicate makeGridReachability(double goal_tolerance) {
   return [goal_tolerance](const VoxelGrid& inflated, const Vec3& start, const Vec3& goal) {

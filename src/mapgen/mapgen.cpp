@@ -88,7 +88,7 @@ Result<GeneratedMap> generateMap(const std::string& type, uint64_t seed,
     const double cap = std::max(params.feasibility.inflation(),
                                 type == "maze" ? 0.0 : params.start_goal.min_clearance);
     const std::vector<float> dist = truncatedDistanceField(raw, cap);
-    const VoxelGrid inflated = inflateFromDistance(raw, dist, params.feasibility.inflation());
+    const VoxelGrid inflated = raw.inflated(params.feasibility.inflation(), dist);
     if (type != "maze") {
       auto sg = sampleStartGoal(params.start_goal, raw, dist, inflated, rng);
       if (sg.status == Status::kInvalidInput) return R::failureFrom(sg);

@@ -178,8 +178,11 @@ TEST(Corridor, EmptyMapIsTheLocalBox) {
   EXPECT_TRUE(r.value.time_windows.empty());  // untimed input
   const Polytope& P = r.value.polytopes[0];
   EXPECT_EQ(P.numFaces(), 6);
-  // Local box: [1-2, 4+2] x [1-2, 2+2] x [1-1, 1.5+1] clipped to the map [0,10]x[0,6]x[0,4].
-  EXPECT_TRUE(P.contains(Vec3(0, 0, 0)));
+  // Local box: [1-2, 4+2] x [1-2, 2+2] x [1-1, 1.5+1] clipped to the map [0,10]x[0,6]x[0,4]
+  // shrunk by map_margin.
+  const double m = EllipsoidDecompositionParams().map_margin;
+  EXPECT_TRUE(P.contains(Vec3(m, m, m)));
+  EXPECT_FALSE(P.contains(Vec3(0.5 * m, m, m)));
   EXPECT_TRUE(P.contains(Vec3(6, 4, 2.5)));
   EXPECT_FALSE(P.contains(Vec3(6.01, 3, 1)));
   EXPECT_FALSE(P.contains(Vec3(3, 3, 2.51)));

@@ -219,8 +219,8 @@ TEST(Feasibility, InflationFromDistanceMatchesVoxelGrid) {
   for (int n = 0; n < 40; ++n) g.setOccupied(g.unlinear(rng.integer(0, g.numVoxels() - 1)));
   for (double r : {0.0, 0.3, 0.5, 0.55}) {
     const VoxelGrid b = g.inflated(r);
-    EXPECT_EQ(inflateFromDistance(g, g.distanceField(), r).data(), b.data()) << r;
-    EXPECT_EQ(inflateFromDistance(g, truncatedDistanceField(g, r), r).data(), b.data()) << r;
+    EXPECT_EQ(g.inflated(r, g.distanceField()).data(), b.data()) << r;
+    EXPECT_EQ(g.inflated(r, truncatedDistanceField(g, r)).data(), b.data()) << r;
   }
 }
 

@@ -48,8 +48,11 @@ TEST(TimeParam, LimitsRespectedStartsAndEndsAtRest) {
   // The trajectory passes through every vertex at its time stamp.
   for (size_t i = 0; i < p.size(); ++i)
     EXPECT_NEAR((t.evaluate(p.times[i]) - p.positions[i]).norm(), 0.0, 1e-9);
-  // The short first segment is acceleration-limited: T = sqrt(5.7735 * 0.3 / 2).
-  EXPECT_NEAR(p.times[1], std::sqrt(10.0 / std::sqrt(3.0) * 0.3 / 2.0), 1e-12);
+  double jmax = 0;
+  for (double s = 0; s <= t.duration(); s += 1e-3) jmax = std::max(jmax, t.evaluate(s, 3).norm());
+  EXPECT_LE(jmax, TimeParamParams().max_jerk + 1e-6);
+  // The short first segment is jerk-limited: T = cbrt(60 * 0.3 / 10).
+  EXPECT_NEAR(p.times[1], std::cbrt(60.0 * 0.3 / 10.0), 1e-12);
 }
 
 TEST(TimeParam, EdgeCasesAndBadInput) {

@@ -20,7 +20,9 @@ struct BackEndInput {
   Path reference;  // front-end path, timed (positions, velocities, accelerations, times)
   Corridor corridor;
   DynamicLimits limits;
-  std::shared_ptr<const VoxelGrid> map;  // inflated map, for the post-check
+  // Collision map (raw occupancy inflated by the robot radius) for the post-check; the corridor
+  // was built on the planning map (inflated by radius + safety margin).
+  std::shared_ptr<const VoxelGrid> map;
 };
 
 class BackEnd {

@@ -48,6 +48,7 @@ struct EllipsoidDecompositionParams {
   double local_xy_half = 2.0;        // [m] local box half-size in x and y around each seed segment
   double local_z_up = 1.0;           // [m] local box extent above the seed segment
   double local_z_down = 1.0;         // [m] local box extent below the seed segment
+  double map_margin = 0.025;         // [m] keep polytopes this far inside the map box
   bool voxel_margin = false;         // keep whole obstacle voxels out, not only their centres
   bool prune = true;                 // remove polytopes whose neighbours already cover the path
   double min_overlap_radius = 0.01;  // [m] required inscribed ball of consecutive overlaps
@@ -57,6 +58,7 @@ struct EllipsoidDecompositionParams {
     v("local_xy_half", local_xy_half, "m", "local box half-size in x and y");
     v("local_z_up", local_z_up, "m", "local box extent above the seed segment");
     v("local_z_down", local_z_down, "m", "local box extent below the seed segment");
+    v("map_margin", map_margin, "m", "keep polytopes this far inside the map box");
     v("voxel_margin", voxel_margin, "",
       "shift planes by the voxel half-size support so whole voxels stay outside");
     v("prune", prune, "", "remove redundant polytopes");

@@ -70,7 +70,13 @@ struct PipelineConfig {
 
 struct PlanningMap {
   std::shared_ptr<const VoxelGrid> raw;       // occupancy of the points at grid resolution
-  std::shared_ptr<const VoxelGrid> inflated;  // raw inflated by robot_radius + inflation
+  std::shared_ptr<const VoxelGrid> inflated;  // raw inflated by robot_radius + inflation: planning
+  // raw inflated by robot_radius only: what "collision-free" means for the vehicle sphere. The
+  // back-ends' post-checks and the independent check use it; the extra `inflation` margin is
+  // for planning (a corridor built on voxel centres of the planning map may cut up to half a
+  // voxel into it, so checking trajectories against the planning map would reject corridor-
+  // respecting ones).
+  std::shared_ptr<const VoxelGrid> collision;
   InsertStats insert_stats;
 };
 Result<PlanningMap> buildPlanningMap(const std::vector<Vec3>& points, const PipelineParams& p);
@@ -96,7 +102,7 @@ Result<Corridor> runCorridorStage(CorridorGenerator& gen, const Path& timed_path
 Result<Trajectory> runBackEndStage(BackEnd* backend, const Path& timed_path,
                                    const Corridor& corridor, const PlanningMap& map,
                                    const PipelineConfig& cfg);
-// Independent check on the inflated map (not the corridor: every back-end is judged the
+// Independent check on the collision map (not the corridor: every back-end is judged the
 // same way) against the vehicle limits and the path's end points.
 TrajectoryCheckReport runValidationStage(const Trajectory& traj, const Path& timed_path,
                                          const PlanningMap& map, const PipelineConfig& cfg);

@@ -2,8 +2,9 @@
 // "none" back-end flies. Each polyline segment gets a rest-to-rest minimum-jerk (quintic)
 // profile, the smoothest profile that needs no blending at corners: the velocity is zero at
 // every vertex, so the direction change costs no acceleration, and the duration of each
-// segment is the shortest for which the profile's peak speed (1.875 L/T) stays within v_max and
-// its peak acceleration (10/sqrt(3) L/T^2) within a_max. (The paper authors' version used the
+// segment is the shortest for which the profile's peak speed (1.875 L/T) stays within v_max, its
+// peak acceleration (10/sqrt(3) L/T^2) within a_max and its peak jerk (60 L/T^3) within
+// max_jerk (jerk sets the body rate: ~|jerk|/g at hover). (The paper authors' version used the
 // corner distance in metres as a speed in m/s.) Knots carry pos/vel/acc, so the timed path is
 // exactly the piecewise quintic returned by timedPathToTrajectory().
 #pragma once
@@ -18,11 +19,13 @@ namespace quadplan {
 
 struct TimeParamParams {
   double min_segment_duration = 0.05;  // [s] floor for very short segments
+  double max_jerk = 10.0;              // [m/s^3] keeps body rates ~<= 1 rad/s near hover
   double merge_distance = 1e-6;        // [m] consecutive points closer than this are merged
 
   template <class V>
   void visit(V& v) {
     v("min_segment_duration", min_segment_duration, "s", "shortest duration of one segment");
+    v("max_jerk", max_jerk, "m/s^3", "peak jerk of each segment's profile");
     v("merge_distance", merge_distance, "m", "merge consecutive points closer than this");
   }
   std::string validate() const;

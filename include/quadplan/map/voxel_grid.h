@@ -74,6 +74,9 @@ class VoxelGrid {
   // Occupied iff the distance from its centre to the nearest occupied voxel centre is
   // <= radius (a sphere, not a cube). radius <= 0 returns a copy.
   VoxelGrid inflated(double radius) const;
+  // Same from a precomputed distanceField() (or a field exact up to `radius`), so several
+  // inflation radii share one transform.
+  VoxelGrid inflated(double radius, const std::vector<float>& distance) const;
 
   // Exact Euclidean distance [m] from every voxel centre to the nearest occupied voxel centre
   // (0 on occupied voxels, +inf everywhere when nothing is occupied). The box boundary is not

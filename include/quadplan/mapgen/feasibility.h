@@ -54,11 +54,6 @@ bool gridReachable(const VoxelGrid& inflated, const Vec3& start, const Vec3& goa
 // caps beyond 100 voxels.
 std::vector<float> truncatedDistanceField(const VoxelGrid& grid, double max_distance);
 
-// raw.inflated(radius) computed from a distance field of raw (full or truncated at >= radius):
-// same rule as VoxelGrid::inflated(), a test checks equality.
-VoxelGrid inflateFromDistance(const VoxelGrid& raw, const std::vector<float>& distance,
-                              double radius);
-
 // gridReachable with a bound tolerance, as a FeasibilityPredicate.
 FeasibilityPredicate makeGridReachability(double goal_tolerance);
 
