@@ -2,7 +2,7 @@
      topics (map -> plan_request -> path -> corridor -> trajectory).
      nodelets:=true puts the planners in one nodelet manager (zero-copy map and messages). -->
 <launch>
-  <arg name="planner_config" default=""/>   <!-- PipelineConfig YAML (same as plan --config) -->
+  <arg name="planner_config" default=""/>   <!-- PipelineConfig YAML (the file the plan command takes as its config option) -->
   <arg name="mapgen_config" default="$(find quadplan)/config/mapgen.yaml"/>
   <arg name="frontend" default="jps"/>
   <arg name="backend" default="gcopter"/>

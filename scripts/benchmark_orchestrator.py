@@ -175,6 +175,10 @@ class Orchestrator:
                                              sweep_mod.REPO, "roslaunch quadplan benchmark.launch")
         done = db.completed_runs(conn, exp_id)
         self.pause(True)
+        # A message published before the planner nodes' subscriptions connect is lost.
+        if not self._wait(lambda: self.req_pub.get_num_connections() > 0 and
+                          self.fly_pub.get_num_connections() > 0, 60.0):
+            raise RuntimeError("frontend or tracker not subscribed after 60 s")
         rid = 0
         n_runs = 0
         for spec in self.sweep.maps:
@@ -217,9 +221,9 @@ class Orchestrator:
         rospy.set_param("~finished", True)
 
     def _map_record(self, spec, r, wall):
-        rec = {"type": spec.type, "index": spec.index, "seed": spec.seed,
+        rec = {"map_type": spec.type, "map_index": spec.index, "map_seed": spec.seed,
                "status": "ok" if r.success else (r.status or "failed"), "message": r.message,
-               "params": spec.request(), "gen_wall_s": wall}
+               "params": {"request": spec.request()}, "gen_wall_s": wall}
         if r.success:
             e = r.ecs
             rec.update(density=e.density, structure=e.structure, occupied=e.occupied,
@@ -228,7 +232,9 @@ class Orchestrator:
                        origin=[e.origin.x, e.origin.y, e.origin.z],
                        size=[e.size.x, e.size.y, e.size.z],
                        start=[r.start.x, r.start.y, r.start.z],
-                       goal=[r.goal.x, r.goal.y, r.goal.z])
+                       goal=[r.goal.x, r.goal.y, r.goal.z],
+                       max_free_distance=(e.robot_radius / e.clutter if e.clutter > 0 and
+                                          math.isfinite(e.clutter) else None))
         return rec
 
     def _episode(self, rid, combo, seed, start, goal):

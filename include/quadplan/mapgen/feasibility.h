@@ -54,6 +54,10 @@ bool gridReachable(const VoxelGrid& inflated, const Vec3& start, const Vec3& goa
 // caps beyond 100 voxels.
 std::vector<float> truncatedDistanceField(const VoxelGrid& grid, double max_distance);
 
+// The paper's filter: JPS (from the front-end registry) finds a path on the inflated map within
+// the goal tolerance. Falls back to gridReachable when no "jps" is registered.
+FeasibilityPredicate makeJpsFeasibility(double goal_tolerance);
+
 // gridReachable with a bound tolerance, as a FeasibilityPredicate.
 FeasibilityPredicate makeGridReachability(double goal_tolerance);
 

@@ -1,0 +1,64 @@
+"""The node graph and the batch runner give the same results on the same seeds: a small sweep
+runs through `roslaunch quadplan benchmark.launch` and through `quadplan bench`; statuses and
+planned trajectories must be identical (times aside), flight metrics close (the ROS flight
+starts from a hover command, the in-process one exactly on the trajectory)."""
+import json
+import os
+import shutil
+import sqlite3
+import subprocess
+
+import numpy as np
+import pytest
+
+from conftest import REPO
+
+BUILD = os.environ.get("QUADPLAN_BUILD_DIR", os.path.join(REPO, "build"))
+CLI = os.path.join(BUILD, "devel", "lib", "quadplan", "quadplan_cli")
+SWEEP = os.path.join(REPO, "test", "data", "sweep_tiny.yaml")
+pytestmark = pytest.mark.skipif(
+    not (os.path.exists(CLI) and shutil.which("roslaunch")), reason="build or roslaunch missing")
+
+
+def load(path):
+    c = sqlite3.connect(path)
+    c.row_factory = sqlite3.Row
+    rows = c.execute("SELECT r.*, m.map_type, m.map_seed, m.density, t.trajectory AS traj "
+                     "FROM runs r JOIN maps m ON m.id = r.map_id "
+                     "LEFT JOIN trajectories t ON t.run_id = r.id").fetchall()
+    return {(r["map_type"], r["map_seed"], r["frontend"], r["backend"], r["seed"]): dict(r)
+            for r in rows}
+
+
+def test_node_graph_equals_batch(tmp_path):
+    ros_db, batch_db = tmp_path / "ros.db", tmp_path / "batch.db"
+    env = dict(os.environ, ROS_HOME=str(tmp_path / "ros_home"))
+    # Own master port so a parallel roscore (rostests) cannot interfere.
+    env["ROS_MASTER_URI"] = "http://127.0.0.1:11399"
+    r = subprocess.run(["roslaunch", "-p", "11399", "quadplan", "benchmark.launch",
+                        f"sweep:={SWEEP}", f"out:={ros_db}"], env=env, capture_output=True,
+                       text=True, timeout=600)
+    assert ros_db.exists(), r.stdout[-3000:] + r.stderr[-3000:]
+    b = subprocess.run(["/usr/bin/python3", os.path.join(REPO, "scripts", "quadplan_bench.py"),
+                        "--config", SWEEP, "--out", str(batch_db), "--cli", CLI,
+                        "--no-progress"], capture_output=True, text=True, timeout=600)
+    assert b.returncode == 0, b.stderr
+    ros, batch = load(ros_db), load(batch_db)
+    assert len(batch) == 4 and sorted(ros) == sorted(batch)
+    for key, rb in batch.items():
+        rr = ros[key]
+        assert rr["mode"] == "ros" and rb["mode"] == "batch"
+        assert rr["status"] == rb["status"] == "success", key
+        assert rr["density"] == pytest.approx(rb["density"], abs=1e-12)
+        assert rr["traj_duration"] == pytest.approx(rb["traj_duration"], rel=1e-12)
+        assert rr["jerk_integral"] == pytest.approx(rb["jerk_integral"], rel=1e-9)
+        assert rr["num_polytopes"] == rb["num_polytopes"]
+        ta = np.array(json.loads(rb["traj"])["samples"])
+        tr = np.array(json.loads(rr["traj"])["samples"])
+        assert ta.shape == tr.shape
+        assert np.abs(ta - tr).max() < 1e-9, key
+        assert rr["reached_goal"] == rb["reached_goal"] == 1
+        assert not rr["crashed"] and not rb["crashed"]
+        # The ROS flight is not bitwise reproducible (wall-clock lock-step timeouts); mm level.
+        assert rr["tracking_error_mean"] == pytest.approx(rb["tracking_error_mean"], abs=1e-2)
+        assert rr["energy_rpm3"] == pytest.approx(rb["energy_rpm3"], rel=5e-3)
