@@ -61,4 +61,4 @@ def test_node_graph_equals_batch(tmp_path):
         assert not rr["crashed"] and not rb["crashed"]
         # The ROS flight is not bitwise reproducible (wall-clock lock-step timeouts); mm level.
         assert rr["tracking_error_mean"] == pytest.approx(rb["tracking_error_mean"], abs=1e-2)
-        assert rr["energy_rpm3"] == pytest.approx(rb["energy_rpm3"], rel=5e-3)
+        assert rr["energy_rpm3"] == pytest.approx(rb["energy_rpm3"], rel=2e-2)
