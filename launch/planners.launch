@@ -1,6 +1,7 @@
 <!-- The planning node graph: map generator, ECS, front-end, corridor and back-end, wired by
      topics (map -> plan_request -> path -> corridor -> trajectory).
-     nodelets:=true puts the planners in one nodelet manager (zero-copy map and messages). -->
+     nodelets:=true puts the planners in one nodelet manager (zero-copy map and messages);
+     no bonds: on a loaded machine a missed bond heartbeat would unload a planner mid-sweep. -->
 <launch>
   <arg name="planner_config" default=""/>   <!-- PipelineConfig YAML (the file the plan command takes as its config option) -->
   <arg name="mapgen_config" default="$(find quadplan)/config/mapgen.yaml"/>
@@ -22,17 +23,17 @@
   <group if="$(arg nodelets)">
     <node pkg="nodelet" type="nodelet" name="planner_manager" args="manager" output="screen"/>
     <node pkg="nodelet" type="nodelet" name="frontend" output="screen"
-          args="load quadplan/FrontEndNodelet planner_manager">
+          args="load quadplan/FrontEndNodelet planner_manager --no-bond">
       <param name="config" value="$(arg planner_config)"/>
       <param name="frontend" value="$(arg frontend)"/>
       <param name="backend" value="$(arg backend)"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="corridor" output="screen"
-          args="load quadplan/CorridorNodelet planner_manager">
+          args="load quadplan/CorridorNodelet planner_manager --no-bond">
       <param name="config" value="$(arg planner_config)"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="backend" output="screen"
-          args="load quadplan/BackEndNodelet planner_manager">
+          args="load quadplan/BackEndNodelet planner_manager --no-bond">
       <param name="config" value="$(arg planner_config)"/>
     </node>
   </group>

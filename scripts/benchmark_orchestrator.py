@@ -319,6 +319,16 @@ class Orchestrator:
                        hover_rotors=True)
         self.pause(False)
         try:
+            # The tracker must see the teleported state before it is told to hover there.
+            def at_start():
+                o = self.odom
+                if o is None:
+                    return False
+                q = o.pose.pose.position
+                return math.dist([q.x, q.y, q.z], list(p0)) < 0.05
+            if not self._wait(at_start, 30.0):
+                return {"crashed": False, "reached_goal": False,
+                        "message": "no odometry at the start after set_state"}
             h = self.hover()
             if not h.success:
                 return {"crashed": False, "reached_goal": False, "message": h.message}
@@ -332,6 +342,11 @@ class Orchestrator:
             fly.source, fly.status = traj.source, traj.status
             self.recording = True
             self.fly_pub.publish(fly)
+            if not self._wait(lambda: self.status is not None and
+                              self.status.command_id > before, 15.0):
+                return {"crashed": False, "reached_goal": False,
+                        "message": "tracker did not accept the trajectory: " +
+                        (self.status.message if self.status else "no status")}
             ok = self._wait(lambda: self.crash is not None or (
                 self.status is not None and self.status.command_id > before and
                 self.status.command == "trajectory" and self.status.command_done),

@@ -77,3 +77,18 @@ TEST(Ecs, FromPointsDropsOutside) {
   p.robot_radius = 0.0;
   EXPECT_EQ(computeEcs({}, p).status, Status::kInvalidInput);
 }
+
+TEST(Ecs, FastCapGivesTheExactClutter) {
+  // Largest free distance 1.0 m (slab test geometry) and a single voxel in a bigger box whose
+  // far corner lies beyond the cap: both paths of computeEcs must agree with the full
+  // transform (fast_cap = 0).
+  VoxelGrid g = grid(Vec3(2, 1, 1));
+  for (int j = 0; j < 10; ++j)
+    for (int k = 0; k < 10; ++k) g.setOccupied(Vec3i(10, j, k));
+  for (double cap : {0.5, 1.2, 3.0}) {
+    EXPECT_DOUBLE_EQ(computeEcs(g, 0.2, cap).clutter, computeEcs(g, 0.2, 0.0).clutter) << cap;
+  }
+  VoxelGrid big = grid(Vec3(4, 4, 4), 0.2);
+  big.setOccupied(Vec3i(0, 0, 0));
+  EXPECT_NEAR(computeEcs(big, 0.2, 2.5).max_free_distance, std::sqrt(3.0) * 3.8, 1e-5);
+}

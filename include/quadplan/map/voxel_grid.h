@@ -103,6 +103,15 @@ class VoxelGrid {
   std::vector<uint8_t> occ_;
 };
 
+// Distance field truncated at max_distance: the exact Euclidean distance [m] from each voxel
+// centre to the nearest occupied voxel centre wherever it is <= max_distance (bit-identical to
+// VoxelGrid::distanceField() there), +inf beyond. Squared distances in voxel units are exact
+// integers, so the separable min over offsets |d| <= max_distance / resolution is exact; the
+// passes run over whole rows/planes (vectorisable), several times faster than the full
+// transform for the 0.5-0.6 m radii the filter needs. Falls back to the full transform for
+// caps beyond 100 voxels.
+std::vector<float> truncatedDistanceField(const VoxelGrid& grid, double max_distance);
+
 // 1-D squared-distance transform of Felzenszwalb & Huttenlocher (exposed for tests):
 // out[q] = min_p ((q - p)^2 + f[p]) with f = +inf for "no site". Buffers are caller-owned.
 void distanceTransform1d(const float* f, int n, float* out, int* v, float* z);

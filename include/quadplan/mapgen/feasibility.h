@@ -45,15 +45,6 @@ using FeasibilityPredicate =
 bool gridReachable(const VoxelGrid& inflated, const Vec3& start, const Vec3& goal,
                    double goal_tolerance);
 
-// Distance field truncated at max_distance: the exact Euclidean distance [m] from each voxel
-// centre to the nearest occupied voxel centre wherever it is <= max_distance (bit-identical to
-// VoxelGrid::distanceField() there), +inf beyond. Squared distances in voxel units are exact
-// integers, so the separable min over offsets |d| <= max_distance / resolution is exact; the
-// passes run over whole rows/planes (vectorisable), several times faster than the full
-// transform for the 0.5-0.6 m radii the filter needs. Falls back to the full transform for
-// caps beyond 100 voxels.
-std::vector<float> truncatedDistanceField(const VoxelGrid& grid, double max_distance);
-
 // The paper's filter: JPS (from the front-end registry) finds a path on the inflated map within
 // the goal tolerance. Falls back to gridReachable when no "jps" is registered.
 FeasibilityPredicate makeJpsFeasibility(double goal_tolerance);
