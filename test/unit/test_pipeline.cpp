@@ -1,0 +1,121 @@
+// End to end on generated maps: JPS -> corridor -> GCOPTER (and the timed reference), every
+// success re-verified here by an independent sampler against the raw map and the limits.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "quadplan/eval/flight.h"
+#include "quadplan/eval/pipeline.h"
+#include "quadplan/mapgen/mapgen.h"
+
+using namespace quadplan;
+
+namespace {
+struct Case {
+  GeneratedMap map;
+  PlanningMap planning;
+};
+
+Case makeCase(const std::string& type, uint64_t seed) {
+  Case c;
+  auto m = generateMap(type, seed, MapGenParams());
+  EXPECT_TRUE(m.ok()) << m.message;
+  c.map = m.value;
+  PipelineParams p;
+  p.grid = c.map.box;
+  auto pm = buildPlanningMap(c.map.points, p);
+  EXPECT_TRUE(pm.ok()) << pm.message;
+  c.planning = pm.value;
+  return c;
+}
+
+// Independent of the back-end's and the pipeline's own checks: the vehicle sphere against the
+// raw occupancy, speed, and the end point, sampled every 2 ms.
+void verify(const EpisodeResult& e, const Case& c, const PipelineConfig& cfg) {
+  ASSERT_FALSE(e.trajectory.empty());
+  const SphereCollisionChecker sphere(*c.planning.raw, cfg.pipeline.robot_radius);
+  const double T = e.trajectory.duration();
+  for (double t = 0.0; t <= T; t += 2e-3) {
+    const Vec3 p = e.trajectory.evaluate(t);
+    ASSERT_TRUE(p.allFinite());
+    ASSERT_TRUE(c.planning.raw->inBounds(p)) << "left the map at t = " << t;
+    ASSERT_FALSE(sphere.collides(p)) << "collision at t = " << t << ": " << p.transpose();
+    ASSERT_LE(e.trajectory.evaluate(t, 1).norm(), cfg.pipeline.limits.v_max * 1.05) << t;
+  }
+  EXPECT_LE((e.trajectory.evaluate(T) - c.map.goal.pos).norm(),
+            cfg.pipeline.goal_tolerance + 1e-9);
+  EXPECT_LT(e.trajectory.evaluate(T, 1).norm(), 0.1);
+}
+}  // namespace
+
+TEST(Pipeline, JpsGcopterOnGeneratedMaps) {
+  const PipelineConfig cfg;
+  int successes = 0, runs = 0;
+  for (const char* type : {"maze", "obstacles"})
+    for (uint64_t seed : {1, 2, 3}) {
+      const Case c = makeCase(type, seed);
+      EpisodeRequest req;
+      req.start = c.map.start.pos;
+      req.goal = c.map.goal.pos;
+      req.frontend = "jps";
+      req.backend = "gcopter";
+      req.seed = seed;
+      const EpisodeResult e = runEpisode(c.planning, req, cfg);
+      ++runs;
+      // JPS is complete and every generated map passed the JPS feasibility filter.
+      ASSERT_EQ(e.stages.at("frontend").status, Status::kSuccess) << type << seed;
+      if (!e.success()) {
+        ADD_FAILURE() << type << " " << seed << ": " << e.status << " "
+                      << e.stages.rbegin()->second.message;
+        continue;
+      }
+      ++successes;
+      verify(e, c, cfg);
+      EXPECT_GT(e.corridor.size(), 0u);
+      EXPECT_EQ(e.check->ok, true);
+    }
+  EXPECT_EQ(successes, runs);
+}
+
+TEST(Pipeline, TimedReferenceBackEndAndFlight) {
+  const PipelineConfig cfg;
+  const Case c = makeCase("maze", 4);
+  EpisodeRequest req;
+  req.start = c.map.start.pos;
+  req.goal = c.map.goal.pos;
+  req.frontend = "jps";
+  req.backend = "none";
+  req.fly = true;
+  const EpisodeResult e = runEpisode(c.planning, req, cfg);
+  ASSERT_TRUE(e.success()) << e.status;
+  verify(e, c, cfg);
+  ASSERT_TRUE(e.flight.has_value());
+  EXPECT_FALSE(e.flight->crashed) << e.flight->crash_reason;
+  EXPECT_TRUE(e.flight->reached_goal);
+  EXPECT_LT(e.flight->tracking_error_mean, 0.05);
+}
+
+TEST(Pipeline, FailuresAreStatusesNamingTheStage) {
+  const PipelineConfig cfg;
+  const Case c = makeCase("maze", 1);
+  EpisodeRequest req;
+  req.start = c.map.start.pos;
+  req.goal = c.map.goal.pos;
+  req.frontend = "nope";
+  req.backend = "gcopter";
+  EpisodeResult e = runEpisode(c.planning, req, cfg);
+  EXPECT_EQ(e.status, "frontend:unknown_name");
+  req.frontend = "jps";
+  req.backend = "nope";
+  e = runEpisode(c.planning, req, cfg);
+  EXPECT_EQ(e.status, "backend:unknown_name");
+  req.backend = "gcopter";
+  req.start = Vec3(-9.95, -4.0, 1.0);  // inside the inflated border wall
+  e = runEpisode(c.planning, req, cfg);
+  EXPECT_EQ(e.status, "frontend:start_in_collision");
+  EXPECT_TRUE(e.trajectory.empty());
+  auto bad = PipelineConfig::fromYaml("{volcano: {x: 1}}");
+  EXPECT_EQ(bad.status, Status::kInvalidInput);
+  EXPECT_NE(bad.message.find("volcano"), std::string::npos);
+  EXPECT_TRUE(PipelineConfig::fromYaml("{gcopter: {time_weight: 30}, pipeline: {inflation: 0.2}}").ok());
+}
