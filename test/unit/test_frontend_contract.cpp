@@ -104,6 +104,16 @@ TEST_P(FrontEndContract, ObstaclesSucceedCollisionFree) {
   expectValidPath(p, fe->plan(p, StopCondition::afterSeconds(5.0)));
 }
 
+TEST_P(FrontEndContract, StartAtGoal) {
+  auto fe = make();
+  const Problem p =
+      makeProblem(makeMap(Vec3(3, 3, 2), 0.1), Vec3(1.52, 1.47, 1.01), Vec3(1.52, 1.47, 1.01));
+  expectValidPath(p, fe->plan(p, StopCondition::afterSeconds(5.0)));
+  const Problem q =
+      makeProblem(makeMap(Vec3(3, 3, 2), 0.1), Vec3(1.52, 1.47, 1.01), Vec3(1.62, 1.47, 1.01));
+  expectValidPath(q, fe->plan(q, StopCondition::afterSeconds(5.0)));
+}
+
 TEST_P(FrontEndContract, StartOrGoalInCollision) {
   auto fe = make();
   auto map = makeMap(Vec3(4, 4, 2), 0.1);

@@ -428,3 +428,25 @@ TEST(Jps, MatchesAStarOnLargeAndMazeMaps) {
     EXPECT_EQ(firstCollidingSegmentDense(rj.value, *map, 0.01), -1);
   }
 }
+
+// The per-instance map cache is keyed by content, not by address.
+TEST(Jps, CacheNoticesMapChanges) {
+  auto g = std::make_shared<VoxelGrid>(makeGrid(Vec3(4, 2, 1), 0.1));
+  Problem p;
+  p.map = g;
+  p.start.pos = Vec3(0.55, 1.05, 0.55);
+  p.goal.pos = Vec3(3.55, 1.05, 0.55);
+  p.goal_tolerance = 0.0;
+  JpsFrontEnd jps;
+  auto r1 = jps.plan(p, StopCondition());
+  ASSERT_TRUE(r1.ok());
+  EXPECT_NEAR(r1.stats["grid_cost"], 3.0, 1e-9);
+  for (int j = 0; j < 19; ++j)
+    for (int k = 0; k < 10; ++k) g->setOccupied(Vec3i(20, j, k));  // wall, gap at the top y
+  auto r2 = jps.plan(p, StopCondition());
+  ASSERT_TRUE(r2.ok());
+  EXPECT_GT(r2.stats["grid_cost"], 3.0 + 1e-3);
+  EXPECT_EQ(firstCollidingSegmentDense(r2.value, *g, 0.01), -1);
+  for (int k = 0; k < 10; ++k) g->setOccupied(Vec3i(20, 19, k));  // closed
+  EXPECT_EQ(jps.plan(p, StopCondition()).status, Status::kNoSolution);
+}
