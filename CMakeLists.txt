@@ -12,6 +12,12 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
+# ament's FindPython3 (pulled in by pluginlib) must use the same interpreter as catkin: a
+# pyenv python3 first on PATH lacks the ROS modules.
+if(PYTHON_EXECUTABLE AND NOT Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE ${PYTHON_EXECUTABLE})
+endif()
+
 set(QP_ROS_COMPONENTS
   roscpp std_msgs std_srvs geometry_msgs sensor_msgs nav_msgs visualization_msgs
   tf2_ros nodelet pluginlib pcl_conversions message_generation)
