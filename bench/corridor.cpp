@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
 #include "bench_maps.h"
 #include "quadplan/core/log.h"
 #include "quadplan/corridor/corridor_generator.h"
@@ -18,20 +19,11 @@
 #include "quadplan/frontend/time_parametrization.h"
 
 using namespace quadplan;
+using bench::cpuSeconds;
+using bench::median;
 
 namespace {
-double cpuSeconds() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 constexpr double kInflation = 0.5;  // robot radius 0.2 m + margin 0.3 m (paper)
 }  // namespace

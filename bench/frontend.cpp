@@ -1,6 +1,7 @@
 // Front-end benchmark: JPS, A* and RRT* on maze-like and obstacle-like maps (paper setup:
 // 20 x 10 x 5 m at 0.1 m, inflation 0.2 + 0.3 m, goal tolerance 1 m). Prints medians.
 //   bench_frontend [--maps N] [--repeats R] [--only NAME] [--config YAML]
+#include "bench_util.h"
 #include "quadplan/frontend/frontend.h"
 
 #include <time.h>
@@ -18,22 +19,12 @@
 #include "quadplan/core/log.h"
 
 using namespace quadplan;
+using bench::cpuSeconds;
+using bench::median;
 
 namespace {
 
-// Thread CPU time [s]: robust against other processes competing for the cores.
-double cpuSeconds() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 struct Case {
   std::string kind;

@@ -10,6 +10,7 @@
 // time, i.e. compute time without contention from other processes on a shared machine (on an
 // idle machine wall ~= CPU). Every reported success is re-validated here with the
 // shared post-check at a finer step (0.5 ms) than the back-end's own.
+#include "bench_util.h"
 #include "quadplan/backend/gcopter/gcopter.h"
 
 #include <time.h>
@@ -28,22 +29,13 @@
 #include "quadplan/eval/trajectory_check.h"
 
 using namespace quadplan;
+using bench::cpuSeconds;
+using bench::median;
 using namespace quadplan::gcopter;
 
 namespace {
 
-double threadCpuSeconds() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 struct SetResult {
   int runs = 0, successes = 0, recheck_failures = 0;
@@ -60,9 +52,9 @@ SetResult runSet(const std::vector<BackEndInput>& inputs, const GcopterParams& p
   fine.sample_dt = 5e-4;
   for (const BackEndInput& in : inputs) {
     ++r.runs;
-    const double c0 = threadCpuSeconds();
+    const double c0 = cpuSeconds();
     const auto res = be.optimize(in, StopCondition());
-    const double cpu = threadCpuSeconds() - c0;
+    const double cpu = cpuSeconds() - c0;
     if (!res.ok()) {
       ++r.failures[std::string(toString(res.status)) + " (" +
                    res.message.substr(0, res.message.find(" at t =")) + ")"];
