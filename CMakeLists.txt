@@ -72,10 +72,12 @@ add_dependencies(quadplan_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXP
 
 # --- nodes: src/nodes/<name>.cpp -> executable <name> ---------------------------------------
 file(GLOB QP_NODE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/nodes/*.cpp)
+set(QP_NODES)
 foreach(src ${QP_NODE_SOURCES})
   get_filename_component(node ${src} NAME_WE)
   add_executable(${node} ${src})
   target_link_libraries(${node} quadplan_ros)
+  list(APPEND QP_NODES ${node})
 endforeach()
 
 # --- CLI (ROS-free): scripts/quadplan calls it for generate/ecs/plan/bench -------------------
@@ -91,13 +93,16 @@ foreach(src ${QP_BENCH_SOURCES})
   target_link_libraries(bench_${b} quadplan)
 endforeach()
 
-install(TARGETS quadplan quadplan_ros quadplan_cli
+install(TARGETS quadplan quadplan_ros quadplan_cli ${QP_NODES}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(DIRECTORY launch config maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(PROGRAMS scripts/benchmark_orchestrator.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY scripts/quadplan_py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # --- tests --------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
