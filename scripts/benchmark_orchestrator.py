@@ -34,7 +34,8 @@ from quadplan.srv import GenerateMap, SetState
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from quadplan_py import db, runner, sweep as sweep_mod  # noqa: E402
 
-STAGE_NODES = ("frontend", "corridor", "backend")
+# Nodes that voxelise each map and announce it on <node>/map_ready (the simulator for crashes).
+STAGE_NODES = ("frontend", "corridor", "backend", "quadrotor_simulator")
 
 
 def poly_eval(traj, t, deriv=0):

@@ -9,6 +9,7 @@
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/Header.h>
 #include <std_srvs/SetBool.h>
 #include <tf2_ros/transform_broadcaster.h>
 
@@ -86,6 +87,7 @@ class SimulatorNode {
     collision_pub_ = nh.advertise<geometry_msgs::PointStamped>("collision", 1, /*latch=*/true);
     const auto hints = ros::TransportHints().tcpNoDelay();
     cmd_sub_ = nh.subscribe("rotor_speed_cmd", 10, &SimulatorNode::onCommand, this, hints);
+    map_ready_pub_ = pnh.advertise<std_msgs::Header>("map_ready", 1, /*latch=*/true);
     map_sub_ = nh.subscribe("map", 1, &SimulatorNode::onMap, this);
     set_state_srv_ = nh.advertiseService("set_state", &SimulatorNode::onSetState, this);
     // Paused, the simulator neither steps nor publishes (the clock stops), so a benchmark can
@@ -237,6 +239,7 @@ class SimulatorNode {
     if (pts.empty()) {
       checker_.reset();
       ROS_INFO("quadrotor_simulator: empty map, collision checking off");
+      map_ready_pub_.publish(msg->header);
       return;
     }
     Vec3 lo = pts.front(), hi = pts.front();
@@ -259,6 +262,7 @@ class SimulatorNode {
     checker_ = std::make_unique<SphereCollisionChecker>(*map_, robot_radius_);
     ROS_INFO("quadrotor_simulator: collision map with %ld occupied voxels (%.2f m), radius %.2f m",
              static_cast<long>(map_->countOccupied()), map_resolution_, robot_radius_);
+    map_ready_pub_.publish(msg->header);  // lets a benchmark fly only once the map is in
   }
 
   bool onSetState(quadplan::SetState::Request& req, quadplan::SetState::Response& res) {
@@ -305,7 +309,7 @@ class SimulatorNode {
   int steps_per_period_ = 2;
   double last_cmd_stamp_ = -1.0;
   bool crashed_ = false, ground_reported_ = false;
-  ros::Publisher clock_pub_, odom_pub_, rotor_pub_, collision_pub_;
+  ros::Publisher clock_pub_, odom_pub_, rotor_pub_, collision_pub_, map_ready_pub_;
   ros::Subscriber cmd_sub_, map_sub_;
   ros::ServiceServer set_state_srv_, pause_srv_;
   bool paused_ = false;
