@@ -21,7 +21,7 @@ jps:
 rrt_star:
   time_budget: 0.2            # [s] anytime: runs for the whole budget (the paper's 0.2 s)
   max_iterations: 0           # 0 = unlimited; > 0 (with a non-binding time_budget) is reproducible
-  range: 0.0                  # [m] max motion length; 0 = OMPL default (20% of the box extent)
+  range: 2.0                  # [m] max motion length; 0 = OMPL default (20% of the box extent)
   goal_bias: 0.05             # probability of sampling the goal
   rewire_factor: 1.1          # RRT* rewiring radius / k factor (> 1)
   k_nearest: true             # k-nearest rewiring (false: radius)

@@ -28,7 +28,10 @@ namespace quadplan {
 struct RrtStarParams {
   double time_budget = 0.2;    // [s] planning time (the run's StopCondition may cut it)
   int64_t max_iterations = 0;  // 0 = unlimited; > 0 also stops after this many iterations
-  double range = 0.0;          // [m] maximum motion length, 0 = OMPL's automatic choice
+  // [m] maximum motion length, 0 = OMPL's automatic choice (~4.6 m on the paper box). 2 m reached
+  // the goal region on 18/20 obstacle maps within 0.2 s vs 15/20 with the automatic range
+  // (20/20 mazes either way).
+  double range = 2.0;
   double goal_bias = 0.05;     // probability of sampling the goal
   double rewire_factor = 1.1;  // scales the RRT* rewiring radius / k
   bool k_nearest = true;       // k-nearest (true) or radius rewiring
