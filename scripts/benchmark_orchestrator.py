@@ -110,6 +110,7 @@ class Orchestrator:
         self.status = None
         self.odom = None
         self.crash = None
+        self.n_cmd = 0  # rotor commands seen (the tracker answers every odometry message)
         self.rpm3 = []  # (stamp, mean rpm^3) samples while flying
         rospy.Subscriber("path", PlannedPath, lambda m: self.col.put("path", m), queue_size=50)
         rospy.Subscriber("corridor", SafeCorridor, lambda m: self.col.put("corridor", m),
@@ -123,6 +124,7 @@ class Orchestrator:
         rospy.Subscriber("odom", Odometry, self._on_odom, queue_size=10)
         rospy.Subscriber("rotor_speeds", RotorSpeeds, self._on_rpm, queue_size=200)
         rospy.Subscriber("collision", PointStamped, self._on_crash, queue_size=5)
+        rospy.Subscriber("rotor_speed_cmd", RotorSpeeds, self._on_cmd, queue_size=50)
         self.req_pub = rospy.Publisher("plan_request", PlanRequest, queue_size=10)
         self.fly_pub = rospy.Publisher("flight_trajectory", PolynomialTrajectory, queue_size=2,
                                        latch=True)
@@ -141,6 +143,9 @@ class Orchestrator:
     def _on_rpm(self, msg):
         if self.recording and msg.rpm:
             self.rpm3.append((msg.header.stamp.to_sec(), float(np.mean(np.asarray(msg.rpm) ** 3))))
+
+    def _on_cmd(self, msg):
+        self.n_cmd += 1
 
     def _on_crash(self, msg):
         self.crash = msg
@@ -316,23 +321,22 @@ class Orchestrator:
         pose.position = Point(*p0)
         pose.orientation.w = 1.0
         self.crash = None
+        n_cmd = self.n_cmd
+        # Paused, the simulator publishes the teleported state once; the tracker answers it with a
+        # rotor command, so it has seen the new state before it is told to hover there. Hover,
+        # trajectory and its acceptance all happen before time runs: the flight starts exactly at
+        # the trajectory's start, hovering (as the in-process flight does).
         self.set_state(pose=pose, linear_velocity=Vector3(), angular_velocity=Vector3(),
                        hover_rotors=True)
-        self.pause(False)
         try:
-            # The tracker must see the teleported state before it is told to hover there.
-            def at_start():
-                o = self.odom
-                if o is None:
-                    return False
-                q = o.pose.pose.position
-                return math.dist([q.x, q.y, q.z], list(p0)) < 0.05
-            if not self._wait(at_start, 30.0):
+            if not self._wait(lambda: self.n_cmd > n_cmd, 30.0):
                 return {"crashed": False, "reached_goal": False,
-                        "message": "no odometry at the start after set_state"}
+                        "message": "tracker did not answer the teleported state"}
             h = self.hover()
             if not h.success:
                 return {"crashed": False, "reached_goal": False, "message": h.message}
+            before = self.status.command_id if self.status else 0
+            self._wait(lambda: self.status is not None and self.status.command_id > before, 5.0)
             before = self.status.command_id if self.status else 0
             self.rpm3 = []
             fly = PolynomialTrajectory()
@@ -341,13 +345,14 @@ class Orchestrator:
             fly.degree, fly.durations, fly.coefficients = traj.degree, traj.durations, \
                 traj.coefficients
             fly.source, fly.status = traj.source, traj.status
-            self.recording = True
             self.fly_pub.publish(fly)
             if not self._wait(lambda: self.status is not None and
                               self.status.command_id > before, 15.0):
                 return {"crashed": False, "reached_goal": False,
                         "message": "tracker did not accept the trajectory: " +
                         (self.status.message if self.status else "no status")}
+            self.recording = True
+            self.pause(False)
             ok = self._wait(lambda: self.crash is not None or (
                 self.status is not None and self.status.command_id > before and
                 self.status.command == "trajectory" and self.status.command_done),

@@ -25,7 +25,8 @@ std::string PipelineParams::validate() const {
 }
 
 namespace {
-const char* kFixedSections[] = {"pipeline", "check", "limits", "vehicle", "tracker", "flight"};
+const char* kFixedSections[] = {"pipeline", "time_parametrization", "check", "limits",
+                                "vehicle",  "tracker",              "flight"};
 
 template <class P>
 bool readSection(const YAML::Node& root, const char* key, P* p, std::string* err) {
@@ -57,12 +58,21 @@ Result<PipelineConfig> PipelineConfig::fromYaml(const std::string& text) {
   if (!root.IsMap()) return R::failure(Status::kInvalidInput, "config: expected a mapping");
   std::string err;
   if (!readSection(root, "pipeline", &c.pipeline, &err) ||
+      !readSection(root, "time_parametrization", &c.time_param, &err) ||
       !readSection(root, "check", &c.check, &err) ||
       !readSection(root, "limits", &c.limits, &err) ||
       !readSection(root, "vehicle", &c.vehicle, &err) ||
       !readSection(root, "tracker", &c.tracker, &err) ||
       !readSection(root, "flight", &c.flight, &err))
     return R::failure(Status::kInvalidInput, "config: " + err);
+  // One speed limit: the check's v_max follows the planners' (a second, silently overridden
+  // value would be a parameter read but ignored).
+  if (root["limits"] && root["limits"]["v_max"] &&
+      c.limits.v_max != c.pipeline.limits.v_max)
+    return R::failure(Status::kInvalidInput,
+                      "config: limits.v_max differs from pipeline.limits.v_max; set the speed "
+                      "limit once, in pipeline.limits");
+  c.limits.v_max = c.pipeline.limits.v_max;
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     bool fixed = false;
@@ -130,7 +140,7 @@ Result<Path> runFrontEndStage(FrontEnd& frontend, const PlanningMap& map, const 
     return Result<Path>::failure(Status::kInternalError,
                                  frontend.name() + " returned an empty path");
   if (!r.value.timed()) {
-    auto timed = timeParametrize(r.value, cfg.pipeline.limits);
+    auto timed = timeParametrize(r.value, cfg.pipeline.limits, cfg.time_param);
     if (!timed.ok()) {
       Result<Path> f = Result<Path>::failureFrom(timed);
       f.stats = r.stats;
@@ -183,9 +193,7 @@ TrajectoryCheckReport runValidationStage(const Trajectory& traj, const Path& tim
   target.start.pos = timed_path.positions.front();
   target.goal.pos = timed_path.positions.back();
   target.map = map.collision.get();
-  TrajectoryLimits limits = cfg.limits;
-  limits.v_max = cfg.pipeline.limits.v_max;
-  return checkTrajectory(traj, target, limits, cfg.check);
+  return checkTrajectory(traj, target, cfg.limits, cfg.check);
 }
 
 std::vector<std::string> backEndNames() {

@@ -292,6 +292,9 @@ class SimulatorNode {
     res.message = "state set";
     ROS_INFO("quadrotor_simulator: state set to (%.2f, %.2f, %.2f)", s.pos.x(), s.pos.y(),
              s.pos.z());
+    // Paused, nothing else would tell the tracker about the teleport: publish the state once
+    // (same time stamp), so a benchmark can arm the tracker there before time runs again.
+    if (paused_) publishState();
     return true;
   }
 

@@ -119,3 +119,22 @@ TEST(Pipeline, FailuresAreStatusesNamingTheStage) {
   EXPECT_NE(bad.message.find("volcano"), std::string::npos);
   EXPECT_TRUE(PipelineConfig::fromYaml("{gcopter: {time_weight: 30}, pipeline: {inflation: 0.2}}").ok());
 }
+
+TEST(Pipeline, ConfigSectionsReachTheStages) {
+  // time_parametrization is read (a jerk bound changes the reference), and the speed limit is
+  // stated once.
+  auto slow = PipelineConfig::fromYaml("{time_parametrization: {max_jerk: 1.0}}");
+  ASSERT_TRUE(slow.ok()) << slow.message;
+  EXPECT_DOUBLE_EQ(slow.value.time_param.max_jerk, 1.0);
+  const Case c = makeCase("maze", 2);
+  auto jps = frontEndRegistry().create("jps");
+  auto fast = runFrontEndStage(*jps, c.planning, c.map.start.pos, c.map.goal.pos, 0,
+                               PipelineConfig());
+  auto slowed = runFrontEndStage(*jps, c.planning, c.map.start.pos, c.map.goal.pos, 0, slow.value);
+  ASSERT_TRUE(fast.ok() && slowed.ok());
+  EXPECT_GT(slowed.value.times.back(), fast.value.times.back());
+  auto v = PipelineConfig::fromYaml("{pipeline: {limits: {v_max: 2.0}}}");
+  ASSERT_TRUE(v.ok());
+  EXPECT_DOUBLE_EQ(v.value.limits.v_max, 2.0);
+  EXPECT_EQ(PipelineConfig::fromYaml("{limits: {v_max: 5.0}}").status, Status::kInvalidInput);
+}

@@ -19,6 +19,7 @@
 #include "quadplan/eval/flight.h"
 #include "quadplan/eval/trajectory_check.h"
 #include "quadplan/frontend/frontend.h"
+#include "quadplan/frontend/time_parametrization.h"
 #include "quadplan/map/voxel_grid.h"
 
 namespace quadplan {
@@ -50,12 +51,15 @@ struct PipelineParams {
 };
 
 // Everything configurable for an episode, read from one YAML document whose top-level keys
-// are `pipeline`, `check`, `limits`, `vehicle`, `tracker`, `flight` and one section per
+// are `pipeline`, `time_parametrization`, `check`, `limits` (vehicle limits of the check:
+// thrust, body rate, tilt; the speed limit is pipeline.limits.v_max, stated once),
+// `vehicle`, `tracker`, `flight` and one section per
 // planner name (e.g. `jps`, `rrt_star`, `ellipsoid`, `gcopter`) handed to its configure().
 struct PipelineConfig {
   PipelineParams pipeline;
+  TimeParamParams time_param;
   TrajectoryCheckParams check;
-  TrajectoryLimits limits;
+  TrajectoryLimits limits;  // limits.v_max always equals pipeline.limits.v_max
   VehicleParams vehicle;
   TrackerParams tracker;
   FlightOptions flight;
