@@ -222,9 +222,12 @@ class SimulatorNode {
                         msg->rpm.size());
       return;
     }
+    // The stamp counts even after a crash: it is what keeps lock-step going. Ignoring it left
+    // the loop waiting ~lockstep_timeout per control period once crashed (a ground impact
+    // after a teleport stalled the clock), though the commands themselves stay ignored.
+    last_cmd_stamp_ = std::max(last_cmd_stamp_, msg->header.stamp.toSec());
     if (crashed_ && stop_on_collision_) return;
     sim_->setCommand(Vec4(msg->rpm[0], msg->rpm[1], msg->rpm[2], msg->rpm[3]), msg->armed);
-    last_cmd_stamp_ = std::max(last_cmd_stamp_, msg->header.stamp.toSec());
   }
 
   void onMap(const sensor_msgs::PointCloud2::ConstPtr& msg) {

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
+#include <std_msgs/Header.h>
+#include <std_srvs/SetBool.h>
 #include <std_srvs/Trigger.h>
 
 #include <cmath>
@@ -37,6 +39,8 @@ struct Listener {
   int collisions = 0;
   geometry_msgs::PointStamped collision;
   double clock = 0.0;
+  int map_ready = 0;
+  std_msgs::Header map_header;
 
   void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
     std::lock_guard<std::mutex> l(mu);
@@ -52,6 +56,11 @@ struct Listener {
     std::lock_guard<std::mutex> l(mu);
     collision = *m;
     ++collisions;
+  }
+  void onMapReady(const std_msgs::Header::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mu);
+    map_header = *m;
+    ++map_ready;
   }
   void onClock(const rosgraph_msgs::Clock::ConstPtr& m) {
     std::lock_guard<std::mutex> l(mu);
@@ -194,13 +203,14 @@ TEST(SimTracker, TakeoffTrackLandTeleportCrash) {
   auto s2 = nh.subscribe("tracker/status", 10, &Listener::onStatus, &L);
   auto s3 = nh.subscribe("collision", 1, &Listener::onCollision, &L);
   auto s4 = nh.subscribe("/clock", 1, &Listener::onClock, &L);
+  auto s5 = nh.subscribe("quadrotor_simulator/map_ready", 1, &Listener::onMapReady, &L);
   auto traj_pub = nh.advertise<TrajectoryMsg>("trajectory", 1, /*latch=*/true);
   auto map_pub = nh.advertise<sensor_msgs::PointCloud2>("map", 1, /*latch=*/true);
   ros::AsyncSpinner spinner(1);
   spinner.start();
 
   for (const char* srv :
-       {"tracker/takeoff", "tracker/land", "tracker/hover", "tracker/goto", "set_state"})
+       {"tracker/takeoff", "tracker/land", "tracker/hover", "tracker/goto", "set_state", "pause"})
     ASSERT_TRUE(ros::service::waitForService(srv, ros::Duration(kTimeout))) << srv;
   ASSERT_TRUE(waitFor([&] { return L.odom_count > 10; })) << "no odometry";
   const Vec3 p0 = L.position();
@@ -266,34 +276,53 @@ TEST(SimTracker, TakeoffTrackLandTeleportCrash) {
   EXPECT_GT(L.clock, clock0 + 5.0);  // the flight took simulated time: /clock advanced
 
   // --- teleport into the air, hover there ---
+  // Paused, the clock stands still between the teleport and the hover call. Unpaused, the idle
+  // tracker's rotors-off commands let the vehicle fall during that wall-clock gap; on a loaded
+  // machine it reached the ground (an impact crash), which used to stall the lock-step clock.
+  std_srvs::SetBool pause;
+  pause.request.data = true;
+  ASSERT_TRUE(ros::service::call("pause", pause) && pause.response.success);
   quadplan::SetState set;
   set.request.pose.position = ros_conv::toPoint(Vec3(0, 0, 3));
   set.request.pose.orientation.w = 1.0;
   set.request.hover_rotors = true;
   ASSERT_TRUE(ros::service::call("set_state", set));
   ASSERT_TRUE(set.response.success) << set.response.message;
+  // The paused simulator publishes the teleported state once; the tracker must have it before
+  // the hover call, or it holds the landing spot.
+  ASSERT_TRUE(waitFor([&] { return (L.position() - Vec3(0, 0, 3)).norm() < 1e-9; }))
+      << "no odometry after the teleport";
   std_srvs::Trigger hover;
   ASSERT_TRUE(ros::service::call("tracker/hover", hover));
   ASSERT_TRUE(hover.response.success) << hover.response.message;
-  // Hold for 2 simulated seconds.
+  ASSERT_TRUE(waitFor([&] {
+    return (ros_conv::fromPoint(L.lastStatus().reference) - Vec3(0, 0, 3)).norm() < 1e-9;
+  })) << "hover reference not at the teleport point: " << L.lastStatus().message;
   double t_hover;
   {
     std::lock_guard<std::mutex> l(L.mu);
     t_hover = L.clock;
   }
-  // The vehicle may drop a little between the teleport and the hover call (wall latency,
-  // while the simulator keeps stepping): assert it holds the hover point, wherever it is.
+  pause.request.data = false;
+  ASSERT_TRUE(ros::service::call("pause", pause) && pause.response.success);
+  // Hold for 2 simulated seconds at the teleport point.
   ASSERT_TRUE(waitFor([&] { return L.clock > t_hover + 2.0; }));
   EXPECT_EQ(L.lastStatus().mode, "hover");
-  EXPECT_LT((L.position() - ros_conv::fromPoint(L.lastStatus().reference)).norm(), 0.05);
-  EXPECT_GT(L.position().z(), 2.0);
+  EXPECT_LT((L.position() - Vec3(0, 0, 3)).norm(), 0.05);
+  EXPECT_EQ(L.collisions, 0);
 
   // --- a wall in a latched map, fly into it: the simulator reports a crash ---
   std::vector<Vec3> wall;
   for (double y = -1.0; y <= 1.0; y += 0.05)
     for (double z = 2.0; z <= 4.0; z += 0.05) wall.emplace_back(1.5, y, z);
-  map_pub.publish(ros_conv::toCloudMsg(wall, "world"));
-  ros::WallDuration(1.0).sleep();  // let the simulator build the map
+  sensor_msgs::PointCloud2 map_msg = ros_conv::toCloudMsg(wall, "world");
+  map_msg.header.stamp = ros::Time(4242.0);  // names this map in the announcement
+  map_pub.publish(map_msg);
+  // The simulator announces each collision map it has built: fly only after that.
+  ASSERT_TRUE(waitFor([&] {
+    std::lock_guard<std::mutex> l(L.mu);
+    return L.map_ready > 0 && L.map_header.stamp == map_msg.header.stamp;
+  })) << "the simulator never announced the map";
   quadplan::GoTo go;
   go.request.position = ros_conv::toPoint(Vec3(3, 0, 3));
   ASSERT_TRUE(ros::service::call("tracker/goto", go));
@@ -301,6 +330,16 @@ TEST(SimTracker, TakeoffTrackLandTeleportCrash) {
   ASSERT_TRUE(waitFor([&] { return L.collisions > 0; })) << "no collision reported";
   // Wall points at x = 1.5 fall in a voxel centred at 1.45 or 1.55; radius 0.2 m.
   EXPECT_NEAR(L.collision.point.x, 1.3, 0.1);
+  // Crashed, the simulator holds still but stays in lock-step with the tracker: the clock goes
+  // on at full speed (it used to wait ~lockstep_timeout = 5 s wall per 2 ms control period).
+  double t_crash;
+  {
+    std::lock_guard<std::mutex> l(L.mu);
+    t_crash = L.clock;
+  }
+  EXPECT_TRUE(waitFor([&] { return L.clock > t_crash + 1.0; }, 30.0))
+      << "clock stalled after the crash at t=" << t_crash << " (now " << L.clock << ")";
+  EXPECT_LT((L.position() - ros_conv::fromPoint(L.collision.point)).norm(), 1e-6);
 }
 
 int main(int argc, char** argv) {
