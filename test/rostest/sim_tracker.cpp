@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <mutex>
+#include <stdexcept>
 
 #include "quadplan/GoTo.h"
 #include "quadplan/SetState.h"
@@ -105,7 +106,10 @@ TrackerReport replayInProcess(const Vec3& p0, double t0, double takeoff_time, do
   auto vp = loadYamlFile<VehicleParams>(vehicle_config, "vehicle");
   auto sp = loadYamlFile<SimParams>(vehicle_config, "simulator");
   auto tp = loadYamlFile<TrackerParams>(tracker_config, "tracker");
-  EXPECT_TRUE(vp.ok() && sp.ok() && tp.ok()) << vp.message << sp.message << tp.message;
+  // A helper cannot ASSERT; throwing fails this test (gtest catches it) instead of flying a
+  // default-constructed vehicle.
+  if (!(vp.ok() && sp.ok() && tp.ok()))
+    throw std::runtime_error("replay configs: " + vp.message + sp.message + tp.message);
   sp.value.ground_enabled = true;  // as the launch file sets
   Simulator sim(vp.value, sp.value);
   SimState s;

@@ -10,6 +10,7 @@
 #include "quadplan/corridor/polytope_utils.h"
 #include "quadplan/frontend/frontend.h"
 #include "quadplan/frontend/time_parametrization.h"
+#include "test_util.h"
 
 using namespace quadplan;
 
@@ -95,13 +96,13 @@ Path plannedPath(std::shared_ptr<const VoxelGrid> map, const Vec3& s, const Vec3
   p.goal.pos = g;
   p.goal_tolerance = 1.0;
   auto r = fe->plan(p, StopCondition());
-  EXPECT_TRUE(r.ok()) << r.message;
+  testing_util::requireOk(r);
   return r.value;
 }
 
 Path timed(const Path& geometric) {
   auto r = timeParametrize(geometric, DynamicLimits());
-  EXPECT_TRUE(r.ok()) << r.message;
+  testing_util::requireOk(r);
   return r.value;
 }
 }  // namespace

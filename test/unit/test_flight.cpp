@@ -9,6 +9,7 @@
 #include "quadplan/core/yaml_params.h"
 #include "quadplan/eval/flight.h"
 #include "quadplan/sim/simulator.h"
+#include "test_util.h"
 
 using namespace quadplan;
 
@@ -35,7 +36,7 @@ Trajectory figureEight(double peak_speed, int periods, double step = 0.1) {
     states.push_back(s);
   }
   auto r = quinticHermite(states);
-  EXPECT_TRUE(r.ok()) << r.message;
+  testing_util::requireOk(r);
   return r.value;
 }
 

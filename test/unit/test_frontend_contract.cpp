@@ -7,6 +7,7 @@
 #include "quadplan/core/rng.h"
 #include "quadplan/frontend/frontend.h"
 #include "quadplan/frontend/path_utils.h"
+#include "test_util.h"
 
 using namespace quadplan;
 
@@ -24,7 +25,7 @@ std::shared_ptr<VoxelGrid> makeMap(const Vec3& size, double res) {
   s.size = size;
   s.resolution = res;
   auto g = VoxelGrid::create(s);
-  EXPECT_TRUE(g.ok());
+  testing_util::requireOk(g);
   return std::make_shared<VoxelGrid>(g.value);
 }
 

@@ -11,6 +11,7 @@
 #include "quadplan/frontend/astar.h"
 #include "quadplan/frontend/jps.h"
 #include "quadplan/frontend/path_utils.h"
+#include "test_util.h"
 
 using namespace quadplan;
 using jps::cellBit;
@@ -84,7 +85,7 @@ VoxelGrid makeGrid(const Vec3& size, double res, const Vec3& origin = Vec3::Zero
   s.size = size;
   s.resolution = res;
   auto g = VoxelGrid::create(s);
-  EXPECT_TRUE(g.ok()) << g.message;
+  testing_util::requireOk(g);
   return g.value;
 }
 

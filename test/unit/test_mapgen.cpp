@@ -9,6 +9,7 @@
 #include "quadplan/core/params.h"
 #include "quadplan/core/yaml_params.h"
 #include "quadplan/mapgen/mapgen.h"
+#include "test_util.h"
 
 using namespace quadplan;
 
@@ -19,7 +20,7 @@ VoxelGrid makeGrid(const Vec3& origin, const Vec3& size, double res = 0.1) {
   s.size = size;
   s.resolution = res;
   auto g = VoxelGrid::create(s);
-  EXPECT_TRUE(g.ok()) << g.message;
+  testing_util::requireOk(g);
   return g.value;
 }
 

@@ -5,6 +5,7 @@
 #include "quadplan/mapgen/mapgen.h"
 #include "quadplan/mapgen/maze.h"
 #include "quadplan/mapgen/raster.h"
+#include "test_util.h"
 
 using namespace quadplan;
 
@@ -13,13 +14,13 @@ MazeLayout layoutFor(double p, uint64_t seed, MazeParams params = MazeParams()) 
   params.p = p;
   Rng rng(seed);
   auto r = buildMazeLayout(params, rng);
-  EXPECT_TRUE(r.ok()) << r.message;
+  testing_util::requireOk(r);
   return r.value;
 }
 
 VoxelGrid gridOf(const std::vector<Vec3>& points, const GridSpec& box = GridSpec()) {
   auto g = VoxelGrid::create(box);
-  EXPECT_TRUE(g.ok());
+  testing_util::requireOk(g);
   const InsertStats s = g.value.insertPoints(points);
   EXPECT_EQ(s.outside, 0);
   EXPECT_EQ(s.non_finite, 0);

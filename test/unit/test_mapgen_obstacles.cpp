@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "quadplan/mapgen/obstacles.h"
+#include "test_util.h"
 
 using namespace quadplan;
 
@@ -24,7 +25,7 @@ ObstacleParams onlyType(int type) {
 
 VoxelGrid gridOf(const std::vector<Vec3>& points, const GridSpec& box = GridSpec()) {
   auto g = VoxelGrid::create(box);
-  EXPECT_TRUE(g.ok());
+  testing_util::requireOk(g);
   const InsertStats s = g.value.insertPoints(points);
   EXPECT_EQ(s.outside, 0);
   return g.value;

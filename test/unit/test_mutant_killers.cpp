@@ -12,6 +12,7 @@
 #include "quadplan/eval/flight.h"
 #include "quadplan/eval/pipeline.h"
 #include "quadplan/mapgen/mapgen.h"
+#include "test_util.h"
 
 using namespace quadplan;
 
@@ -22,7 +23,7 @@ VoxelGrid box(const Vec3i& n, double res) {
   s.size = n.cast<double>() * res;
   s.resolution = res;
   auto g = VoxelGrid::create(s);
-  EXPECT_TRUE(g.ok()) << g.message;
+  testing_util::requireOk(g);
   return g.value;
 }
 
@@ -142,12 +143,12 @@ struct MazeEpisode {
 MazeEpisode mazeEpisode() {
   MazeEpisode m;
   auto g = generateMap("maze", 4, MapGenParams());
-  EXPECT_TRUE(g.ok()) << g.message;
+  testing_util::requireOk(g);
   m.map = g.value;
   PipelineParams p;
   p.grid = m.map.box;
   auto pm = buildPlanningMap(m.map.points, p);
-  EXPECT_TRUE(pm.ok()) << pm.message;
+  testing_util::requireOk(pm);
   m.planning = pm.value;
   m.req.start = m.map.start.pos;
   m.req.goal = m.map.goal.pos;

@@ -7,6 +7,7 @@
 #include "quadplan/eval/flight.h"
 #include "quadplan/eval/pipeline.h"
 #include "quadplan/mapgen/mapgen.h"
+#include "test_util.h"
 
 using namespace quadplan;
 
@@ -19,12 +20,12 @@ struct Case {
 Case makeCase(const std::string& type, uint64_t seed) {
   Case c;
   auto m = generateMap(type, seed, MapGenParams());
-  EXPECT_TRUE(m.ok()) << m.message;
+  testing_util::requireOk(m);
   c.map = m.value;
   PipelineParams p;
   p.grid = c.map.box;
   auto pm = buildPlanningMap(c.map.points, p);
-  EXPECT_TRUE(pm.ok()) << pm.message;
+  testing_util::requireOk(pm);
   c.planning = pm.value;
   return c;
 }

@@ -42,7 +42,7 @@ TEST(TrajectoryCheck, SlowStraightTrajectoryPasses) {
   EXPECT_EQ(rep.failed, "");
   EXPECT_NEAR(rep.max_speed, 1.875, 1e-6);  // sampled at the midpoint knot-free but dense
   EXPECT_GE(rep.samples, 10000);
-  ASSERT_NE(rep.find("speed"), nullptr);
+  ASSERT_NE(rep.find("speed"), nullptr) << rep.message;
   EXPECT_NEAR(rep.find("speed")->time, 5.0, 1e-3);
 }
 
@@ -53,6 +53,7 @@ TEST(TrajectoryCheck, CatchesTooFast) {
   const auto rep = checkTrajectory(restToRest(a, b, 5.0), f.target, f.limits, f.params);
   EXPECT_FALSE(rep.ok);
   EXPECT_EQ(rep.failed, "speed");
+  ASSERT_NE(rep.find("speed"), nullptr) << rep.message;
   EXPECT_NEAR(rep.find("speed")->worst, 3.75, 1e-6);
   EXPECT_NE(rep.message.find("speed"), std::string::npos);
   // Within tolerance: peak 3.1 m/s passes (3.15 allowed), 3.2 does not.
@@ -74,12 +75,14 @@ TEST(TrajectoryCheck, CatchesLeavingTheCorridor) {
   const auto rep = checkTrajectory(Trajectory({T}, {c}), f.target, f.limits, f.params);
   EXPECT_FALSE(rep.ok);
   EXPECT_EQ(rep.failed, "corridor");
+  ASSERT_NE(rep.find("corridor"), nullptr) << rep.message;
   EXPECT_NEAR(rep.find("corridor")->worst, 0.5, 1e-6);
   EXPECT_NEAR(rep.find("corridor")->time, 5.0, 1e-3);
   // A second polytope covering the bulge makes it pass the corridor check (union).
   Fixture g(a, b);
   g.corridor.polytopes.push_back(Polytope::fromBox({Vec3(-1, 0, 0), Vec3(11, 2, 3)}));
   const auto rep2 = checkTrajectory(Trajectory({T}, {c}), g.target, g.limits, g.params);
+  ASSERT_NE(rep2.find("corridor"), nullptr) << rep2.message;
   EXPECT_TRUE(rep2.find("corridor")->ok) << rep2.message;
 }
 
@@ -93,11 +96,13 @@ TEST(TrajectoryCheck, CatchesTiltBodyRateAndThrust) {
   f.limits.body_rate_max = 1e3;
   auto rep = checkTrajectory(fast, f.target, f.limits, f.params);
   EXPECT_EQ(rep.failed, "tilt");
+  ASSERT_NE(rep.find("tilt"), nullptr) << rep.message;
   EXPECT_NEAR(rep.find("tilt")->worst, std::atan(5.7735 * 10 / 6.25 / 9.81), 2e-3);
   f.limits.tilt_max = 1.05;
   f.limits.body_rate_max = 2.1;
   rep = checkTrajectory(fast, f.target, f.limits, f.params);
   EXPECT_EQ(rep.failed, "body_rate");
+  ASSERT_NE(rep.find("body_rate"), nullptr) << rep.message;
   EXPECT_GT(rep.find("body_rate")->worst, 2.1 * 1.05);
   // Vertical: 4 m down in 1.2 s needs less than 2 N of thrust at the start.
   const Vec3 top(0, 0, 5), bottom(0, 0, 1);
@@ -105,11 +110,14 @@ TEST(TrajectoryCheck, CatchesTiltBodyRateAndThrust) {
   v.corridor.polytopes[0] = Polytope::fromBox({Vec3(-1, -1, 0), Vec3(1, 1, 6)});
   v.limits.v_max = 100.0;
   rep = checkTrajectory(restToRest(top, bottom, 1.2), v.target, v.limits, v.params);
+  ASSERT_NE(rep.find("thrust_min"), nullptr) << rep.message;
   EXPECT_FALSE(rep.find("thrust_min")->ok);  // free fall in the first half
   EXPECT_LT(rep.find("thrust_min")->worst, 2.0 * 0.95);
+  ASSERT_NE(rep.find("thrust_max"), nullptr) << rep.message;
   EXPECT_FALSE(rep.find("thrust_max")->ok);  // 38.7 N braking in the second half
   rep = checkTrajectory(restToRest(bottom, top, 1.2), v.target, v.limits, v.params);
   EXPECT_FALSE(rep.ok);  // goal/start swapped, and thrust above 31 N
+  ASSERT_NE(rep.find("thrust_max"), nullptr) << rep.message;
   EXPECT_FALSE(rep.find("thrust_max")->ok);
 }
 
@@ -126,6 +134,7 @@ TEST(TrajectoryCheck, CatchesMapCollisionGoalAndNonFinite) {
   f.target.map = &grid.value;
   auto rep = checkTrajectory(restToRest(a, b, 10.0), f.target, f.limits, f.params);
   EXPECT_EQ(rep.failed, "map");
+  ASSERT_NE(rep.find("map"), nullptr) << rep.message;
   EXPECT_GT(rep.find("map")->worst, 0.0);
   EXPECT_NEAR(rep.find("map")->time, 5.0, 0.1);
   f.params.check_map = false;
@@ -133,6 +142,7 @@ TEST(TrajectoryCheck, CatchesMapCollisionGoalAndNonFinite) {
   // Ends 0.5 m short of the goal.
   rep = checkTrajectory(restToRest(a, Vec3(9.5, 0, 1), 10.0), f.target, f.limits, f.params);
   EXPECT_EQ(rep.failed, "goal");
+  ASSERT_NE(rep.find("goal"), nullptr) << rep.message;
   EXPECT_NEAR(rep.find("goal")->worst, 0.5, 1e-9);
   Trajectory::Coeffs bad = Trajectory::Coeffs::Zero(3, 6);
   bad(0, 2) = std::nan("");

@@ -4,6 +4,7 @@
 
 #include "quadplan/core/rng.h"
 #include "quadplan/map/voxel_grid.h"
+#include "test_util.h"
 
 using namespace quadplan;
 
@@ -14,7 +15,7 @@ VoxelGrid makeGrid(Vec3 size, double res, Vec3 origin = Vec3::Zero()) {
   s.size = size;
   s.resolution = res;
   auto g = VoxelGrid::create(s);
-  EXPECT_TRUE(g.ok()) << g.message;
+  testing_util::requireOk(g);
   return g.value;
 }
 }  // namespace
