@@ -1,14 +1,27 @@
 #!/usr/bin/python3
-"""Counts gtest/rostest JUnit results under a folder and prints 'N passed, M failed'."""
+"""Counts gtest/rostest/pytest JUnit results under a folder; the last line is always
+'N passed, M failed, K skipped'. Under CI=true a skipped test that CI must run (one that needs
+the shared folder with the real maps, which CI has beside the clone) counts as failed."""
 import glob
 import os
 import sys
 import xml.etree.ElementTree as ET
 
+# Skip reasons of tests CI must run: the real maps are missing (see QUADPLAN_SHARED_DIR).
+CI_REQUIRED = ("QUADPLAN_SHARED_DIR", "realmaps", "/shared")
+
+
+def skip_reason(case):
+    sk = case.find("skipped")
+    if sk is None:
+        return ""
+    return " ".join(x for x in (sk.get("message"), sk.text) if x).strip()
+
 
 def main(folder):
     passed = failed = skipped = 0
-    failures = []
+    failures, skips = [], []
+    in_ci = os.environ.get("CI", "").lower() == "true"
     files = sorted(glob.glob(os.path.join(folder, "**", "*.xml"), recursive=True))
     for path in files:
         try:
@@ -27,15 +40,23 @@ def main(folder):
                 failed += 1
                 failures.append(name)
             elif case.find("skipped") is not None or case.get("status") == "notrun":
-                skipped += 1
+                reason = skip_reason(case)
+                if in_ci and any(k in reason for k in CI_REQUIRED):
+                    failed += 1
+                    failures.append(f"{name} (skipped, but CI must run it: {reason})")
+                else:
+                    skipped += 1
+                    skips.append(f"{name}: {reason}" if reason else name)
             else:
                 passed += 1
     if not files:
         failures.append(f"no test results found in {folder}")
         failed += 1
+    for s in skips:
+        print(f"SKIPPED: {s}")
     for f in failures:
         print(f"FAILED: {f}")
-    print(f"{passed} passed, {failed} failed" + (f", {skipped} skipped" if skipped else ""))
+    print(f"{passed} passed, {failed} failed, {skipped} skipped")
     return 1 if failed else 0
 
 

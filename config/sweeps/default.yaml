@@ -2,7 +2,7 @@
 # front-end x back-end combination, each successful trajectory flown on the simulator.
 #   scripts/quadplan bench --config config/sweeps/default.yaml --out out/demo/results.db
 # Keys and defaults: docs/benchmark.md. Relative paths are relative to the repository root;
-# ${repo} and ${realmaps} (../shared/realmaps, or $QUADPLAN_REALMAPS) expand.
+# ${repo} and ${realmaps} (../shared/realmaps, or $QUADPLAN_SHARED_DIR/realmaps) expand.
 name: demo
 seed: 1                          # base seed: map and episode seeds derive from it (SHA-256)
 maps:

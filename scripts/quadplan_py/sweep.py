@@ -22,26 +22,31 @@ from . import runner
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
-def _realmaps_dir():
-    """$QUADPLAN_REALMAPS, else ../shared/realmaps next to the repo (for a git worktree: next
-    to the main checkout)."""
-    env = os.environ.get("QUADPLAN_REALMAPS")
+def shared_dir():
+    """The shared folder with the real maps: $QUADPLAN_SHARED_DIR, else ../shared next to the
+    repo (for a git worktree: also next to the main checkout). The one setting for the sweep
+    configs' ${realmaps} (= <shared>/realmaps) and for every test that needs the real maps."""
+    env = os.environ.get("QUADPLAN_SHARED_DIR")
     if env:
         return env
-    candidates = [os.path.join(os.path.dirname(REPO), "shared", "realmaps")]
+    candidates = [os.path.join(os.path.dirname(REPO), "shared")]
     common = os.path.join(REPO, ".git")
     if os.path.isfile(common):  # a worktree: .git is a file "gitdir: <main>/.git/worktrees/x"
         try:
             with open(common) as f:
                 gitdir = f.read().split(":", 1)[1].strip()
             main_repo = os.path.dirname(os.path.dirname(os.path.dirname(gitdir)))
-            candidates.append(os.path.join(os.path.dirname(main_repo), "shared", "realmaps"))
+            candidates.append(os.path.join(os.path.dirname(main_repo), "shared"))
         except (OSError, IndexError):
             pass
     for c in candidates:
-        if os.path.isdir(c):
+        if os.path.isdir(os.path.join(c, "realmaps")):
             return c
     return candidates[0]
+
+
+def _realmaps_dir():
+    return os.path.join(shared_dir(), "realmaps")
 
 
 REALMAPS_DIR = _realmaps_dir()

@@ -9,10 +9,12 @@ import subprocess
 
 import pytest
 
-from conftest import REPO
+from conftest import REAL_CLI as CLI, require_real_cli
 
-CLI = os.path.join(REPO, "build", "devel", "lib", "quadplan", "quadplan_cli")
-pytestmark = pytest.mark.skipif(not os.path.exists(CLI), reason="quadplan_cli not built")
+
+@pytest.fixture(autouse=True)
+def _built():
+    require_real_cli()  # $QUADPLAN_BUILD_DIR's quadplan_cli; in CI a failure when missing
 
 
 def cli(*args):

@@ -11,10 +11,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from conftest import REPO
-
-BUILD = os.environ.get("QUADPLAN_BUILD_DIR", os.path.join(REPO, "build"))
-CLI = os.path.join(BUILD, "devel", "lib", "quadplan", "quadplan_cli")
+from conftest import REAL_CLI as CLI, REPO
 SWEEP = os.path.join(REPO, "test", "data", "sweep_tiny.yaml")
 pytestmark = pytest.mark.skipif(
     not (os.path.exists(CLI) and shutil.which("roslaunch")), reason="build or roslaunch missing")

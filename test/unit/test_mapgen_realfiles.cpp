@@ -1,4 +1,5 @@
-// Real-map cropping on the shipped scans (QP_SOURCE_DIR/../shared/realmaps). Needs the cloud
+// Real-map cropping on the shipped scans (<shared>/realmaps: $QUADPLAN_SHARED_DIR, else
+// QP_SOURCE_DIR/../shared; a skip without them, a failure in CI). Needs the cloud
 // reader quadplan::loadCloud (map/cloud_io.h, written in parallel): until that header exists
 // the test compiles to a skip; GTEST_SKIP also when the data directory is absent.
 #include <gtest/gtest.h>
@@ -6,6 +7,7 @@
 #include <fstream>
 
 #include "quadplan/mapgen/mapgen.h"
+#include "test_util.h"
 
 #if __has_include("quadplan/map/cloud_io.h")
 #include "quadplan/map/cloud_io.h"
@@ -18,8 +20,8 @@ TEST(RealMapFiles, CropsEveryShippedScan) {
 #ifndef QP_MAPGEN_HAVE_CLOUD_IO
   GTEST_SKIP() << "quadplan/map/cloud_io.h not available yet";
 #else
-  const std::string dir = std::string(QP_SOURCE_DIR) + "/../shared/realmaps/";
-  if (!std::ifstream(dir + "README.md").good()) GTEST_SKIP() << "no real maps at " << dir;
+  const std::string dir = testing_util::sharedDir() + "realmaps/";
+  QP_REQUIRE_REAL_MAPS(std::ifstream(dir + "README.md").good(), "real maps at " + dir);
   MapGenHooks hooks;
   hooks.loader = [](const std::string& path) { return loadCloud(path); };
   for (const char* name :

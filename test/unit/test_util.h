@@ -19,3 +19,30 @@ void requireOk(const R& r, const std::string& what = "") {
 }
 }  // namespace testing_util
 }  // namespace quadplan
+
+#include <cstdlib>
+
+namespace quadplan {
+namespace testing_util {
+// The shared folder with the real maps: $QUADPLAN_SHARED_DIR, else ../shared next to the
+// checkout (the same rule as scripts/quadplan_py/sweep.py). Ends with '/'.
+inline std::string sharedDir() {
+  const char* env = std::getenv("QUADPLAN_SHARED_DIR");
+  return (env && *env ? std::string(env) : std::string(QP_SOURCE_DIR) + "/../shared") + "/";
+}
+inline bool inCi() {
+  const char* ci = std::getenv("CI");
+  return ci && std::string(ci) == "true";
+}
+}  // namespace testing_util
+}  // namespace quadplan
+
+// Skips the test when the real maps are missing, except in CI (CI=true), which must run it.
+#define QP_REQUIRE_REAL_MAPS(found, where)                                                  \
+  do {                                                                                      \
+    if (!(found)) {                                                                         \
+      if (::quadplan::testing_util::inCi()) FAIL() << "CI must run this test: no " << where \
+                                                   << " (QUADPLAN_SHARED_DIR)";             \
+      GTEST_SKIP() << "no " << where << " (QUADPLAN_SHARED_DIR)";                           \
+    }                                                                                       \
+  } while (0)
