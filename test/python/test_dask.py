@@ -11,7 +11,7 @@ import time
 
 import pytest
 
-from conftest import small_config
+from conftest import small_config, small_real_config
 from quadplan_py import distributed, sweep
 
 STARTUP_S = 60.0
@@ -88,10 +88,11 @@ def rows(db_path):
     return out
 
 
-def test_dask_cluster_matches_single_machine(tmp_path, fake_cli, cluster):
+def test_dask_cluster_matches_single_machine(tmp_path, fake_cli, fake_behaviour, cluster):
     probe = sweep.Sweep(small_config())
     crash = probe.episode_seeds(probe.maps[2])[0]
-    cfg = small_config(planner_config={"fake": {"crash": [crash]}})
+    fake_behaviour({"crash": [crash]})  # the workers inherit $FAKE_QP_BEHAVIOUR
+    cfg = small_config()
     (tmp_path / "local").mkdir()
     (tmp_path / "dask").mkdir()
     s1 = sweep.run_sweep(sweep.Sweep(cfg), str(tmp_path / "local" / "r.db"),
@@ -113,3 +114,26 @@ def test_dask_cluster_matches_single_machine(tmp_path, fake_cli, cluster):
     workers = {w for (w,) in conn.execute("SELECT worker FROM runs")}
     conn.close()
     assert all("/" in w for w in workers), workers  # host/dask-worker-name
+
+
+def test_dask_cluster_matches_single_machine_with_the_real_cli(tmp_path, real_cli, cluster):
+    cfg = small_real_config(combos=["jps+gcopter", "jps+none"])
+    (tmp_path / "local").mkdir()
+    (tmp_path / "dask").mkdir()
+    s1 = sweep.run_sweep(sweep.Sweep(cfg), str(tmp_path / "local" / "r.db"),
+                         distributed.SerialExecutor(), real_cli, progress=False)
+    ex = distributed.DaskExecutor(scheduler=cluster)
+    try:
+        s2 = sweep.run_sweep(sweep.Sweep(cfg), str(tmp_path / "dask" / "r.db"), ex, real_cli,
+                             progress=False)
+    finally:
+        ex.close()
+    assert s1["episodes_run"] == s2["episodes_run"] == 8
+    a, b = rows(tmp_path / "local" / "r.db"), rows(tmp_path / "dask" / "r.db")
+    assert a.keys() == b.keys()
+    for k in a:
+        # The real planner's statistics include its stage wall times: compare their names.
+        sa, sb = json.loads(a[k].pop("stats") or "{}"), json.loads(b[k].pop("stats") or "{}")
+        assert {s: sorted(v) for s, v in sa.items()} == {s: sorted(v) for s, v in sb.items()}
+        assert a[k] == b[k], k
+    assert sum(v["status"] == "success" for v in b.values()) >= 6

@@ -44,14 +44,16 @@ def test_run_limited_reports_peak_rss_and_signals():
     assert res.rc == 127
 
 
-def test_misbehaving_episodes_are_recorded_and_the_sweep_goes_on(tmp_path, fake_cli):
+def test_misbehaving_episodes_are_recorded_and_the_sweep_goes_on(tmp_path, fake_cli,
+                                                                fake_behaviour):
     maps = {"maze": {"count": 3}, "obstacles": {"count": 3}}
     probe = sweep.Sweep(small_config(maps=maps))
     seeds = [probe.episode_seeds(m)[0] for m in probe.maps]
-    fake = {"crash": [seeds[0]], "hang": [seeds[1]], "oom": [seeds[2]], "oom_mb": 2048,
-            "bad_output": [seeds[3]], "bad_input": [seeds[4]],
-            "fail": {seeds[5]: "backend:validation_failed"}}
-    cfg = small_config(maps=maps, combos=["jps+gcopter"], planner_config={"fake": fake},
+    fake_behaviour({"crash": [seeds[0]], "hang": [seeds[1]], "oom": [seeds[2]], "oom_mb": 2048,
+                    "bad_output": [seeds[3]], "bad_input": [seeds[4]],
+                    "fail": {seeds[5]: "backend:validation_failed"}})
+    cfg = small_config(maps=maps, combos=["jps+gcopter"],
+                       planner_config={"rrt_star": {"range": 1.5}},
                        budgets={"episode_timeout_s": 1.5, "generate_timeout_s": 20.0,
                                 "memory_mb": 300})
     s = run(cfg, tmp_path / "r.db", fake_cli)
@@ -68,7 +70,7 @@ def test_misbehaving_episodes_are_recorded_and_the_sweep_goes_on(tmp_path, fake_
     params, = conn.execute("SELECT params FROM runs LIMIT 1").fetchone()
     conn.close()
     assert fs == "backend"
-    assert json.loads(params)["fake"]["oom_mb"] == 2048
+    assert json.loads(params)["rrt_star"]["range"] == 1.5
 
 
 def test_resume_skips_completed_runs(tmp_path, fake_cli, call_log):
@@ -95,22 +97,22 @@ def test_resume_skips_completed_runs(tmp_path, fake_cli, call_log):
     assert sorted((r[0], r[1]) for r in after) == sorted((r[0], r[1]) for r in before)
 
 
-def test_retry_reruns_only_matching_statuses(tmp_path, fake_cli, call_log):
+def test_retry_reruns_only_matching_statuses(tmp_path, fake_cli, call_log, fake_behaviour):
     probe = sweep.Sweep(small_config())
     crash_seed = probe.episode_seeds(probe.maps[0])[0]
-    cfg = small_config(combos=["jps+gcopter"], planner_config={"fake": {"crash": [crash_seed]}})
+    fake_behaviour({"crash": [crash_seed]})
+    cfg = small_config(combos=["jps+gcopter"])
     run(cfg, tmp_path / "r.db", fake_cli)
     call_log.unlink()
     s = run(cfg, tmp_path / "r.db", fake_cli, retry=("crash",))
     assert s["episodes_run"] == 1 and len(read_calls(call_log, "plan")) == 1
 
 
-def test_map_generation_failure_and_cache(tmp_path, fake_cli, call_log):
+def test_map_generation_failure_and_cache(tmp_path, fake_cli, call_log, fake_behaviour):
     probe = sweep.Sweep(small_config())
     bad = probe.maps[1].seed
-    gen_cfg = tmp_path / "gen.yaml"
-    gen_cfg.write_text(f"fake: {{gen_fail: [{bad}]}}\n")
-    cfg = small_config(generate_config=str(gen_cfg), combos=["jps+gcopter"])
+    fake_behaviour({"gen_fail": [bad]})
+    cfg = small_config(combos=["jps+gcopter"])
     s = run(cfg, tmp_path / "a.db", fake_cli)
     assert s["maps_failed"] == 1 and s["episodes_run"] == 3
     conn = sqlite3.connect(str(tmp_path / "a.db"))

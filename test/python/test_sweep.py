@@ -71,10 +71,9 @@ def test_paper_yaml_equals_maps_shorthand(monkeypatch, tmp_path):
                                               seed=2)).key() != b.key()
 
 
-def test_combos_all_enumerates_registry(fake_cli, monkeypatch):
-    monkeypatch.setenv("FAKE_QP_FRONTENDS", "jps,rrt_star,mpl")
-    monkeypatch.setenv("FAKE_QP_BACKENDS", "gcopter,altro,none")
-    reg = runner.list_registry(fake_cli)
+def test_combos_all_enumerates_registry():
+    # The enumeration rules on a registry bigger than today's (names only).
+    reg = {"frontends": ["jps", "rrt_star", "mpl"], "backends": ["gcopter", "altro", "none"]}
     s = sweep.Sweep(small_config())
     names = [c.name for c in s.combos(reg)]
     assert names == ["jps+gcopter", "jps+altro", "rrt_star+gcopter", "rrt_star+altro",
@@ -86,6 +85,20 @@ def test_combos_all_enumerates_registry(fake_cli, monkeypatch):
                                                "mpl+gcopter", "jps+altro"]
     with pytest.raises(ValueError, match="unknown combination.*sst\\+gcopter"):
         sweep.Sweep(small_config(combos=["sst+gcopter"])).combos(reg)
+
+
+@pytest.mark.parametrize("which", ["real", "fake"])
+def test_combos_all_from_the_real_registry(which, real_cli, fake_cli):
+    # The real CLI's registry (and the fake's, which is the same by construction).
+    reg = runner.list_registry(real_cli if which == "real" else fake_cli)
+    assert {"jps", "rrt_star"} <= set(reg["frontends"]) and "gcopter" in reg["backends"]
+    assert "none" in reg["backends"]
+    want = [f"{f}+{b}" for f in reg["frontends"] for b in reg["backends"] if b != "none"]
+    assert [c.name for c in sweep.Sweep(small_config()).combos(reg)] == want
+    with_none = sweep.Sweep(small_config(include_frontend_only=True)).combos(reg)
+    assert {f"{f}+none" for f in reg["frontends"]} <= {c.name for c in with_none}
+    with pytest.raises(ValueError, match="unknown combination.*jps\\+altro"):
+        sweep.Sweep(small_config(combos=["jps+altro"])).combos(reg)
 
 
 def test_combo_params_merge_into_config_yaml():

@@ -30,28 +30,31 @@ def test_objective_is_lexicographic():
     assert tune.objective_value(0, 0, [], 1.0) == 0.0
 
 
-def test_tune_three_trials_writes_a_config(tmp_path, fake_cli):
+def test_tune_three_trials_writes_a_config(tmp_path, fake_cli, fake_behaviour):
+    fake_behaviour({"optimum": {"gcopter.time_weight": 20.0}})
     sweep_cfg = tmp_path / "sweep.yaml"
     sweep_cfg.write_text(yaml.safe_dump({
         "maps": {"maze": {"count": 2}, "obstacles": {"count": 2}}, "fly": False,
-        "planner_config": {"fake": {"rho_optimum": 20.0}, "gcopter": {"w": 1}},
+        "planner_config": {"gcopter": {"smoothing": 0.01}},
         "budgets": {"episode_timeout_s": 20.0, "generate_timeout_s": 20.0, "memory_mb": 1024}}))
     out = tmp_path / "best.yaml"
-    args = ["--combo", "jps+gcopter", "--params", "gcopter.rho=1:400:log,jps.weight=1:3",
+    args = ["--combo", "jps+gcopter", "--params",
+            "gcopter.time_weight=1:400:log,jps.max_expansions=0:1000:int",
             "--config", str(sweep_cfg), "--cli", fake_cli, "--out", str(out), "--seed", "3",
             "--no-progress", "--study-name", "s"]
     assert tune.main(args + ["--trials", "3"]) == 0
     best = yaml.safe_load(out.read_text())
-    assert set(best) == {"gcopter", "jps", "fake"}
-    assert 1 <= best["gcopter"]["rho"] <= 400 and best["gcopter"]["w"] == 1
-    assert 1 <= best["jps"]["weight"] <= 3
+    assert set(best) == {"gcopter", "jps"}
+    assert 1 <= best["gcopter"]["time_weight"] <= 400 and best["gcopter"]["smoothing"] == 0.01
+    assert 0 <= best["jps"]["max_expansions"] <= 1000
     assert out.read_text().startswith("# Best parameters for jps+gcopter")
     storage = f"sqlite:///{tmp_path / 'tune.db'}"
     study = optuna.load_study(study_name="s", storage=storage)
     assert len(study.trials) == 3
     assert all(t.user_attrs["episodes"] == 4 for t in study.trials)
     # The best trial is the one written out, and a second process joins the same study.
-    assert math.isclose(best["gcopter"]["rho"], study.best_trial.params["gcopter.rho"])
+    assert math.isclose(best["gcopter"]["time_weight"],
+                        study.best_trial.params["gcopter.time_weight"])
     assert tune.main(args + ["--trials", "1", "--seed", "4"]) == 0
     assert len(optuna.load_study(study_name="s", storage=storage).trials) == 4
 

@@ -1,7 +1,8 @@
-// GCOPTER back-end on hand-made corridors: success + independent post-check, infeasible and
+// GCOPTER back-end on hand-made corridors: success + an independent sampler, infeasible and
 // malformed input, determinism, stop conditions, parameters.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -16,22 +17,55 @@ using namespace quadplan::gcopter;
 
 namespace {
 
-// Independent verification with the shared post-check, at a finer step than the back-end's.
+// Independent verification: a sampler written here (not the shared post-check the back-end
+// calls itself), every 0.5 ms, against the problem and the back-end's stated limits, with the
+// post-check's tolerances (1 cm, 5 %, 5 cm at the end points). Body rate: |d(zb)/dt| =
+// |jerk perpendicular to zb| / |a + g| is a lower bound of |omega|, so it must respect the limit.
 void expectValid(const BackEndInput& in, const Trajectory& traj, const GcopterBackEnd& be,
                  const std::string& what) {
-  CheckTarget t;
-  t.start = in.start;
-  t.goal = in.goal;
-  t.corridor = &in.corridor;
-  t.map = in.map.get();
-  TrajectoryCheckParams p = be.params().check;
-  p.sample_dt = 5e-4;
-  const auto rep = checkTrajectory(traj, t, be.checkLimits(in), p);
-  EXPECT_TRUE(rep.ok) << what << ": " << rep.message;
+  const GcopterParams& gp = be.params();
+  const double m = gp.vehicle.mass, g = gp.vehicle.gravity, tol = 0.05;
+  ASSERT_EQ(gp.vehicle.drag_h, 0.0);  // the thrust below assumes no drag
+  ASSERT_EQ(gp.vehicle.drag_v, 0.0);
+  ASSERT_GT(traj.numPieces(), 0u) << what;
   for (size_t i = 0; i < traj.numPieces(); ++i) {
-    EXPECT_TRUE(traj.coeffs()[i].allFinite());
-    EXPECT_GT(traj.durations()[i], 0.0);
+    ASSERT_TRUE(traj.coeffs()[i].allFinite()) << what;
+    ASSERT_GT(traj.durations()[i], 0.0) << what;
   }
+  const double T = traj.duration();
+  EXPECT_LE((traj.evaluate(0.0, 0) - in.start.pos).norm(), 0.05) << what;
+  EXPECT_LE((traj.evaluate(T, 0) - in.goal.pos).norm(), 0.05) << what;
+  EXPECT_LE((traj.evaluate(0.0, 1) - in.start.vel).norm(), 0.1) << what;
+  EXPECT_LE((traj.evaluate(T, 1) - in.goal.vel).norm(), 0.1) << what;
+  int bad = 0;
+  for (int k = 0;; ++k) {
+    const double t = std::min(k * 5e-4, T);
+    const Vec3 p = traj.evaluate(t, 0), v = traj.evaluate(t, 1), a = traj.evaluate(t, 2),
+               j = traj.evaluate(t, 3);
+    double outside = INFINITY;  // distance outside the nearest polytope (<= 0: inside one)
+    for (const Polytope& poly : in.corridor.polytopes) {
+      double worst = -INFINITY;
+      for (int f = 0; f < poly.numFaces(); ++f)
+        worst = std::max(worst, (poly.A.row(f).dot(p) - poly.b(f)) / poly.A.row(f).norm());
+      outside = std::min(outside, worst);
+    }
+    const Vec3 z = a + Vec3(0, 0, g);
+    const double thrust = m * z.norm();
+    const Vec3 zb = z.normalized();
+    const double zb_rate = (j - j.dot(zb) * zb).norm() / z.norm();
+    const double tilt = std::acos(std::clamp(zb.z(), -1.0, 1.0));
+    const bool in_map = in.map && in.map->inBounds(p) && in.map->occupied(in.map->toIndex(p));
+    if (outside > 0.01 || v.norm() > in.limits.v_max * (1 + tol) ||
+        thrust > gp.max_thrust * (1 + tol) || thrust < gp.min_thrust * (1 - tol) ||
+        tilt > gp.max_tilt * (1 + tol) || zb_rate > gp.max_body_rate * (1 + tol) || in_map) {
+      if (++bad <= 3)
+        ADD_FAILURE() << what << " at t=" << t << ": outside " << outside << " m, speed "
+                      << v.norm() << ", thrust " << thrust << " N, tilt " << tilt
+                      << ", |d zb/dt| " << zb_rate << (in_map ? ", in an occupied voxel" : "");
+    }
+    if (t >= T) break;
+  }
+  EXPECT_EQ(bad, 0) << what;
 }
 
 std::unique_ptr<GcopterBackEnd> makeBackEnd(const std::string& optimizer = "lbfgs") {
