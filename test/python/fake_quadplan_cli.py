@@ -58,7 +58,7 @@ OPTIONS = {
 PLAN_SECTIONS = ("pipeline", "time_parametrization", "check", "limits", "vehicle", "tracker",
                  "flight")
 # Top-level keys of `generate --config` (MapGenParams).
-GENERATE_SECTIONS = ("box", "point_spacing", "maze", "obstacles", "real")
+GENERATE_SECTIONS = ("box", "point_spacing", "maze", "obstacles", "real", "start_goal", "feasibility")
 
 
 def u01(*parts):

@@ -12,7 +12,7 @@ import time
 import pytest
 
 from conftest import small_config, small_real_config
-from quadplan_py import distributed, sweep
+from quadplan_py import distributed, runner, sweep
 
 STARTUP_S = 60.0
 IGNORED = {"id", "map_id", "experiment_id", "frontend_ms", "corridor_ms", "backend_ms",
@@ -104,7 +104,8 @@ def test_dask_cluster_matches_single_machine(tmp_path, fake_cli, fake_behaviour,
                              progress=False)
     finally:
         ex.close()
-    assert s1["episodes_run"] == s2["episodes_run"] == 8
+    n = 4 * len(runner.list_registry(fake_cli)["frontends"])  # 4 maps x front-ends x gcopter
+    assert s1["episodes_run"] == s2["episodes_run"] == n
     a, b = rows(tmp_path / "local" / "r.db"), rows(tmp_path / "dask" / "r.db")
     assert a.keys() == b.keys()
     for k in a:

@@ -131,30 +131,28 @@ def test_real_misbehaviour_is_recorded_and_the_sweep_goes_on(tmp_path, real_cli)
     assert s["episodes_run"] == 2
     for st, wall in rows(tmp_path / "slow.db", "r.status, r.wall_s"):
         assert st == "timeout" and 1.5 <= wall < 15, (st, wall)
-    # An unknown parameter: the real CLI refuses the config (exit 2) -> bad_input, every run.
+    # An unknown section: the real CLI refuses the config (exit 2) -> bad_input, every run.
     bad = small_real_config(maps=maps, combos=["jps+gcopter"],
-                            planner_config=dict(SMALL_PLAN, gcopter={"rho": 20.0}))
+                            planner_config=dict(SMALL_PLAN, volcano={"x": 1}))
     s = run_sweep(bad, tmp_path / "bad.db", real_cli)
     got = rows(tmp_path / "bad.db", "r.status, r.exit_code, r.message")
     assert [g[:2] for g in got] == [("bad_input", 2)] * 2, got
-    assert all("rho" in g[2] for g in got)
-    # An address-space cap far below what the planner needs: recorded, not fatal.
-    tiny = small_real_config(maps=maps, combos=["jps+gcopter"],
+    assert all("volcano" in g[2] for g in got)
+    # A 1.5 cm planning grid (21 M voxels) under a 250 MB address-space cap: the planner's
+    # allocation fails (std::bad_alloc, SIGABRT), recorded as oom; the sweep goes on.
+    fine = small_real_config(maps=maps, combos=["jps+gcopter"],
+                             planner_config={"pipeline": {"grid": {"resolution": 0.015}}},
                              budgets={"episode_timeout_s": 60.0, "generate_timeout_s": 60.0,
-                                      "memory_mb": 60})
-    # The maps exist already (same cache folder), so only the episodes run under the cap.
-    run_sweep(small_real_config(maps=maps, combos=["jps+gcopter"]), tmp_path / "ok.db",
-              real_cli)
-    s = run_sweep(tiny, tmp_path / "tiny.db", real_cli)
+                                      "memory_mb": 250})
+    s = run_sweep(fine, tmp_path / "fine.db", real_cli)
     assert s["episodes_run"] == 2
-    for (st,) in rows(tmp_path / "tiny.db", "r.status"):
-        assert st == "oom" or st.startswith("crash:"), st
+    assert [st for (st,) in rows(tmp_path / "fine.db", "r.status")] == ["oom"] * 2
 
 
 def test_retry_reruns_only_matching_statuses_real(tmp_path, real_cli):
     maps = {"maze": {"count": 1}, "obstacles": {"count": 1}}
     bad = small_real_config(maps=maps, combos=["jps+gcopter"],
-                            planner_config=dict(SMALL_PLAN, gcopter={"rho": 20.0}))
+                            planner_config=dict(SMALL_PLAN, volcano={"x": 1}))
     run_sweep(bad, tmp_path / "r.db", real_cli)
     s = run_sweep(bad, tmp_path / "r.db", real_cli, retry=("timeout",))
     assert s["episodes_run"] == 0
@@ -178,9 +176,14 @@ def test_map_generation_failure_and_cache_real(tmp_path, real_cli):
     st = sorted(r for r in conn.execute("SELECT map_type, status FROM maps"))
     conn.close()
     assert [x for x in st if x[0] == "obstacles"] == [("obstacles", "generation_failed")] * 2
-    # A second database in the same folder reuses the cached maps ...
+    # A second database in the same folder reuses the cached maps (files not rewritten) ...
+    maps_dir = tmp_path / "maps"
+    cached = {f: os.stat(maps_dir / f).st_mtime_ns for f in os.listdir(maps_dir)
+              if f.endswith(".pcd")}
+    assert len(cached) == 2
     s = run_sweep(cfg, tmp_path / "b.db", real_cli)
-    assert s["maps_generated"] == 0 and s["episodes_run"] == 2, s
+    assert s["episodes_run"] == 2, s
+    assert {f: os.stat(maps_dir / f).st_mtime_ns for f in cached} == cached
     # ... and an episode whose map file vanished regenerates it instead of failing.
     for f in os.listdir(tmp_path / "maps"):
         if f.endswith(".pcd"):
@@ -241,8 +244,10 @@ def both(real_cli, *args):
       "--backend", "altro"], "altro"),
     (["plan", "--map", "M", "--start", "1,1,1", "--goal", "5,3,1", "--frontend", "jps",
       "--config", "FAKESECTION"], "fake"),
+    # Needs the fix of issue 10 item 7 (planner sections validated before the run, exit 2;
+    # today exit 1 with backend:invalid_input) and the schema in `list --json` (branch params).
     (["plan", "--map", "M", "--start", "1,1,1", "--goal", "5,3,1", "--frontend", "jps",
-      "--config", "RHO"], "rho"),
+      "--backend", "gcopter", "--config", "RHO"], "rho"),
     (["plan", "--start", "1,1,1", "--goal", "5,3,1", "--frontend", "jps"], "--map"),
     (["generate", "maze", "--seed", "-1", "--out", "X"], "seed"),
     (["generate", "maze", "--p", "1.5", "--out", "X"], "[0, 1]"),
@@ -285,13 +290,18 @@ def test_fake_accepts_what_the_real_cli_accepts(tmp_path, real_cli):
         assert g.returncode == 0, (exe, g.stderr)
         gd = json.loads(g.stdout)
         for backend in ("gcopter", "none"):
-            r = subprocess.run([exe, "plan", "--map", m, "--origin=0,0,0", "--size", "6,4,3",
-                                "--start", ",".join(map(str, gd["start"])),
-                                "--goal", ",".join(map(str, gd["goal"])), "--frontend", "jps",
-                                "--backend", backend, "--seed", "4", "--config", cfg, "--fly",
-                                "--samples-dt", "0.05", "--json"],
-                               capture_output=True, text=True, timeout=120)
-            assert r.returncode in (0, 1), (exe, backend, r.stderr)
+            # The fake fails some episodes on purpose: compare successful ones.
+            for seed in range(1, 20):
+                r = subprocess.run([exe, "plan", "--map", m, "--origin=0,0,0", "--size", "6,4,3",
+                                    "--start", ",".join(map(str, gd["start"])),
+                                    "--goal", ",".join(map(str, gd["goal"])), "--frontend",
+                                    "jps", "--backend", backend, "--seed", str(seed), "--config",
+                                    cfg, "--fly", "--samples-dt", "0.05", "--json"],
+                                   capture_output=True, text=True, timeout=120)
+                assert r.returncode in (0, 1), (exe, backend, r.stderr)
+                if r.returncode == 0:
+                    break
+            assert r.returncode == 0, (exe, backend, r.stdout[-2000:])
             docs[(exe == FAKE_CLI, backend)] = json.loads(r.stdout)
         docs[(exe == FAKE_CLI, "generate")] = gd
     for backend in ("gcopter", "none"):
@@ -299,15 +309,14 @@ def test_fake_accepts_what_the_real_cli_accepts(tmp_path, real_cli):
         # Same document shape and the same stages (corridor, backend, validation and flight
         # also for back-end none).
         assert set(fake) == set(real), (backend, set(fake) ^ set(real))
-        if real["status"] == "success":
-            assert list(real["stages"]) == ["frontend", "corridor", "backend", "validation",
-                                            "flight"], real["stages"].keys()
-        assert set(fake["stages"]) <= set(real["stages"]) | {"flight"}
-        for k in ("stages", "metrics", "trajectory", "flight", "corridor"):
-            if k in real and k in fake and isinstance(real[k], dict):
-                assert set(fake[k]) <= set(real[k]) | {"flight"}, (k, set(fake[k]) - set(real[k]))
-        if real["status"] == "success":
-            assert set(real["flight"]) == set(fake["flight"])
+        # The same stages in the same order, and the same fields everywhere.
+        assert list(fake["stages"]) == list(real["stages"]) == [
+            "frontend", "corridor", "backend", "validation", "flight"], backend
+        for k in ("metrics", "trajectory", "flight", "corridor"):
+            assert set(fake[k]) == set(real[k]), (backend, k, set(fake[k]) ^ set(real[k]))
+        for name, st in real["stages"].items():
+            assert set(fake["stages"][name]) == set(st), (backend, name)
+        assert len(fake["trajectory"]["samples"][0]) == len(real["trajectory"]["samples"][0])
     assert set(docs[(True, "generate")]) == set(docs[(False, "generate")])
     assert docs[(True, "generate")]["ecs"]["origin"] == docs[(False, "generate")]["ecs"]["origin"]
     # The registry: the fake's `list` is the real one.

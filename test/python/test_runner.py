@@ -77,14 +77,15 @@ def test_resume_skips_completed_runs(tmp_path, fake_cli, call_log):
     cfg = small_config()
     db_path = tmp_path / "r.db"
     s = run(cfg, db_path, fake_cli)
-    # 4 maps x 2 combos (jps, rrt_star x gcopter; the 'none' back-end is not in 'all').
-    assert s["episodes_run"] == 8 and s["maps_generated"] == 4
-    assert len(read_calls(call_log, "plan")) == 8
+    # 4 maps x (every registered front-end x gcopter; the 'none' back-end is not in 'all').
+    n = 4 * len(runner.list_registry(fake_cli)["frontends"])
+    assert s["episodes_run"] == n and s["maps_generated"] == 4
+    assert len(read_calls(call_log, "plan")) == n
     assert len(read_calls(call_log, "generate")) == 4
     before = statuses(db_path)
     call_log.unlink()
     s = run(cfg, db_path, fake_cli)
-    assert s["episodes_run"] == 0 and s["episodes_skipped"] == 8 and s["maps_generated"] == 0
+    assert s["episodes_run"] == 0 and s["episodes_skipped"] == n and s["maps_generated"] == 0
     assert read_calls(call_log, "plan") == [] and read_calls(call_log, "generate") == []
     # An interrupted sweep: drop three runs, the re-run completes exactly those.
     conn = sqlite3.connect(str(db_path))
