@@ -98,7 +98,8 @@ def test_bench_resume_store_and_report_on_real_maps(tmp_path, real_cli):
 def test_bench_errors_are_one_line_with_the_real_cli(tmp_path, real_cli):
     r = bench("--maps", "maze:1", "--combos", "jps+altro", "--out", tmp_path / "r.db",
               "--cli", real_cli)
-    assert r.returncode == 1 and "unknown combination(s) jps+altro" in r.stderr
+    # The real registry decides what is unknown (the exit status is test_cli's business).
+    assert r.returncode != 0 and "unknown combination(s) jps+altro" in r.stderr
     assert "Traceback" not in r.stderr
 
 
