@@ -31,6 +31,7 @@ pkg_check_modules(YAMLCPP REQUIRED yaml-cpp)
 pkg_check_modules(PCLIO REQUIRED pcl_io pcl_common)
 pkg_check_modules(OMPL REQUIRED ompl)  # RRT*, SST
 find_package(Ceres REQUIRED)           # L-BFGS (GradientProblemSolver)
+find_package(CLI11 REQUIRED)           # quadplan_cli argument parsing (header-only)
 
 file(GLOB QP_MSGS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/msg ${CMAKE_CURRENT_SOURCE_DIR}/msg/*.msg)
 file(GLOB QP_SRVS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/srv ${CMAKE_CURRENT_SOURCE_DIR}/srv/*.srv)
@@ -83,7 +84,10 @@ endforeach()
 # --- CLI (ROS-free): scripts/quadplan calls it for generate/ecs/plan/bench -------------------
 file(GLOB QP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(quadplan_cli ${QP_CLI_SOURCES})
-target_link_libraries(quadplan_cli quadplan)
+target_link_libraries(quadplan_cli quadplan CLI11::CLI11)
+# Last-resort location of config/pipeline.yaml (see src/cli/config_files.h).
+target_compile_definitions(quadplan_cli PRIVATE
+  QP_SOURCE_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
 
 # --- benchmarks: bench/<name>.cpp -> executable bench_<name> ---------------------------------
 file(GLOB QP_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)

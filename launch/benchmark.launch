@@ -21,7 +21,8 @@
   </include>
 
   <node pkg="quadplan" type="quadrotor_simulator" name="quadrotor_simulator" output="screen">
-    <param name="vehicle_config" value="$(find quadplan)/config/falcon250.yaml"/>
+    <param name="vehicle_config" value="$(find quadplan)/config/pipeline.yaml"/>
+    <param name="sim_config" value="$(find quadplan)/config/simulator.yaml"/>
     <param name="lockstep" value="true"/>
     <param name="lockstep_timeout" value="5.0"/>
     <param name="paused" value="true"/>
@@ -30,8 +31,8 @@
     <rosparam param="initial_position">[0.0, 0.0, 1.0]</rosparam>
   </node>
   <node pkg="quadplan" type="tracker" name="tracker" output="screen">
-    <param name="vehicle_config" value="$(find quadplan)/config/falcon250.yaml"/>
-    <param name="tracker_config" value="$(find quadplan)/config/tracker.yaml"/>
+    <param name="vehicle_config" value="$(find quadplan)/config/pipeline.yaml"/>
+    <param name="tracker_config" value="$(find quadplan)/config/pipeline.yaml"/>
     <param name="frame_id" value="map"/>
     <remap from="trajectory" to="flight_trajectory"/>
   </node>

@@ -3,7 +3,10 @@
      nodelets:=true puts the planners in one nodelet manager (zero-copy map and messages);
      no bonds: on a loaded machine a missed bond heartbeat would unload a planner mid-sweep. -->
 <launch>
-  <arg name="planner_config" default=""/>   <!-- PipelineConfig YAML (the file the plan command takes as its config option) -->
+  <!-- config/pipeline.yaml is every node's default; planner_config (the file `plan` takes as
+       --config) is merged over it. -->
+  <arg name="pipeline_defaults" default="$(find quadplan)/config/pipeline.yaml"/>
+  <arg name="planner_config" default=""/>
   <arg name="mapgen_config" default="$(find quadplan)/config/mapgen.yaml"/>
   <arg name="frontend" default="jps"/>
   <arg name="backend" default="gcopter"/>
@@ -24,29 +27,35 @@
     <node pkg="nodelet" type="nodelet" name="planner_manager" args="manager" output="screen"/>
     <node pkg="nodelet" type="nodelet" name="frontend" output="screen"
           args="load quadplan/FrontEndNodelet planner_manager --no-bond">
+      <param name="defaults" value="$(arg pipeline_defaults)"/>
       <param name="config" value="$(arg planner_config)"/>
       <param name="frontend" value="$(arg frontend)"/>
       <param name="backend" value="$(arg backend)"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="corridor" output="screen"
           args="load quadplan/CorridorNodelet planner_manager --no-bond">
+      <param name="defaults" value="$(arg pipeline_defaults)"/>
       <param name="config" value="$(arg planner_config)"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="backend" output="screen"
           args="load quadplan/BackEndNodelet planner_manager --no-bond">
+      <param name="defaults" value="$(arg pipeline_defaults)"/>
       <param name="config" value="$(arg planner_config)"/>
     </node>
   </group>
   <group unless="$(arg nodelets)">
     <node pkg="quadplan" type="frontend_node" name="frontend" output="screen">
+      <param name="defaults" value="$(arg pipeline_defaults)"/>
       <param name="config" value="$(arg planner_config)"/>
       <param name="frontend" value="$(arg frontend)"/>
       <param name="backend" value="$(arg backend)"/>
     </node>
     <node pkg="quadplan" type="corridor_node" name="corridor" output="screen">
+      <param name="defaults" value="$(arg pipeline_defaults)"/>
       <param name="config" value="$(arg planner_config)"/>
     </node>
     <node pkg="quadplan" type="backend_node" name="backend" output="screen">
+      <param name="defaults" value="$(arg pipeline_defaults)"/>
       <param name="config" value="$(arg planner_config)"/>
     </node>
   </group>

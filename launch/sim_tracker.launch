@@ -3,8 +3,10 @@
      Then: rosservice call /tracker/takeoff "height: 1.0", publish a quadplan/PolynomialTrajectory on
      /trajectory, rosservice call /tracker/land "{}". Status: /tracker/status. -->
 <launch>
-  <arg name="vehicle_config" default="$(find quadplan)/config/falcon250.yaml"/>
-  <arg name="tracker_config" default="$(find quadplan)/config/tracker.yaml"/>
+  <!-- vehicle and tracker sections: config/pipeline.yaml; simulator section: simulator.yaml -->
+  <arg name="vehicle_config" default="$(find quadplan)/config/pipeline.yaml"/>
+  <arg name="tracker_config" default="$(find quadplan)/config/pipeline.yaml"/>
+  <arg name="sim_config" default="$(find quadplan)/config/simulator.yaml"/>
   <!-- lock-step: the simulator advances one control period per rotor command (as fast as the
        pair can go); otherwise it free-runs at real_time_factor (<= 0: as fast as possible). -->
   <arg name="lockstep" default="true"/>
@@ -23,6 +25,7 @@
   <node pkg="quadplan" type="quadrotor_simulator" name="quadrotor_simulator" output="screen"
         required="true">
     <param name="vehicle_config" value="$(arg vehicle_config)"/>
+    <param name="sim_config" value="$(arg sim_config)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="lockstep_timeout" value="$(arg lockstep_timeout)"/>

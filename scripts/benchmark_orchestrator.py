@@ -21,6 +21,7 @@ import threading
 import time
 
 import numpy as np
+import yaml
 import rospy
 from nav_msgs.msg import Odometry
 from geometry_msgs.msg import Point, PointStamped, Pose, Vector3
@@ -168,9 +169,14 @@ class Orchestrator:
     def run(self):
         registry = runner.list_registry(self.cli, required=self.sweep.cfg["combos"] == "all")
         combos = self.sweep.combos(registry)
-        if any(c.params for c in combos):
-            rospy.logwarn("orchestrator: per-combination planner parameters are not applied in "
-                          "ROS mode (the nodes read their ~config); results use the node config")
+        # The nodes run with their own ~defaults + ~config (one configuration for the whole
+        # launch); a per-combination value in the sweep would be recorded but never applied.
+        bad = [c.name for c in combos if c.params]
+        if bad:
+            raise ValueError("planner_config / combo_params are not applied in ROS mode (the "
+                             "nodes read config/pipeline.yaml and the launch's planner_config); "
+                             f"remove them from the sweep or run it with `quadplan bench` "
+                             f"(combinations with parameters: {', '.join(bad)})")
         gen = self._service("map_generator/generate", GenerateMap)
         self.pause = self._service("pause", SetBool)
         self.set_state = self._service("set_state", SetState)
@@ -257,7 +263,7 @@ class Orchestrator:
         traj = self.col.wait("trajectory", rid, self.plan_timeout)
         wall = time.monotonic() - t0
         base = {"frontend": combo.frontend, "backend": combo.backend, "seed": seed,
-                "params": combo.params, "mode": "ros", "worker": runner.worker_name(),
+                "params": self._applied_params(combo, ""), "mode": "ros", "worker": runner.worker_name(),
                 "created": db.now_iso(), "wall_s": wall}
         if traj is None:
             base.update(status="timeout", failed_stage="",
@@ -265,6 +271,7 @@ class Orchestrator:
             return base
         path = self.col.msgs.get(("path", rid))
         corridor = self.col.msgs.get(("corridor", rid))
+        base["params"] = self._applied_params(combo, corridor.generator if corridor else "")
         doc = {"status": traj.status, "stages": {}}
         if path is not None:
             doc["stages"]["frontend"] = stage_doc(path.status if path.status.startswith(
@@ -314,6 +321,18 @@ class Orchestrator:
                                "jerk_integral": stats.get("jerk_integral"),
                                "samples": samples(traj)}}
         return rec
+
+    def _applied_params(self, combo, corridor_name):
+        """What each stage's node runs with, as the node reports it (~applied_params/<name>,
+        its planner configured from the node's config, read back with paramsYaml())."""
+        out = {}
+        for node, name in (("frontend", combo.frontend), ("corridor", corridor_name),
+                           ("backend", combo.backend)):
+            if not name or name == "none":
+                continue
+            text = rospy.get_param(f"/{node}/applied_params/{name}", None)
+            out[name] = yaml.safe_load(text) if text else None
+        return out
 
     def _fly(self, traj, goal):
         p0 = poly_eval(traj, 0.0)

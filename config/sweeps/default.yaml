@@ -18,7 +18,7 @@ generate_config: null            # YAML passed to `generate --config` (null: gen
 combos: all                      # every registered front-end x back-end (not the 'none' back-end)
 include_frontend_only: false     # true: 'all' also runs FRONTEND+none
 planner_config: {}               # nested YAML passed to `plan --config` for every combination
-combo_params: {}                 # per combination overrides, e.g. {"jps+gcopter": {gcopter: {rho: 30}}}
+combo_params: {}                 # per combination overrides, e.g. {"jps+gcopter": {gcopter: {time_weight: 30}}}
 episodes_per_map: 1              # episode seeds per map and combination
 fly: true                        # fly successful trajectories (plan --fly)
 store_trajectories: false        # also store path/corridor/trajectory JSON per run

@@ -488,6 +488,10 @@ def episode_task_run(task):
                             _tail(res.stdout, 300) + " | " + _tail(res.stderr, 300), res)
     rec = _base_record(task)
     rec.update(record_from_plan(doc))
+    # Record what ran (plan --json "parameters": every section's effective values, the planners
+    # read back after configure()), not what the sweep asked for.
+    if isinstance(doc.get("parameters"), dict):
+        rec["params"] = doc["parameters"]
     rec.update(exit_code=res.rc, wall_s=res.wall_s, peak_rss_kb=res.peak_rss_kb)
     expected = 0 if rec["status"] == "success" else (1, 2)
     if (res.rc != expected) if isinstance(expected, int) else (res.rc not in expected):

@@ -18,6 +18,7 @@ import yaml
 
 from . import db
 from . import runner
+from . import schema as schema_mod
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
@@ -398,8 +399,9 @@ def run_sweep(sweep, db_path, executor, cli, cache_dir=None, progress=True, retr
     t_start = time.perf_counter()
     try:
         # The registry names the combos for 'all' and validates listed ones.
-        registry = runner.list_registry(cli, required=sweep.cfg["combos"] == "all", out=out)
-        combos = sweep.combos(registry)
+        registry = runner.list_registry(cli, required=True, out=out)
+        # Every planner parameter is checked against the CLI's schema before anything runs.
+        combos = schema_mod.validate_sweep(sweep, registry)
         exp_id = db.get_or_create_experiment(conn, sweep.key(), sweep.name, sweep.config_yaml(),
                                              REPO, cli)
         if retry:
@@ -589,6 +591,12 @@ def main(argv=None):
     if not (os.path.isfile(cli) and os.access(cli, os.X_OK)):
         print(f"quadplan bench: error: episode executable not found or not executable: {cli} "
               "(build first or pass --cli PATH)", file=sys.stderr)
+        return 2
+    try:
+        # Unknown keys and out-of-range values are bad input: refused before any map is made.
+        schema_mod.validate_sweep(sweep, runner.list_registry(cli, required=True))
+    except (RuntimeError, ValueError) as e:
+        print(f"quadplan: error: bench: {e}", file=sys.stderr)
         return 2
     retry = tuple(s.strip() for s in a.retry.split(",") if s.strip()) if a.retry else ()
     try:

@@ -21,6 +21,7 @@ import yaml
 
 from . import distributed
 from . import runner
+from . import schema as schema_mod
 from . import sweep as sweep_mod
 
 
@@ -202,7 +203,8 @@ def main(argv=None):
     ap.add_argument("--combo", required=True, help="FRONT+BACK, e.g. jps+gcopter")
     ap.add_argument("--params", required=True,
                     help="comma-separated name=low:high[:log][:int] or name=a|b|c; dotted "
-                    "names nest (gcopter.rho -> gcopter: {rho: ...})")
+                    "names nest (gcopter.time_weight -> gcopter: {time_weight: ...}); names, "
+                    "types and ranges are checked against `quadplan list --json`'s schema")
     ap.add_argument("--trials", type=int, default=20, help="trials to run here (default 20)")
     ap.add_argument("--maps", help="map set, e.g. maze:5,obstacles:5,real:5 "
                     "(default maze:4,obstacles:4,real:4 unless --config)")
@@ -255,12 +257,25 @@ def main(argv=None):
     if not (os.path.isfile(cli) and os.access(cli, os.X_OK)):
         print(f"quadplan tune: error: episode executable not found: {cli}", file=sys.stderr)
         return 2
-    registry = runner.list_registry(cli, required=False)
-    if registry and (frontend not in registry.get("frontends", []) or
-                     backend not in registry.get("backends", [])):
-        print(f"quadplan tune: error: unknown combination {a.combo}; registered front-ends: "
+    try:
+        registry = runner.list_registry(cli, required=True)
+    except RuntimeError as e:
+        print(f"quadplan: error: tune: {e}", file=sys.stderr)
+        return 2
+    if (frontend not in registry.get("frontends", []) or
+            backend not in registry.get("backends", [])):
+        print(f"quadplan: error: tune: unknown combination {a.combo}; registered front-ends: "
               f"{', '.join(registry['frontends'])}; back-ends: {', '.join(registry['backends'])}",
               file=sys.stderr)
+        return 2
+    try:
+        # The search space and the sweep's base parameters against the CLI's schema, before
+        # any map is generated or trial run.
+        schema = schema_mod.schema_of(registry)
+        schema_mod.validate_search_space(specs, schema)
+        schema_mod.validate_sweep(sw, registry)
+    except ValueError as e:
+        print(f"quadplan: error: tune: {e}", file=sys.stderr)
         return 2
     study_db = a.study_db or os.path.join(os.path.dirname(os.path.abspath(a.out)), "tune.db")
     cache_dir = a.cache or os.path.dirname(os.path.abspath(study_db))

@@ -3,47 +3,65 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <algorithm>
+#include <cstdio>
 #include <sstream>
+
+#include <CLI/CLI.hpp>
 
 namespace quadplan {
 namespace cli {
 
-bool Args::parse(const std::vector<std::string>& argv, const OptionSpec& spec,
-                 std::string* error) {
-  for (size_t i = 0; i < argv.size(); ++i) {
-    const std::string& a = argv[i];
-    if (a.size() > 2 && a.compare(0, 2, "--") == 0) {
-      std::string name = a.substr(2), value;
-      const size_t eq = name.find('=');
-      const bool inline_value = eq != std::string::npos;
-      if (inline_value) {
-        value = name.substr(eq + 1);
-        name = name.substr(0, eq);
-      }
-      if (spec.flags.count(name)) {
-        if (inline_value) {
-          *error = "option --" + name + " takes no value";
-          return false;
-        }
-        flags_.insert(name);
-      } else if (spec.with_value.count(name)) {
-        if (!inline_value) {
-          if (i + 1 >= argv.size()) {
-            *error = "option --" + name + " needs a value";
-            return false;
-          }
-          value = argv[++i];
-        }
-        values_[name] = value;
-      } else {
-        *error = "unknown option --" + name;
-        return false;
-      }
-    } else {
-      positional_.push_back(a);
-    }
+Args::Args(const std::string& command, const std::string& description)
+    : command_(command), app_(std::make_unique<CLI::App>(description, "quadplan " + command)) {
+  app_->set_help_flag("-h,--help", "print this help and exit");
+}
+
+Args::~Args() = default;
+
+void Args::option(const std::string& name, const std::string& meta, const std::string& help,
+                  bool required) {
+  CLI::Option* o = app_->add_option("--" + name, raw_values_[name], help);
+  o->type_name(meta);
+  o->allow_extra_args(false);
+  if (required) o->required();
+}
+
+void Args::flag(const std::string& name, const std::string& help) {
+  app_->add_flag("--" + name, raw_flags_[name], help);
+}
+
+void Args::positional(const std::string& name, const std::string& help, int count) {
+  CLI::Option* o = app_->add_option(name, raw_positional_, help);
+  if (count >= 0) o->expected(count)->required();
+}
+
+int Args::parse(int argc, char** argv) {
+  // argv[0] is the first argument after the subcommand; CLI11 wants a program name first.
+  std::vector<std::string> args(argv, argv + argc);
+  std::reverse(args.begin(), args.end());
+  try {
+    app_->parse(args);
+  } catch (const CLI::CallForHelp&) {
+    std::fputs(app_->help().c_str(), stdout);
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::string msg = e.what();
+    const std::string extras = "The following argument";
+    if (msg.compare(0, extras.size(), extras) == 0)
+      msg = "unknown option or argument:" + msg.substr(msg.find(':') + 1);
+    for (char& c : msg)
+      if (c == '\n') c = ' ';
+    std::fprintf(stderr, "quadplan: error: %s: %s (see quadplan %s --help)\n", command_.c_str(),
+                 msg.c_str(), command_.c_str());
+    return 2;
   }
-  return true;
+  for (const auto& kv : raw_values_)
+    if (app_->count("--" + kv.first)) values_[kv.first] = kv.second;
+  for (const auto& kv : raw_flags_)
+    if (kv.second) flags_.insert(kv.first);
+  positional_ = raw_positional_;
+  return -1;
 }
 
 std::optional<std::string> Args::get(const std::string& name) const {

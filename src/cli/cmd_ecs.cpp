@@ -10,11 +10,15 @@ namespace quadplan {
 namespace cli {
 
 int cmdEcs(int argc, char** argv) {
-  Args args;
-  OptionSpec spec{{"origin", "size", "resolution", "robot-radius"}, {"json"}};
+  Args args("ecs", "Environment Complexity Signature (density, clutter, structure) of a cloud.");
+  args.positional("CLOUD", "point cloud (.pcd .ply .xyz .csv .bt)");
+  args.option("origin", "x,y,z", "box lower corner [m] (default -10,-5,0)");
+  args.option("size", "sx,sy,sz", "box extent [m] (default 20,10,5)");
+  args.option("resolution", "M", "voxel size [m] (default 0.1)");
+  args.option("robot-radius", "M", "robot radius r of eq. (2) [m] (default 0.2)");
+  args.flag("json", "print one JSON object");
+  if (int rc = args.parse(argc, argv); rc >= 0) return rc;
   std::string err;
-  if (!args.parse(std::vector<std::string>(argv, argv + argc), spec, &err)) return fail(err);
-  if (args.positional().size() != 1) return fail("ecs: expected exactly one CLOUD file");
   EcsParams p;  // defaults: the paper's 20 x 10 x 5 m box at (-10, -5, 0), 0.1 m, r = 0.2 m
   if (!args.getVec3("origin", &p.grid.origin, &err) || !args.getVec3("size", &p.grid.size, &err) ||
       !args.getDouble("resolution", &p.grid.resolution, &err) ||

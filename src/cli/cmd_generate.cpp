@@ -3,6 +3,7 @@
 
 #include "args.h"
 #include "common.h"
+#include "config_files.h"
 #include "quadplan/core/yaml_params.h"
 #include "quadplan/map/cloud_io.h"
 #include "quadplan/mapgen/mapgen.h"
@@ -11,25 +12,30 @@ namespace quadplan {
 namespace cli {
 
 int cmdGenerate(int argc, char** argv) {
-  Args args;
-  OptionSpec spec{{"seed", "p", "cloud", "config", "out"}, {"json"}};
+  std::string types;
+  for (const auto& t : mapTypes()) types += (types.empty() ? "" : "|") + t;
+  Args args("generate", "Generate a benchmark map (point cloud) with its start and goal. "
+                        "Parameters: config/mapgen.yaml with --config merged over it.");
+  args.positional("TYPE", "map type: " + types);
+  args.option("out", "FILE.pcd", "output cloud", true);
+  args.option("seed", "N", "map seed");
+  args.option("p", "P", "maze wall-deletion probability (overrides maze.p)");
+  args.option("cloud", "FILE", "source cloud of a real map (overrides real.cloud)");
+  args.option("config", "YAML", "sections merged over config/mapgen.yaml");
+  args.flag("json", "print one JSON object");
+  if (int rc = args.parse(argc, argv); rc >= 0) return rc;
   std::string err;
-  if (!args.parse(std::vector<std::string>(argv, argv + argc), spec, &err)) return fail(err);
-  if (args.positional().size() != 1)
-    return fail("generate: expected one map type (" + [] {
-      std::string s;
-      for (const auto& t : mapTypes()) s += (s.empty() ? "" : "|") + t;
-      return s;
-    }() + ")");
   const std::string type = args.positional()[0];
   const auto out = args.get("out");
-  if (!out) return fail("generate: --out FILE.pcd is required");
 
   MapGenParams params;
-  if (auto cfg = args.get("config")) {
-    auto loaded = loadYamlFile<MapGenParams>(*cfg, "");
-    if (!loaded.ok()) return fail(loaded.message);
-    params = loaded.value;
+  {
+    std::string text;
+    if (!loadLayeredConfig("mapgen.yaml", args.get("config").value_or(""), &text, &err))
+      return fail(err);
+    std::string rerr;
+    if (!readYaml(YAML::Load(text), &params, &rerr))
+      return fail("generate: " + (args.get("config") ? *args.get("config") + ": " : "") + rerr);
   }
   uint64_t seed = 0;
   if (!args.getUint64("seed", &seed, &err) || !args.getDouble("p", &params.maze.p, &err))

@@ -1,10 +1,11 @@
 // `plan`: one episode (front-end -> corridor -> back-end -> independent check [-> flight]) on a
-// point-cloud map, printed as JSON. `list`: the registered planner names.
+// point-cloud map, printed as JSON.
 #include <cstdio>
 #include <vector>
 
 #include "args.h"
 #include "common.h"
+#include "pipeline_config.h"
 #include "quadplan/eval/pipeline.h"
 #include "quadplan/map/cloud_io.h"
 #include "quadplan/mapgen/mapgen.h"
@@ -13,6 +14,11 @@ namespace quadplan {
 namespace cli {
 
 namespace {
+// JSON trajectory samples: the step's floor and the count's ceiling (10 numbers a row, ~200
+// bytes of JSON: 1e6 rows ~ 200 MB).
+constexpr double kMinSamplesDt = 1e-4;  // [s]
+constexpr long long kMaxSamples = 1000000;
+
 Json stageJson(const StageRecord& s) {
   Json j;
   j["status"] = toString(s.status);
@@ -53,45 +59,29 @@ Json samplesJson(const Trajectory& t, double dt) {
 }
 }  // namespace
 
-int cmdList(int argc, char** argv) {
-  Args args;
-  OptionSpec spec{{}, {"json"}};
-  std::string err;
-  if (!args.parse(std::vector<std::string>(argv, argv + argc), spec, &err)) return fail(err);
-  Json j;
-  j["frontends"] = frontEndRegistry().names();
-  j["backends"] = backEndNames();
-  j["corridors"] = corridorRegistry().names();
-  j["map_types"] = mapTypes();
-  if (args.flag("json")) {
-    std::printf("%s\n", j.dump(2).c_str());
-  } else {
-    for (const auto& kv : j.items()) {
-      std::printf("%s:", kv.key().c_str());
-      for (const auto& n : kv.value()) std::printf(" %s", n.get<std::string>().c_str());
-      std::printf("\n");
-    }
-  }
-  return kExitOk;
-}
-
 int cmdPlan(int argc, char** argv) {
-  Args args;
-  OptionSpec spec{{"map", "origin", "size", "resolution", "start", "goal", "frontend", "backend",
-                   "seed", "config", "samples-dt"},
-                  {"json", "fly"}};
+  Args args("plan",
+            "One episode: front-end -> corridor -> back-end -> independent check [-> flight] on a "
+            "point-cloud map. Parameters: config/pipeline.yaml with --config merged over it.");
+  args.option("map", "FILE", "point cloud (.pcd .ply .xyz .csv .bt)", true);
+  args.option("start", "x,y,z", "start position [m]", true);
+  args.option("goal", "x,y,z", "goal position [m]", true);
+  args.option("frontend", "NAME", "front-end (see quadplan list)", true);
+  args.option("backend", "NAME", "back-end or 'none' (the timed reference); default none");
+  args.option("origin", "x,y,z", "map box lower corner [m] (overrides pipeline.grid.origin)");
+  args.option("size", "sx,sy,sz", "map box extent [m] (overrides pipeline.grid.size)");
+  args.option("resolution", "M", "voxel size [m] (overrides pipeline.grid.resolution)");
+  args.option("seed", "N", "episode seed (sampling-based planners)");
+  args.option("config", "YAML", "sections merged over config/pipeline.yaml");
+  args.option("samples-dt", "S",
+              "trajectory sample step in the JSON [s] (default 0.01, >= 1e-4; at most 1e6 samples)");
+  args.flag("fly", "fly the trajectory on the simulator");
+  args.flag("json", "print the result as one JSON object");
+  if (int rc = args.parse(argc, argv); rc >= 0) return rc;
   std::string err;
-  if (!args.parse(std::vector<std::string>(argv, argv + argc), spec, &err)) return fail(err);
-  if (!args.positional().empty()) return fail("plan: unexpected argument '" + args.positional()[0] + "'");
-  for (const char* req : {"map", "start", "goal", "frontend"})
-    if (!args.get(req)) return fail(std::string("plan: --") + req + " is required");
 
   PipelineConfig cfg;
-  if (auto c = args.get("config")) {
-    auto loaded = PipelineConfig::fromFile(*c);
-    if (!loaded.ok()) return fail(loaded.message);
-    cfg = loaded.value;
-  }
+  if (!loadPipelineConfig(args.get("config").value_or(""), &cfg, &err)) return fail(err);
   EpisodeRequest req;
   double samples_dt = 0.01;
   if (!args.getVec3("origin", &cfg.pipeline.grid.origin, &err) ||
@@ -100,7 +90,8 @@ int cmdPlan(int argc, char** argv) {
       !args.getVec3("start", &req.start, &err) || !args.getVec3("goal", &req.goal, &err) ||
       !args.getUint64("seed", &req.seed, &err) || !args.getDouble("samples-dt", &samples_dt, &err))
     return fail(err);
-  if (!(samples_dt > 0.0)) return fail("--samples-dt must be positive");
+  if (!(samples_dt >= kMinSamplesDt))
+    return fail("--samples-dt must be >= 1e-4 s (got " + *args.get("samples-dt") + ")");
   err = cfg.pipeline.validate();
   if (!err.empty()) return fail("plan: " + err);
   req.frontend = *args.get("frontend");
@@ -144,6 +135,12 @@ int cmdPlan(int argc, char** argv) {
   metrics["num_polytopes"] = e.corridor.size();
   metrics["distance_to_goal"] = finiteOrNull(e.distance_to_goal);
   if (!e.trajectory.empty()) {
+    const double n_samples = e.trajectory.duration() / samples_dt + 2.0;
+    if (!(n_samples <= kMaxSamples))
+      return fail("--samples-dt " + *args.get("samples-dt") + " gives " +
+                  std::to_string(static_cast<long long>(n_samples)) + " samples over the " +
+                  std::to_string(e.trajectory.duration()) + " s trajectory; the limit is " +
+                  std::to_string(kMaxSamples));
     Json tj;
     tj["duration"] = e.trajectory.duration();
     tj["jerk_integral"] = e.trajectory.integralSquaredDerivative(3);
@@ -160,6 +157,8 @@ int cmdPlan(int argc, char** argv) {
     metrics["max_acc"] = e.check->max_acc;
   }
   j["metrics"] = metrics;
+  // What ran: every section's effective values, planners read back after configure().
+  j["parameters"] = effectiveConfigJson(cfg, e.applied_params);
   if (e.flight) {
     const FlightResult& f = *e.flight;
     j["flight"] = {{"tracking_error_mean", f.tracking_error_mean},

@@ -49,6 +49,7 @@ int cmdGenerate(int argc, char** argv);
 int cmdEcs(int argc, char** argv);
 int cmdPlan(int argc, char** argv);
 int cmdList(int argc, char** argv);
+int cmdConfig(int argc, char** argv);
 int cmdBench(int argc, char** argv);
 
 }  // namespace cli

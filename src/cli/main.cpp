@@ -14,7 +14,11 @@ const char* kUsage =
     "  plan --map FILE --start x,y,z --goal x,y,z --frontend NAME [--backend NAME|none]\n"
     "       [--origin x,y,z --size sx,sy,sz] [--seed N] [--config YAML] [--fly]\n"
     "       [--samples-dt 0.01] [--json]\n"
-    "  list [--json]          registered front-ends, back-ends, corridors, map types\n";
+    "  list [--json]          registered front-ends, back-ends, corridors, map types;\n"
+    "                         --json adds the parameter schema of every section\n"
+    "  config [--config YAML] [--defaults] [--json]   the effective pipeline parameters\n"
+    "Every command takes --help. Defaults: config/pipeline.yaml (plan), config/mapgen.yaml\n"
+    "(generate); --config files are merged over them.\n";
 }
 
 int main(int argc, char** argv) {
@@ -28,5 +32,6 @@ int main(int argc, char** argv) {
   if (cmd == "ecs") return cmdEcs(argc - 2, argv + 2);
   if (cmd == "plan") return cmdPlan(argc - 2, argv + 2);
   if (cmd == "list") return cmdList(argc - 2, argv + 2);
+  if (cmd == "config") return cmdConfig(argc - 2, argv + 2);
   return fail("unknown command '" + cmd + "'\n" + kUsage);
 }

@@ -13,12 +13,7 @@
 namespace quadplan {
 
 std::string EllipsoidDecompositionParams::validate() const {
-  for (double v : {local_xy_half, local_z_up, local_z_down})
-    if (!(v > 0.0) || !std::isfinite(v)) return "local box sizes must be positive";
-  if (!(min_overlap_radius >= 0.0) || !std::isfinite(min_overlap_radius))
-    return "min_overlap_radius must be >= 0";
-  if (!(map_margin >= 0.0) || !std::isfinite(map_margin)) return "map_margin must be >= 0";
-  return "";
+  return checkRanges(*this);
 }
 
 namespace {
@@ -136,6 +131,9 @@ Ellipsoid fitEllipsoid(const Vec3& a, const Vec3& b, const std::vector<Vec3>& ob
 }
 
 }  // namespace
+
+std::string EllipsoidDecomposition::paramsYaml() const { return toYaml(params_); }
+std::vector<ParamInfo> EllipsoidDecomposition::paramInfo() const { return describeParams(params_); }
 
 std::string EllipsoidDecomposition::configure(const std::string& yaml) {
   return detail::configureFromYaml(yaml, &params_);

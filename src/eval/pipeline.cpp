@@ -91,12 +91,9 @@ Result<PipelineConfig> PipelineConfig::fromYaml(const std::string& text) {
 
 Result<PipelineConfig> PipelineConfig::fromFile(const std::string& path) {
   YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    return Result<PipelineConfig>::failure(Status::kIoError,
-                                           "cannot read config '" + path + "': " + e.what());
-  }
+  std::string err;  // a directory, a multi-document file, ... are refused here
+  if (!loadYamlDocument(path, &root, &err))
+    return Result<PipelineConfig>::failure(Status::kIoError, err);
   YAML::Emitter out;
   out << root;
   return fromYaml(out.c_str());
@@ -256,6 +253,9 @@ EpisodeResult runEpisode(const PlanningMap& map, const EpisodeRequest& req,
       failStage(&e, ce.first, Status::kInvalidInput);
       return e;
     }
+  e.applied_params[req.frontend] = frontend->paramsYaml();
+  e.applied_params[cfg.pipeline.corridor] = corridor_gen->paramsYaml();
+  if (backend) e.applied_params[req.backend] = backend->paramsYaml();
 
   auto path = runFrontEndStage(*frontend, map, req.start, req.goal, req.seed, cfg);
   record(&e, "frontend", path);

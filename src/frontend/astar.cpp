@@ -8,6 +8,9 @@ namespace quadplan {
 AStarFrontEnd::AStarFrontEnd() : search_(std::make_unique<detail::GridSearch>(false)) {}
 AStarFrontEnd::~AStarFrontEnd() = default;
 
+std::string AStarFrontEnd::paramsYaml() const { return toYaml(params_); }
+std::vector<ParamInfo> AStarFrontEnd::paramInfo() const { return describeParams(params_); }
+
 std::string AStarFrontEnd::configure(const std::string& yaml) {
   return detail::configureFromYaml(yaml, &params_);
 }

@@ -6,9 +6,7 @@
 namespace quadplan {
 
 std::string DynamicLimits::validate() const {
-  if (!(v_max > 0.0) || !std::isfinite(v_max)) return "v_max must be positive";
-  if (!(a_max > 0.0) || !std::isfinite(a_max)) return "a_max must be positive";
-  return "";
+  return checkRanges(*this);
 }
 
 Registry<FrontEnd>& frontEndRegistry() {

@@ -15,8 +15,7 @@ namespace quadplan {
 std::string GridSearchParams::validate() const {
   if (heuristic != "euclidean" && heuristic != "octile")
     return "heuristic must be 'euclidean' or 'octile' (got '" + heuristic + "')";
-  if (max_expansions < 0) return "max_expansions must be >= 0";
-  return "";
+  return checkRanges(*this);
 }
 
 namespace detail {

@@ -8,6 +8,9 @@ namespace quadplan {
 JpsFrontEnd::JpsFrontEnd() : search_(std::make_unique<detail::GridSearch>(true)) {}
 JpsFrontEnd::~JpsFrontEnd() = default;
 
+std::string JpsFrontEnd::paramsYaml() const { return toYaml(params_); }
+std::vector<ParamInfo> JpsFrontEnd::paramInfo() const { return describeParams(params_); }
+
 std::string JpsFrontEnd::configure(const std::string& yaml) {
   return detail::configureFromYaml(yaml, &params_);
 }

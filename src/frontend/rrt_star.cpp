@@ -26,14 +26,7 @@ namespace og = ompl::geometric;
 namespace quadplan {
 
 std::string RrtStarParams::validate() const {
-  if (!(time_budget > 0.0) || !std::isfinite(time_budget)) return "time_budget must be > 0";
-  if (max_iterations < 0) return "max_iterations must be >= 0";
-  if (!(range >= 0.0) || !std::isfinite(range)) return "range must be >= 0";
-  if (!(goal_bias >= 0.0 && goal_bias <= 1.0)) return "goal_bias must be in [0, 1]";
-  if (!(rewire_factor >= 1.0) || !std::isfinite(rewire_factor)) return "rewire_factor must be >= 1";
-  if (!(goal_threshold >= 0.0) || !std::isfinite(goal_threshold))
-    return "goal_threshold must be >= 0";
-  return "";
+  return checkRanges(*this);
 }
 
 namespace {
@@ -137,6 +130,9 @@ class SeededRrtStar : public og::RRTstar {
 };
 
 }  // namespace
+
+std::string RrtStarFrontEnd::paramsYaml() const { return toYaml(params_); }
+std::vector<ParamInfo> RrtStarFrontEnd::paramInfo() const { return describeParams(params_); }
 
 std::string RrtStarFrontEnd::configure(const std::string& yaml) {
   return detail::configureFromYaml(yaml, &params_);

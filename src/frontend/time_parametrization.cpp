@@ -13,10 +13,7 @@ constexpr double kPeakJerkFactor = 60.0;                  // max d3s/dt3 = 60 L 
 }  // namespace
 
 std::string TimeParamParams::validate() const {
-  if (!(min_segment_duration > 0.0)) return "min_segment_duration must be positive";
-  if (!(max_jerk > 0.0)) return "max_jerk must be positive";
-  if (!(merge_distance >= 0.0)) return "merge_distance must be >= 0";
-  return "";
+  return checkRanges(*this);
 }
 
 Result<Path> timeParametrize(const Path& path, const DynamicLimits& limits,

@@ -33,11 +33,13 @@ namespace {
 class SimulatorNode {
  public:
   explicit SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh) {
-    std::string config;
+    std::string config, sim_config;
     if (!pnh.getParam("vehicle_config", config)) fail("~vehicle_config (YAML path) is required");
+    // section `vehicle` of config/pipeline.yaml; `simulator` of ~sim_config (simulator.yaml)
+    pnh.param<std::string>("sim_config", sim_config, config);
     auto vp = loadYamlFile<VehicleParams>(config, "vehicle");
     if (!vp.ok()) fail(vp.message);
-    auto sp = loadYamlFile<SimParams>(config, "simulator");
+    auto sp = loadYamlFile<SimParams>(sim_config, "simulator");
     if (!sp.ok()) fail(sp.message);
     vp_ = vp.value;
     sp_ = sp.value;

@@ -2,6 +2,7 @@
 
 #include <std_msgs/Header.h>
 
+#include "quadplan/core/yaml_params.h"
 #include "quadplan/ros/conversions.h"
 #include "quadplan/ros/planning_conversions.h"
 #include "quadplan/ros/trajectory_conversions.h"
@@ -16,16 +17,37 @@ std::string stageStatus(const std::string& stage, Status s) {
 
 bool PlanningMapHolder::init(ros::NodeHandle& nh, ros::NodeHandle& pnh, const char* who) {
   who_ = who;
-  std::string path;
+  // ~defaults (config/pipeline.yaml in the launch files) with ~config merged over it, as the
+  // CLI does with --config.
+  std::string defaults, path, text, err;
+  pnh.param<std::string>("defaults", defaults, "");
   pnh.param<std::string>("config", path, "");
-  if (!path.empty()) {
-    auto c = PipelineConfig::fromFile(path);
-    if (!c.ok()) {
-      ROS_ERROR_STREAM(who_ << ": " << c.message);
-      return false;
-    }
-    cfg_ = c.value;
+  if (!loadLayeredYaml(defaults, path, &text, &err)) {
+    ROS_ERROR_STREAM(who_ << ": " << err);
+    return false;
   }
+  auto c = PipelineConfig::fromYaml(text);
+  if (!c.ok()) {
+    ROS_ERROR_STREAM(who_ << ": " << c.message);
+    return false;
+  }
+  cfg_ = c.value;
+  // Every planner section is checked now, and what each planner runs with (configured from
+  // this config on every request) is published as ~applied_params/<name> (YAML) for records.
+  auto publish = [&](auto& registry) {
+    for (const auto& n : registry.names()) {
+      auto p = registry.create(n);
+      const std::string e = p->configure(cfg_.plannerYaml(n));
+      if (!e.empty()) {
+        ROS_ERROR_STREAM(who_ << ": config: " << n << ": " << e);
+        return false;
+      }
+      pnh.setParam("applied_params/" + n, p->paramsYaml());
+    }
+    return true;
+  };
+  if (!publish(frontEndRegistry()) || !publish(corridorRegistry()) || !publish(backEndRegistry()))
+    return false;
   ready_pub_ = pnh.advertise<std_msgs::Header>("map_ready", 1, true);
   sub_ = nh.subscribe("map", 1, &PlanningMapHolder::onCloud, this);
   return true;

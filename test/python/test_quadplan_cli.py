@@ -117,3 +117,250 @@ def test_bad_input_one_line_error_exit_2(tmp_path, args, needle):
     lines = [l for l in r.stderr.splitlines() if l.startswith("quadplan: error:")]
     assert len(lines) == 1, r.stderr
     assert needle in lines[0]
+
+
+# --- parameters: one file, a schema, what ran is what is recorded (issue 9 §5, 10.3/4/7/8) ---
+
+import shutil  # noqa: E402
+
+import yaml  # noqa: E402
+
+PIPELINE_YAML = os.path.join(REPO, "config", "pipeline.yaml")
+
+
+def schema():
+    r = cli("list", "--json")
+    assert r.returncode == 0, r.stderr
+    return json.loads(r.stdout)["schema"]
+
+
+def flatten(d, prefix=""):
+    out = {}
+    for k, v in d.items():
+        if isinstance(v, dict):
+            out.update(flatten(v, f"{prefix}{k}."))
+        else:
+            out[f"{prefix}{k}"] = v
+    return out
+
+
+def same_value(a, b):
+    if isinstance(a, str) and isinstance(b, (int, float)) and not isinstance(b, bool):
+        a, b = b, a
+    if isinstance(b, str) and b in (".inf", "-.inf"):
+        return isinstance(a, float) and math.isinf(a) and (a > 0) == (b == ".inf") or a == b
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(same_value(x, y) for x, y in zip(a, b))
+    if isinstance(a, bool) or isinstance(b, bool):
+        return a is b
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        return a == pytest.approx(b, rel=1e-12, abs=0)
+    return a == b
+
+
+@pytest.mark.parametrize("sub", ["generate", "ecs", "plan", "list", "config"])
+def test_every_subcommand_has_help(sub):
+    r = cli(sub, "--help")
+    assert r.returncode == 0, r.stderr
+    assert "--help" in r.stdout and r.stderr == ""
+    assert len(r.stdout.splitlines()) >= 3
+
+
+def test_schema_lists_every_section_with_types_ranges_units():
+    s = schema()
+    for sec in ("pipeline", "time_parametrization", "check", "limits", "vehicle", "tracker",
+                "flight", "jps", "astar", "rrt_star", "ellipsoid", "gcopter"):
+        assert sec in s, sec
+    tb = s["rrt_star"]["time_budget"]
+    assert tb["type"] == "number" and tb["unit"] == "s" and tb["default"] == 0.2
+    assert tb["min"] == 0 and tb["min_exclusive"] and tb["description"]
+    assert s["gcopter"]["time_weight"]["min"] == 0
+    assert s["gcopter"]["max_piece_length"]["default"] == ".inf"
+    assert s["gcopter"]["max_iterations"]["type"] == "int"
+    assert s["pipeline"]["grid.origin"]["type"] == "vec3"  # nested keys: dotted
+    assert "rho" not in s["gcopter"]
+
+
+def test_schema_ranges_are_what_validation_enforces(tmp_path):
+    """Every stated bound of a planner section: just outside is refused by the CLI (exit 2,
+    naming the key), the bound itself (if inclusive) is accepted."""
+    s = schema()
+    checked = 0
+    for sec in ("jps", "astar", "rrt_star", "ellipsoid", "gcopter", "time_parametrization"):
+        for key, e in s[sec].items():
+            if e["type"] not in ("int", "number") or "." in key:
+                continue
+            for bound, sign in (("min", -1), ("max", 1)):
+                if e[bound] is None:
+                    continue
+                step = 1 if e["type"] == "int" else max(1e-6, abs(e[bound]) * 1e-3)
+                bad = e[bound] + sign * (0 if e[f"{bound}_exclusive"] else step)
+                cfg = tmp_path / "c.yaml"
+                cfg.write_text(yaml.safe_dump({sec: {key: bad}}))
+                r = cli("config", "--config", cfg)
+                assert r.returncode == 2, (sec, key, bad, r.stderr)
+                assert key in r.stderr, r.stderr
+                checked += 1
+                if not e[f"{bound}_exclusive"]:
+                    cfg.write_text(yaml.safe_dump({sec: {key: e[bound]}}))
+                    r = cli("config", "--config", cfg)
+                    if r.returncode != 0:  # a cross-field rule may still refuse it
+                        assert key not in r.stderr.split(":")[-1], r.stderr
+    assert checked >= 30
+
+
+def test_pipeline_yaml_equals_the_struct_defaults():
+    """config/pipeline.yaml has every key of every section at the struct default (the speed
+    limit is stated once: limits.v_max is pipeline.limits.v_max)."""
+    s = schema()
+    with open(PIPELINE_YAML) as f:
+        doc = yaml.safe_load(f)
+    assert set(doc) == set(s)
+    for sec, keys in s.items():
+        got = flatten(doc[sec] or {})
+        want = {k: e["default"] for k, e in keys.items()}
+        if sec == "limits":
+            want.pop("v_max")
+        assert set(got) == set(want), (sec, set(got) ^ set(want))
+        for k, v in want.items():
+            assert same_value(got[k], v), (sec, k, got[k], v)
+    # ... and it is exactly what `config --defaults` generates.
+    r = cli("config", "--defaults")
+    with open(PIPELINE_YAML) as f:
+        assert r.stdout == f.read()
+
+
+def maze_map(tmp_path):
+    out = tmp_path / "m.pcd"
+    r = cli("generate", "maze", "--seed", 3, "--out", out, "--json")
+    assert r.returncode == 0, r.stderr
+    j = json.loads(r.stdout)
+    return out, ",".join(map(str, j["start"])), ",".join(map(str, j["goal"]))
+
+
+def plan(tmp_path, *extra, env=None):
+    m, start, goal = maze_map(tmp_path)
+    return subprocess.run([CLI, "plan", "--map", m, "--start", start, "--goal", goal,
+                           "--frontend", "jps", "--json", *map(str, extra)],
+                          capture_output=True, text=True, timeout=300,
+                          env={**os.environ, **(env or {})})
+
+
+def test_editing_pipeline_yaml_changes_the_plan(tmp_path):
+    base = plan(tmp_path)
+    assert base.returncode == 0, base.stderr
+    cfg_dir = tmp_path / "config"
+    shutil.copytree(os.path.join(REPO, "config"), cfg_dir)
+    text = (cfg_dir / "pipeline.yaml").read_text()
+    doc = yaml.safe_load(text)
+    assert doc["pipeline"]["limits"]["v_max"] == 3
+    doc["pipeline"]["limits"]["v_max"] = 1.5
+    (cfg_dir / "pipeline.yaml").write_text(yaml.safe_dump(doc))
+    slow = plan(tmp_path, env={"QUADPLAN_CONFIG_DIR": str(cfg_dir)})
+    assert slow.returncode == 0, slow.stderr
+    a, b = json.loads(base.stdout), json.loads(slow.stdout)
+    assert b["trajectory"]["duration"] > 1.2 * a["trajectory"]["duration"]
+    assert a["parameters"]["pipeline"]["limits"]["v_max"] == 3
+    assert b["parameters"]["pipeline"]["limits"]["v_max"] == 1.5
+    # A --config file is merged over it: one key changes, the rest stays.
+    over = tmp_path / "over.yaml"
+    over.write_text("jps:\n  heuristic: octile\n")
+    c = plan(tmp_path, "--config", over, env={"QUADPLAN_CONFIG_DIR": str(cfg_dir)})
+    j = json.loads(c.stdout)
+    assert j["parameters"]["jps"]["heuristic"] == "octile"
+    assert j["parameters"]["pipeline"]["limits"]["v_max"] == 1.5
+
+
+def test_plan_records_the_parameters_that_ran(tmp_path):
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("jps:\n  max_expansions: 1000000\ntime_parametrization:\n  max_jerk: 7\n")
+    r = plan(tmp_path, "--config", cfg, "--backend", "gcopter")
+    j = json.loads(r.stdout)
+    p = j["parameters"]
+    assert p["jps"]["max_expansions"] == 1000000 and p["jps"]["heuristic"] == "euclidean"
+    assert p["time_parametrization"]["max_jerk"] == 7
+    assert p["gcopter"]["time_weight"] == 20 and "ellipsoid" in p
+    assert "rrt_star" not in p and "astar" not in p  # only what ran
+
+
+def test_config_errors_are_bad_input(tmp_path):
+    m, start, goal = maze_map(tmp_path)
+    multi = tmp_path / "multi.yaml"
+    multi.write_text("pipeline:\n  inflation: 0.1\n---\nrrt_star:\n  time_budget: 1\n")
+    neg = tmp_path / "neg.yaml"
+    neg.write_text("rrt_star:\n  time_budget: -1\n")
+    typo = tmp_path / "typo.yaml"
+    typo.write_text("gcopter:\n  rho: 30\n")
+    cases = [
+        # 10.3: a directory
+        (["plan", "--map", m, "--start", start, "--goal", goal, "--frontend", "jps",
+          "--config", tmp_path], "directory"),
+        (["generate", "maze", "--out", tmp_path / "x.pcd", "--config", tmp_path], "directory"),
+        # 10.8: several YAML documents
+        (["plan", "--map", m, "--start", start, "--goal", goal, "--frontend", "jps",
+          "--config", multi], "documents"),
+        (["generate", "maze", "--out", tmp_path / "x.pcd", "--config", multi], "documents"),
+        # 10.7: a planner section is validated before the run, whichever planner runs
+        (["plan", "--map", m, "--start", start, "--goal", goal, "--frontend", "rrt_star",
+          "--config", neg], "time_budget"),
+        (["plan", "--map", m, "--start", start, "--goal", goal, "--frontend", "jps",
+          "--config", neg], "time_budget"),
+        (["plan", "--map", m, "--start", start, "--goal", goal, "--frontend", "jps",
+          "--config", typo], "rho"),
+        # 10.4: sizes a number multiplies
+        (["plan", "--map", m, "--start", start, "--goal", goal, "--frontend", "jps",
+          "--samples-dt", "1e-9"], "1e-4"),
+        (["plan", "--map", m, "--start", start, "--goal", goal, "--frontend", "jps",
+          "--size", "1e4,1e4,1e3"], "too large"),
+        (["plan", "--map", m, "--start", start, "--goal", goal, "--frontend", "jps",
+          "--resolution", "1e-4"], "too large"),
+        (["plan", "--help-me"], "unknown option"),
+        (["plan", "--map", m], "required"),
+    ]
+    for args, needle in cases:
+        r = cli(*args)
+        assert r.returncode == 2, (args, r.returncode, r.stderr)
+        lines = [l for l in r.stderr.splitlines() if l.startswith("quadplan: error:")]
+        assert len(lines) == 1 and needle in lines[0], (args, r.stderr)
+
+
+def test_sample_count_is_bounded_before_allocating(tmp_path):
+    cfg = tmp_path / "slow.yaml"
+    cfg.write_text("pipeline:\n  limits: {v_max: 0.05}\n")
+    r = plan(tmp_path, "--config", cfg, "--samples-dt", "1e-4")
+    assert r.returncode == 2, r.stderr
+    assert "limit is 1e6" in r.stderr and r.stdout == ""
+
+
+def test_plan_negative_vector_options(tmp_path):
+    m, start, goal = maze_map(tmp_path)
+    outs = []
+    for origin in (["--origin", "-10,-5,0"], ["--origin=-10,-5,0"]):
+        r = cli("plan", "--map", m, "--start", start, "--goal", goal, "--frontend", "jps",
+                *origin, "--json")
+        assert r.returncode == 0, r.stderr
+        outs.append(json.loads(r.stdout)["path"])
+    assert outs[0] == outs[1]
+
+
+def test_sweep_and_tune_are_validated_against_the_schema(tmp_path, capsys):
+    from quadplan_py import sweep as sweep_mod, tune
+    bad = tmp_path / "sweep.yaml"
+    bad.write_text(yaml.safe_dump({"maps": {"maze": {"count": 1}}, "combos": ["jps+gcopter"],
+                                   "combo_params": {"jps+gcopter": {"gcopter": {"rho": 30}}}}))
+    rc = sweep_mod.main(["--config", str(bad), "--cli", CLI, "--out", str(tmp_path / "r.db")])
+    err = capsys.readouterr().err
+    assert rc == 2 and "gcopter.rho" in err and "quadplan: error:" in err
+    assert not list(tmp_path.rglob("*.pcd"))  # refused before any map was generated
+    bad.write_text(yaml.safe_dump({"maps": {"maze": {"count": 1}}, "combos": ["rrt_star+none"],
+                                   "planner_config": {"rrt_star": {"time_budget": -1}}}))
+    rc = sweep_mod.main(["--config", str(bad), "--cli", CLI, "--out", str(tmp_path / "r.db")])
+    assert rc == 2 and "time_budget" in capsys.readouterr().err
+    for params, needle in (("gcopter.rho=1:100:log", "gcopter.rho"),
+                           ("gcopter.time_weight=-5:100", "-5"),
+                           ("gcopter.max_iterations=1:100", ":int")):
+        rc = tune.main(["--combo", "jps+gcopter", "--params", params, "--trials", "1",
+                        "--maps", "maze:1", "--cli", CLI, "--out", str(tmp_path / "b.yaml")])
+        err = capsys.readouterr().err
+        assert rc == 2 and needle in err, err
+    assert not (tmp_path / "b.yaml").exists()

@@ -90,11 +90,12 @@ bool waitDone(Listener& L, uint32_t id) {
 TrackerReport replayInProcess(const Vec3& p0, double t0, double takeoff_time, double height,
                               double traj_time, const Trajectory& traj, double traj_start) {
   ros::NodeHandle pnh("~");
-  std::string vehicle_config, tracker_config;
+  std::string vehicle_config, tracker_config, sim_config;
   pnh.getParam("vehicle_config", vehicle_config);
   pnh.getParam("tracker_config", tracker_config);
+  pnh.getParam("sim_config", sim_config);
   auto vp = loadYamlFile<VehicleParams>(vehicle_config, "vehicle");
-  auto sp = loadYamlFile<SimParams>(vehicle_config, "simulator");
+  auto sp = loadYamlFile<SimParams>(sim_config, "simulator");
   auto tp = loadYamlFile<TrackerParams>(tracker_config, "tracker");
   EXPECT_TRUE(vp.ok() && sp.ok() && tp.ok()) << vp.message << sp.message << tp.message;
   sp.value.ground_enabled = true;  // as the launch file sets

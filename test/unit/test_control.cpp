@@ -187,7 +187,7 @@ TEST(So3Controller, HoverEquilibriumAndRestoringMoments) {
 }
 
 TEST(TrackerParams, ConfigFileLoadsAndValidates) {
-  auto tp = loadYamlFile<TrackerParams>(QP_SOURCE_DIR "/config/tracker.yaml", "tracker");
+  auto tp = loadYamlFile<TrackerParams>(QP_SOURCE_DIR "/config/pipeline.yaml", "tracker");
   ASSERT_TRUE(tp.ok()) << tp.message;
   EXPECT_EQ(tp.value.kx, Vec3(6, 6, 8));
   EXPECT_EQ(tp.value.kOmega, Vec3(0.13, 0.13, 0.1));

@@ -402,7 +402,7 @@ TEST(Flight, InvalidInputIsAStatus) {
 }
 
 TEST(Flight, OptionsConfigLoads) {
-  auto fo = loadYamlFile<FlightOptions>(QP_SOURCE_DIR "/config/tracker.yaml", "flight");
+  auto fo = loadYamlFile<FlightOptions>(QP_SOURCE_DIR "/config/pipeline.yaml", "flight");
   ASSERT_TRUE(fo.ok()) << fo.message;
   EXPECT_DOUBLE_EQ(fo.value.robot_radius, 0.2);
   EXPECT_DOUBLE_EQ(fo.value.goal_tolerance, 1.0);

@@ -1,4 +1,4 @@
-// config/frontend.yaml and config/corridor.yaml mirror the parameter structs exactly.
+// config/pipeline.yaml's planner sections mirror the parameter structs exactly.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -28,15 +28,15 @@ void expectMirror(const std::string& file, const std::string& section) {
 }  // namespace
 
 TEST(FrontEndConfig, FilesMirrorTheStructs) {
-  expectMirror<GridSearchParams>("frontend.yaml", "astar");
-  expectMirror<GridSearchParams>("frontend.yaml", "jps");
-  expectMirror<RrtStarParams>("frontend.yaml", "rrt_star");
-  expectMirror<TimeParamParams>("frontend.yaml", "time_parametrization");
-  expectMirror<EllipsoidDecompositionParams>("corridor.yaml", "ellipsoid");
+  expectMirror<GridSearchParams>("pipeline.yaml", "astar");
+  expectMirror<GridSearchParams>("pipeline.yaml", "jps");
+  expectMirror<RrtStarParams>("pipeline.yaml", "rrt_star");
+  expectMirror<TimeParamParams>("pipeline.yaml", "time_parametrization");
+  expectMirror<EllipsoidDecompositionParams>("pipeline.yaml", "ellipsoid");
 }
 
 TEST(FrontEndConfig, SectionsConfigureTheRegisteredObjects) {
-  const YAML::Node fe = YAML::LoadFile(kDir + "frontend.yaml");
+  const YAML::Node fe = YAML::LoadFile(kDir + "pipeline.yaml");
   for (const char* name : {"astar", "jps", "rrt_star"}) {
     auto p = frontEndRegistry().create(name);
     ASSERT_TRUE(p) << name;
@@ -44,7 +44,7 @@ TEST(FrontEndConfig, SectionsConfigureTheRegisteredObjects) {
     out << fe[name];
     EXPECT_EQ(p->configure(out.c_str()), "") << name;
   }
-  const YAML::Node co = YAML::LoadFile(kDir + "corridor.yaml");
+  const YAML::Node co = YAML::LoadFile(kDir + "pipeline.yaml");
   auto g = corridorRegistry().create("ellipsoid");
   ASSERT_TRUE(g);
   YAML::Emitter out;

@@ -53,7 +53,7 @@ TEST(Gcopter, RegisteredAndConfigurable) {
   EXPECT_NE(be->configure("[1, 2"), "");
   // The shipped config parses, validates and equals the struct defaults.
   auto loaded =
-      loadYamlFile<GcopterParams>(std::string(QP_SOURCE_DIR) + "/config/gcopter.yaml", "");
+      loadYamlFile<GcopterParams>(std::string(QP_SOURCE_DIR) + "/config/pipeline.yaml", "gcopter");
   ASSERT_TRUE(loaded.ok()) << loaded.message;
   EXPECT_EQ(toYaml(loaded.value), toYaml(GcopterParams()));
 }

@@ -161,12 +161,12 @@ TEST(Simulator, NonFiniteCommandsAreReplaced) {
 }
 
 TEST(VehicleParams, ConfigFileHoversAndValidates) {
-  auto vp = loadYamlFile<VehicleParams>(QP_SOURCE_DIR "/config/falcon250.yaml", "vehicle");
+  auto vp = loadYamlFile<VehicleParams>(QP_SOURCE_DIR "/config/pipeline.yaml", "vehicle");
   ASSERT_TRUE(vp.ok()) << vp.message;
   EXPECT_NEAR(vp.value.hoverRpm(), 11830.0, 5.0);
   EXPECT_NEAR(vp.value.maxTotalThrust(), 30.75, 0.05);  // "about 31 N"
   EXPECT_GT(vp.value.maxTotalThrust(), 2.0 * vp.value.weight());
-  auto sp = loadYamlFile<SimParams>(QP_SOURCE_DIR "/config/falcon250.yaml", "simulator");
+  auto sp = loadYamlFile<SimParams>(QP_SOURCE_DIR "/config/simulator.yaml", "simulator");
   ASSERT_TRUE(sp.ok()) << sp.message;
   EXPECT_DOUBLE_EQ(sp.value.rate, 1000.0);
 }

@@ -30,6 +30,10 @@ class BackEnd {
   virtual ~BackEnd() = default;
   virtual std::string name() const = 0;
   virtual std::string configure(const std::string& yaml) = 0;
+  // The parameters in effect (after configure()): a YAML mapping of the params struct, read
+  // back for the run record, and their schema (type, unit, range, current value).
+  virtual std::string paramsYaml() const = 0;
+  virtual std::vector<ParamInfo> paramInfo() const = 0;
   // Success only if the result passed the back-end's own post-check; stats include
   // "time" [s], "iterations".
   virtual Result<Trajectory> optimize(const BackEndInput& input, const StopCondition& stop) = 0;

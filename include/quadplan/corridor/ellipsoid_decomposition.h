@@ -40,6 +40,7 @@
 
 #include <string>
 
+#include "quadplan/core/params.h"
 #include "quadplan/corridor/corridor_generator.h"
 
 namespace quadplan {
@@ -55,15 +56,20 @@ struct EllipsoidDecompositionParams {
 
   template <class V>
   void visit(V& v) {
-    v("local_xy_half", local_xy_half, "m", "local box half-size in x and y");
-    v("local_z_up", local_z_up, "m", "local box extent above the seed segment");
-    v("local_z_down", local_z_down, "m", "local box extent below the seed segment");
-    v("map_margin", map_margin, "m", "keep polytopes this far inside the map box");
+    v("local_xy_half", local_xy_half, "m", "local box half-size in x and y",
+      ParamRange::between(0, 100).exclusiveMin());
+    v("local_z_up", local_z_up, "m", "local box extent above the seed segment",
+      ParamRange::between(0, 100).exclusiveMin());
+    v("local_z_down", local_z_down, "m", "local box extent below the seed segment",
+      ParamRange::between(0, 100).exclusiveMin());
+    v("map_margin", map_margin, "m", "keep polytopes this far inside the map box",
+      ParamRange::between(0, 10));
     v("voxel_margin", voxel_margin, "",
       "shift planes by the voxel half-size support so whole voxels stay outside");
     v("prune", prune, "", "remove redundant polytopes");
     v("min_overlap_radius", min_overlap_radius, "m",
-      "minimum inscribed-ball radius of consecutive polytope overlaps");
+      "minimum inscribed-ball radius of consecutive polytope overlaps",
+      ParamRange::between(0, 10));
   }
   std::string validate() const;
 };
@@ -72,6 +78,8 @@ class EllipsoidDecomposition : public CorridorGenerator {
  public:
   std::string name() const override { return "ellipsoid"; }
   std::string configure(const std::string& yaml) override;
+  std::string paramsYaml() const override;
+  std::vector<ParamInfo> paramInfo() const override;
   Result<Corridor> generate(const Path& path, const VoxelGrid& map,
                             const StopCondition& stop) override;
 

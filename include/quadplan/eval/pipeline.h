@@ -130,6 +130,8 @@ struct EpisodeResult {
   std::optional<TrajectoryCheckReport> check;
   std::optional<FlightResult> flight;
   double distance_to_goal = -1.0;  // [m] trajectory end (or path end) to the requested goal
+  // Planner name -> paramsYaml() after configure(): the parameters that actually ran.
+  std::map<std::string, std::string> applied_params;
   bool success() const { return status == "success"; }
 };
 

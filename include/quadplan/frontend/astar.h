@@ -46,7 +46,8 @@ struct GridSearchParams {
       "if the goal voxel is unreachable, accept any free voxel within goal_tolerance");
     v("simplify", simplify, "", "drop collinear path points");
     v("shortcut", shortcut, "", "line-of-sight shortcut on the inflated map");
-    v("max_expansions", max_expansions, "", "expansion limit per search (0 = unlimited)");
+    v("max_expansions", max_expansions, "", "expansion limit per search (0 = unlimited)",
+      ParamRange::between(0, 1e12));
   }
   std::string validate() const;
 };
@@ -62,6 +63,8 @@ class AStarFrontEnd : public FrontEnd {
   ~AStarFrontEnd() override;
   std::string name() const override { return "astar"; }
   std::string configure(const std::string& yaml) override;
+  std::string paramsYaml() const override;
+  std::vector<ParamInfo> paramInfo() const override;
   Result<Path> plan(const Problem& problem, const StopCondition& stop) override;
 
   const GridSearchParams& params() const { return params_; }

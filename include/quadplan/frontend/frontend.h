@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "quadplan/core/params.h"
 #include "quadplan/core/registry.h"
 #include "quadplan/core/result.h"
 #include "quadplan/core/stop_condition.h"
@@ -19,8 +20,10 @@ struct DynamicLimits {
   double a_max = 2.0;  // [m/s^2]
   template <class V>
   void visit(V& v) {
-    v("v_max", v_max, "m/s", "maximum speed");
-    v("a_max", a_max, "m/s^2", "maximum acceleration");
+    v("v_max", v_max, "m/s", "maximum speed",
+      ParamRange::greaterThan(0));
+    v("a_max", a_max, "m/s^2", "maximum acceleration",
+      ParamRange::greaterThan(0));
   }
   std::string validate() const;
 };
@@ -43,6 +46,10 @@ class FrontEnd {
   // Applies parameters from a YAML mapping (keys of the planner's params struct); returns ""
   // or an error naming the bad key.
   virtual std::string configure(const std::string& yaml) = 0;
+  // The parameters in effect (after configure()): a YAML mapping of the params struct, read
+  // back for the run record, and their schema (type, unit, range, current value).
+  virtual std::string paramsYaml() const = 0;
+  virtual std::vector<ParamInfo> paramInfo() const = 0;
   // Stats keys used across planners: "time" [s], "expansions", "samples", "collision_checks",
   // "first_solution_time" [s], "cost" [m].
   virtual Result<Path> plan(const Problem& problem, const StopCondition& stop) = 0;

@@ -61,6 +61,8 @@ class JpsFrontEnd : public FrontEnd {
   ~JpsFrontEnd() override;
   std::string name() const override { return "jps"; }
   std::string configure(const std::string& yaml) override;
+  std::string paramsYaml() const override;
+  std::vector<ParamInfo> paramInfo() const override;
   Result<Path> plan(const Problem& problem, const StopCondition& stop) override;
 
   const GridSearchParams& params() const { return params_; }

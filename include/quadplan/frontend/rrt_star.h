@@ -42,17 +42,23 @@ struct RrtStarParams {
 
   template <class V>
   void visit(V& v) {
-    v("time_budget", time_budget, "s", "planning time budget (anytime: uses all of it)");
+    v("time_budget", time_budget, "s", "planning time budget (anytime: uses all of it)",
+      ParamRange::between(0, 3600).exclusiveMin());
     v("max_iterations", max_iterations, "",
-      "iteration limit, 0 = none; > 0 with a non-binding time budget is reproducible");
-    v("range", range, "m", "maximum motion length (0 = OMPL default, 20% of the box extent)");
-    v("goal_bias", goal_bias, "", "probability of sampling the goal state");
-    v("rewire_factor", rewire_factor, "", "RRT* rewiring factor (> 1 for asymptotic optimality)");
+      "iteration limit, 0 = none; > 0 with a non-binding time budget is reproducible",
+      ParamRange::between(0, 1e7));
+    v("range", range, "m", "maximum motion length (0 = OMPL default, 20% of the box extent)",
+      ParamRange::between(0, 1e3));
+    v("goal_bias", goal_bias, "", "probability of sampling the goal state",
+      ParamRange::between(0, 1));
+    v("rewire_factor", rewire_factor, "", "RRT* rewiring factor (> 1 for asymptotic optimality)",
+      ParamRange::between(1, 100));
     v("k_nearest", k_nearest, "", "k-nearest rewiring instead of a radius");
     v("delay_collision_checking", delay_collision_checking, "",
       "check collisions of rewiring candidates lazily");
     v("goal_threshold", goal_threshold, "m",
-      "distance to the goal that counts as reached (0 = Problem::goal_tolerance; clamped to it)");
+      "distance to the goal that counts as reached (0 = Problem::goal_tolerance; clamped to it)",
+      ParamRange::between(0, 1e3));
     v("simplify", simplify, "", "drop collinear points and shortcut by line of sight");
     v("connect_goal", connect_goal, "", "append the exact goal if the last segment is free");
   }
@@ -63,6 +69,8 @@ class RrtStarFrontEnd : public FrontEnd {
  public:
   std::string name() const override { return "rrt_star"; }
   std::string configure(const std::string& yaml) override;
+  std::string paramsYaml() const override;
+  std::vector<ParamInfo> paramInfo() const override;
   Result<Path> plan(const Problem& problem, const StopCondition& stop) override;
 
   const RrtStarParams& params() const { return params_; }

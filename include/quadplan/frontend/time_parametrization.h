@@ -24,9 +24,12 @@ struct TimeParamParams {
 
   template <class V>
   void visit(V& v) {
-    v("min_segment_duration", min_segment_duration, "s", "shortest duration of one segment");
-    v("max_jerk", max_jerk, "m/s^3", "peak jerk of each segment's profile");
-    v("merge_distance", merge_distance, "m", "merge consecutive points closer than this");
+    v("min_segment_duration", min_segment_duration, "s", "shortest duration of one segment",
+      ParamRange::between(0, 60).exclusiveMin());
+    v("max_jerk", max_jerk, "m/s^3", "peak jerk of each segment's profile",
+      ParamRange::greaterThan(0));
+    v("merge_distance", merge_distance, "m", "merge consecutive points closer than this",
+      ParamRange::between(0, 1));
   }
   std::string validate() const;
 };

@@ -10,38 +10,14 @@ namespace quadplan {
 namespace gcopter {
 
 std::string GcopterParams::validate() const {
-  auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
-  auto nonneg = [](double v) { return v >= 0.0 && std::isfinite(v); };
-  if (!nonneg(time_weight)) return "gcopter: time_weight must be >= 0";
-  if (samples_per_piece < 1) return "gcopter: samples_per_piece must be >= 1";
-  if (!positive(smoothing)) return "gcopter: smoothing must be > 0";
-  if (!nonneg(weight_corridor) || !nonneg(weight_speed) || !nonneg(weight_thrust) ||
-      !nonneg(weight_body_rate) || !nonneg(weight_tilt) || !nonneg(sphere_norm_weight))
-    return "gcopter: penalty weights must be finite and >= 0";
-  if (!nonneg(min_thrust) || !(max_thrust > min_thrust) || !std::isfinite(max_thrust))
+  // Ranges are stated in visit(); only the rules that relate fields are written here.
+  std::string e = checkRanges(*this);
+  if (!e.empty()) return "gcopter: " + e;
+  if (!(min_thrust >= 0.0) || !(max_thrust > min_thrust) || !std::isfinite(max_thrust))
     return "gcopter: need 0 <= min_thrust < max_thrust";
-  if (!positive(max_body_rate)) return "gcopter: max_body_rate must be > 0";
-  if (!(max_tilt > 0.0) || !(max_tilt < M_PI)) return "gcopter: max_tilt must be in (0, pi)";
   if (optimizer != "lbfgs" && optimizer != "ceres")
     return "gcopter: optimizer must be 'lbfgs' or 'ceres', got '" + optimizer + "'";
-  if (!positive(rel_cost_tol)) return "gcopter: rel_cost_tol must be > 0";
-  if (max_iterations < 1) return "gcopter: max_iterations must be >= 1";
-  if (lbfgs_memory < 1) return "gcopter: lbfgs_memory must be >= 1";
-  if (lbfgs_past < 1) return "gcopter: lbfgs_past must be >= 1";
-  if (!positive(init_speed_ratio)) return "gcopter: init_speed_ratio must be > 0";
-  if (!positive(init_min_duration)) return "gcopter: init_min_duration must be > 0";
-  if (!positive(init_rel_cost_tol)) return "gcopter: init_rel_cost_tol must be > 0";
-  if (!positive(init_length_smoothing)) return "gcopter: init_length_smoothing must be > 0";
-  if (!positive(vertex_tol)) return "gcopter: vertex_tol must be > 0";
-  if (!positive(bounding_margin)) return "gcopter: bounding_margin must be > 0";
-  if (!nonneg(prune_length)) return "gcopter: prune_length must be >= 0";
-  if (!(max_piece_length > 0.0)) return "gcopter: max_piece_length must be > 0";
-  if (!(retry_piece_length > 0.0)) return "gcopter: retry_piece_length must be > 0";
-  if (!nonneg(endpoint_tol)) return "gcopter: endpoint_tol must be >= 0";
-  if (max_retries < 0) return "gcopter: max_retries must be >= 0";
-  if (!(retry_weight_factor >= 1.0) || !std::isfinite(retry_weight_factor))
-    return "gcopter: retry_weight_factor must be >= 1";
-  std::string e = vehicle.validate();
+  e = vehicle.validate();
   if (!e.empty()) return "gcopter: " + e;
   e = check.validate();
   if (!e.empty()) return "gcopter: " + e;
@@ -53,6 +29,9 @@ std::string GcopterBackEnd::setParams(const GcopterParams& params) {
   if (err.empty()) params_ = params;
   return err;
 }
+
+std::string GcopterBackEnd::paramsYaml() const { return toYaml(params_); }
+std::vector<ParamInfo> GcopterBackEnd::paramInfo() const { return describeParams(params_); }
 
 std::string GcopterBackEnd::configure(const std::string& yaml) {
   GcopterParams p = params_;

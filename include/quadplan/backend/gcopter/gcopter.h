@@ -35,6 +35,8 @@ class GcopterBackEnd : public BackEnd {
   std::string name() const override { return "gcopter"; }
   // YAML mapping with GcopterParams keys; "" on success, else the error (params unchanged).
   std::string configure(const std::string& yaml) override;
+  std::string paramsYaml() const override;
+  std::vector<ParamInfo> paramInfo() const override;
   Result<Trajectory> optimize(const BackEndInput& input, const StopCondition& stop) override;
 
   const GcopterParams& params() const { return params_; }

@@ -1,10 +1,12 @@
 // Parameters of the GCOPTER-style back-end (defaults: GUIDE §5, Wang et al. T-RO 2022).
-// Mirrored with comments in config/gcopter.yaml.
+// Section `gcopter` of config/pipeline.yaml.
 #pragma once
 
+#include <cmath>
 #include <limits>
 #include <string>
 
+#include "quadplan/core/params.h"
 #include "quadplan/dynamics/flatness.h"
 #include "quadplan/eval/trajectory_check.h"
 
@@ -62,38 +64,65 @@ struct GcopterParams {
 
   template <class V>
   void visit(V& v) {
-    v("time_weight", time_weight, "1/s", "rho: weight of total duration");
-    v("samples_per_piece", samples_per_piece, "-", "K: penalty quadrature intervals per piece");
-    v("smoothing", smoothing, "-", "mu of the C2 smoothed exact penalty");
-    v("weight_corridor", weight_corridor, "-", "corridor penalty weight");
-    v("weight_speed", weight_speed, "-", "speed penalty weight");
-    v("weight_thrust", weight_thrust, "-", "thrust penalty weight");
-    v("weight_body_rate", weight_body_rate, "-", "body-rate penalty weight");
-    v("weight_tilt", weight_tilt, "-", "tilt penalty weight");
-    v("sphere_norm_weight", sphere_norm_weight, "-", "weight of (|xi|^2 - 1)^2");
-    v("max_piece_length", max_piece_length, "m", "split polytopes into pieces of this length");
+    v("time_weight", time_weight, "1/s", "rho: weight of total duration",
+      ParamRange::atLeast(0));
+    v("samples_per_piece", samples_per_piece, "-", "K: penalty quadrature intervals per piece",
+      ParamRange::between(1, 1000));
+    v("smoothing", smoothing, "-", "mu of the C2 smoothed exact penalty",
+      ParamRange::greaterThan(0));
+    v("weight_corridor", weight_corridor, "-", "corridor penalty weight",
+      ParamRange::atLeast(0));
+    v("weight_speed", weight_speed, "-", "speed penalty weight",
+      ParamRange::atLeast(0));
+    v("weight_thrust", weight_thrust, "-", "thrust penalty weight",
+      ParamRange::atLeast(0));
+    v("weight_body_rate", weight_body_rate, "-", "body-rate penalty weight",
+      ParamRange::atLeast(0));
+    v("weight_tilt", weight_tilt, "-", "tilt penalty weight",
+      ParamRange::atLeast(0));
+    v("sphere_norm_weight", sphere_norm_weight, "-", "weight of (|xi|^2 - 1)^2",
+      ParamRange::atLeast(0));
+    v("max_piece_length", max_piece_length, "m", "split polytopes into pieces of this length",
+      ParamRange::greaterThan(0).orInfinity());
     v("min_thrust", min_thrust, "N", "minimum collective thrust");
     v("max_thrust", max_thrust, "N", "maximum collective thrust");
-    v("max_body_rate", max_body_rate, "rad/s", "maximum body-rate norm");
-    v("max_tilt", max_tilt, "rad", "maximum tilt angle");
+    v("max_body_rate", max_body_rate, "rad/s", "maximum body-rate norm",
+      ParamRange::greaterThan(0));
+    v("max_tilt", max_tilt, "rad", "maximum tilt angle",
+      ParamRange::between(0, M_PI).exclusiveMin().exclusiveMax());
     v("vehicle", vehicle, "", "flatness-map vehicle parameters");
     v("optimizer", optimizer, "-", "lbfgs (hand-written) or ceres");
-    v("rel_cost_tol", rel_cost_tol, "-", "relative cost tolerance");
-    v("max_iterations", max_iterations, "-", "iteration limit per attempt");
-    v("lbfgs_memory", lbfgs_memory, "-", "L-BFGS history length");
-    v("lbfgs_past", lbfgs_past, "-", "window of the relative cost decrease test");
-    v("init_speed_ratio", init_speed_ratio, "-", "initial durations from distance/(r v_max)");
-    v("init_min_duration", init_min_duration, "s", "floor on initial piece durations");
-    v("init_rel_cost_tol", init_rel_cost_tol, "-", "shortest-path init tolerance");
-    v("init_length_smoothing", init_length_smoothing, "m", "smoothing of segment lengths");
-    v("vertex_tol", vertex_tol, "m", "vertex enumeration tolerance");
-    v("bounding_margin", bounding_margin, "m", "box closing unbounded polytopes");
-    v("endpoint_tol", endpoint_tol, "m", "start/goal allowed outside their polytope");
-    v("prune_length", prune_length, "m", "drop polytopes the initial path crosses for less");
+    v("rel_cost_tol", rel_cost_tol, "-", "relative cost tolerance",
+      ParamRange::greaterThan(0));
+    v("max_iterations", max_iterations, "-", "iteration limit per attempt",
+      ParamRange::between(1, 1e6));
+    v("lbfgs_memory", lbfgs_memory, "-", "L-BFGS history length",
+      ParamRange::between(1, 1000));
+    v("lbfgs_past", lbfgs_past, "-", "window of the relative cost decrease test",
+      ParamRange::between(1, 1000));
+    v("init_speed_ratio", init_speed_ratio, "-", "initial durations from distance/(r v_max)",
+      ParamRange::greaterThan(0));
+    v("init_min_duration", init_min_duration, "s", "floor on initial piece durations",
+      ParamRange::greaterThan(0));
+    v("init_rel_cost_tol", init_rel_cost_tol, "-", "shortest-path init tolerance",
+      ParamRange::greaterThan(0));
+    v("init_length_smoothing", init_length_smoothing, "m", "smoothing of segment lengths",
+      ParamRange::greaterThan(0));
+    v("vertex_tol", vertex_tol, "m", "vertex enumeration tolerance",
+      ParamRange::greaterThan(0));
+    v("bounding_margin", bounding_margin, "m", "box closing unbounded polytopes",
+      ParamRange::greaterThan(0));
+    v("endpoint_tol", endpoint_tol, "m", "start/goal allowed outside their polytope",
+      ParamRange::atLeast(0));
+    v("prune_length", prune_length, "m", "drop polytopes the initial path crosses for less",
+      ParamRange::atLeast(0));
     v("check", check, "", "post-check sampler");
-    v("max_retries", max_retries, "-", "re-optimisations with heavier penalties");
-    v("retry_weight_factor", retry_weight_factor, "-", "penalty weight multiplier per retry");
-    v("retry_piece_length", retry_piece_length, "m", "max_piece_length of the fallback stage");
+    v("max_retries", max_retries, "-", "re-optimisations with heavier penalties",
+      ParamRange::between(0, 100));
+    v("retry_weight_factor", retry_weight_factor, "-", "penalty weight multiplier per retry",
+      ParamRange::atLeast(1));
+    v("retry_piece_length", retry_piece_length, "m", "max_piece_length of the fallback stage",
+      ParamRange::greaterThan(0).orInfinity());
   }
   std::string validate() const;
 };
