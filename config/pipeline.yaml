@@ -23,7 +23,7 @@ pipeline:
 time_parametrization:
   min_segment_duration: 0.05              # [s] shortest duration of one segment ((0, 60])
   max_jerk: 10.0                          # [m/s^3] peak jerk of each segment's profile (> 0)
-  merge_distance: 1e-06                   # [m] merge consecutive points closer than this ([0, 1])
+  merge_distance: 1.0e-06                 # [m] merge consecutive points closer than this ([0, 1])
 
 check:
   sample_dt: 0.001                        # [s] sampling step of the post-check
@@ -47,8 +47,8 @@ limits:
     gravity: 9.81                         # [m/s^2] gravitational acceleration
     drag_h: 0.0                           # [kg/s] linear drag coefficient, horizontal (world frame)
     drag_v: 0.0                           # [kg/s] linear drag coefficient, vertical (world frame)
-    min_thrust_norm: 1e-09                # [N] floor on |thrust vector| (free-fall guard)
-    min_one_plus_cos: 1e-06               # floor on 1+cos(tilt) (upside-down guard)
+    min_thrust_norm: 1.0e-09              # [N] floor on |thrust vector| (free-fall guard)
+    min_one_plus_cos: 1.0e-06             # floor on 1+cos(tilt) (upside-down guard)
 
 vehicle:
   mass: 1.5                               # [kg] vehicle mass
@@ -155,18 +155,18 @@ gcopter:
     gravity: 9.81                         # [m/s^2] gravitational acceleration
     drag_h: 0.0                           # [kg/s] linear drag coefficient, horizontal (world frame)
     drag_v: 0.0                           # [kg/s] linear drag coefficient, vertical (world frame)
-    min_thrust_norm: 1e-09                # [N] floor on |thrust vector| (free-fall guard)
-    min_one_plus_cos: 1e-06               # floor on 1+cos(tilt) (upside-down guard)
+    min_thrust_norm: 1.0e-09              # [N] floor on |thrust vector| (free-fall guard)
+    min_one_plus_cos: 1.0e-06             # floor on 1+cos(tilt) (upside-down guard)
   optimizer: "lbfgs"                      # lbfgs (hand-written) or ceres
-  rel_cost_tol: 1e-05                     # relative cost tolerance (> 0)
+  rel_cost_tol: 1.0e-05                   # relative cost tolerance (> 0)
   max_iterations: 5000                    # iteration limit per attempt ([1, 1000000])
   lbfgs_memory: 32                        # L-BFGS history length ([1, 1000])
   lbfgs_past: 3                           # window of the relative cost decrease test ([1, 1000])
   init_speed_ratio: 0.5                   # initial durations from distance/(r v_max) (> 0)
   init_min_duration: 0.5                  # [s] floor on initial piece durations (> 0)
-  init_rel_cost_tol: 1e-06                # shortest-path init tolerance (> 0)
+  init_rel_cost_tol: 1.0e-06              # shortest-path init tolerance (> 0)
   init_length_smoothing: 0.001            # [m] smoothing of segment lengths (> 0)
-  vertex_tol: 1e-09                       # [m] vertex enumeration tolerance (> 0)
+  vertex_tol: 1.0e-09                     # [m] vertex enumeration tolerance (> 0)
   bounding_margin: 20.0                   # [m] box closing unbounded polytopes (> 0)
   endpoint_tol: 0.001                     # [m] start/goal allowed outside their polytope (>= 0)
   prune_length: 0.1                       # [m] drop polytopes the initial path crosses for less (>= 0)

@@ -139,8 +139,7 @@ int cmdPlan(int argc, char** argv) {
     if (!(n_samples <= kMaxSamples))
       return fail("--samples-dt " + *args.get("samples-dt") + " gives " +
                   std::to_string(static_cast<long long>(n_samples)) + " samples over the " +
-                  std::to_string(e.trajectory.duration()) + " s trajectory; the limit is " +
-                  std::to_string(kMaxSamples));
+                  std::to_string(e.trajectory.duration()) + " s trajectory; the limit is 1e6 (raise --samples-dt)");
     Json tj;
     tj["duration"] = e.trajectory.duration();
     tj["jerk_integral"] = e.trajectory.integralSquaredDerivative(3);

@@ -65,7 +65,13 @@ std::string shortNumber(const std::string& text) {
   for (int prec = 1; prec <= 17; ++prec) {
     char buf[64];
     std::snprintf(buf, sizeof(buf), "%.*g", prec, v);
-    if (std::strtod(buf, nullptr) == v) return buf;
+    if (std::strtod(buf, nullptr) == v) {
+      // "1e-06" is a string to YAML 1.1 readers (PyYAML); "1.0e-06" is a float everywhere.
+      std::string s = buf;
+      const size_t e = s.find('e');
+      if (e != std::string::npos && s.find('.') == std::string::npos) s.insert(e, ".0");
+      return s;
+    }
   }
   return text;
 }

@@ -314,7 +314,8 @@ def test_config_errors_are_bad_input(tmp_path):
           "--size", "1e4,1e4,1e3"], "too large"),
         (["plan", "--map", m, "--start", start, "--goal", goal, "--frontend", "jps",
           "--resolution", "1e-4"], "too large"),
-        (["plan", "--help-me"], "unknown option"),
+        (["plan", "--map", m, "--start", start, "--goal", goal, "--frontend", "jps",
+          "--bogus"], "unknown option"),
         (["plan", "--map", m], "required"),
     ]
     for args, needle in cases:
