@@ -154,16 +154,18 @@ def schema_of(registry):
     return s
 
 
-def validate_sweep(sweep, registry):
-    """planner_config, every combo_params entry and every combination's merged parameters."""
+def validate_sweep(sweep, registry, combo_names_must_match=True):
+    """planner_config, every combo_params entry and every combination's merged parameters;
+    a combo_params name that is not one of the sweep's combinations is a typo (unless
+    combo_names_must_match is False: tune reuses a bench sweep for one combination)."""
+    combos = sweep.combos(registry)  # unknown combination names first
     schema = schema_of(registry)
     validate_config(sweep.cfg.get("planner_config"), schema, "planner_config")
     for name, params in (sweep.cfg.get("combo_params") or {}).items():
         validate_config(params, schema, f"combo_params.{name}")
-    combos = sweep.combos(registry)
     names = {c.name for c in combos}
     for name in sweep.cfg.get("combo_params") or {}:
-        if name not in names:
+        if combo_names_must_match and name not in names:
             raise ValueError(f"combo_params.{name}: not a combination of this sweep "
                              f"({', '.join(sorted(names))})")
     for c in combos:

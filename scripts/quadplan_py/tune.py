@@ -273,7 +273,7 @@ def main(argv=None):
         # any map is generated or trial run.
         schema = schema_mod.schema_of(registry)
         schema_mod.validate_search_space(specs, schema)
-        schema_mod.validate_sweep(sw, registry)
+        schema_mod.validate_sweep(sw, registry, combo_names_must_match=False)
     except ValueError as e:
         print(f"quadplan: error: tune: {e}", file=sys.stderr)
         return 2
