@@ -116,7 +116,7 @@ def parse(sub, argv):
                     value = argv[i]
                 opts[name] = value
             else:
-                die(f"unknown option --{name}")
+                die(f"{sub}: unknown option or argument: --{name}")
         else:
             pos.append(a)
         i += 1
@@ -168,18 +168,52 @@ def flatten(node, prefix=""):
 
 
 def check_value(where, spec, v):
-    t = (spec.get("type") or "").lower()
+    """One --config value against its schema entry (type, min/max, exclusive bounds, inf)."""
+    t = spec.get("type")
     is_num = isinstance(v, (int, float)) and not isinstance(v, bool)
-    if t in ("double", "float", "number", "int", "integer", "uint", "size", "int64", "uint64"):
-        if not is_num:
-            die(f"config: {where}: expected a number, got {v!r}")
+    if t in ("number", "int"):
+        if not is_num or (t == "int" and float(v) != int(v)):
+            die(f"config: {where}: expected {'an integer' if t == 'int' else 'a number'}, "
+                f"got {v!r}")
+        if math.isnan(v) or (math.isinf(v) and not spec.get("allow_inf", True)):
+            die(f"config: {where}: must be finite (got {v})")
         lo, hi = spec.get("min"), spec.get("max")
-        if isinstance(lo, (int, float)) and v < lo:
-            die(f"config: {where}: {v} is below the minimum {lo}")
-        if isinstance(hi, (int, float)) and v > hi:
-            die(f"config: {where}: {v} is above the maximum {hi}")
-    elif t in ("bool", "boolean") and not isinstance(v, bool):
+        if lo is not None and (v <= lo if spec.get("min_exclusive") else v < lo):
+            die(f"config: {where} must be {'>' if spec.get('min_exclusive') else '>='} {lo} "
+                f"(got {v})")
+        if hi is not None and (v >= hi if spec.get("max_exclusive") else v > hi):
+            die(f"config: {where} must be {'<' if spec.get('max_exclusive') else '<='} {hi} "
+                f"(got {v})")
+    elif t == "bool" and not isinstance(v, bool):
         die(f"config: {where}: expected true or false, got {v!r}")
+    elif t == "vec3" and not (isinstance(v, list) and len(v) == 3 and all(
+            isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)):
+        die(f"config: {where}: expected [x, y, z], got {v!r}")
+    elif t == "string" and not isinstance(v, str):
+        die(f"config: {where}: expected a string, got {v!r}")
+
+
+def nest(flat):
+    out = {}
+    for key, v in flat.items():
+        node = out
+        parts = key.split(".")
+        for p in parts[:-1]:
+            node = node.setdefault(p, {})
+        node[parts[-1]] = v
+    return out
+
+
+def effective_parameters(registry, cfg, sections):
+    """What plan --json records under "parameters": the schema's defaults with --config over
+    them, for the parameter groups and the planners that ran."""
+    schema = registry.get("schema") or {}
+    out = {}
+    for sec in sections:
+        flat = {k: spec.get("default") for k, spec in (schema.get(sec) or {}).items()}
+        flat.update(flatten(cfg.get(sec) or {}))
+        out[sec] = nest(flat)
+    return out
 
 
 def load_config(opts, registry, sections):
@@ -208,7 +242,12 @@ def load_config(opts, registry, sections):
         registry.get("corridors", []))
     planners.discard("none")
     schema = registry.get("schema") or {}
-    allowed = set(sections) | (planners if sections is PLAN_SECTIONS else set())
+    if sections is PLAN_SECTIONS:
+        # The real CLI's schema names every --config section of `plan` (parameter groups and
+        # planners); without one (an older CLI) the fixed groups and the registered planners.
+        allowed = set(schema) if schema else set(sections) | planners
+    else:
+        allowed = set(sections)
     for key, val in cfg.items():
         if key not in allowed:
             die(f"config: unknown section '{key}' (not a parameter group or a registered "
@@ -226,7 +265,7 @@ def load_config(opts, registry, sections):
                     if s is not None:
                         break
             if s is None:
-                die(f"config: {key}.{sub}: unknown parameter")
+                die(f"config: {key}: unknown parameter '{sub}'")
             if isinstance(s, dict) and "type" in s:
                 check_value(f"{key}.{sub}", s, v)
     return cfg
@@ -392,6 +431,11 @@ def cmd_plan(registry, pos, opts):
            "start": start, "goal": goal, "stages": {}, "path": [], "path_times": [],
            "corridor": {"polytopes": [], "time_windows": []},
            "metrics": {"path_length": 0.0, "num_polytopes": 0, "distance_to_goal": None}}
+    if registry.get("schema"):
+        corridor = ((cfg.get("pipeline") or {}).get("corridor") or
+                    (registry["schema"].get("pipeline", {}).get("corridor") or {}).get("default"))
+        ran = list(PLAN_SECTIONS) + [fe, corridor] + ([be] if be != "none" else [])
+        doc["parameters"] = effective_parameters(registry, cfg, [x for x in ran if x])
 
     def failed(stage_name, status):
         doc.update(status=f"{stage_name}:{status}", failed_stage=stage_name)

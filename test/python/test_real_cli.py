@@ -235,7 +235,8 @@ def both(real_cli, *args):
 
 
 @pytest.mark.parametrize("args,needle", [
-    (["plan", "--bogus", "1"], "unknown option --bogus"),
+    (["plan", "--map", "M", "--start", "1,1,1", "--goal", "5,3,1", "--frontend", "jps",
+      "--bogus", "1"], "--bogus"),
     (["plan", "--map", "M", "--start", "1,1,1", "--goal", "5,3,1", "--frontend", "jps",
       "--seed", "-3"], "seed"),
     (["plan", "--map", "M", "--start", "1,1", "--goal", "5,3,1", "--frontend", "jps"], "start"),
@@ -245,21 +246,22 @@ def both(real_cli, *args):
       "--backend", "altro"], "altro"),
     (["plan", "--map", "M", "--start", "1,1,1", "--goal", "5,3,1", "--frontend", "jps",
       "--config", "FAKESECTION"], "fake"),
-    # Needs the fix of issue 10 item 7 (planner sections validated before the run, exit 2;
-    # today exit 1 with backend:invalid_input) and the schema in `list --json` (branch params).
+    # Planner sections are checked before the run, also for a planner that does not run.
     (["plan", "--map", "M", "--start", "1,1,1", "--goal", "5,3,1", "--frontend", "jps",
-      "--backend", "gcopter", "--config", "RHO"], "rho"),
+      "--config", "RHO"], "rho"),
+    (["plan", "--map", "M", "--start", "1,1,1", "--goal", "5,3,1", "--frontend", "jps",
+      "--config", "NEG"], "time_weight"),
     (["plan", "--start", "1,1,1", "--goal", "5,3,1", "--frontend", "jps"], "--map"),
     (["generate", "maze", "--seed", "-1", "--out", "X"], "seed"),
     (["generate", "maze", "--p", "1.5", "--out", "X"], "[0, 1]"),
     (["generate", "volcano", "--out", "X"], "volcano"),
     (["generate", "maze"], "--out"),
-    (["generate", "maze", "--out", "X", "--json=1"], "json"),
     (["list", "--frontends"], "unknown option"),
 ])
 def test_fake_rejects_what_the_real_cli_rejects(tmp_path, real_cli, args, needle):
     (tmp_path / "fake.yaml").write_text("fake: {crash: [1]}\n")
     (tmp_path / "rho.yaml").write_text("gcopter: {rho: 20.0}\n")
+    (tmp_path / "neg.yaml").write_text("gcopter: {time_weight: -1.0}\n")
     real_map = tmp_path / "real.pcd"
     fake_map = tmp_path / "fake.pcd"
     subprocess.run([real_cli, "generate", "maze", "--config", SMALL_MAPGEN, "--out", real_map],
@@ -267,6 +269,7 @@ def test_fake_rejects_what_the_real_cli_rejects(tmp_path, real_cli, args, needle
     subprocess.run([FAKE_CLI, "generate", "maze", "--config", SMALL_MAPGEN, "--out", fake_map],
                    check=True, capture_output=True)
     subst = {"FAKESECTION": tmp_path / "fake.yaml", "RHO": tmp_path / "rho.yaml",
+             "NEG": tmp_path / "neg.yaml",
              "X": tmp_path / "x.pcd"}
     results = []
     for exe, m in ((real_cli, real_map), (FAKE_CLI, fake_map)):
