@@ -408,9 +408,8 @@ def cmd_plan(registry, pos, opts):
     if seed in seeds(fake, "hang"):
         time.sleep(3600)
     if seed in seeds(fake, "oom"):
-        hog = []
-        for _ in range(int(fake.get("oom_mb", 4096)) // 64):
-            hog.append(bytearray(64 << 20))
+        hog = bytearray(int(fake.get("oom_mb", 4096)) << 20)  # one allocation: fails at once
+        del hog
     if seed in seeds(fake, "bad_output"):
         print("planner says hello {not json")
         return 0

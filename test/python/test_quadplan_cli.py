@@ -9,7 +9,7 @@ import subprocess
 
 import pytest
 
-from conftest import REAL_CLI as CLI, require_real_cli
+from conftest import REAL_CLI as CLI, REPO, require_real_cli
 
 
 @pytest.fixture(autouse=True)

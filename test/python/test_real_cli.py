@@ -132,13 +132,14 @@ def test_real_misbehaviour_is_recorded_and_the_sweep_goes_on(tmp_path, real_cli)
     assert s["episodes_run"] == 2
     for st, wall in rows(tmp_path / "slow.db", "r.status, r.wall_s"):
         assert st == "timeout" and 1.5 <= wall < 15, (st, wall)
-    # An unknown section: the real CLI refuses the config (exit 2) -> bad_input, every run.
+    # A config that passes the per-key schema check of the sweep but not the real CLI's own
+    # validation (1000 Hz is no integer multiple of 300 Hz): exit 2 -> bad_input, every run.
     bad = small_real_config(maps=maps, combos=["jps+gcopter"],
-                            planner_config=dict(SMALL_PLAN, volcano={"x": 1}))
+                            planner_config=dict(SMALL_PLAN, flight={"control_rate": 300.0}))
     s = run_sweep(bad, tmp_path / "bad.db", real_cli)
     got = rows(tmp_path / "bad.db", "r.status, r.exit_code, r.message")
     assert [g[:2] for g in got] == [("bad_input", 2)] * 2, got
-    assert all("volcano" in g[2] for g in got)
+    assert all("control_rate" in g[2] for g in got)
     # A 1.5 cm planning grid (21 M voxels) under a 250 MB address-space cap: the planner's
     # allocation fails (std::bad_alloc, SIGABRT), recorded as oom; the sweep goes on.
     fine = small_real_config(maps=maps, combos=["jps+gcopter"],
@@ -153,7 +154,7 @@ def test_real_misbehaviour_is_recorded_and_the_sweep_goes_on(tmp_path, real_cli)
 def test_retry_reruns_only_matching_statuses_real(tmp_path, real_cli):
     maps = {"maze": {"count": 1}, "obstacles": {"count": 1}}
     bad = small_real_config(maps=maps, combos=["jps+gcopter"],
-                            planner_config=dict(SMALL_PLAN, volcano={"x": 1}))
+                            planner_config=dict(SMALL_PLAN, flight={"control_rate": 300.0}))
     run_sweep(bad, tmp_path / "r.db", real_cli)
     s = run_sweep(bad, tmp_path / "r.db", real_cli, retry=("timeout",))
     assert s["episodes_run"] == 0
