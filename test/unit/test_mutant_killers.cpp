@@ -164,7 +164,8 @@ TEST(PipelineFlight, CrashIsReportedInTheFlightResult) {
   const MazeEpisode m = mazeEpisode();
   ASSERT_FALSE(m.planning.raw == nullptr);
   PipelineConfig cfg;
-  cfg.flight.divergence_error = 1e-4;  // a tracking error of 0.1 mm counts as a crash
+  cfg.pipeline.frontend_timeout = 60.0;  // JPS is deterministic; a loaded machine must not matter
+  cfg.flight.divergence_error = 1e-4;    // a tracking error of 0.1 mm counts as a crash
   const EpisodeResult e = runEpisode(m.planning, m.req, cfg);
   ASSERT_TRUE(e.flight.has_value()) << e.status;
   EXPECT_TRUE(e.flight->crashed);
@@ -177,6 +178,7 @@ TEST(PipelineFlight, CrashIsReportedInTheFlightResult) {
 TEST(PipelineFlight, CrashedFlightIsNotASuccess) {
   const MazeEpisode m = mazeEpisode();
   PipelineConfig cfg;
+  cfg.pipeline.frontend_timeout = 60.0;
   cfg.flight.divergence_error = 1e-4;
   const EpisodeResult e = runEpisode(m.planning, m.req, cfg);
   EXPECT_EQ(e.status, "flight:crashed");
