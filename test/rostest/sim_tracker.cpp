@@ -239,6 +239,12 @@ TEST(SimTracker, TakeoffTrackLandTeleportCrash) {
   a.pos = Vec3(0.5, -0.5, 1.0);
   const Vec3 goal(2.5, 0.0, 1.5);
   const Trajectory traj = minimumJerkMove(a, goal, 3.0);
+  // Paused while the trajectory travels to the tracker: lock-step runs many times faster than
+  // wall time, so a slow first delivery let the 0.5 s of simulated lead time pass (the tracker
+  // then refused a trajectory that "starts" at its end, 2.1 m away).
+  std_srvs::SetBool pause;
+  pause.request.data = true;
+  ASSERT_TRUE(ros::service::call("pause", pause) && pause.response.success);
   double now;
   {
     std::lock_guard<std::mutex> l(L.mu);
@@ -249,6 +255,8 @@ TEST(SimTracker, TakeoffTrackLandTeleportCrash) {
   traj_pub.publish(ros_conv::toTrajectoryMsg(traj, "world", traj_start, "rostest"));
   ASSERT_TRUE(waitFor([&] { return L.lastStatus().command_id == before + 1; }))
       << "trajectory not accepted: " << L.lastStatus().message;
+  pause.request.data = false;
+  ASSERT_TRUE(ros::service::call("pause", pause) && pause.response.success);
   EXPECT_EQ(L.lastStatus().command, "trajectory");
   ASSERT_TRUE(waitDone(L, before + 1)) << L.lastStatus().message;
   const auto done = L.lastStatus();
@@ -284,7 +292,6 @@ TEST(SimTracker, TakeoffTrackLandTeleportCrash) {
   // Paused, the clock stands still between the teleport and the hover call. Unpaused, the idle
   // tracker's rotors-off commands let the vehicle fall during that wall-clock gap; on a loaded
   // machine it reached the ground (an impact crash), which used to stall the lock-step clock.
-  std_srvs::SetBool pause;
   pause.request.data = true;
   ASSERT_TRUE(ros::service::call("pause", pause) && pause.response.success);
   quadplan::SetState set;
