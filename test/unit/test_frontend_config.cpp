@@ -51,3 +51,31 @@ TEST(FrontEndConfig, SectionsConfigureTheRegisteredObjects) {
   out << co["ellipsoid"];
   EXPECT_EQ(g->configure(out.c_str()), "");
 }
+
+TEST(FrontEndConfig, RangesAreValidatedAndReadBack) {
+  // The range stated in visit() is what validate() enforces (checkRanges), with a message
+  // naming the key and the range.
+  RrtStarParams p;
+  p.time_budget = -1.0;
+  EXPECT_NE(p.validate().find("time_budget must be (0, 3600]"), std::string::npos)
+      << p.validate();
+  p.time_budget = 0.2;
+  p.max_iterations = 20000000;  // above the 1e7 bound on iterations
+  EXPECT_NE(p.validate().find("max_iterations"), std::string::npos);
+  for (const ParamInfo& i : describeParams(RrtStarParams()))
+    if (i.name == "goal_bias") {
+      EXPECT_TRUE(i.range.bounded);
+      EXPECT_EQ(i.range.min, 0.0);
+      EXPECT_EQ(i.range.max, 1.0);
+      EXPECT_EQ(i.type, "number");
+    }
+  // What a planner runs with is read back after configure().
+  auto rrt = frontEndRegistry().create("rrt_star");
+  ASSERT_EQ(rrt->configure("time_budget: 0.7\nrange: 1.5"), "");
+  const YAML::Node back = YAML::Load(rrt->paramsYaml());
+  EXPECT_EQ(back["time_budget"].as<double>(), 0.7);
+  EXPECT_EQ(back["range"].as<double>(), 1.5);
+  EXPECT_EQ(back["goal_bias"].as<double>(), 0.05);
+  EXPECT_NE(rrt->configure("time_budget: -1"), "");
+  EXPECT_EQ(YAML::Load(rrt->paramsYaml())["time_budget"].as<double>(), 0.7);  // unchanged
+}
