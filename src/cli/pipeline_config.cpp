@@ -144,7 +144,8 @@ bool loadPipelineConfig(const std::string& user_path, PipelineConfig* cfg, std::
   std::string perr;
   forEachPlanner(loaded.value, [&](const std::string& n, const std::vector<ParamInfo>&,
                                    const std::string&, const std::string& err) {
-    if (perr.empty() && !err.empty()) perr = "config: " + n + ": " + err;
+    if (perr.empty() && !err.empty())
+      perr = "config: " + (err.compare(0, n.size() + 1, n + ":") == 0 ? err : n + ": " + err);
   });
   if (!perr.empty()) {
     *error = perr;
