@@ -31,6 +31,7 @@ pkg_check_modules(YAMLCPP REQUIRED yaml-cpp)
 pkg_check_modules(PCLIO REQUIRED pcl_io pcl_common)
 pkg_check_modules(OMPL REQUIRED ompl)  # RRT*, SST
 find_package(Ceres REQUIRED)           # L-BFGS (GradientProblemSolver)
+find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)  # verify: kd-tree on raw points
 
 file(GLOB QP_MSGS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/msg ${CMAKE_CURRENT_SOURCE_DIR}/msg/*.msg)
 file(GLOB QP_SRVS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/srv ${CMAKE_CURRENT_SOURCE_DIR}/srv/*.srv)
@@ -47,7 +48,7 @@ catkin_package(
 # --- ROS-free algorithm library -----------------------------------------------------------
 # Every module folder under src/ except ros/, nodes/, nodelets/ and cli/ belongs here, so new
 # modules (front-ends, back-ends, ...) need no CMake change.
-set(QP_LIB_MODULES core map mapgen ecs frontend corridor backend dynamics sim control eval)
+set(QP_LIB_MODULES core map mapgen ecs frontend corridor backend dynamics sim control verify eval)
 set(QP_LIB_SOURCES)
 foreach(m ${QP_LIB_MODULES})
   file(GLOB_RECURSE _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${m}/*.cpp)
@@ -58,7 +59,8 @@ add_library(quadplan ${QP_LIB_SOURCES})
 target_include_directories(quadplan PUBLIC include ${OCTOMAP_INCLUDE_DIRS}
   ${YAMLCPP_INCLUDE_DIRS})
 # PCL and OMPL headers are slow to compile: only .cpp files include them (PRIVATE).
-target_include_directories(quadplan PRIVATE ${PCLIO_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
+target_include_directories(quadplan PRIVATE ${PCLIO_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS}
+  ${NANOFLANN_INCLUDE_DIR})
 target_link_libraries(quadplan PUBLIC Eigen3::Eigen ${OCTOMAP_LIBRARIES} ${YAMLCPP_LIBRARIES}
   PRIVATE ${PCLIO_LIBRARIES} ${OMPL_LIBRARIES} Ceres::ceres)
 

@@ -29,6 +29,7 @@
   <depend>octomap</depend>
   <depend>ompl</depend>
   <depend>libceres-dev</depend>
+  <build_depend>libnanoflann-dev</build_depend>
   <depend>yaml-cpp</depend>
   <depend>nlohmann-json-dev</depend>
   <build_depend>message_generation</build_depend>

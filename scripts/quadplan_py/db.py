@@ -14,10 +14,10 @@ import socket
 import sqlite3
 import subprocess
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 
 # Stages reported by the CLI, in pipeline order.
-STAGES = ["frontend", "corridor", "backend", "validation", "flight"]
+STAGES = ["frontend", "corridor", "backend", "validation", "verify", "flight"]
 
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS meta (
@@ -74,16 +74,19 @@ CREATE TABLE IF NOT EXISTS runs (
   seed                INTEGER NOT NULL,
   status              TEXT NOT NULL,   -- success | <stage>:<status> | crash:SIG.. | timeout
                                        -- | oom | bad_output | bad_input | error:exit<N>
-  failed_stage        TEXT,            -- '' | frontend | corridor | backend | validation | flight
+  failed_stage        TEXT,            -- '' | frontend | corridor | backend | validation
+                                       -- | verify | flight
   frontend_status     TEXT,
   corridor_status     TEXT,
   backend_status      TEXT,
-  validation_status   TEXT,
-  flight_status       TEXT,
+  validation_status   TEXT,            -- the check (checkTrajectory on the collision grid)
+  verify_status       TEXT,            -- the independent verdict (raw points, module verify)
+  flight_status       TEXT,            -- success | crashed | goal_not_reached | <status>
   frontend_ms         REAL,
   corridor_ms         REAL,
   backend_ms          REAL,
   validation_ms       REAL,
+  verify_ms           REAL,
   total_ms            REAL,            -- frontend_ms + corridor_ms + backend_ms
   traj_duration       REAL,            -- s
   jerk_integral       REAL,            -- m^2/s^5
@@ -99,6 +102,8 @@ CREATE TABLE IF NOT EXISTS runs (
   collision           INTEGER,         -- 0/1
   crashed             INTEGER,         -- 0/1
   reached_goal        INTEGER,         -- 0/1
+  verdicts_disagree   INTEGER,         -- 0/1: check and verify both ran and disagreed
+  min_clearance       REAL,            -- m, verify's bound from the raw points
   stats               TEXT,            -- JSON {stage: planner statistics}
   params              TEXT,            -- JSON: the --config passed to the planners
   message             TEXT,
@@ -131,10 +136,12 @@ MAP_COLUMNS = [
 RUN_COLUMNS = [
     "experiment_id", "map_id", "frontend", "backend", "seed", "status", "failed_stage",
     "frontend_status", "corridor_status", "backend_status", "validation_status",
-    "flight_status", "frontend_ms", "corridor_ms", "backend_ms", "validation_ms", "total_ms",
+    "verify_status", "flight_status", "frontend_ms", "corridor_ms", "backend_ms",
+    "validation_ms", "verify_ms", "total_ms",
     "traj_duration", "jerk_integral", "path_length", "num_polytopes", "distance_to_goal",
     "max_speed", "max_acc", "tracking_error_mean", "tracking_error_max", "energy_rpm3",
-    "flight_duration", "collision", "crashed", "reached_goal", "stats", "params", "message",
+    "flight_duration", "collision", "crashed", "reached_goal", "verdicts_disagree",
+    "min_clearance", "stats", "params", "message",
     "exit_code", "wall_s", "peak_rss_kb", "mode", "worker", "created",
 ]
 
@@ -156,10 +163,28 @@ def connect(path):
     row = conn.execute("SELECT value FROM meta WHERE key = 'schema_version'").fetchone()
     if row is None:
         conn.execute("INSERT INTO meta VALUES ('schema_version', ?)", (str(SCHEMA_VERSION),))
+    elif int(row[0]) == 1:
+        _migrate_v1(conn)
     elif int(row[0]) != SCHEMA_VERSION:
         raise RuntimeError(f"{path}: schema version {row[0]}, this tool writes {SCHEMA_VERSION}")
     conn.commit()
     return conn
+
+
+def _migrate_v1(conn):
+    """v1 -> v2: verify columns, and flown runs that crashed or missed the goal are no longer
+    successes (v1 stored them as 'success')."""
+    have = {r[1] for r in conn.execute("PRAGMA table_info(runs)")}
+    for col, typ in (("verify_status", "TEXT"), ("verify_ms", "REAL"),
+                     ("verdicts_disagree", "INTEGER"), ("min_clearance", "REAL")):
+        if col not in have:
+            conn.execute(f"ALTER TABLE runs ADD COLUMN {col} {typ}")
+    conn.execute("UPDATE runs SET status = 'flight:crashed', failed_stage = 'flight', "
+                 "flight_status = 'crashed' WHERE status = 'success' AND crashed = 1")
+    conn.execute("UPDATE runs SET status = 'flight:goal_not_reached', failed_stage = 'flight', "
+                 "flight_status = 'goal_not_reached' WHERE status = 'success' AND "
+                 "reached_goal = 0")
+    conn.execute("UPDATE meta SET value = ? WHERE key = 'schema_version'", (str(SCHEMA_VERSION),))
 
 
 def open_readonly(path):
@@ -252,7 +277,7 @@ def insert_run(conn, experiment_id, map_id, rec, commit=True):
     for k in ("stats", "params"):
         if not isinstance(values.get(k), (str, type(None))):
             values[k] = _json(values[k])
-    for k in ("collision", "crashed", "reached_goal"):
+    for k in ("collision", "crashed", "reached_goal", "verdicts_disagree"):
         if isinstance(values.get(k), bool):
             values[k] = int(values[k])
     if values.get("created") is None:

@@ -2,8 +2,9 @@
 
 Definitions (docs/benchmark.md):
   front-end success = frontend_status == 'success' over all runs of that front-end;
-  total success     = status == 'success' (trajectory found, validated and, when flown,
-                      flown to the goal without a crash) over the runs of that combination;
+  total success     = status == 'success' (trajectory found, passed both the check and the
+                      independent verify and, when flown, flown to the goal without a
+                      crash) over the runs of that combination;
   Table II          = means over successful runs (front-end time over front-end successes).
 A run that crashed, timed out or ran out of memory counts as a failure of every stage it
 did not report.
@@ -32,7 +33,8 @@ CSV_EXTRA = [
     "experiment", "map_index", "total_ms", "validation_ms", "path_length", "num_polytopes",
     "distance_to_goal", "max_speed", "max_acc", "tracking_error_max", "flight_duration",
     "crashed", "reached_goal", "frontend_status", "corridor_status", "backend_status",
-    "validation_status", "flight_status", "exit_code", "wall_s", "peak_rss_kb", "mode",
+    "validation_status", "verify_status", "verdicts_disagree", "min_clearance",
+    "flight_status", "exit_code", "wall_s", "peak_rss_kb", "mode",
     "worker", "message",
 ]
 ECS_INDICES = ["density", "clutter", "structure"]
@@ -231,6 +233,18 @@ def table2_tables(t2, runs):
                             "all maps", "Means over successful runs; front-end time over runs "
                             "whose front-end succeeded."))
     return tables
+
+
+def verdict_line(runs):
+    """The check (validation) against the independent verify: how often they disagree."""
+    both = [r for r in runs if r.get("verdicts_disagree") is not None]
+    dis = [r for r in both if r["verdicts_disagree"]]
+    check_only = sum(r.get("validation_status") == "success" for r in dis)
+    crashed = sum(1 for r in runs if str(r.get("status", "")).startswith("flight:"))
+    return (f"Check vs verify: {len(dis)} disagreement(s) in {len(both)} run(s) with both "
+            f"verdicts ({check_only} passed by the check only, {len(dis) - check_only} by "
+            f"verify only); a run is a success only if both pass. Flown runs that crashed or "
+            f"missed the goal: {crashed}.")
 
 
 def status_table(runs):
@@ -785,6 +799,7 @@ def build_report(db_path, out_dir, experiments=None, nbins=5, seed=GMM_SEED,
             table(t)
         section("Run outcomes")
         table(status_table(runs))
+        text(verdict_line(runs))
 
     section("Fig. 4: ECS of all maps")
     success = per_map_success(runs)

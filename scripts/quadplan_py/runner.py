@@ -448,9 +448,21 @@ def record_from_plan(doc):
         rec["flight_duration"] = _num(fl.get("duration"))
         rec["crashed"] = _flag(fl.get("crashed"))
         rec["reached_goal"] = _flag(fl.get("reached_goal"))
-        if rec.get("flight_status") is None:
-            rec["flight_status"] = ("crashed" if fl.get("crashed") else "success" if
-                                    fl.get("reached_goal") else "goal_not_reached")
+        outcome = ("crashed" if fl.get("crashed") else "success" if fl.get("reached_goal")
+                   else "goal_not_reached")
+        if rec.get("flight_status") in (None, "success"):
+            rec["flight_status"] = outcome
+        # A flown run succeeds only if it neither crashed nor missed the goal, whoever produced
+        # the document (the CLI says so itself; the ROS orchestrator's plan status does not).
+        if rec["status"] == "success" and outcome != "success":
+            rec["status"] = f"flight:{outcome}"
+            rec["failed_stage"] = "flight"
+    # Both verdicts: the check (stage validation) and the independent verify.
+    check, ver = rec.get("validation_status"), rec.get("verify_status")
+    rec["verdicts_disagree"] = (None if check is None or ver is None
+                                else int((check == "success") != (ver == "success")))
+    vst = (stages.get("verify") or {}).get("stats") or {}
+    rec["min_clearance"] = _num(m.get("min_clearance", vst.get("min_clearance")))
     rec["stats"] = stats
     msg = doc.get("message") or "; ".join(messages)
     rec["message"] = msg or None

@@ -129,10 +129,13 @@ int cmdPlan(int argc, char** argv) {
   j["start"] = toJson(req.start);
   j["goal"] = toJson(req.goal);
   Json stages = Json::object();
-  for (const char* s : {"frontend", "corridor", "backend", "validation", "flight"}) {
+  for (const char* s : {"frontend", "corridor", "backend", "validation", "verify", "flight"}) {
     auto it = e.stages.find(s);
     if (it != e.stages.end()) stages[s] = stageJson(it->second);
   }
+  // A flight that ran but crashed or missed the goal: the stage says which.
+  if (e.failed_stage == "flight" && stages.contains("flight"))
+    stages["flight"]["status"] = e.status.substr(std::string("flight:").size());
   j["stages"] = stages;
   Json path = Json::array();
   for (const Vec3& p : e.path.positions) path.push_back(toJson(p));
@@ -158,6 +161,10 @@ int cmdPlan(int argc, char** argv) {
     metrics["collision"] = e.check->find("map") ? !e.check->find("map")->ok : false;
     metrics["max_speed"] = e.check->max_speed;
     metrics["max_acc"] = e.check->max_acc;
+  }
+  if (e.verify) {
+    metrics["min_clearance"] = finiteOrNull(e.verify->min_clearance);
+    metrics["verdicts_disagree"] = e.verdicts_disagree();
   }
   j["metrics"] = metrics;
   if (e.flight) {

@@ -30,29 +30,33 @@ std::string FlightOptions::validate() const {
 
 SphereCollisionChecker::SphereCollisionChecker(const VoxelGrid& grid, double radius)
     : grid_(&grid), radius_(radius) {
-  // A point anywhere in voxel 0 can reach the centre of voxel o only if the distance from the
-  // cell [0,1]^3 to o + 0.5 (in voxel units), sum_a max(0, |o_a| - 1/2)^2, is <= r^2.
+  // A point anywhere in voxel 0 can come closer than r to some point of voxel o only if the
+  // cube-to-cube distance (voxel units) sum_a max(0, |o_a| - 1)^2 is < r^2.
   const double r = radius / grid.resolution();
-  const int n = static_cast<int>(std::ceil(r + 0.5));
+  const int n = static_cast<int>(std::ceil(r)) + 1;
   for (int k = -n; k <= n; ++k)
     for (int j = -n; j <= n; ++j)
       for (int i = -n; i <= n; ++i) {
         double d2 = 0.0;
         for (int o : {i, j, k}) {
-          const double d = std::max(0.0, std::abs(o) - 0.5);
+          const double d = std::max(0, std::abs(o) - 1);
           d2 += d * d;
         }
-        if (d2 <= r * r) offsets_.emplace_back(i, j, k);
+        if (d2 < r * r || (i == 0 && j == 0 && k == 0)) offsets_.emplace_back(i, j, k);
       }
 }
 
 bool SphereCollisionChecker::collides(const Vec3& p) const {
   const Vec3i c = grid_->toIndex(p);
   const double r2 = radius_ * radius_;
+  const double res = grid_->resolution();
   for (const Vec3i& o : offsets_) {
     const Vec3i v = c + o;
     if (!grid_->inBounds(v) || !grid_->occupied(v)) continue;
-    if ((grid_->center(v) - p).squaredNorm() <= r2) return true;
+    // Distance from p to the voxel's cube: an inserted point may lie anywhere in it.
+    const Vec3 lo = grid_->origin() + v.cast<double>() * res;
+    const Vec3 d = (lo - p).cwiseMax(p - (lo + Vec3::Constant(res))).cwiseMax(0.0);
+    if (d.squaredNorm() < r2 || (radius_ <= 0.0 && o == Vec3i::Zero())) return true;
   }
   return false;
 }
@@ -154,7 +158,9 @@ Result<FlightResult> flyTrajectory(const Trajectory& traj, const VoxelGrid* raw_
     }
     if (raw_map) {
       if (!raw_map->box().contains(s.pos)) res.left_map = true;
-      if (s.pos.z() < raw_map->box().lo.z()) crash("below the map floor", t, s.pos);
+      // The floor is an obstacle like any other: the sphere must stay above it.
+      if (sphereTouchesFloor(s.pos, raw_map->box().lo.z(), options.robot_radius))
+        crash("touched the map floor", t, s.pos);
     }
     if (checker && checker->collides(s.pos)) crash("collision with the map", t, s.pos);
     if ((s.pos - goal_pos).norm() <= options.goal_tolerance) {

@@ -25,8 +25,8 @@ std::string PipelineParams::validate() const {
 }
 
 namespace {
-const char* kFixedSections[] = {"pipeline", "time_parametrization", "check", "limits",
-                                "vehicle",  "tracker",              "flight"};
+const char* kFixedSections[] = {"pipeline", "time_parametrization", "check",  "limits",
+                                "verify",   "vehicle",              "tracker", "flight"};
 
 template <class P>
 bool readSection(const YAML::Node& root, const char* key, P* p, std::string* err) {
@@ -61,6 +61,7 @@ Result<PipelineConfig> PipelineConfig::fromYaml(const std::string& text) {
       !readSection(root, "time_parametrization", &c.time_param, &err) ||
       !readSection(root, "check", &c.check, &err) ||
       !readSection(root, "limits", &c.limits, &err) ||
+      !readSection(root, "verify", &c.verify, &err) ||
       !readSection(root, "vehicle", &c.vehicle, &err) ||
       !readSection(root, "tracker", &c.tracker, &err) ||
       !readSection(root, "flight", &c.flight, &err))
@@ -115,11 +116,14 @@ Result<PlanningMap> buildPlanningMap(const std::vector<Vec3>& points, const Pipe
   PlanningMap m;
   m.insert_stats = grid.value.insertPoints(points);
   auto raw = std::make_shared<VoxelGrid>(std::move(grid.value));
-  // One distance transform (exact up to the larger radius) serves both inflations.
-  const std::vector<float> dist = truncatedDistanceField(*raw, p.robot_radius + p.inflation);
-  m.inflated = std::make_shared<VoxelGrid>(raw->inflated(p.robot_radius + p.inflation, dist));
-  m.collision = std::make_shared<VoxelGrid>(raw->inflated(p.robot_radius, dist));
+  const double plan_radius = p.robot_radius + p.inflation;
+  auto inflated = std::make_shared<VoxelGrid>(
+      raw->inflated(plan_radius, truncatedDistanceField(*raw, plan_radius)));
+  inflated->markFloor(plan_radius);
+  m.inflated = inflated;
+  m.collision = std::make_shared<VoxelGrid>(raw->clearanceGrid(p.robot_radius, true));
   m.raw = raw;
+  m.points = std::make_shared<const RawPointIndex>(points);
   return Result<PlanningMap>::success(m);
 }
 
@@ -194,6 +198,29 @@ TrajectoryCheckReport runValidationStage(const Trajectory& traj, const Path& tim
   target.goal.pos = timed_path.positions.back();
   target.map = map.collision.get();
   return checkTrajectory(traj, target, cfg.limits, cfg.check);
+}
+
+VerifyReport runVerifyStage(const Trajectory& traj, const PlanningMap& map,
+                            const PipelineConfig& cfg) {
+  VerifyLimits L;
+  L.v_max = cfg.limits.v_max;
+  L.a_max = cfg.limits.a_max;
+  L.check_acceleration = cfg.limits.check_acceleration;
+  L.thrust_min = cfg.limits.thrust_min;
+  L.thrust_max = cfg.limits.thrust_max;
+  L.body_rate_max = cfg.limits.body_rate_max;
+  L.tilt_max = cfg.limits.tilt_max;
+  L.relative_tol = cfg.check.relative_tol;
+  L.mass = cfg.limits.vehicle.mass;
+  L.gravity = cfg.limits.vehicle.gravity;
+  L.drag_h = cfg.limits.vehicle.drag_h;
+  L.drag_v = cfg.limits.vehicle.drag_v;
+  VerifyTarget target;
+  target.points = map.points.get();
+  target.robot_radius = cfg.pipeline.robot_radius;
+  target.bounds = map.raw->box();
+  target.floor_is_obstacle = true;
+  return verifyTrajectory(traj, target, L, cfg.verify);
 }
 
 std::vector<std::string> backEndNames() {
@@ -292,8 +319,25 @@ EpisodeResult runEpisode(const PlanningMap& map, const EpisodeRequest& req,
                  {"max_speed", e.check->max_speed},
                  {"max_acc", e.check->max_acc}}};
   e.stages["validation"] = v;
+
+  // The independent verdict runs whatever the check said, so disagreements are counted.
+  Stopwatch vw;
+  e.verify = runVerifyStage(e.trajectory, map, cfg);
+  StageRecord vr{e.verify->ok ? Status::kSuccess : Status::kValidationFailed,
+                 vw.seconds(),
+                 e.verify->message,
+                 {{"samples", static_cast<double>(e.verify->samples)},
+                  {"min_clearance", e.verify->min_clearance},
+                  {"min_floor_clearance", e.verify->min_floor_clearance},
+                  {"max_arc_step", e.verify->max_arc_step},
+                  {"disagrees_with_check", e.verdicts_disagree() ? 1.0 : 0.0}}};
+  e.stages["verify"] = vr;
   if (!e.check->ok) {
     failStage(&e, "validation", Status::kValidationFailed);
+    return e;
+  }
+  if (!e.verify->ok) {
+    failStage(&e, "verify", Status::kValidationFailed);
     return e;
   }
   e.status = "success";
@@ -303,9 +347,21 @@ EpisodeResult runEpisode(const PlanningMap& map, const EpisodeRequest& req,
     auto flight = flyTrajectory(e.trajectory, map.raw.get(), cfg.vehicle, cfg.tracker,
                                 cfg.flight, &req.goal);
     StageRecord f{flight.status, fw.seconds(), flight.message, flight.stats};
-    if (flight.ok()) {
-      e.flight = flight.value;
-      if (flight.value.crashed) f.message = "crashed: " + flight.value.crash_reason;
+    if (!flight.ok()) {
+      e.stages["flight"] = f;
+      failStage(&e, "flight", flight.status);
+      return e;
+    }
+    e.flight = flight.value;
+    // A flown run succeeds only if the vehicle neither crashed nor missed the goal.
+    if (flight.value.crashed) {
+      f.message = "crashed: " + flight.value.crash_reason;
+      e.failed_stage = "flight";
+      e.status = "flight:crashed";
+    } else if (!flight.value.reached_goal) {
+      f.message = "goal not reached";
+      e.failed_stage = "flight";
+      e.status = "flight:goal_not_reached";
     }
     e.stages["flight"] = f;
   }

@@ -212,6 +212,52 @@ VoxelGrid VoxelGrid::inflated(double radius, const std::vector<float>& distance)
   return g;
 }
 
+VoxelGrid VoxelGrid::clearanceGrid(double radius, bool floor_is_obstacle) const {
+  // min over e in {-1,0,1}^3 of |d - e|^2 = sum_a max(0, |d_a| - 1)^2 is the squared
+  // cube-to-cube distance (voxel units) of voxels d apart, so the cube dilation is a centre
+  // dilation of the occupancy grown by one voxel in every direction (26-neighbourhood).
+  VoxelGrid grown = *this;
+  const int nx = dims_.x(), ny = dims_.y();
+  std::vector<uint8_t> tmp(occ_.size());
+  const int64_t stride[3] = {1, nx, static_cast<int64_t>(nx) * ny};
+  for (int ax = 0; ax < 3; ++ax) {  // separable max filter of width 3
+    const int n = dims_(ax);
+    for (int64_t i = 0; i < numVoxels(); ++i) {
+      const int c = unlinear(i)(ax);
+      uint8_t m = grown.occ_[i];
+      if (c > 0) m |= grown.occ_[i - stride[ax]];
+      if (c + 1 < n) m |= grown.occ_[i + stride[ax]];
+      tmp[i] = m;
+    }
+    grown.occ_.swap(tmp);
+  }
+  VoxelGrid g = *this;
+  if (radius > 0.0) {
+    const std::vector<float> dist = truncatedDistanceField(grown, radius);
+    // Strict: a cube distance of exactly `radius` still leaves that clearance. The relative
+    // epsilon keeps lattice distances that equal the radius (e.g. 2 voxels for 0.2 m at
+    // 0.1 m) out despite rounding.
+    const float r = static_cast<float>(radius) * (1.0f - 1e-5f);
+    for (size_t i = 0; i < dist.size(); ++i)
+      if (dist[i] < r) g.occ_[i] = 1;
+  }
+  if (floor_is_obstacle && radius > 0.0) {
+    // Voxel layer k holds heights [k, k + 1) * resolution above the floor.
+    const double layers = radius / spec_.resolution * (1.0 - 1e-9);
+    for (int k = 0; k < dims_.z() && k < layers; ++k)
+      for (int j = 0; j < dims_.y(); ++j)
+        for (int i = 0; i < dims_.x(); ++i) g.occ_[linear(Vec3i(i, j, k))] = 1;
+  }
+  return g;
+}
+
+void VoxelGrid::markFloor(double clearance) {
+  const double c = clearance * (1.0 + 1e-5);
+  for (int k = 0; k < dims_.z() && (k + 0.5) * spec_.resolution <= c; ++k)
+    for (int j = 0; j < dims_.y(); ++j)
+      for (int i = 0; i < dims_.x(); ++i) occ_[linear(Vec3i(i, j, k))] = 1;
+}
+
 bool VoxelGrid::pointCollides(const Vec3& p) const {
   if (!inBounds(p)) return true;
   return occupied(toIndex(p));

@@ -61,6 +61,11 @@ class SimulatorNode {
     pnh.param("map_resolution", map_resolution_, 0.1);
     pnh.param("robot_radius", robot_radius_, 0.2);
     pnh.param("stop_on_collision", stop_on_collision_, true);
+    // The map floor (ground_height) is an obstacle like any other, as in the in-process flight:
+    // once a map is loaded and the vehicle is airborne (the sphere clear of the floor),
+    // touching it with the sphere is a crash. Without a map, take-off and landing on the
+    // ground plane are normal (only a hard impact is a crash).
+    pnh.param("floor_is_obstacle", floor_is_obstacle_, true);
     std::vector<double> p0{0.0, 0.0, 0.0};
     pnh.param("initial_position", p0, p0);
     double yaw0 = 0.0;
@@ -147,6 +152,11 @@ class SimulatorNode {
     const SimState& s = sim_->state();
     if (!s.pos.allFinite()) reportCrash("non-finite state");
     if (checker_ && checker_->collides(s.pos)) reportCrash("collision with the map");
+    if (floor_is_obstacle_ && map_loaded_) {
+      const bool touches = sphereTouchesFloor(s.pos, sp_.ground_height, robot_radius_);
+      if (!touches) airborne_ = true;
+      if (touches && airborne_) reportCrash("touched the map floor");
+    }
     if (sim_->maxImpactSpeed() > sp_.ground_crash_speed && !ground_reported_) {
       ground_reported_ = true;
       reportCrash("ground impact at " + std::to_string(sim_->maxImpactSpeed()) + " m/s");
@@ -236,6 +246,7 @@ class SimulatorNode {
     }
     pts.erase(std::remove_if(pts.begin(), pts.end(), [](const Vec3& p) { return !p.allFinite(); }),
               pts.end());
+    map_loaded_ = true;
     if (pts.empty()) {
       checker_.reset();
       ROS_INFO("quadrotor_simulator: empty map, collision checking off");
@@ -288,6 +299,7 @@ class SimulatorNode {
     sim_->setCommand(s.rpm, req.hover_rotors);
     crashed_ = false;
     ground_reported_ = false;
+    airborne_ = false;
     res.success = true;
     res.message = "state set";
     ROS_INFO("quadrotor_simulator: state set to (%.2f, %.2f, %.2f)", s.pos.x(), s.pos.y(),
@@ -312,6 +324,7 @@ class SimulatorNode {
   int steps_per_period_ = 2;
   double last_cmd_stamp_ = -1.0;
   bool crashed_ = false, ground_reported_ = false;
+  bool floor_is_obstacle_ = true, airborne_ = false, map_loaded_ = false;
   ros::Publisher clock_pub_, odom_pub_, rotor_pub_, collision_pub_, map_ready_pub_;
   ros::Subscriber cmd_sub_, map_sub_;
   ros::ServiceServer set_state_srv_, pause_srv_;

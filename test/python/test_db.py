@@ -20,14 +20,14 @@ def test_schema_creation(tmp_path):
               "jerk_integral", "path_length", "num_polytopes", "tracking_error_mean",
               "tracking_error_max", "energy_rpm3", "collision", "crashed", "reached_goal",
               "distance_to_goal", "stats", "params", "message", "wall_s", "peak_rss_kb", "mode",
-              "worker"]:
+              "worker", "verify_status", "verify_ms", "verdicts_disagree", "min_clearance"]:
         assert c in cols, c
     assert set(db.RUN_COLUMNS) <= cols
     assert set(db.MAP_COLUMNS) <= {r[1] for r in conn.execute("PRAGMA table_info(maps)")}
     ecols = {r[1] for r in conn.execute("PRAGMA table_info(experiments)")}
     assert {"id", "name", "created", "config", "git_revision", "hostname", "cpu", "cores",
             "cli", "key"} <= ecols
-    assert conn.execute("SELECT value FROM meta WHERE key='schema_version'").fetchone()[0] == "1"
+    assert conn.execute("SELECT value FROM meta WHERE key='schema_version'").fetchone()[0] == str(db.SCHEMA_VERSION)
     conn.close()
     # Re-opening keeps everything (idempotent schema).
     db.connect(str(path)).close()
@@ -74,4 +74,33 @@ def test_load_runs_joins_maps(tmp_path):
     (r,) = db.load_runs(conn)
     assert r["map_type"] == "maze" and r["start"] == [0, 0, 1] and r["collision"] == 1
     assert r["experiment"] == "n"
+    conn.close()
+
+
+def test_v1_database_is_migrated_and_crashed_successes_corrected(tmp_path):
+    # A v1 database (no verify columns) that stored crashed / goal-missing flights as success.
+    path = str(tmp_path / "v1.db")
+    v1 = sqlite3.connect(path)
+    v1.executescript(db.SCHEMA.replace("  verify_status       TEXT,", "")
+                     .replace("  verify_ms           REAL,\n", "")
+                     .replace("  verdicts_disagree   INTEGER,", "")
+                     .replace("  min_clearance       REAL,", ""))
+    v1.execute("INSERT INTO meta VALUES ('schema_version', '1')")
+    v1.execute("INSERT INTO experiments (id, key, name, created) VALUES (1, 'k', 'n', 'now')")
+    v1.execute("INSERT INTO maps (id, experiment_id, map_type, map_index, map_seed, status)"
+               " VALUES (1, 1, 'maze', 0, 5, 'ok')")
+    for seed, crashed, reached in ((1, 1, 0), (2, 0, 0), (3, 0, 1), (4, None, None)):
+        v1.execute("INSERT INTO runs (experiment_id, map_id, frontend, backend, seed, status,"
+                   " crashed, reached_goal) VALUES (1, 1, 'jps', 'none', ?, 'success', ?, ?)",
+                   (seed, crashed, reached))
+    v1.commit()
+    assert "verify_status" not in {r[1] for r in v1.execute("PRAGMA table_info(runs)")}
+    v1.close()
+    conn = db.connect(path)
+    assert set(db.RUN_COLUMNS) <= {r[1] for r in conn.execute("PRAGMA table_info(runs)")}
+    got = dict(conn.execute("SELECT seed, status FROM runs").fetchall())
+    assert got == {1: "flight:crashed", 2: "flight:goal_not_reached", 3: "success",
+                   4: "success"}
+    assert conn.execute("SELECT value FROM meta WHERE key='schema_version'").fetchone()[0] == \
+        str(db.SCHEMA_VERSION)
     conn.close()

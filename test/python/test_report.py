@@ -249,3 +249,19 @@ def test_report_cli_errors(tmp_path, capsys):
     assert "no such results database" in capsys.readouterr().err
     with pytest.raises(SystemExit):
         report.main([str(tmp_path / "missing.db")])  # nothing to do
+
+
+def test_verdict_line_counts_check_verify_disagreements():
+    runs = [{"status": "success", "validation_status": "success", "verify_status": "success",
+             "verdicts_disagree": 0},
+            {"status": "verify:validation_failed", "validation_status": "success",
+             "verify_status": "validation_failed", "verdicts_disagree": 1},
+            {"status": "validation:validation_failed", "validation_status": "validation_failed",
+             "verify_status": "success", "verdicts_disagree": 1},
+            {"status": "flight:crashed", "validation_status": "success",
+             "verify_status": "success", "verdicts_disagree": 0},
+            {"status": "frontend:no_solution", "verdicts_disagree": None}]
+    line = report.verdict_line(runs)
+    assert "2 disagreement(s) in 4 run(s)" in line
+    assert "1 passed by the check only, 1 by verify only" in line
+    assert "missed the goal: 1" in line

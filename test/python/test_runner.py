@@ -134,6 +134,32 @@ def test_map_generation_failure_and_cache(tmp_path, fake_cli, call_log):
     assert all(not st.startswith("map_") for _, st, *_ in statuses(tmp_path / "b.db"))
 
 
+def test_flown_crash_or_missed_goal_is_never_success():
+    # A document whose plan succeeded (e.g. the ROS orchestrator's) with a crashed flight.
+    base = {"status": "success", "failed_stage": "",
+            "stages": {"validation": {"status": "success", "time": 0.01},
+                       "verify": {"status": "success", "time": 0.01,
+                                  "stats": {"min_clearance": 0.31}}}}
+    r = runner.record_from_plan({**base, "flight": {"crashed": True, "reached_goal": False}})
+    assert (r["status"], r["failed_stage"], r["flight_status"]) == (
+        "flight:crashed", "flight", "crashed")
+    r = runner.record_from_plan({**base, "flight": {"crashed": False, "reached_goal": False}})
+    assert r["status"] == "flight:goal_not_reached" and r["flight_status"] == "goal_not_reached"
+    r = runner.record_from_plan({**base, "flight": {"crashed": False, "reached_goal": True}})
+    assert r["status"] == "success" and r["flight_status"] == "success"
+    assert r["verify_status"] == "success" and r["verdicts_disagree"] == 0
+    assert r["min_clearance"] == 0.31
+    # Disagreement of the check and verify is recorded.
+    doc = {"status": "verify:validation_failed", "failed_stage": "verify",
+           "stages": {"validation": {"status": "success"},
+                      "verify": {"status": "validation_failed"}}}
+    r = runner.record_from_plan(doc)
+    assert r["verdicts_disagree"] == 1 and r["status"] == "verify:validation_failed"
+    # No verify stage (an old CLI, or ROS mode): unknown, not "agree".
+    assert runner.record_from_plan({"status": "success", "stages": {
+        "validation": {"status": "success"}}})["verdicts_disagree"] is None
+
+
 def test_record_from_plan_maps_every_field():
     doc = {"status": "flight:crashed", "failed_stage": "flight",
            "stages": {"frontend": {"status": "success", "time": 0.004, "message": "",

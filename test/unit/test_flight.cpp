@@ -310,21 +310,21 @@ TEST(Flight, CollisionsAgainstTheRawMap) {
   spec.resolution = 0.1;
   auto grid = VoxelGrid::create(spec);
   ASSERT_TRUE(grid.ok());
-  // A wall at x in [5.0, 5.1), y in [0, 2), all z. Centres at x = 5.05, y <= 1.95.
+  // A wall at x in [5.0, 5.1), y in [0, 2), all z: solid cubes, an obstacle point may lie
+  // anywhere in them.
   for (int j = 0; j < 20; ++j)
     for (int k = 0; k < 30; ++k) grid.value.setOccupied(Vec3i(50, j, k));
   const VoxelGrid& map = grid.value;
   FlightOptions fo;
-  // Through the wall: crash near x = 5.05 - 0.2.
+  // Through the wall: crash at x = 5.0 - 0.2.
   auto r = flyTrajectory(line(Vec3(1, 1, 1.5), Vec3(9, 1, 1.5), 5.0), &map, VehicleParams(),
                          TrackerParams(), fo);
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_TRUE(r.value.crashed);
   EXPECT_EQ(r.value.crash_reason, "collision with the map");
-  EXPECT_NEAR(r.value.crash_position.x(), 4.85, 0.02);
+  EXPECT_NEAR(r.value.crash_position.x(), 4.8, 0.02);
   EXPECT_FALSE(r.value.reached_goal);
-  // Passing the wall's end (last centre y = 1.95) with 0.3 m clearance: safe; with 0.15 m:
-  // crash.
+  // Passing the wall's end (y = 2.0) with 0.25 m clearance: safe; with 0.1 m: crash.
   r = flyTrajectory(line(Vec3(1, 2.25, 1.5), Vec3(9, 2.25, 1.5), 5.0), &map, VehicleParams(),
                     TrackerParams(), fo);
   ASSERT_TRUE(r.ok());
@@ -340,14 +340,29 @@ TEST(Flight, CollisionsAgainstTheRawMap) {
                     TrackerParams(), fo);
   ASSERT_TRUE(r.ok());
   EXPECT_FALSE(r.value.crashed);
-  // Below the map floor is a crash even without obstacles.
+  // 0.13 m past the wall's end: 0.18 m from the last voxel centres (y = 1.95) but 0.13 m
+  // from the cube where a point may be: a crash.
   fo.check_collision = true;
-  r = flyTrajectory(line(Vec3(1, 3, 0.5), Vec3(3, 3, -0.5), 2.0), &map, VehicleParams(),
+  r = flyTrajectory(line(Vec3(1, 2.13, 1.5), Vec3(9, 2.13, 1.5), 5.0), &map, VehicleParams(),
                     TrackerParams(), fo);
   ASSERT_TRUE(r.ok());
   EXPECT_TRUE(r.value.crashed);
-  EXPECT_EQ(r.value.crash_reason, "below the map floor");
-  EXPECT_TRUE(r.value.left_map);
+  // The floor is an obstacle like any other: the sphere touching it is a crash, even without
+  // obstacles and with the map check off; 0.25 m above it is safe.
+  for (bool check : {true, false}) {
+    fo.check_collision = check;
+    r = flyTrajectory(line(Vec3(1, 3, 1.0), Vec3(3, 3, 0.15), 2.0), &map, VehicleParams(),
+                      TrackerParams(), fo);
+    ASSERT_TRUE(r.ok());
+    EXPECT_TRUE(r.value.crashed);
+    EXPECT_EQ(r.value.crash_reason, "touched the map floor");
+    EXPECT_NEAR(r.value.crash_position.z(), fo.robot_radius, 0.01);
+    EXPECT_FALSE(r.value.left_map);
+    r = flyTrajectory(line(Vec3(1, 3, 1.0), Vec3(3, 3, 0.25), 2.0), &map, VehicleParams(),
+                      TrackerParams(), fo);
+    ASSERT_TRUE(r.ok());
+    EXPECT_FALSE(r.value.crashed) << r.value.crash_reason;
+  }
 }
 
 TEST(SphereCollisionChecker, MatchesBruteForce) {
@@ -368,8 +383,13 @@ TEST(SphereCollisionChecker, MatchesBruteForce) {
     int hits = 0;
     for (int i = 0; i < 3000; ++i) {
       const Vec3 p(rng.uniform(-1.2, 1.2), rng.uniform(-1.2, 1.2), rng.uniform(-0.2, 1.2));
+      // Distance from p to each occupied cube (half edge 0.05 around its centre).
       bool brute = false;
-      for (const Vec3& c : centres) brute = brute || (c - p).norm() <= radius;
+      for (const Vec3& c : centres) {
+        const Vec3 d = ((c - p).cwiseAbs() - Vec3::Constant(0.05)).cwiseMax(0.0);
+        const bool inside = ((c - p).cwiseAbs().array() < 0.05).all();
+        brute = brute || d.norm() < radius || (radius == 0.0 && inside);
+      }
       ASSERT_EQ(checker.collides(p), brute) << "radius " << radius << " p " << p.transpose();
       hits += brute;
     }

@@ -6,6 +6,7 @@
 
 #include "quadplan/eval/flight.h"
 #include "quadplan/eval/pipeline.h"
+#include "quadplan/core/rng.h"
 #include "quadplan/mapgen/mapgen.h"
 
 using namespace quadplan;
@@ -137,4 +138,152 @@ TEST(Pipeline, ConfigSectionsReachTheStages) {
   ASSERT_TRUE(v.ok());
   EXPECT_DOUBLE_EQ(v.value.limits.v_max, 2.0);
   EXPECT_EQ(PipelineConfig::fromYaml("{limits: {v_max: 5.0}}").status, Status::kInvalidInput);
+}
+
+namespace {
+// A small box with the given obstacle points, planned with the given inflation.
+PlanningMap boxMap(const std::vector<Vec3>& pts, const GridSpec& grid, double inflation) {
+  PipelineParams p;
+  p.grid = grid;
+  p.inflation = inflation;
+  auto m = buildPlanningMap(pts, p);
+  EXPECT_TRUE(m.ok()) << m.message;
+  return m.value;
+}
+
+Trajectory straight(const Vec3& a, const Vec3& b, double T) {
+  Trajectory::Coeffs c = Trajectory::Coeffs::Zero(3, 6);
+  const Vec3 d = b - a;
+  c.col(0) = a;
+  c.col(3) = 10.0 * d / std::pow(T, 3);
+  c.col(4) = -15.0 * d / std::pow(T, 4);
+  c.col(5) = 6.0 * d / std::pow(T, 5);
+  return Trajectory({T}, {c});
+}
+
+Path endpoints(const Trajectory& t) {
+  Path p;
+  p.positions = {t.evaluate(0.0), t.evaluate(t.duration())};
+  p.times = {0.0, t.duration()};
+  return p;
+}
+}  // namespace
+
+TEST(Pipeline, FlownRunSucceedsOnlyIfItNeitherCrashedNorMissedTheGoal) {
+  PipelineConfig cfg;
+  const Case c = makeCase("maze", 4);
+  EpisodeRequest req;
+  req.start = c.map.start.pos;
+  req.goal = c.map.goal.pos;
+  req.frontend = "jps";
+  req.backend = "none";
+  req.fly = true;
+  // Any tracking error counts as divergence: the flight crashes after a valid plan.
+  cfg.flight.divergence_error = 1e-9;
+  EpisodeResult e = runEpisode(c.planning, req, cfg);
+  ASSERT_TRUE(e.check && e.check->ok) << e.status;
+  ASSERT_TRUE(e.flight.has_value());
+  EXPECT_TRUE(e.flight->crashed);
+  EXPECT_FALSE(e.success());
+  EXPECT_EQ(e.status, "flight:crashed");
+  EXPECT_EQ(e.failed_stage, "flight");
+  // A goal region nobody can hit: not crashed, but the goal is missed.
+  cfg.flight = FlightOptions();
+  cfg.flight.goal_tolerance = 1e-9;
+  e = runEpisode(c.planning, req, cfg);
+  ASSERT_TRUE(e.flight.has_value());
+  EXPECT_FALSE(e.flight->crashed) << e.flight->crash_reason;
+  EXPECT_EQ(e.status, "flight:goal_not_reached");
+  // Not flown: the plan alone decides.
+  req.fly = false;
+  e = runEpisode(c.planning, req, cfg);
+  EXPECT_TRUE(e.success()) << e.status;
+}
+
+TEST(Pipeline, CollisionFreeMeansRobotRadiusFromTheRawPointsWhateverTheInflation) {
+  GridSpec grid;
+  grid.origin = Vec3(0, 0, 0);
+  grid.size = Vec3(3, 3, 3);
+  Rng rng(11);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 60; ++i)
+    pts.emplace_back(rng.uniform(0.5, 2.5), rng.uniform(0.5, 2.5), rng.uniform(0.5, 2.5));
+  for (double inflation : {0.0, 0.3}) {
+    const PlanningMap m = boxMap(pts, grid, inflation);
+    int free_samples = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const Vec3 p(rng.uniform(0, 3), rng.uniform(0, 3), rng.uniform(0, 3));
+      double d = INFINITY;
+      for (const Vec3& q : pts) d = std::min(d, (p - q).norm());
+      if (!m.collision->pointCollides(p)) {
+        ++free_samples;
+        ASSERT_GE(d, 0.2) << "inflation " << inflation << ": free at " << p.transpose();
+        ASSERT_GE(p.z(), 0.2) << "free below the floor clearance at " << p.transpose();
+      }
+      // Not more than one voxel diagonal conservative.
+      if (d >= 0.2 + 0.1 * std::sqrt(3.0) + 1e-9 && p.z() >= 0.3 && m.raw->inBounds(p))
+        ASSERT_FALSE(m.collision->pointCollides(p)) << p.transpose();
+      // The planning map is stricter than the collision map in the voxel centres.
+      if (!m.inflated->pointCollides(p)) ASSERT_GE(d, 0.2 + inflation - 0.1) << p.transpose();
+    }
+    EXPECT_GT(free_samples, 5000);
+  }
+  // The case: a raw point 0.184 m from a trajectory, inflation 0. The trajectory's
+  // closest point p and the raw point q lie in voxels two apart in x and y, whose centres are
+  // 0.28 m apart: a centre-based robot_radius inflation calls it free. The check and verify
+  // both reject it; at 0.21 m verify accepts, at 0.4 m both do.
+  PipelineConfig cfg;
+  cfg.pipeline.grid = grid;
+  cfg.pipeline.inflation = 0.0;
+  const Vec3 p(1.371, 1.571, 1.5), diag = Vec3(1, 1, 0).normalized();
+  const Vec3 along = Vec3(1, -1, 0).normalized();
+  const Trajectory t = straight(p - 0.7 * along, p + 0.7 * along, 4.0);
+  const PlanningMap m = boxMap({p + 0.184 * diag}, grid, 0.0);
+  EXPECT_FALSE(runValidationStage(t, endpoints(t), m, cfg).ok);
+  const VerifyReport v = runVerifyStage(t, m, cfg);
+  EXPECT_FALSE(v.ok);
+  EXPECT_EQ(v.failed, "clearance");
+  EXPECT_NEAR(v.min_clearance, 0.184, 0.006);
+  EXPECT_TRUE(runVerifyStage(t, boxMap({p + 0.21 * diag}, grid, 0.0), cfg).ok);
+  const PlanningMap far = boxMap({p + 0.4 * diag}, grid, 0.0);
+  EXPECT_TRUE(runValidationStage(t, endpoints(t), far, cfg).ok);
+  EXPECT_TRUE(runVerifyStage(t, far, cfg).ok);
+}
+
+TEST(Pipeline, TheFloorIsAnObstacleNoSqueezingUnderAWall) {
+  // A wall across the whole box at x = 2 that leaves a gap of height h at floor level. With
+  // the robot radius 0.2 + inflation 0.3, the wall alone leaves centres below h - 0.5 free;
+  // the floor closes everything below 0.5. h = 0.8: no way through (without the floor rule
+  // planners went under at z < 0.3); h = 1.3: through at 0.5..0.8, clear of the floor.
+  GridSpec grid;
+  grid.origin = Vec3(0, 0, 0);
+  grid.size = Vec3(4, 2, 3);
+  for (double h : {0.8, 1.3}) {
+    std::vector<Vec3> wall;
+    for (double y = 0.0; y < 2.0; y += 0.05)
+      for (double z = h; z < 3.0; z += 0.05) wall.emplace_back(2.0, y, z);
+    PipelineConfig cfg;
+    cfg.pipeline.grid = grid;
+    const PlanningMap m = boxMap(wall, grid, cfg.pipeline.inflation);
+    for (const char* fe : {"jps", "rrt_star"})
+      for (const char* be : {"none", "gcopter"}) {
+        EpisodeRequest req;
+        req.start = Vec3(0.6, 1.0, 0.6);
+        req.goal = Vec3(3.4, 1.0, 0.6);
+        req.frontend = fe;
+        req.backend = be;
+        req.seed = 3;
+        req.fly = true;
+        const EpisodeResult e = runEpisode(m, req, cfg);
+        if (h < 1.0) {
+          EXPECT_EQ(e.failed_stage, "frontend") << fe << "+" << be << ": " << e.status;
+          continue;
+        }
+        if (std::string(fe) == "rrt_star" && e.failed_stage == "frontend") continue;
+        EXPECT_TRUE(e.success()) << fe << "+" << be << ": " << e.status;
+        if (e.verify) {
+          EXPECT_GE(e.verify->min_floor_clearance, 0.2) << fe << "+" << be;
+        }
+      }
+  }
 }

@@ -54,7 +54,7 @@ struct FlightResult {
   double tracking_error_mean = 0.0;
   double tracking_error_max = 0.0;
   double energy_rpm3 = 0.0;
-  bool crashed = false;      // sphere touched an occupied voxel, went below the map floor,
+  bool crashed = false;      // sphere touched an occupied voxel or the map floor,
                              // diverged or produced a non-finite state
   std::string crash_reason;  // "" when not crashed
   double crash_time = -1.0;  // [s] (-1: no crash)
@@ -75,21 +75,29 @@ struct FlightResult {
 // velocity, and the attitude, body rates and rotor speeds of the flat-output map; hovering if
 // the trajectory starts at rest), yaw 0, and the tracker (in-process, simulated time) follows
 // it, then holds the end point for hover_after seconds. Crash = the sphere of radius
-// robot_radius contains the centre of an occupied voxel of `raw_map` (the convention of
-// VoxelGrid::inflated), checked at every simulator step; raw_map == nullptr or
-// check_collision = false: no map check. `goal` (nullptr: the trajectory end) is the centre
+// robot_radius comes closer than its radius to an occupied voxel of `raw_map` (to any point
+// of the voxel's cube, where an obstacle point may lie; the rule of
+// VoxelGrid::clearanceGrid) or to the map floor, checked at every simulator step;
+// raw_map == nullptr: neither; check_collision = false: floor only. `goal` (nullptr: the trajectory end) is the centre
 // of the goal region. Deterministic. Fails (kInvalidInput) on invalid parameters or
 // trajectory; a crash is a successful run with crashed = true.
 Result<FlightResult> flyTrajectory(const Trajectory& traj, const VoxelGrid* raw_map,
                                    const VehicleParams& vehicle, const TrackerParams& tracker,
                                    const FlightOptions& options, const Vec3* goal = nullptr);
 
-// Collision test of a sphere against the occupied voxel centres of a grid (voxels outside the
-// box are free). Precomputes the voxel offsets that can intersect the sphere.
+// The map floor is an obstacle: a sphere of `radius` centred at p touches the floor at
+// height floor_z. One rule for the in-process flight and the simulator node.
+inline bool sphereTouchesFloor(const Vec3& p, double floor_z, double radius) {
+  return p.z() < floor_z + radius;
+}
+
+// Collision test of a sphere against the occupied voxels of a grid, each a solid cube
+// (voxels outside the box are free): the sphere of `radius` around p collides iff it comes
+// closer than `radius` to the cube. Precomputes the voxel offsets that can intersect it.
 class SphereCollisionChecker {
  public:
   SphereCollisionChecker(const VoxelGrid& grid, double radius);
-  // True if some occupied voxel centre is within `radius` of p.
+  // True if some occupied voxel's cube is closer than `radius` to p.
   bool collides(const Vec3& p) const;
 
  private:

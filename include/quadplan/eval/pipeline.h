@@ -21,6 +21,7 @@
 #include "quadplan/frontend/frontend.h"
 #include "quadplan/frontend/time_parametrization.h"
 #include "quadplan/map/voxel_grid.h"
+#include "quadplan/verify/verify.h"
 
 namespace quadplan {
 
@@ -51,15 +52,17 @@ struct PipelineParams {
 };
 
 // Everything configurable for an episode, read from one YAML document whose top-level keys
-// are `pipeline`, `time_parametrization`, `check`, `limits` (vehicle limits of the check:
-// thrust, body rate, tilt; the speed limit is pipeline.limits.v_max, stated once),
-// `vehicle`, `tracker`, `flight` and one section per
+// are `pipeline`, `time_parametrization`, `check`, `limits` (vehicle limits of the check and
+// of verify: thrust, body rate, tilt; the speed limit is pipeline.limits.v_max, stated once),
+// `verify` (sampling of the independent validation), `vehicle`, `tracker`, `flight` and one
+// section per
 // planner name (e.g. `jps`, `rrt_star`, `ellipsoid`, `gcopter`) handed to its configure().
 struct PipelineConfig {
   PipelineParams pipeline;
   TimeParamParams time_param;
   TrajectoryCheckParams check;
   TrajectoryLimits limits;  // limits.v_max always equals pipeline.limits.v_max
+  VerifyParams verify;
   VehicleParams vehicle;
   TrackerParams tracker;
   FlightOptions flight;
@@ -72,15 +75,20 @@ struct PipelineConfig {
   std::string plannerYaml(const std::string& name) const;
 };
 
+// The floor of the map box (z = grid origin z) is the ground, an obstacle in every grid
+// below; the box's sides and top bound the centre only.
 struct PlanningMap {
   std::shared_ptr<const VoxelGrid> raw;       // occupancy of the points at grid resolution
-  std::shared_ptr<const VoxelGrid> inflated;  // raw inflated by robot_radius + inflation: planning
-  // raw inflated by robot_radius only: what "collision-free" means for the vehicle sphere. The
-  // back-ends' post-checks and the independent check use it; the extra `inflation` margin is
-  // for planning (a corridor built on voxel centres of the planning map may cut up to half a
-  // voxel into it, so checking trajectories against the planning map would reject corridor-
-  // respecting ones).
+  // raw and floor inflated by robot_radius + inflation (voxel-centre distances): planning.
+  std::shared_ptr<const VoxelGrid> inflated;
+  // What "collision-free" means for the vehicle sphere, conservatively: a voxel is occupied
+  // iff a point in it can come closer than robot_radius to a point of an occupied raw voxel
+  // or to the floor (VoxelGrid::clearanceGrid), so a free voxel keeps robot_radius from every
+  // raw point whatever the inflation and resolution. The back-ends' post-checks and the check
+  // stage use it; the extra `inflation` margin is for planning.
   std::shared_ptr<const VoxelGrid> collision;
+  // The raw points themselves (kd-tree) for the independent verify stage.
+  std::shared_ptr<const RawPointIndex> points;
   InsertStats insert_stats;
 };
 Result<PlanningMap> buildPlanningMap(const std::vector<Vec3>& points, const PipelineParams& p);
@@ -110,6 +118,10 @@ Result<Trajectory> runBackEndStage(BackEnd* backend, const Path& timed_path,
 // same way) against the vehicle limits and the path's end points.
 TrajectoryCheckReport runValidationStage(const Trajectory& traj, const Path& timed_path,
                                          const PlanningMap& map, const PipelineConfig& cfg);
+// Independent verdict (module verify): clearance from the raw points and the floor, bounds
+// and limits, computed without the check's code.
+VerifyReport runVerifyStage(const Trajectory& traj, const PlanningMap& map,
+                            const PipelineConfig& cfg);
 
 struct EpisodeRequest {
   Vec3 start = Vec3::Zero();
@@ -120,14 +132,22 @@ struct EpisodeRequest {
   bool fly = false;
 };
 
+// Status: "success" only if the check (stage `validation`) and verify both pass and, when
+// flown, the flight neither crashed nor missed the goal; else the first failure in the order
+// frontend, corridor, backend, validation, verify, flight ("flight:crashed",
+// "flight:goal_not_reached", "flight:<status>" when the flight could not run).
 struct EpisodeResult {
   std::string status;        // "success" or "<stage>:<status>"
   std::string failed_stage;  // "" on success
-  std::map<std::string, StageRecord> stages;  // frontend, corridor, backend, validation, flight
+  // frontend, corridor, backend, validation, verify, flight
+  std::map<std::string, StageRecord> stages;
   Path path;                 // timed front-end path
   Corridor corridor;
   Trajectory trajectory;
   std::optional<TrajectoryCheckReport> check;
+  std::optional<VerifyReport> verify;  // run whenever there is a trajectory
+  // check and verify both ran and gave different verdicts
+  bool verdicts_disagree() const { return check && verify && check->ok != verify->ok; }
   std::optional<FlightResult> flight;
   double distance_to_goal = -1.0;  // [m] trajectory end (or path end) to the requested goal
   bool success() const { return status == "success"; }

@@ -78,6 +78,17 @@ class VoxelGrid {
   // inflation radii share one transform.
   VoxelGrid inflated(double radius, const std::vector<float>& distance) const;
 
+  // Conservative clearance grid for a sphere of `radius` around a query point: a voxel is
+  // occupied iff some point in it can be closer than `radius` to some point of an occupied
+  // voxel (the cube-to-cube distance, not centre-to-centre), so a point in a free voxel keeps
+  // at least `radius` from every point that was inserted, whatever the resolution. With
+  // floor_is_obstacle, the box floor z = origin.z counts as an obstacle too (voxels with a
+  // point lower than origin.z + radius); the sides and top stay bounds for the centre only.
+  VoxelGrid clearanceGrid(double radius, bool floor_is_obstacle) const;
+  // Marks every voxel whose centre is at most `clearance` above the box floor (the floor as
+  // an obstacle under the centre-distance convention of inflated()).
+  void markFloor(double clearance);
+
   // Exact Euclidean distance [m] from every voxel centre to the nearest occupied voxel centre
   // (0 on occupied voxels, +inf everywhere when nothing is occupied). The box boundary is not
   // an obstacle. Felzenszwalb-Huttenlocher separable transform, O(voxels).
