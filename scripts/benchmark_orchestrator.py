@@ -282,10 +282,18 @@ class Orchestrator:
                                         "message": traj.message if be_failed else "",
                                         "stats": stats}
             if not be_failed:
+                check_failed = traj.status.startswith("validation")
                 doc["stages"]["validation"] = {
-                    "status": "success" if traj.status == "success" else "validation_failed",
+                    "status": "validation_failed" if check_failed else "success",
                     "time": stats.get("validation_time", 0.0),
-                    "message": "" if traj.status == "success" else traj.message, "stats": {}}
+                    "message": traj.message if check_failed else "", "stats": {}}
+                if "verify_ok" in stats:  # the back-end node's independent verdict
+                    ok = stats["verify_ok"] > 0.5
+                    doc["stages"]["verify"] = {
+                        "status": "success" if ok else "validation_failed",
+                        "time": stats.get("verify_time", 0.0),
+                        "message": traj.message if traj.status.startswith("verify") else "",
+                        "stats": {"min_clearance": stats.get("min_clearance")}}
         metrics = {}
         if path is not None and path.positions:
             pts = np.array([[p.x, p.y, p.z] for p in path.positions])

@@ -217,9 +217,18 @@ void BackEndServer::onCorridor(const quadplan::SafeCorridorConstPtr& corridor) {
       stats["collision"] = check.find("map") && !check.find("map")->ok ? 1.0 : 0.0;
       stats["traj_duration"] = traj.duration();
       stats["jerk_integral"] = traj.integralSquaredDerivative(3);
+      // The independent verdict too (the same rule as runEpisode: both must pass).
+      Stopwatch vw;
+      const VerifyReport ver = runVerifyStage(traj, *map, map_.config());
+      stats["verify_time"] = vw.seconds();
+      stats["verify_ok"] = ver.ok ? 1.0 : 0.0;
+      stats["min_clearance"] = ver.min_clearance;
       if (!check.ok) {
         status = stageStatus("validation", Status::kValidationFailed);
         message = check.message;
+      } else if (!ver.ok) {
+        status = stageStatus("verify", Status::kValidationFailed);
+        message = ver.message;
       }
     }
   }

@@ -122,7 +122,7 @@ Attitude attitudeOf(const PieceEval& e, const VerifyLimits& L) {
   Attitude out;
   out.thrust = f.norm();
   const Vec3 zb = out.thrust > 1e-12 ? Vec3(f / out.thrust) : Vec3(Vec3::UnitZ());
-  const Vec3 k = Vec3::UnitZ().cross(zb);
+  const Vec3 k(-zb.y(), zb.x(), 0.0);  // e3 x zb
   Eigen::Matrix3d K;
   K << 0.0, -k.z(), k.y(), k.z(), 0.0, -k.x(), -k.y(), k.x(), 0.0;
   const double c = std::max(zb.z(), -1.0 + 1e-9);

@@ -220,11 +220,14 @@ TEST(Pipeline, CollisionFreeMeansRobotRadiusFromTheRawPointsWhateverTheInflation
         ASSERT_GE(d, 0.2) << "inflation " << inflation << ": free at " << p.transpose();
         ASSERT_GE(p.z(), 0.2) << "free below the floor clearance at " << p.transpose();
       }
-      // Not more than one voxel diagonal conservative.
-      if (d >= 0.2 + 0.1 * std::sqrt(3.0) + 1e-9 && p.z() >= 0.3 && m.raw->inBounds(p))
+      // Not more than two voxel diagonals conservative (p and the point each anywhere in
+      // their voxels).
+      if (d >= 0.2 + 0.2 * std::sqrt(3.0) + 1e-9 && p.z() >= 0.3 && m.raw->inBounds(p))
         ASSERT_FALSE(m.collision->pointCollides(p)) << p.transpose();
-      // The planning map is stricter than the collision map in the voxel centres.
-      if (!m.inflated->pointCollides(p)) ASSERT_GE(d, 0.2 + inflation - 0.1) << p.transpose();
+      // The planning map keeps robot radius + inflation between voxel centres (p and the
+      // point each up to half a voxel diagonal from theirs).
+      if (!m.inflated->pointCollides(p))
+        ASSERT_GE(d, 0.2 + inflation - 0.1 * std::sqrt(3.0)) << p.transpose();
     }
     EXPECT_GT(free_samples, 5000);
   }

@@ -46,12 +46,12 @@ VerifyLimits limitsOf(const TrajectoryLimits& t, double relative_tol = 0.05) {
   return L;
 }
 
-struct Setup {
+struct VerifyCase {
   std::unique_ptr<RawPointIndex> index;
   VerifyTarget target;
   VerifyLimits limits = limitsOf(TrajectoryLimits());
   VerifyParams params;
-  explicit Setup(std::vector<Vec3> pts) : index(std::make_unique<RawPointIndex>(std::move(pts))) {
+  explicit VerifyCase(std::vector<Vec3> pts) : index(std::make_unique<RawPointIndex>(std::move(pts))) {
     target.points = index.get();
     target.robot_radius = 0.2;
     target.bounds = {Vec3(-1, -2, 0), Vec3(5, 2, 3)};
@@ -83,7 +83,7 @@ TEST(Verify, PointAt019FailsAt021Passes) {
   const Trajectory t = constantVelocity(Vec3(0, 0, 1), Vec3(4, 0, 1), 4.0);  // 1 m/s
   for (double y : {0.19, 0.21}) {
     // Off a sample (x = 2.0037), so the densification bound is what decides.
-    const Setup s({Vec3(2.0037, y, 1.0)});
+    const VerifyCase s({Vec3(2.0037, y, 1.0)});
     const VerifyReport r = s.run(t);
     EXPECT_EQ(r.ok, y > 0.2) << y << ": " << r.message;
     if (y < 0.2) EXPECT_EQ(r.failed, "clearance");
@@ -98,7 +98,7 @@ TEST(Verify, DensifiedToACentimetreAtSpeed) {
   // 6 m/s: a 2 ms step would leave 12 mm between samples; the arc bound makes it 1 cm, and a
   // point 0.19 m from the path between two samples is caught (the speed fails too).
   const Trajectory t = constantVelocity(Vec3(0, 0, 1), Vec3(24, 0, 1), 4.0);
-  Setup s({Vec3(12.0047, 0.19, 1.0)});
+  VerifyCase s({Vec3(12.0047, 0.19, 1.0)});
   s.target.bounds = {Vec3(-1, -2, 0), Vec3(26, 2, 3)};
   const VerifyReport r = s.run(t);
   EXPECT_FALSE(r.ok);
@@ -110,12 +110,13 @@ TEST(Verify, DensifiedToACentimetreAtSpeed) {
 }
 
 TEST(Verify, FloorIsAnObstacle) {
-  const Setup s({});
+  const VerifyCase s({});
   for (double z : {0.19, 0.21}) {
     const VerifyReport r = s.run(constantVelocity(Vec3(0, 0, z), Vec3(4, 0, z), 4.0));
     EXPECT_EQ(r.ok, z > 0.2) << z << ": " << r.message;
     if (z < 0.2) EXPECT_EQ(r.failed, "floor");
-    EXPECT_NEAR(r.min_floor_clearance, z, 1e-9);
+    EXPECT_LE(r.min_floor_clearance, z + 1e-12);  // a bound: at most half an arc step lower
+    EXPECT_GE(r.min_floor_clearance, z - 0.005);
   }
   // A dip to the floor in the middle of a piece is caught.
   const Trajectory dip = restToRest(Vec3(0, 0, 1), Vec3(4, 0, 0.15), 4.0);
@@ -126,7 +127,7 @@ TEST(Verify, FloorIsAnObstacle) {
 }
 
 TEST(Verify, LimitsFromTheDerivatives) {
-  const Setup s({});
+  const VerifyCase s({});
   // Too fast.
   VerifyReport r = s.run(constantVelocity(Vec3(0, 0, 1), Vec3(4, 0, 1), 1.0));  // 4 m/s
   EXPECT_EQ(r.failed, "speed");
@@ -142,7 +143,7 @@ TEST(Verify, LimitsFromTheDerivatives) {
   Trajectory::Coeffs c = Trajectory::Coeffs::Zero(3, 3);
   c.col(0) = Vec3(0, 0, 1);
   c.col(2) = Vec3(10, 0, 0);
-  Setup wide({});
+  VerifyCase wide({});
   wide.target.bounds = {Vec3(-1, -2, 0), Vec3(50, 2, 3)};
   wide.limits.v_max = 100;
   r = wide.run(Trajectory({0.5}, {c}));
@@ -178,7 +179,7 @@ TEST(Verify, AgreesWithTheCheckOnLimits) {
   }
   for (const Trajectory& t :
        {Trajectory(durs, coeffs), restToRest(Vec3(0, 0, 0.5), Vec3(3, 1, 2.5), 3.0)}) {
-    Setup s({});
+    VerifyCase s({});
     s.target.bounds = {Vec3(-3, -3, 0), Vec3(4, 3, 3)};
     const VerifyReport v = s.run(t);
     ASSERT_TRUE(v.ok) << v.message;
@@ -200,10 +201,10 @@ TEST(Verify, AgreesWithTheCheckOnLimits) {
 }
 
 TEST(Verify, BadInputIsAFailedVerdict) {
-  Setup s({});
+  VerifyCase s({});
   s.limits.mass = 0.0;
   EXPECT_EQ(s.run(constantVelocity(Vec3(0, 0, 1), Vec3(1, 0, 1), 1.0)).failed, "params");
-  const Setup ok({});
+  const VerifyCase ok({});
   Trajectory::Coeffs c = Trajectory::Coeffs::Zero(3, 2);
   c(0, 1) = NAN;
   EXPECT_EQ(ok.run(Trajectory({1.0}, {c})).failed, "finite");
