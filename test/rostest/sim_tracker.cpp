@@ -299,8 +299,9 @@ TEST(SimTracker, TakeoffTrackLandTeleportCrash) {
   ASSERT_TRUE(ros::service::call("tracker/goto", go));
   ASSERT_TRUE(go.response.success) << go.response.message;
   ASSERT_TRUE(waitFor([&] { return L.collisions > 0; })) << "no collision reported";
-  // Wall points at x = 1.5 fall in a voxel centred at 1.45 or 1.55; radius 0.2 m.
-  EXPECT_NEAR(L.collision.point.x, 1.3, 0.1);
+  // Wall points at x = 1.5 fall in the voxel [1.4, 1.5) or [1.5, 1.6) (a voxel boundary);
+  // the 0.2 m sphere touches that cube at x = 1.2 or 1.3.
+  EXPECT_NEAR(L.collision.point.x, 1.25, 0.1);
 }
 
 int main(int argc, char** argv) {
