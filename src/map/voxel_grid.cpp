@@ -217,18 +217,26 @@ VoxelGrid VoxelGrid::clearanceGrid(double radius, bool floor_is_obstacle) const 
   // cube-to-cube distance (voxel units) of voxels d apart, so the cube dilation is a centre
   // dilation of the occupancy grown by one voxel in every direction (26-neighbourhood).
   VoxelGrid grown = *this;
-  const int nx = dims_.x(), ny = dims_.y();
+  const int nx = dims_.x(), ny = dims_.y(), nz = dims_.z();
   std::vector<uint8_t> tmp(occ_.size());
   const int64_t stride[3] = {1, nx, static_cast<int64_t>(nx) * ny};
   for (int ax = 0; ax < 3; ++ax) {  // separable max filter of width 3
     const int n = dims_(ax);
-    for (int64_t i = 0; i < numVoxels(); ++i) {
-      const int c = unlinear(i)(ax);
-      uint8_t m = grown.occ_[i];
-      if (c > 0) m |= grown.occ_[i - stride[ax]];
-      if (c + 1 < n) m |= grown.occ_[i + stride[ax]];
-      tmp[i] = m;
-    }
+    const int64_t st = stride[ax];
+    const uint8_t* src = grown.occ_.data();
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j) {
+        const int64_t row = linear(Vec3i(0, j, k));
+        const int base = ax == 1 ? j : ax == 2 ? k : 0;
+        for (int i = 0; i < nx; ++i) {
+          const int64_t idx = row + i;
+          const int c = ax == 0 ? i : base;
+          uint8_t m = src[idx];
+          if (c > 0) m |= src[idx - st];
+          if (c + 1 < n) m |= src[idx + st];
+          tmp[idx] = m;
+        }
+      }
     grown.occ_.swap(tmp);
   }
   VoxelGrid g = *this;

@@ -39,7 +39,7 @@ RawPointIndex::RawPointIndex(std::vector<Vec3> points) : impl_(std::make_unique<
   impl_->adaptor.pts = &impl_->pts;
   if (!impl_->pts.empty()) {
     impl_->tree = std::make_unique<KdTree>(3, impl_->adaptor,
-                                           nanoflann::KDTreeSingleIndexAdaptorParams(10));
+                                           nanoflann::KDTreeSingleIndexAdaptorParams(24));
     impl_->tree->buildIndex();
   }
 }
