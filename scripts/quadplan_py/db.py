@@ -1,9 +1,16 @@
 """SQLite results database: experiments, maps, runs (schema in docs/benchmark.md).
 
-One writer (the sweep client) inserts; readers (reports) may run at the same time (WAL).
+Each sweep client writes its own results; readers (reports) may run at the same time (WAL).
 Resume works through the UNIQUE keys: an experiment is identified by its `key` (a hash of
 the scientific part of the sweep config), a map by (experiment, type, seed), a run by
 (experiment, map, front-end, back-end, seed).
+
+Several sweep clients on one database share the work through `claims`: a client claims an
+episode in a write transaction before running it (refused when the run exists or another live
+client holds the claim) and the claim is dropped in the transaction that stores the run. A
+claim is live while its owner refreshes its heartbeat (a thread, every HEARTBEAT_S) and, on
+this host, while its pid exists; a killed client's claims are therefore taken over at once on
+the same host and after STALE_S from another host.
 """
 
 import datetime
@@ -13,6 +20,9 @@ import platform
 import socket
 import sqlite3
 import subprocess
+import threading
+import time
+import uuid
 
 SCHEMA_VERSION = 1
 
@@ -113,6 +123,20 @@ CREATE TABLE IF NOT EXISTS runs (
 CREATE INDEX IF NOT EXISTS runs_combo ON runs (frontend, backend);
 CREATE INDEX IF NOT EXISTS runs_status ON runs (status);
 CREATE INDEX IF NOT EXISTS runs_map ON runs (map_id);
+CREATE TABLE IF NOT EXISTS claims (
+  experiment_id INTEGER NOT NULL REFERENCES experiments(id) ON DELETE CASCADE,
+  map_id        INTEGER NOT NULL REFERENCES maps(id) ON DELETE CASCADE,
+  frontend      TEXT NOT NULL,
+  backend       TEXT NOT NULL,
+  seed          INTEGER NOT NULL,
+  owner         TEXT NOT NULL,         -- hostname:pid:token of the sweep client
+  hostname      TEXT,
+  pid           INTEGER,
+  claimed       REAL,                  -- unix time
+  heartbeat     REAL,                  -- unix time, refreshed while the owner lives
+  PRIMARY KEY (experiment_id, map_id, frontend, backend, seed)
+);
+CREATE INDEX IF NOT EXISTS claims_owner ON claims (owner);
 CREATE TABLE IF NOT EXISTS trajectories (
   run_id     INTEGER PRIMARY KEY REFERENCES runs(id) ON DELETE CASCADE,
   path       TEXT,                     -- JSON [[x, y, z], ...]
@@ -143,22 +167,46 @@ def now_iso():
     return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
 
 
+class BadDatabase(ValueError):
+    """The --out path cannot be a results database (not SQLite, a directory, wrong schema)."""
+
+
 def connect(path):
-    """Opens (and creates) a results database with the current schema."""
+    """Opens (and creates) a results database with the current schema.
+
+    Raises BadDatabase with a one-line reason when `path` is a directory, not an SQLite file,
+    or a database of another schema version.
+    """
+    if os.path.isdir(path):
+        raise BadDatabase(f"{path}: is a directory, not a results database")
     parent = os.path.dirname(os.path.abspath(path))
-    os.makedirs(parent, exist_ok=True)
-    conn = sqlite3.connect(path, timeout=60.0)
-    conn.row_factory = sqlite3.Row
-    conn.execute("PRAGMA foreign_keys = ON")
-    conn.execute("PRAGMA journal_mode = WAL")
-    conn.execute("PRAGMA synchronous = NORMAL")
-    conn.executescript(SCHEMA)
-    row = conn.execute("SELECT value FROM meta WHERE key = 'schema_version'").fetchone()
-    if row is None:
-        conn.execute("INSERT INTO meta VALUES ('schema_version', ?)", (str(SCHEMA_VERSION),))
-    elif int(row[0]) != SCHEMA_VERSION:
-        raise RuntimeError(f"{path}: schema version {row[0]}, this tool writes {SCHEMA_VERSION}")
-    conn.commit()
+    try:
+        os.makedirs(parent, exist_ok=True)
+    except OSError as e:
+        raise BadDatabase(f"{path}: cannot create its folder: {e.strerror or e}")
+    conn = None
+    try:
+        conn = sqlite3.connect(path, timeout=60.0)
+        conn.row_factory = sqlite3.Row
+        conn.execute("PRAGMA foreign_keys = ON")
+        conn.execute("PRAGMA journal_mode = WAL")
+        conn.execute("PRAGMA synchronous = NORMAL")
+        conn.executescript(SCHEMA)
+        row = conn.execute("SELECT value FROM meta WHERE key = 'schema_version'").fetchone()
+        if row is None:
+            conn.execute("INSERT INTO meta VALUES ('schema_version', ?)", (str(SCHEMA_VERSION),))
+        elif str(row[0]) != str(SCHEMA_VERSION):
+            raise BadDatabase(f"{path}: schema version {row[0]}, this tool writes "
+                              f"{SCHEMA_VERSION}")
+        conn.commit()
+    except sqlite3.DatabaseError as e:
+        # "file is not a database", a foreign SQLite file whose tables clash, ...
+        if conn is not None:
+            conn.close()
+        raise BadDatabase(f"{path}: not a quadplan results database ({e})")
+    except BadDatabase:
+        conn.close()
+        raise
     return conn
 
 
@@ -265,6 +313,10 @@ def insert_run(conn, experiment_id, map_id, rec, commit=True):
         f"INSERT INTO runs ({', '.join(RUN_COLUMNS)}) "
         f"VALUES ({', '.join('?' * len(RUN_COLUMNS))})", [values[c] for c in RUN_COLUMNS])
     run_id = cur.lastrowid
+    # Stored: whoever claimed the episode is done with it (same transaction).
+    conn.execute("DELETE FROM claims WHERE experiment_id = ? AND map_id = ? AND frontend = ? "
+                 "AND backend = ? AND seed = ?", (experiment_id, map_id, values["frontend"],
+                                                  values["backend"], values["seed"]))
     traj = rec.get("_trajectory")
     if traj:
         conn.execute("INSERT OR REPLACE INTO trajectories VALUES (?, ?, ?, ?)",
@@ -349,3 +401,102 @@ def resolve_experiments(conn, selectors):
             raise ValueError(f"no experiment with id or name '{s}'")
         ids += [r[0] for r in rows]
     return ids
+
+
+# --------------------------------------------------------------------------------------------
+# Episode claims: several sweep clients on one database (see the module docstring).
+
+# Seconds between heartbeats of a client's claims, and the age after which a claim whose
+# owner cannot be checked (another host) is taken over.
+HEARTBEAT_S = 10.0
+STALE_S = 60.0
+
+
+def pid_alive(pid):
+    try:
+        os.kill(int(pid), 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, ValueError, TypeError, OverflowError):
+        return True  # exists (another user's) or unknown: assume alive
+    return True
+
+
+def claim_is_live(row, now=None, hostname=None):
+    """Whether a claims row (dict-like) still belongs to a running client."""
+    now = time.time() if now is None else now
+    if row["heartbeat"] is None or now - float(row["heartbeat"]) > STALE_S:
+        return False
+    if row["hostname"] == (hostname or socket.gethostname()):
+        return pid_alive(row["pid"])
+    return True
+
+
+class Claimer:
+    """One sweep client's claims on a database: claim(), heartbeat thread, release()."""
+
+    def __init__(self, conn, db_path, experiment_id):
+        self.conn, self.db_path, self.experiment_id = conn, db_path, experiment_id
+        self.hostname, self.pid = socket.gethostname(), os.getpid()
+        self.owner = f"{self.hostname}:{self.pid}:{uuid.uuid4().hex[:8]}"
+        self.taken_over = 0  # stale claims of dead clients taken over
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._beat, daemon=True)
+        self._thread.start()
+
+    def _beat(self):
+        # Own connection: sqlite3 connections are not shared across threads.
+        try:
+            conn = sqlite3.connect(self.db_path, timeout=60.0)
+        except sqlite3.Error:
+            return
+        try:
+            while not self._stop.wait(HEARTBEAT_S):
+                try:
+                    conn.execute("UPDATE claims SET heartbeat = ? WHERE owner = ?",
+                                 (time.time(), self.owner))
+                    conn.commit()
+                except sqlite3.Error:
+                    pass  # busy for 60 s: the next beat retries
+        finally:
+            conn.close()
+
+    def claim(self, map_id, frontend, backend, seed):
+        """True when this client may run the episode (now claimed by it)."""
+        c = self.conn
+        if c.in_transaction:
+            c.commit()
+        key = (self.experiment_id, map_id, frontend, backend, seed)
+        c.execute("BEGIN IMMEDIATE")  # one claimer at a time: check-then-insert is atomic
+        try:
+            if c.execute("SELECT 1 FROM runs WHERE experiment_id = ? AND map_id = ? AND "
+                         "frontend = ? AND backend = ? AND seed = ?", key).fetchone():
+                c.rollback()
+                return False
+            row = c.execute("SELECT * FROM claims WHERE experiment_id = ? AND map_id = ? AND "
+                            "frontend = ? AND backend = ? AND seed = ?", key).fetchone()
+            now = time.time()
+            if row is not None and row["owner"] != self.owner:
+                if claim_is_live(row, now, self.hostname):
+                    c.rollback()
+                    return False
+                self.taken_over += 1
+            c.execute("INSERT OR REPLACE INTO claims VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                      (*key, self.owner, self.hostname, self.pid, now, now))
+            c.commit()
+            return True
+        except BaseException:
+            c.rollback()
+            raise
+
+    def release(self):
+        """Stops the heartbeat and drops this client's unfinished claims."""
+        self._stop.set()
+        self._thread.join(5.0)
+        try:
+            if self.conn.in_transaction:
+                self.conn.commit()
+            self.conn.execute("DELETE FROM claims WHERE owner = ?", (self.owner,))
+            self.conn.commit()
+        except sqlite3.Error:
+            pass  # the claims go stale and are taken over

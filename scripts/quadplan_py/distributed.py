@@ -43,6 +43,7 @@ class SerialExecutor:
     """Runs tasks in this process, one after the other."""
 
     description = "serial (1 episode at a time)"
+    lazy = True  # pulls the next task only when the previous one finished
 
     def map_unordered(self, fn, tasks):
         for t in tasks:
@@ -66,14 +67,34 @@ class PoolExecutor:
         self._pool = concurrent.futures.ProcessPoolExecutor(
             max_workers=jobs, mp_context=multiprocessing.get_context("forkserver"))
 
+    # Pulls tasks as workers free up (at most 2 per worker queued), so a caller that claims
+    # each task when it is pulled (sweep.run_sweep) leaves the rest to other clients.
+    lazy = True
+
     def map_unordered(self, fn, tasks):
-        futs = {self._pool.submit(fn, t): t for t in tasks}
+        it = iter(tasks)
+        futs = {}
+        window = 2 * self.jobs
+
+        def fill():
+            for t in it:
+                futs[self._pool.submit(fn, t)] = t
+                if len(futs) >= window:
+                    return
+
         try:
-            for f in concurrent.futures.as_completed(futs):
-                try:
-                    yield futs[f], f.result(), None
-                except Exception as e:  # noqa: BLE001
-                    yield futs[f], None, e
+            fill()
+            while futs:
+                done, _ = concurrent.futures.wait(
+                    futs, return_when=concurrent.futures.FIRST_COMPLETED)
+                for f in done:
+                    t = futs.pop(f)
+                    try:
+                        r, e = f.result(), None
+                    except Exception as ex:  # noqa: BLE001
+                        r, e = None, ex
+                    yield t, r, e
+                fill()
         finally:
             for f in futs:
                 f.cancel()

@@ -20,6 +20,7 @@ import statistics
 import sys
 
 from . import db
+from . import fileio
 from . import paper
 
 # The CSV columns the issue requires, in this order; further columns follow.
@@ -519,7 +520,8 @@ def fig_ecs_scatter(maps, success, n_combos, path):
     if sc is not None:
         fig.colorbar(sc, ax=axes, label=f"combinations succeeded (of {n_combos})")
     fig.suptitle("Fig. 4: ECS of all maps, coloured by how many combinations succeeded")
-    fig.savefig(path, dpi=90, bbox_inches="tight")
+    with fileio.atomic_open(path, "wb") as f:
+        fig.savefig(f, format="png", dpi=90, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -537,7 +539,8 @@ def fig_gmm(real_maps, labels, path):
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
     fig.suptitle("Fig. 5: GMM clusters (n = 2) of the real maps' ECS")
-    fig.savefig(path, dpi=90, bbox_inches="tight")
+    with fileio.atomic_open(path, "wb") as f:
+        fig.savefig(f, format="png", dpi=90, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -558,7 +561,8 @@ def fig_success_vs_ecs(sve, path):
         ax.grid(alpha=0.3)
     axes[0][0].legend(fontsize=7)
     fig.suptitle("Success rate per combination against each ECS index")
-    fig.savefig(path, dpi=90, bbox_inches="tight")
+    with fileio.atomic_open(path, "wb") as f:
+        fig.savefig(f, format="png", dpi=90, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -577,7 +581,7 @@ def _cell(v):
 def export_csv(runs, path):
     cols = CSV_COLUMNS + CSV_EXTRA
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    with open(path, "w", newline="") as f:
+    with fileio.atomic_open(path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(cols)
         for r in runs:
@@ -703,8 +707,7 @@ def export_ompl(runs, maps, experiments, out_dir):
         for f in fes:
             lines += _ompl_planner(f, [r for r in rs if r["frontend"] == f], statuses, backends)
         path = os.path.join(out_dir, f"{_nospace(m['map_type'])}_{m['map_seed']}.log")
-        with open(path, "w") as fh:
-            fh.write("\n".join(lines) + "\n")
+        fileio.atomic_write(path, "\n".join(lines) + "\n")
         files.append(path)
     return files
 
@@ -843,10 +846,9 @@ def build_report(db_path, out_dir, experiments=None, nbins=5, seed=GMM_SEED,
     pre(throughput_lines(throughput(runs, maps, workers=projection_workers)))
 
     md_path = os.path.join(out_dir, "report.md")
-    with open(md_path, "w") as f:
-        f.write("\n".join(md))
+    fileio.atomic_write(md_path, "\n".join(md))
     html_path = os.path.join(out_dir, "report.html")
-    with open(html_path, "w") as f:
+    with fileio.atomic_open(html_path) as f:
         f.write("<!DOCTYPE html><html><head><meta charset='utf-8'><title>quadplan benchmark "
                 f"report</title><style>{CSS}</style></head><body>\n" + "\n".join(ht) +
                 "\n</body></html>\n")

@@ -22,6 +22,7 @@ import threading
 import time
 
 from . import db
+from . import fileio
 
 # Patterns in stderr that mean the child ran out of (address-space-capped) memory.
 OOM_PATTERNS = ("MemoryError", "bad_alloc", "out of memory", "Cannot allocate memory")
@@ -207,6 +208,14 @@ def writable_cache(cache_dir):
     raise RuntimeError(f"no writable cache folder ({cache_dir} or temp)")
 
 
+def remove_stale_temp_files(cache_dir):
+    """Temporary files of killed writers in the map and config cache (see fileio)."""
+    removed = []
+    for sub in ("maps", "configs"):
+        removed += fileio.remove_stale_temp_files(os.path.join(cache_dir, sub))
+    return removed
+
+
 def _request_hash(request):
     return hashlib.sha1(json.dumps(request, sort_keys=True).encode()).hexdigest()[:8]
 
@@ -271,10 +280,7 @@ def ensure_map(cli, request, cache_dir, timeout_s, memory_mb):
     os.replace(tmp, pcd)
     result["out"] = pcd
     doc = {"request": request, "result": result, "gen_wall_s": res.wall_s}
-    tmp_side = f"{side}.tmp{os.getpid()}"
-    with open(tmp_side, "w") as f:
-        json.dump(doc, f, indent=1, sort_keys=True)
-    os.replace(tmp_side, side)
+    fileio.atomic_write(side, json.dumps(doc, indent=1, sort_keys=True))
     doc["file"] = pcd
     return doc, None
 
@@ -335,10 +341,7 @@ def _write_config(cache_dir, config_hash, text):
                 return path
     except OSError:
         pass
-    tmp = f"{path}.tmp{os.getpid()}"
-    with open(tmp, "w") as f:
-        f.write(text)
-    os.replace(tmp, path)
+    fileio.atomic_write(path, text)
     return path
 
 

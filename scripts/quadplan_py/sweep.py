@@ -11,6 +11,7 @@ import glob
 import hashlib
 import json
 import os
+import sqlite3
 import sys
 import time
 
@@ -384,22 +385,51 @@ def cache_dir_for(db_path):
 # The sweep driver.
 
 
+class BadInput(ValueError):
+    """A sweep that cannot run as given (unknown map type or combination): exit 2."""
+
+
+def check_map_types(sweep, registry):
+    """Raises BadInput naming map types the CLI does not register (needs `list --json`)."""
+    known = (registry or {}).get("map_types")
+    if not isinstance(known, list):
+        return
+    bad = sorted(t for t in sweep.cfg["maps"] if t not in known)
+    if bad:
+        raise BadInput(f"unknown map type(s) {', '.join(bad)}; registered: {', '.join(known)}")
+
+
 def run_sweep(sweep, db_path, executor, cli, cache_dir=None, progress=True, retry=(),
               store_trajectories=None, out=sys.stdout):
     """Generates missing maps and runs missing episodes; returns a summary dict.
 
-    Episodes run through `executor` (distributed.SerialExecutor etc.), one record at a time
-    written by this process, so the database has a single writer whatever the executor.
+    Episodes run through `executor` (distributed.SerialExecutor etc.); this process writes
+    every record. Each episode is claimed in the database before it is dispatched
+    (db.Claimer), so several sweep clients on one database split the episodes instead of
+    running each one twice; with a lazy executor (serial, process pool) claims are taken as
+    workers become free, with Dask all at once.
     """
     from . import distributed
 
     cache_dir = cache_dir or cache_dir_for(db_path)
     conn = db.connect(db_path)
     t_start = time.perf_counter()
+    claimer = None
     try:
-        # The registry names the combos for 'all' and validates listed ones.
+        # The registry names the combos for 'all' and validates listed ones and map types.
         registry = runner.list_registry(cli, required=sweep.cfg["combos"] == "all", out=out)
-        combos = sweep.combos(registry)
+        check_map_types(sweep, registry)
+        try:
+            combos = sweep.combos(registry)
+        except ValueError as e:
+            raise BadInput(str(e))
+        try:
+            stale = runner.remove_stale_temp_files(runner.writable_cache(cache_dir))
+        except RuntimeError:
+            stale = []
+        if stale:
+            print(f"removed {len(stale)} temporary file(s) of killed runs from the cache",
+                  file=out)
         exp_id = db.get_or_create_experiment(conn, sweep.key(), sweep.name, sweep.config_yaml(),
                                              REPO, cli)
         if retry:
@@ -428,9 +458,17 @@ def run_sweep(sweep, db_path, executor, cli, cache_dir=None, progress=True, retr
                 db.upsert_map(conn, exp_id, rec)
                 bar.update(1)
             bar.close()
+        # Maps of this sweep without a usable row (failed now or in an earlier run).
+        map_failures = []
+        for spec in sweep.maps:
+            row = db.get_map(conn, exp_id, spec.type, spec.seed)
+            if row is None or row["status"] != "ok":
+                st = row["status"] if row else "missing"
+                msg = (row or {}).get("message") or ""
+                map_failures.append(f"{spec.type} seed {spec.seed}: {st}: {msg}".strip())
         # 2. Episodes.
         done = db.completed_runs(conn, exp_id)
-        tasks = []
+        candidates = []
         store = (sweep.cfg["store_trajectories"] if store_trajectories is None
                  else store_trajectories)
         for spec in sweep.maps:
@@ -441,17 +479,32 @@ def run_sweep(sweep, db_path, executor, cli, cache_dir=None, progress=True, retr
                 for combo in combos:
                     if (m["id"], combo.frontend, combo.backend, seed) in done:
                         continue
-                    tasks.append(runner.episode_task(
+                    candidates.append(runner.episode_task(
                         cli, m, spec.request(), combo, seed, sweep.fly, cache_dir,
                         budgets["episode_timeout_s"], budgets.get("memory_mb"), store))
+        claimer = db.Claimer(conn, db_path, exp_id)
+        elsewhere = [0]
+
+        def claimed(tasks):
+            for t in tasks:
+                if claimer.claim(t["map"]["id"], t["frontend"], t["backend"], t["seed"]):
+                    yield t
+                else:
+                    elsewhere[0] += 1  # stored or being run by another client
+
+        tasks = claimed(candidates)
+        if not getattr(executor, "lazy", False):
+            tasks = list(tasks)
         counts = {}
-        bar = distributed.progress_bar(len(tasks), "episodes", progress)
+        n_run = 0
+        bar = distributed.progress_bar(len(candidates), "episodes", progress)
         t_eps = time.perf_counter()
         try:
             for task, rec, err in executor.map_unordered(runner.episode_task_run, tasks):
                 if err is not None:
                     rec = runner.error_record(task, f"error:{type(err).__name__}", str(err))
                 db.insert_run(conn, exp_id, task["map"]["id"], rec)
+                n_run += 1
                 key = rec["status"].split(":")[0] if rec["status"] != "success" else "success"
                 counts[key] = counts.get(key, 0) + 1
                 bar.update(1)
@@ -462,13 +515,16 @@ def run_sweep(sweep, db_path, executor, cli, cache_dir=None, progress=True, retr
         total = conn.execute("SELECT COUNT(*) FROM runs WHERE experiment_id = ?",
                              (exp_id,)).fetchone()[0]
         return {"experiment_id": exp_id, "maps": len(sweep.maps), "maps_generated": len(gen_tasks),
-                "maps_failed": n_failed_maps, "combos": [c.name for c in combos],
-                "episodes_run": len(tasks), "episodes_skipped": len(done),
+                "maps_failed": n_failed_maps, "map_failures": map_failures,
+                "combos": [c.name for c in combos],
+                "episodes_run": n_run, "episodes_skipped": len(done),
+                "episodes_elsewhere": elsewhere[0], "claims_taken_over": claimer.taken_over,
                 "runs_in_db": total, "status_counts": counts, "episodes_wall_s": eps_wall,
                 "wall_s": time.perf_counter() - t_start}
     finally:
+        if claimer is not None:
+            claimer.release()
         conn.close()
-
 
 
 # --------------------------------------------------------------------------------------------
@@ -558,6 +614,11 @@ def print_projection(db_path, workers, out=sys.stdout):
           file=out)
 
 
+def _error(msg):
+    """The one error line of a failed `quadplan bench`."""
+    print(f"quadplan: error: bench: {msg}", file=sys.stderr)
+
+
 def main(argv=None):
     from . import distributed
 
@@ -574,7 +635,10 @@ def main(argv=None):
             try:
                 print_projection(a.out, workers)
             except FileNotFoundError as e:
-                print(f"quadplan bench: error: {e}", file=sys.stderr)
+                _error(str(e))
+                return 2
+            except sqlite3.DatabaseError as e:
+                _error(f"{a.out}: not a quadplan results database ({e})")
                 return 2
             return 0
         ap.error("give --config YAML or --maps TYPE:N,...")
@@ -583,18 +647,23 @@ def main(argv=None):
     try:
         sweep = Sweep(_config_from_cli(a))
     except (OSError, ValueError, yaml.YAMLError) as e:
-        print(f"quadplan bench: error: {e}", file=sys.stderr)
+        _error(" ".join(str(e).split()))
         return 2
     cli = os.path.abspath(a.cli) if a.cli else default_cli()
     if not (os.path.isfile(cli) and os.access(cli, os.X_OK)):
-        print(f"quadplan bench: error: episode executable not found or not executable: {cli} "
-              "(build first or pass --cli PATH)", file=sys.stderr)
+        _error(f"episode executable not found or not executable: {cli} "
+               "(build first or pass --cli PATH)")
+        return 2
+    try:
+        db.connect(a.out).close()  # a file that is not a results database: refuse up front
+    except db.BadDatabase as e:
+        _error(str(e))
         return 2
     retry = tuple(s.strip() for s in a.retry.split(",") if s.strip()) if a.retry else ()
     try:
         executor = distributed.make_executor(a.jobs, a.scheduler, a.local_cluster)
     except Exception as e:  # noqa: BLE001 - e.g. scheduler unreachable
-        print(f"quadplan bench: error: cannot start executor: {e}", file=sys.stderr)
+        _error(f"cannot start executor: {e}")
         return 1
     for w in sweep.warnings:
         print(f"warning: {w}", file=sys.stderr)
@@ -602,8 +671,11 @@ def main(argv=None):
           f"results -> {a.out}", file=sys.stderr)
     try:
         summary = run_sweep(sweep, a.out, executor, cli, a.cache, not a.no_progress, retry)
-    except (RuntimeError, ValueError) as e:
-        print(f"quadplan bench: error: {e}", file=sys.stderr)
+    except (BadInput, db.BadDatabase) as e:
+        _error(str(e))
+        return 2
+    except (RuntimeError, ValueError, sqlite3.Error) as e:
+        _error(" ".join(str(e).split()))
         return 1
     except KeyboardInterrupt:
         print("\ninterrupted: completed runs are in the database; re-run to resume",
@@ -615,8 +687,17 @@ def main(argv=None):
     print(f"experiment {summary['experiment_id']}: {summary['maps']} maps "
           f"({summary['maps_generated']} generated, {summary['maps_failed']} failed), "
           f"combinations {', '.join(summary['combos'])}; ran {summary['episodes_run']} episodes "
-          f"({counts or 'none'}), skipped {summary['episodes_skipped']} already done; "
-          f"{summary['runs_in_db']} runs in the database; {summary['wall_s']:.1f} s")
+          f"({counts or 'none'}), skipped {summary['episodes_skipped']} already done"
+          + (f", {summary['episodes_elsewhere']} run by another process"
+             if summary["episodes_elsewhere"] else "")
+          + f"; {summary['runs_in_db']} runs in the database; {summary['wall_s']:.1f} s")
     if a.projection:
         print_projection(a.out, workers)
+    if summary["map_failures"]:
+        # The sweep went on without them, but the result is incomplete: exit 1 (ran, failed).
+        first = " ".join(summary["map_failures"][0].split())[:300]
+        _error(f"{len(summary['map_failures'])} of {summary['maps']} map(s) failed to "
+               f"generate, their episodes were not run (first: {first}); fix the cause and "
+               "re-run with --retry to complete the sweep")
+        return 1
     return 0

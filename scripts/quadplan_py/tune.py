@@ -20,6 +20,7 @@ import sys
 import yaml
 
 from . import distributed
+from . import fileio
 from . import runner
 from . import sweep as sweep_mod
 
@@ -188,9 +189,7 @@ def write_best(study, base, path, frontend, backend, storage_path):
         f"# Use as: quadplan_cli plan ... --config {os.path.basename(path)}",
     ]
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    with open(path, "w") as f:
-        f.write("\n".join(header) + "\n")
-        f.write(yaml.safe_dump(params, sort_keys=True))
+    fileio.atomic_write(path, "\n".join(header) + "\n" + yaml.safe_dump(params, sort_keys=True))
     return params
 
 
