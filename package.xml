@@ -43,6 +43,8 @@
   <exec_depend>python3-tqdm</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
+  <test_depend>clang</test_depend>
+  <test_depend>libfuzzer-14-dev</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -22,6 +22,14 @@ int cmdEcs(int argc, char** argv) {
     return fail(err);
   err = p.validate();
   if (!err.empty()) return fail("ecs: " + err);
+  // A box that is not a whole number of voxels is rounded up (README, "ECS definitions"): the
+  // ECS and the point counts refer to the box used, which the output states.
+  const Vec3 size_requested = p.grid.size;
+  p.grid = p.grid.wholeVoxels();
+  const bool rounded = p.grid.size != size_requested;
+  if (rounded)
+    logWarn("ecs: box size ", size_requested.transpose(), " m is not a multiple of the ",
+            p.grid.resolution, " m resolution; using ", p.grid.size.transpose(), " m");
 
   const std::string& path = args.positional()[0];
   auto cloud = loadCloud(path);
@@ -38,6 +46,8 @@ int cmdEcs(int argc, char** argv) {
     j["cloud"] = path;
     j["points"] = cloud.value.size();
     j["points_outside"] = st.outside;
+    j["size_requested"] = toJson(size_requested);
+    j["box_rounded"] = rounded;
     j["points_non_finite"] = static_cast<int64_t>(cloud.stats.count("non_finite_dropped") ? cloud.stats.at("non_finite_dropped") : 0.0);
     std::printf("%s\n", j.dump(2).c_str());
   } else {

@@ -3,6 +3,7 @@
 
 #include "args.h"
 #include "common.h"
+#include "quadplan/core/atomic_file.h"
 #include "quadplan/core/yaml_params.h"
 #include "quadplan/map/cloud_io.h"
 #include "quadplan/mapgen/mapgen.h"
@@ -42,6 +43,11 @@ int cmdGenerate(int argc, char** argv) {
   const std::vector<Vec3>* cloud_ptr = nullptr;
   if (type == "real") {
     if (params.real.cloud.empty()) return fail("generate real: --cloud FILE is required");
+    // Same inode, not same spelling: "./s.pcd", a symlink or a hard link would also overwrite
+    // the source cloud.
+    if (sameFile(params.real.cloud, *out))
+      return fail("generate real: --out '" + *out + "' is the input cloud '" +
+                  params.real.cloud + "'; write the map to another file");
     auto loaded = loadCloud(params.real.cloud);
     if (!loaded.ok()) return fail(loaded.message);
     cloud = std::move(loaded.value);

@@ -9,10 +9,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <new>
 #include <sstream>
 
 #include "cloud_io_internal.h"
+#include "quadplan/core/atomic_file.h"
 #include "quadplan/core/log.h"
 
 namespace quadplan {
@@ -29,6 +31,27 @@ bool parseDouble(std::string_view tok, double* v) {
   const char* end = tok.data() + tok.size();
   auto r = std::from_chars(tok.data(), end, *v);  // C locale, independent of setlocale()
   return r.ec == std::errc() && r.ptr == end;
+}
+
+bool parseNumber(std::string_view tok, double* v, bool* out_of_range) {
+  *out_of_range = false;
+  if (parseDouble(tok, v)) return true;
+  std::string_view t = tok;
+  if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+  if (t.empty() || t.front() == '+') return false;
+  const char* end = t.data() + t.size();
+  double ignored;
+  auto r = std::from_chars(t.data(), end, ignored);
+  if (r.ec != std::errc::result_out_of_range || r.ptr != end) return false;
+  // Well formed but not representable: overflow when the exponent is positive.
+  const size_t e = t.find_first_of("eE");
+  const bool underflow = e != std::string_view::npos && e + 1 < t.size() && t[e + 1] == '-';
+  const bool negative = t.front() == '-';
+  *v = underflow ? (negative ? -0.0 : 0.0)
+                 : (negative ? -std::numeric_limits<double>::infinity()
+                             : std::numeric_limits<double>::infinity());
+  *out_of_range = true;
+  return true;
 }
 
 bool parseUint(std::string_view tok, uint64_t* v) {
@@ -140,15 +163,11 @@ Outcome readWholeFile(const std::string& path, std::string* bytes) {
   return Outcome::success();
 }
 
+// Atomically (temporary sibling + rename): a killed writer never leaves a partial cloud at
+// the final name, and a failed write leaves the previous file intact.
 Outcome writeWholeFile(const std::string& path, const std::string& bytes) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) return Outcome::io("is a directory, not a file");
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return Outcome::io(std::string("cannot open for writing: ") + std::strerror(errno));
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  out.close();
-  if (!out) return Outcome::io("write failed (disk full?)");
-  return Outcome::success();
+  const std::string err = writeFileAtomic(path, bytes);
+  return err.empty() ? Outcome::success() : Outcome::io(err);
 }
 
 uint32_t readLE32(const unsigned char* p) {
@@ -188,6 +207,8 @@ Outcome decodeXyz(std::string_view text, PointCollector* out) {
   if (text.substr(0, kUtf8Bom.size()) == kUtf8Bom) text.remove_prefix(kUtf8Bom.size());
   size_t pos = 0;
   int64_t line_no = 0;
+  bool first_content_line = true;
+  int64_t out_of_range_lines = 0;
   std::string_view line;
   std::vector<std::string_view> tok;
   double v[3];
@@ -196,11 +217,36 @@ Outcome decodeXyz(std::string_view text, PointCollector* out) {
     const std::string_view t = cloud_io_internal::trim(line);
     if (t.empty() || t.front() == '#') continue;
     cloud_io_internal::splitTokens(t, " \t,", &tok);
+    const bool header_allowed = first_content_line;
+    first_content_line = false;
     bool ok = tok.size() >= 3;
-    for (int k = 0; ok && k < 3; ++k) ok = cloud_io_internal::parseDouble(tok[k], &v[k]);
+    bool out_of_range = false;
+    for (int k = 0; ok && k < 3; ++k) {
+      bool oor = false;
+      ok = cloud_io_internal::parseNumber(tok[k], &v[k], &oor);
+      out_of_range = out_of_range || oor;
+    }
+    if (!ok && header_allowed) {
+      // A column-name row ("x,y,z,intensity"): no token of it is a number.
+      double ignored;
+      bool oor;
+      bool any_number = false;
+      for (std::string_view s : tok) any_number = any_number || cloud_io_internal::parseNumber(s, &ignored, &oor);
+      if (!any_number) continue;
+    }
     if (!ok) {
       return Outcome::io("line " + std::to_string(line_no) +
                          ": fewer than 3 numbers (x y z): " + cloud_io_internal::quoted(t));
+    }
+    if (out_of_range && std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2])) {
+      // Only underflow (rounded to 0) keeps a point finite; say so but keep it.
+      out->warn("line " + std::to_string(line_no) +
+                ": a coordinate below the double range was read as 0: " +
+                cloud_io_internal::quoted(t));
+    } else if (out_of_range && ++out_of_range_lines == 1) {
+      out->warn("line " + std::to_string(line_no) +
+                ": a coordinate beyond the double range is not finite (point dropped): " +
+                cloud_io_internal::quoted(t));
     }
     out->add(v[0], v[1], v[2]);
   }
@@ -321,17 +367,20 @@ Result<std::vector<Vec3>> loadCloud(const std::string& path, CloudLoadStats* sta
   }
   if (!o.ok()) return R::failure(o.status, oneLine("loadCloud", path, o.what));
 
+  for (const std::string& w : pts.warnings()) logWarn(oneLine("loadCloud", path, w));
   if (pts.dropped() > 0) {
     logWarn("loadCloud: '", path, "': dropped ", pts.dropped(), " of ", pts.read(),
-            " points with NaN/inf coordinates");
+            " points with a coordinate that is not finite (NaN, inf or beyond the double range)");
   }
   if (stats) {
     stats->points_read = pts.read();
     stats->non_finite_dropped = pts.dropped();
+    stats->warnings = static_cast<int64_t>(pts.warnings().size());
   }
   return R::success(std::move(pts.points()),
                     {{"points_read", static_cast<double>(pts.read())},
-                     {"non_finite_dropped", static_cast<double>(pts.dropped())}});
+                     {"non_finite_dropped", static_cast<double>(pts.dropped())},
+                     {"warnings", static_cast<double>(pts.warnings().size())}});
 }
 
 Result<bool> saveCloud(const std::string& path, const std::vector<Vec3>& points,
@@ -356,9 +405,15 @@ Result<bool> saveCloud(const std::string& path, const std::vector<Vec3>& points,
   std::string bytes;
   try {
     switch (format) {
-      case CloudFormat::kPcd:
-        o = cloud_io_internal::writePcd(path, points, opt);
+      case CloudFormat::kPcd: {
+        Outcome inner;
+        const std::string err = writeAtomically(path, [&](const std::string& tmp) {
+          inner = cloud_io_internal::writePcd(tmp, points, opt);
+          return inner.ok() ? std::string() : inner.what;
+        });
+        o = !inner.ok() ? inner : err.empty() ? Outcome::success() : Outcome::io(err);
         break;
+      }
       case CloudFormat::kPly:
         o = cloud_io_internal::encodePly(points, opt.ascii, &bytes);
         break;

@@ -41,9 +41,13 @@ class PointCollector {
   int64_t read() const { return read_; }
   int64_t dropped() const { return dropped_; }
   std::vector<Vec3>& points() { return points_; }
+  // Oddities a decoder accepted (loadCloud logs each one with the file name).
+  void warn(std::string w) { warnings_.push_back(std::move(w)); }
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
   std::vector<Vec3> points_;
+  std::vector<std::string> warnings_;
   int64_t read_ = 0;
   int64_t dropped_ = 0;
 };
@@ -91,7 +95,11 @@ class MemoryStreamBuf : public std::streambuf {
 // --- small parsing helpers shared by the text formats ---------------------------------------
 
 // Parses a whole token as a double (C locale; accepts a leading '+', "nan", "inf").
+// A well-formed number beyond the double range ("1e309") is rejected here; see parseNumber.
 bool parseDouble(std::string_view tok, double* v);
+// Like parseDouble, but a well-formed number beyond the double range is accepted as what it
+// rounds to (+-inf for overflow, +-0 for underflow) and reported in *out_of_range.
+bool parseNumber(std::string_view tok, double* v, bool* out_of_range);
 // Parses a whole token as an unsigned decimal integer.
 bool parseUint(std::string_view tok, uint64_t* v);
 // Splits on any character of `seps`, dropping empty tokens.

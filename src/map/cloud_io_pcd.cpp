@@ -60,6 +60,7 @@ struct PcdHeader {
   size_t data_idx = 0;
   uint64_t point_step = 0;
   uint64_t values_per_point = 0;
+  std::vector<std::string> warnings;  // accepted oddities, logged by loadCloud
 };
 
 std::string headerWhere(int line_no) { return "header line " + std::to_string(line_no) + ": "; }
@@ -93,7 +94,15 @@ Outcome parseHeader(std::string_view bytes, PcdHeader* h) {
     };
     Outcome o;
     if (key == "VERSION") {
-      // any version: PCL reads 0.5-0.7 alike
+      // PCL reads 0.5-0.7 alike; another version may mean another layout, so say so (the body
+      // is still checked against the sizes the header declares).
+      const bool known = nargs == 1 && (tok[1] == "0.7" || tok[1] == ".7" || tok[1] == "0.6" ||
+                                        tok[1] == ".6" || tok[1] == "0.5" || tok[1] == ".5");
+      if (!known) {
+        h->warnings.push_back(where + "unknown VERSION " +
+                              (nargs ? quoted(tok[1]) : std::string("(none)")) +
+                              " (read as 0.7; known: 0.5, 0.6, 0.7)");
+      }
     } else if (key == "FIELDS" || key == "COLUMNS") {
       if (nargs == 0) return Outcome::io(where + "FIELDS lists no field");
       h->names.assign(tok.begin() + 1, tok.end());
@@ -208,13 +217,21 @@ uint32_t readLE32(const char* p) {
 }
 
 // Checks that the body holds what the header promises, so PCL never reads past the buffer.
-Outcome checkBody(std::string_view bytes, const PcdHeader& h) {
+// Bytes after a binary body are ignored with a warning (h->warnings): the declared points are
+// intact, but the extra bytes often mean a wrong POINTS or a concatenated file.
+Outcome checkBody(std::string_view bytes, PcdHeader* hp) {
+  const PcdHeader& h = *hp;
   const uint64_t avail = bytes.size() - h.data_idx;
   const uint64_t expected = h.points * h.point_step;  // < 2^31 * 2^32: no overflow
   if (h.data_type == kPcdBinary) {
     if (avail < expected) {
       return Outcome::io("truncated: binary body has " + std::to_string(avail) + " of " +
                          std::to_string(expected) + " bytes");
+    }
+    if (avail > expected) {
+      hp->warnings.push_back(std::to_string(avail - expected) +
+                             " trailing bytes after the binary body of " +
+                             std::to_string(h.points) + " points ignored");
     }
     return Outcome::success();
   }
@@ -233,6 +250,10 @@ Outcome checkBody(std::string_view bytes, const PcdHeader& h) {
     if (usize > csize * kMaxLzfExpansion) {
       return Outcome::io("malformed body: uncompressed size " + std::to_string(usize) +
                          " impossible for " + std::to_string(csize) + " compressed bytes");
+    }
+    if (avail - 8 > csize) {
+      hp->warnings.push_back(std::to_string(avail - 8 - csize) +
+                             " trailing bytes after the binary_compressed body ignored");
     }
     return Outcome::success();
   }
@@ -302,8 +323,9 @@ Outcome decodePcd(std::string_view bytes, PointCollector* out) {
   PcdHeader h;
   Outcome o = parseHeader(bytes, &h);
   if (!o.ok()) return o;
+  if (h.points > 0 && !(o = checkBody(bytes, &h)).ok()) return o;
+  for (std::string& w : h.warnings) out->warn(std::move(w));
   if (h.points == 0) return Outcome::success();  // PCL cannot read some empty bodies
-  if (!(o = checkBody(bytes, h)).ok()) return o;
 
   QuietPcl quiet;
   MemoryStreamBuf buf(bytes);

@@ -41,11 +41,20 @@ std::string GridSpec::validate() const {
   return "";
 }
 
+GridSpec GridSpec::wholeVoxels() const {
+  GridSpec s = *this;
+  for (int a = 0; a < 3; ++a) {
+    const double n = size(a) / resolution;
+    if (std::abs(n - std::round(n)) >= 1e-6) s.size(a) = axisDim(size(a), resolution) * resolution;
+  }
+  return s;
+}
+
 Result<VoxelGrid> VoxelGrid::create(const GridSpec& spec) {
   const std::string err = spec.validate();
   if (!err.empty()) return Result<VoxelGrid>::failure(Status::kInvalidInput, err);
   VoxelGrid g;
-  g.spec_ = spec;
+  g.spec_ = spec.wholeVoxels();  // the box the voxels cover (partial voxels rounded up)
   g.dims_ = Vec3i(axisDim(spec.size.x(), spec.resolution), axisDim(spec.size.y(), spec.resolution),
                   axisDim(spec.size.z(), spec.resolution));
   g.occ_.assign(static_cast<size_t>(g.dims_.x()) * g.dims_.y() * g.dims_.z(), 0);

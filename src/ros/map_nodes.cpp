@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "quadplan/core/atomic_file.h"
 #include "quadplan/map/cloud_io.h"
 #include "quadplan/ros/conversions.h"
 #include "quadplan/ros/node_params.h"
@@ -111,6 +112,12 @@ void MapGeneratorServer::generate(const std::string& type, uint64_t seed,
   std::vector<Vec3> cloud;
   const std::vector<Vec3>* cloud_ptr = nullptr;
   if (type == "real") {
+    if (!save_pcd.empty() && sameFile(params.real.cloud, save_pcd)) {
+      res->status = toString(Status::kInvalidInput);
+      res->message = "save_pcd '" + save_pcd + "' is the input cloud '" + params.real.cloud +
+                     "'; save the map to another file";
+      return;
+    }
     auto loaded = loadCloud(params.real.cloud);
     if (!loaded.ok()) {
       res->status = toString(loaded.status);

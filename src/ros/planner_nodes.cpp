@@ -1,6 +1,9 @@
 #include "quadplan/ros/planner_nodes.h"
 
 #include <std_msgs/Header.h>
+#include <std_msgs/String.h>
+
+#include <sstream>
 
 #include "quadplan/ros/conversions.h"
 #include "quadplan/ros/planning_conversions.h"
@@ -27,32 +30,64 @@ bool PlanningMapHolder::init(ros::NodeHandle& nh, ros::NodeHandle& pnh, const ch
     cfg_ = c.value;
   }
   ready_pub_ = pnh.advertise<std_msgs::Header>("map_ready", 1, true);
+  status_pub_ = pnh.advertise<std_msgs::String>("map_status", 1, true);
   sub_ = nh.subscribe("map", 1, &PlanningMapHolder::onCloud, this);
   return true;
+}
+
+namespace {
+std::string describe(const sensor_msgs::PointCloud2& msg) {
+  std::ostringstream os;
+  os << "frame '" << msg.header.frame_id << "', stamp " << msg.header.stamp.toSec() << " s";
+  return os.str();
+}
+}  // namespace
+
+void PlanningMapHolder::reject(const sensor_msgs::PointCloud2& msg, const std::string& reason) {
+  // Planning on the previous map would answer "success" for a map nobody published any more.
+  const std::string what = "the last map (" + describe(msg) + ") was rejected: " + reason;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    map_.reset();
+    rejected_ = what;
+  }
+  ROS_ERROR_STREAM(who_ << ": " << what << "; requests fail until a valid map arrives");
+  std_msgs::String st;
+  st.data = "rejected: " + reason;
+  status_pub_.publish(st);
 }
 
 void PlanningMapHolder::onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
   std::vector<Vec3> pts;
   std::string err;
   if (!ros_conv::fromCloudMsg(*msg, &pts, &err)) {
-    ROS_ERROR_STREAM(who_ << ": map ignored: " << err);
+    reject(*msg, err);
     return;
   }
   auto m = buildPlanningMap(pts, cfg_.pipeline);
   if (!m.ok()) {
-    ROS_ERROR_STREAM(who_ << ": map ignored: " << m.message);
+    reject(*msg, m.message);
     return;
   }
   {
     std::lock_guard<std::mutex> lock(mutex_);
     map_ = std::make_shared<const PlanningMap>(std::move(m.value));
+    rejected_.clear();
   }
+  std_msgs::String st;
+  st.data = "ok: " + std::to_string(pts.size()) + " points, " + describe(*msg);
+  status_pub_.publish(st);
   ready_pub_.publish(msg->header);
 }
 
 std::shared_ptr<const PlanningMap> PlanningMapHolder::map() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return map_;
+}
+
+std::string PlanningMapHolder::noMapReason() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return rejected_.empty() ? "no map received yet" : "no valid map loaded: " + rejected_;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -80,7 +115,7 @@ void FrontEndServer::onRequest(const PlanRequestConstPtr& req) {
   auto planner = frontEndRegistry().create(out.planner);
   if (!map) {
     out.status = stageStatus("frontend", Status::kInvalidInput);
-    out.message = "no map received yet";
+    out.message = map_.noMapReason();
   } else if (!planner) {
     out.status = stageStatus("frontend", Status::kUnknownName);
     out.message = "unknown front-end '" + out.planner + "' (known: " +
@@ -137,7 +172,7 @@ void CorridorServer::onPath(const quadplan::PlannedPathConstPtr& path) {
   auto gen = corridorRegistry().create(out.generator);
   if (!map) {
     out.status = stageStatus("corridor", Status::kInvalidInput);
-    out.message = "no map received yet";
+    out.message = map_.noMapReason();
   } else if (!gen) {
     out.status = stageStatus("corridor", Status::kUnknownName);
     out.message = "unknown corridor generator '" + out.generator + "'";
@@ -192,7 +227,7 @@ void BackEndServer::onCorridor(const quadplan::SafeCorridorConstPtr& corridor) {
   if (name != "none") backend = backEndRegistry().create(name);
   if (!map) {
     status = stageStatus("backend", Status::kInvalidInput);
-    message = "no map received yet";
+    message = map_.noMapReason();
   } else if (name != "none" && !backend) {
     status = stageStatus("backend", Status::kUnknownName);
     message = "unknown back-end '" + name + "' (known: " + backEndRegistry().namesJoined() + ", none)";

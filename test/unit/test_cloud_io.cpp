@@ -12,6 +12,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "quadplan/core/atomic_file.h"
 #include "quadplan/core/log.h"
 #include "quadplan/core/rng.h"
 #include "quadplan/map/cloud_io.h"
@@ -520,7 +521,7 @@ TEST_F(CloudIo, WrongHeadersFail) {
       {"counting.ot",
        "# Octomap OcTree file\nid CountingOcTree\nsize 1\nres 0.1\ndata\n"
        "\x01\x00\x00\x00\x00"},
-      {"header.xyz", "x y z\n1 2 3\n"},
+      {"header_not_first.xyz", "1 2 3\nx y z\n"},
       {"short_line.csv", "1,2,3\n4,5\n"},
   };
   for (const auto& [file, content] : cases) {
@@ -806,4 +807,169 @@ TEST_F(CloudIo, XyzSeparatorsCommentsAndExtraColumns) {
   r = loadCloud(path("bad.xyz"));
   expectFailure(r, Status::kIoError, path("bad.xyz"));
   EXPECT_NE(r.message.find("line 3"), std::string::npos) << r.message;
+}
+
+// --- issue 10 item 12: messages and tolerated oddities ---------------------------------------
+
+TEST_F(CloudIo, XyzNumberBeyondTheDoubleRangeIsNotFinite) {
+  writeBytes(path("big.xyz"), "1 2 3\n1e309 0 0\n4 5 6\n-1e309,1,1\n1e-400 7 8\n");
+  WarnCapture warn;
+  CloudLoadStats st;
+  auto r = loadCloud(path("big.xyz"), &st);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(st.points_read, 5);
+  EXPECT_EQ(st.non_finite_dropped, 2);
+  EXPECT_EQ(r.value, (std::vector<Vec3>{Vec3(1, 2, 3), Vec3(4, 5, 6), Vec3(0, 7, 8)}));
+  std::string all;
+  for (const std::string& l : warn.lines) all += l + "\n";
+  EXPECT_NE(all.find("line 2: a coordinate beyond the double range is not finite"),
+            std::string::npos)
+      << all;
+  EXPECT_NE(all.find("line 5: a coordinate below the double range was read as 0"),
+            std::string::npos)
+      << all;
+  EXPECT_NE(all.find("dropped 2 of 5"), std::string::npos) << all;
+  EXPECT_EQ(all.find("fewer than 3 numbers"), std::string::npos) << all;
+}
+
+TEST_F(CloudIo, CsvHeaderRowIsAccepted) {
+  writeBytes(path("h.csv"), "x,y,z,intensity\r\n1,2,3,0.5\n4,5,6,1\n");
+  auto r = loadCloud(path("h.csv"));
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.value, (std::vector<Vec3>{Vec3(1, 2, 3), Vec3(4, 5, 6)}));
+  writeBytes(path("h.xyz"), "# comment first\nX Y Z\n1 2 3\n");
+  r = loadCloud(path("h.xyz"));
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.value.size(), 1u);
+  // Only the first content line may be a header, and only when no token of it is a number.
+  for (const char* bad : {"x,y,z\nx,y,z\n1,2,3\n", "x,2,3\n1,2,3\n", "1,2,3\nx,y,z\n"}) {
+    writeBytes(path("bad.csv"), bad);
+    expectFailure(loadCloud(path("bad.csv")), Status::kIoError, path("bad.csv"));
+  }
+}
+
+TEST_F(CloudIo, PcdTrailingBytesAndUnknownVersionWarn) {
+  const std::string body = f32(1) + f32(2) + f32(3) + f32(4) + f32(5) + f32(6);
+  std::string v9 = pcdHeader(2, "binary");
+  v9.replace(v9.find("VERSION 0.7"), 11, "VERSION 9.1");
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"trail.pcd", pcdHeader(2, "binary") + body + "JUNK"},
+      {"v9.pcd", v9 + body},
+  };
+  for (const auto& [file, content] : files) {
+    writeBytes(path(file), content);
+    WarnCapture warn;
+    CloudLoadStats st;
+    auto r = loadCloud(path(file), &st);
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_EQ(r.value, (std::vector<Vec3>{Vec3(1, 2, 3), Vec3(4, 5, 6)})) << file;
+    EXPECT_EQ(st.warnings, 1) << file;
+    ASSERT_EQ(warn.lines.size(), 1u) << file;
+    EXPECT_NE(warn.lines[0].find(path(file)), std::string::npos) << warn.lines[0];
+    EXPECT_NE(warn.lines[0].find(file == "v9.pcd" ? "unknown VERSION '9.1'" : "4 trailing bytes"),
+              std::string::npos)
+        << warn.lines[0];
+  }
+  // A clean file warns about nothing.
+  ASSERT_TRUE(saveCloud(path("clean.pcd"), {Vec3(1, 2, 3)}).ok());
+  WarnCapture warn;
+  ASSERT_TRUE(loadCloud(path("clean.pcd")).ok());
+  EXPECT_TRUE(warn.lines.empty());
+}
+
+// --- issue 10 item 6: atomic output -----------------------------------------------------------
+
+TEST_F(CloudIo, SaveReplacesTheFileAtomically) {
+  for (const char* ext : {"pcd", "ply", "bt", "bin", "xyz"}) {
+    const std::string p = path(std::string("out.") + ext);
+    const std::string link = path(std::string("link.") + ext);
+    writeBytes(p, "previous content");
+    fs::create_hard_link(p, link);
+    ASSERT_TRUE(saveCloud(p, {Vec3(1, 2, 3)}).ok()) << ext;
+    // Written to a new inode and renamed: the old inode (the hard link) is untouched, which an
+    // in-place truncate-and-write would not do.
+    EXPECT_EQ(readBytes(link), "previous content") << ext;
+    EXPECT_FALSE(sameFile(p, link)) << ext;
+    auto r = loadCloud(p);
+    ASSERT_TRUE(r.ok()) << r.message;
+  }
+  // No temporary file is left next to the outputs.
+  for (const auto& e : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
+}
+
+TEST_F(CloudIo, FailedAtomicWriteKeepsThePreviousFile) {
+  const std::string p = path("keep.json");
+  writeBytes(p, "old");
+  const std::string err = writeAtomically(p, [&](const std::string& tmp) {
+    std::ofstream(tmp) << "half a fi";
+    EXPECT_EQ(readBytes(p), "old");  // the final name is never written directly
+    EXPECT_EQ(fs::path(tmp).parent_path(), fs::path(p).parent_path());
+    return std::string("simulated failure");
+  });
+  EXPECT_EQ(err, "simulated failure");
+  EXPECT_EQ(readBytes(p), "old");
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir_)) files += e.is_regular_file();
+  EXPECT_EQ(files, 1);  // the temporary file was removed
+  EXPECT_EQ(writeFileAtomic(p, "new"), "");
+  EXPECT_EQ(readBytes(p), "new");
+  fs::create_directories(path("d.pcd"));
+  EXPECT_NE(writeFileAtomic(path("d.pcd"), "x").find("directory"), std::string::npos);
+}
+
+TEST_F(CloudIo, SameFileSeesThroughSpellingsAndLinks) {
+  const std::string a = path("a.pcd");
+  writeBytes(a, "x");
+  fs::create_hard_link(a, path("hard.pcd"));
+  fs::create_symlink(a, path("sym.pcd"));
+  EXPECT_TRUE(sameFile(a, a));
+  EXPECT_TRUE(sameFile(a, (dir_ / "." / "a.pcd").string()));
+  EXPECT_TRUE(sameFile(a, path("hard.pcd")));
+  EXPECT_TRUE(sameFile(a, path("sym.pcd")));
+  writeBytes(path("b.pcd"), "x");
+  EXPECT_FALSE(sameFile(a, path("b.pcd")));
+  EXPECT_FALSE(sameFile(a, path("missing.pcd")));
+}
+
+// --- fuzzing: the seed corpus and every input a fuzzer ever crashed on ------------------------
+
+// test/data/fuzz/<loader>/ (seeds: valid files) and test/data/fuzz_crashes/<loader>/ (inputs
+// that once crashed a loader, kept as regression tests; libFuzzer names them without an
+// extension, so each is replayed under its loader's extension).
+TEST_F(CloudIo, FuzzCorpusAndCrashesReplayCleanly) {
+  int seeds = 0, crashes = 0;
+  for (const char* sub : {"fuzz", "fuzz_crashes"}) {
+    const fs::path root = fs::path(QP_SOURCE_DIR) / "test" / "data" / sub;
+    if (!fs::is_directory(root)) continue;
+    for (const auto& loader : fs::directory_iterator(root)) {
+      if (!loader.is_directory()) continue;
+      const std::string ext = loader.path().filename().string();
+      CloudFormat fmt;
+      ASSERT_TRUE(cloudFormatFromPath("x." + ext, &fmt)) << loader.path();
+      for (const auto& f : fs::directory_iterator(loader.path())) {
+        if (!f.is_regular_file() || f.path().filename().string()[0] == '.') continue;
+        const std::string p = path("replay." + ext);
+        writeBytes(p, readBytes(f.path().string()));
+        WarnCapture quiet;
+        CloudLoadStats st;
+        auto r = loadCloud(p, &st);
+        if (std::string(sub) == "fuzz") {
+          ++seeds;
+          ASSERT_TRUE(r.ok()) << f.path() << ": " << r.message;  // seeds are valid files
+          EXPECT_EQ(r.value.size(), 4u) << f.path();
+        } else {
+          ++crashes;
+          if (r.ok()) {
+            for (const Vec3& q : r.value) EXPECT_TRUE(q.allFinite()) << f.path();
+          } else {
+            EXPECT_EQ(r.message.find('\n'), std::string::npos) << f.path();
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GE(seeds, 9);  // every writer variant has a seed (test/fuzz/make_seeds.cpp)
+  (void)crashes;
 }

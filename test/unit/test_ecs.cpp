@@ -92,3 +92,30 @@ TEST(Ecs, FastCapGivesTheExactClutter) {
   big.setOccupied(Vec3i(0, 0, 0));
   EXPECT_NEAR(computeEcs(big, 0.2, 2.5).max_free_distance, std::sqrt(3.0) * 3.8, 1e-5);
 }
+
+// Issue 10 item 5: a box that is not a whole number of voxels is rounded up to whole voxels,
+// and the density refers to that box (a filled 0.15 m cube gave 2.37 against a 0.15 m box).
+TEST(Ecs, BoxNotAMultipleOfTheResolutionIsRoundedUp) {
+  std::vector<Vec3> cube;
+  for (int i = 0; i <= 15; ++i)
+    for (int j = 0; j <= 15; ++j)
+      for (int k = 0; k <= 15; ++k) cube.emplace_back(0.01 * i, 0.01 * j, 0.01 * k);
+  EcsParams p;
+  p.grid.origin = Vec3::Zero();
+  p.grid.size = Vec3(0.15, 0.15, 0.15);
+  const GridSpec used = p.grid.wholeVoxels();
+  EXPECT_NEAR(used.size.x(), 0.2, 1e-12);
+  EXPECT_NEAR(used.size.z(), 0.2, 1e-12);
+  InsertStats st;
+  auto r = computeEcs(cube, p, &st);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.value.voxels, 8);
+  EXPECT_EQ(r.value.occupied, 8);
+  EXPECT_EQ(st.outside, 0);  // every point lies in the box used
+  EXPECT_NEAR(r.value.density, 1.0, 1e-12);
+  EXPECT_LE(r.value.density, 1.0);
+  // A size that is a multiple (within float noise) is left as given: 20 m / 0.1 m.
+  GridSpec g;
+  g.size = Vec3(20.0, 10.0, 0.3);
+  EXPECT_EQ(g.wholeVoxels().size, g.size);
+}

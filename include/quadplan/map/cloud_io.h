@@ -29,13 +29,20 @@ const char* toString(CloudFormat f);
 struct CloudLoadStats {
   int64_t points_read = 0;         // points decoded from the file, before dropping
   int64_t non_finite_dropped = 0;  // points dropped because a coordinate was NaN or inf
+  int64_t warnings = 0;            // accepted oddities logged (see "Warnings" below)
 };
 
 // Loads the x, y, z of every point. The returned vector holds points_read - non_finite_dropped
 // points in file order (OctoMap: leaf-iterator order, see below).
 //
 // Non-finite policy: points with a NaN/inf coordinate are dropped, counted in *stats and in
-// Result::stats ("points_read", "non_finite_dropped"), and reported with one logWarn line.
+// Result::stats ("points_read", "non_finite_dropped"), and reported with one logWarn line. In
+// text formats a well-formed number beyond the double range ("1e309") is not finite (inf) and
+// dropped the same way, with a warning naming its line; one below it ("1e-400") reads as 0.
+// Warnings: input that decodes unambiguously but is suspicious is accepted with one logWarn
+// line each through the log sink (counted in "warnings"): a PCD VERSION other than 0.5/0.6/0.7
+// (the body is still checked against the declared FIELDS/SIZE/COUNT/POINTS), and bytes after a
+// binary or binary_compressed PCD body (the declared points are read, the rest ignored).
 // Errors: Status::kInvalidInput for an unknown extension; Status::kIoError for an unreadable or
 // nonexistent path, a directory, a zero-byte file, a truncated file, a malformed header or body
 // or a wrong magic. A valid file holding zero points succeeds with an empty vector.
@@ -54,8 +61,9 @@ struct CloudLoadStats {
 //   (garbage) points; a size that is not a multiple of 16 is reported as truncated. A zero-byte
 //   .bin is an error like every zero-byte file (so an empty cloud cannot be saved as .bin).
 // - XYZ text: separators are whitespace and/or commas; blank lines and lines whose first
-//   non-blank character is '#' are skipped; columns after the third are ignored; a line with
-//   fewer than 3 leading numbers fails naming the line. A cut exactly at a line end is
+//   non-blank character is '#' are skipped; columns after the third are ignored; the first
+//   content line is skipped as a header when none of its tokens is a number ("x,y,z" in a
+//   .csv); any other line with fewer than 3 leading numbers fails naming the line. A cut exactly at a line end is
 //   undetectable in a text format.
 //
 // *stats (optional) is zeroed first and filled on success.
@@ -77,6 +85,9 @@ struct CloudSaveOptions {
 // Errors: kInvalidInput for an unknown extension, a non-finite point, a bad resolution, a point
 // outside OctoMap's addressable range, or an empty cloud to .bin; kIoError when the file cannot
 // be written. Returns true on success.
+// Every format is written atomically (core/atomic_file.h: a temporary file in the same
+// directory renamed over `path`), so `path` holds either its previous content or the whole
+// new cloud, never a partial one.
 Result<bool> saveCloud(const std::string& path, const std::vector<Vec3>& points,
                        const CloudSaveOptions& opt = {});
 

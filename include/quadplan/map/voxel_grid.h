@@ -26,6 +26,10 @@ struct GridSpec {
   }
   // "" when valid, else a one-line reason.
   std::string validate() const;
+  // This spec with each size rounded up to a whole number of voxels (a size within 1e-6 voxels
+  // of a multiple is kept as given). VoxelGrid::create() uses it, so a grid's box, its bounds
+  // and the ECS density all refer to the voxels actually allocated.
+  GridSpec wholeVoxels() const;
 };
 
 // Counts of what happened to the points fed to VoxelGrid::insertPoints().

@@ -6,6 +6,11 @@
 // read ~config (a PipelineConfig YAML, the
 // same file `quadplan plan --config` takes). Failures travel downstream as messages whose
 // status is not "success", so the requester always gets an answer per request_id.
+// A map that cannot be used (malformed cloud, voxelisation failed) replaces the previous one
+// with none: the node never plans on a map other than the last one published. Until a valid
+// map arrives every request is answered "<stage>:invalid_input" with the message "no valid map
+// loaded: ..." naming the rejection, and ~map_status (std_msgs/String, latched) says
+// "ok: ..." or "rejected: <reason>" for every map received.
 #pragma once
 
 #include <map>
@@ -28,13 +33,20 @@ namespace quadplan {
 class PlanningMapHolder {
  public:
   bool init(ros::NodeHandle& nh, ros::NodeHandle& pnh, const char* who);
+  // The current map; null before the first map and after a rejected one.
   std::shared_ptr<const PlanningMap> map() const;
+  // Why map() is null: "no map received yet" or "no valid map loaded: the last map (...) was
+  // rejected: <reason>".
+  std::string noMapReason() const;
   const PipelineConfig& config() const { return cfg_; }
 
  private:
   void onCloud(const sensor_msgs::PointCloud2ConstPtr& msg);
+  void reject(const sensor_msgs::PointCloud2& msg, const std::string& reason);
   ros::Subscriber sub_;
-  ros::Publisher ready_pub_;  // ~map_ready (std_msgs/Header of the processed cloud, latched)
+  ros::Publisher ready_pub_;   // ~map_ready (std_msgs/Header of the processed cloud, latched)
+  ros::Publisher status_pub_;  // ~map_status (std_msgs/String, latched): ok / rejected
+  std::string rejected_;       // guarded by mutex_: reason of the last rejection, "" if none
   PipelineConfig cfg_;
   std::string who_;
   mutable std::mutex mutex_;
