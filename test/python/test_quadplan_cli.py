@@ -117,3 +117,56 @@ def test_bad_input_one_line_error_exit_2(tmp_path, args, needle):
     lines = [l for l in r.stderr.splitlines() if l.startswith("quadplan: error:")]
     assert len(lines) == 1, r.stderr
     assert needle in lines[0]
+
+
+# --- issue 10 items 5, 6, 12 ------------------------------------------------------------------
+
+
+def test_ecs_box_not_a_multiple_of_the_resolution_is_rounded_up(tmp_path):
+    path = tmp_path / "cube.xyz"
+    write_xyz(path, [(0.01 * i, 0.01 * j, 0.01 * k)
+                     for i in range(16) for j in range(16) for k in range(16)])  # 0 .. 0.15 m
+    r = cli("ecs", path, "--origin", "0,0,0", "--size", "0.15,0.15,0.15", "--json")
+    assert r.returncode == 0, r.stderr
+    j = json.loads(r.stdout)
+    assert j["density"] == pytest.approx(1.0) and j["density"] <= 1.0  # was 2.37
+    assert j["size"] == pytest.approx([0.2, 0.2, 0.2])
+    assert j["size_requested"] == pytest.approx([0.15, 0.15, 0.15]) and j["box_rounded"]
+    assert j["points_outside"] == 0 and j["voxels"] == 8
+    assert "not a multiple" in r.stderr
+    r = cli("ecs", path, "--origin", "0,0,0", "--size", "0.2,0.2,0.2", "--json")
+    j = json.loads(r.stdout)
+    assert not j["box_rounded"] and j["size"] == pytest.approx([0.2, 0.2, 0.2])
+
+
+def test_generate_real_refuses_to_overwrite_its_input(tmp_path):
+    src = tmp_path / "s.pcd"
+    r = cli("generate", "obstacles", "--seed", 3, "--out", src)
+    assert r.returncode == 0, r.stderr
+    before = sha(src)
+    os.link(src, tmp_path / "hard.pcd")
+    os.symlink(src, tmp_path / "sym.pcd")
+    for out in (src, tmp_path / "." / "s.pcd", tmp_path / "hard.pcd", tmp_path / "sym.pcd"):
+        r = cli("generate", "real", "--cloud", src, "--seed", 2, "--out", out)
+        assert r.returncode == 2, (out, r.stderr)
+        lines = [l for l in r.stderr.splitlines() if l.startswith("quadplan: error:")]
+        assert len(lines) == 1 and "is the input cloud" in lines[0], r.stderr
+        assert sha(src) == before
+    r = cli("generate", "real", "--cloud", src, "--seed", 2, "--out", tmp_path / "crop.pcd")
+    assert r.returncode == 0, r.stderr
+    assert sha(src) == before
+    assert sorted(os.listdir(tmp_path)) == ["crop.pcd", "hard.pcd", "s.pcd", "sym.pcd"]
+
+
+def test_loader_messages(tmp_path):
+    big = tmp_path / "big.xyz"
+    big.write_text("0.05 0.05 0.05\n1e309 0 0\n")
+    r = cli("ecs", big, "--json")
+    assert r.returncode == 0, r.stderr
+    assert "not finite" in r.stderr and "fewer than 3 numbers" not in r.stderr
+    assert json.loads(r.stdout)["points_non_finite"] == 1
+    csv = tmp_path / "h.csv"
+    csv.write_text("x,y,z\n0.05,0.05,0.05\n")
+    r = cli("ecs", csv, "--json")
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["occupied"] == 1
