@@ -216,6 +216,13 @@ uint32_t readLE32(const char* p) {
          (static_cast<uint32_t>(q[2]) << 16) | (static_cast<uint32_t>(q[3]) << 24);
 }
 
+// PCL's writer maps the output file in whole pages, so its binary files end in up to a page of
+// zero bytes: that tail is expected and not worth a warning.
+bool isPclPadding(std::string_view tail) {
+  constexpr size_t kPage = 4096;
+  return tail.size() < kPage && tail.find_first_not_of('\0') == std::string_view::npos;
+}
+
 // Checks that the body holds what the header promises, so PCL never reads past the buffer.
 // Bytes after a binary body are ignored with a warning (h->warnings): the declared points are
 // intact, but the extra bytes often mean a wrong POINTS or a concatenated file.
@@ -228,7 +235,7 @@ Outcome checkBody(std::string_view bytes, PcdHeader* hp) {
       return Outcome::io("truncated: binary body has " + std::to_string(avail) + " of " +
                          std::to_string(expected) + " bytes");
     }
-    if (avail > expected) {
+    if (avail > expected && !isPclPadding(bytes.substr(h.data_idx + expected))) {
       hp->warnings.push_back(std::to_string(avail - expected) +
                              " trailing bytes after the binary body of " +
                              std::to_string(h.points) + " points ignored");
@@ -251,7 +258,7 @@ Outcome checkBody(std::string_view bytes, PcdHeader* hp) {
       return Outcome::io("malformed body: uncompressed size " + std::to_string(usize) +
                          " impossible for " + std::to_string(csize) + " compressed bytes");
     }
-    if (avail - 8 > csize) {
+    if (avail - 8 > csize && !isPclPadding(bytes.substr(h.data_idx + 8 + csize))) {
       hp->warnings.push_back(std::to_string(avail - 8 - csize) +
                              " trailing bytes after the binary_compressed body ignored");
     }

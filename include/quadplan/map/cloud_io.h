@@ -42,7 +42,8 @@ struct CloudLoadStats {
 // Warnings: input that decodes unambiguously but is suspicious is accepted with one logWarn
 // line each through the log sink (counted in "warnings"): a PCD VERSION other than 0.5/0.6/0.7
 // (the body is still checked against the declared FIELDS/SIZE/COUNT/POINTS), and bytes after a
-// binary or binary_compressed PCD body (the declared points are read, the rest ignored).
+// binary or binary_compressed PCD body (the declared points are read, the rest ignored; up to
+// a page of zero bytes is PCL's own padding and passes silently).
 // Errors: Status::kInvalidInput for an unknown extension; Status::kIoError for an unreadable or
 // nonexistent path, a directory, a zero-byte file, a truncated file, a malformed header or body
 // or a wrong magic. A valid file holding zero points succeeds with an empty vector.
