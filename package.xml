@@ -45,6 +45,7 @@
   <test_depend>gtest</test_depend>
   <test_depend>clang</test_depend>
   <test_depend>libfuzzer-14-dev</test_depend>
+  <test_depend>libclang-rt-14-dev</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -85,10 +85,10 @@ class PlannerMapStatus : public ::testing::Test {
 
   static sensor_msgs::PointCloud2 validMap() {
     // A short wall across y at x = 0 (the path goes around it).
-    std::vector<Vec3> pts;
+    std::vector<quadplan::Vec3> pts;
     for (double y = -1.0; y <= 1.0; y += 0.05)
       for (double z = 0.0; z <= 3.0; z += 0.05) pts.emplace_back(0.0, y, z);
-    return ros_conv::toCloudMsg(pts, "map");
+    return quadplan::ros_conv::toCloudMsg(pts, "map");
   }
 
   ros::NodeHandle nh_;
