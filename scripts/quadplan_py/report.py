@@ -614,7 +614,7 @@ def _scaled(v, factor):
     return None if v is None else v * factor
 
 
-def _ompl_preamble(m, e, rs, statuses, backends):
+def _ompl_preamble(m, e, rs, statuses, backends, name):
     """Experiment part of one log: the map, the machine, limits, the status enum."""
     try:
         import yaml
@@ -623,10 +623,11 @@ def _ompl_preamble(m, e, rs, statuses, backends):
     except Exception:  # noqa: BLE001 - the log is still useful without the limits
         budgets = {}
     req = (m.get("params") or {}).get("request") or {}
+    # Experiment properties become columns of OMPL's experiments table: one token each.
     props = [("map_seed", "INTEGER", m["map_seed"]), ("map_index", "INTEGER", m.get("map_index"))]
     props += [(k, "REAL", m.get(k)) for k in ECS_INDICES] + [("p", "REAL", req.get("p"))]
     props = [(k, t, v) for k, t, v in props if v is not None]
-    lines = ["quadplan version 0.1.0", f"Experiment {_nospace(m['map_type'])}_{m['map_seed']}",
+    lines = ["quadplan version 0.1.0", f"Experiment {name}",
              f"{len(props)} experiment properties"]
     lines += [f"{k} {t} = {v}" for k, t, v in props]
     lines += [f"Running on {_nospace(rs[0].get('worker') or e.get('hostname'))}",
@@ -640,23 +641,87 @@ def _ompl_preamble(m, e, rs, statuses, backends):
               f"{float(budgets.get('memory_mb') or 0)!r} MB per run",
               f"{len({r['seed'] for r in rs})} runs per planner",
               f"{sum(r.get('wall_s') or 0.0 for r in rs)!r} seconds spent to collect the data",
-              "1 enum type", "|".join(["status"] + statuses)]
+              "1 enum type", "|".join([OMPL_STATUS_ENUM] + statuses)]
     return lines
 
 
-def _ompl_planner(f, rf, statuses, backends):
+# OMPL's reader turns "<name words> <TYPE>" into a column <name_words> of the runs table, so
+# names must be unique, SQL identifiers once joined by '_', and must not be the table's own
+# columns; planner statistics get a "frontend " prefix (a planner's own `time` statistic
+# would otherwise clash with OMPL's run time `time`). The enum is named after its column, as
+# Planner Arena looks it up; "frontend_status" keeps it apart from OMPL's own `status` enum.
+OMPL_TYPES = ("BOOLEAN", "INTEGER", "REAL", "ENUM")
+OMPL_RESERVED = {"id", "experimentid", "plannerid"}
+OMPL_STATUS_ENUM = "frontend_status"
+
+
+def _ompl_words(s):
+    """A property name as space-separated lowercase [a-z0-9] words (no leading digit)."""
+    words = "".join(ch if ch.isascii() and ch.isalnum() else " " for ch in str(s).lower()).split()
+    if not words:
+        return "unnamed"
+    if words[0][0].isdigit():
+        words[0] = "n" + words[0]
+    return " ".join(words)
+
+
+def _ompl_columns(stat_types, backends):
+    """(property name, OMPL type, unit) of every run column, in log order."""
+    cols = [("time", "REAL", "s"), ("memory", "REAL", "MB"), ("solved", "BOOLEAN", ""),
+            (OMPL_STATUS_ENUM.replace("_", " "), "ENUM", ""), ("solution length", "REAL", "m"),
+            ("seed", "INTEGER", "")]
+    cols += [("frontend " + _ompl_words(k), t, "") for k, t in stat_types]
+    for b in backends:
+        w = _ompl_words(b)
+        cols += [(f"{w} solved", "BOOLEAN", ""), (f"{w} total time", "REAL", "s"),
+                 (f"{w} trajectory duration", "REAL", "s"),
+                 (f"{w} jerk integral", "REAL", "m^2/s^5"),
+                 (f"{w} tracking error mean", "REAL", "m"),
+                 (f"{w} energy rpm3", "REAL", "RPM^3")]
+    seen = set()
+    for name, typ, _ in cols:
+        col = name.replace(" ", "_")
+        if typ not in OMPL_TYPES or col in OMPL_RESERVED or col in seen:
+            raise ValueError(f"OMPL log: bad or duplicate property '{name} {typ}'")
+        seen.add(col)
+    return cols
+
+
+def _ompl_stat_types(runs):
+    """Front-end statistic keys over the export with INTEGER/REAL types (one type per key for
+    every log, so logs of one export load into one database)."""
+    vals = {}
+    for r in runs:
+        for k, v in (_decoded(r.get("stats")).get("frontend") or {}).items():
+            if isinstance(v, (int, float)) and not isinstance(v, bool):
+                vals.setdefault(k, []).append(v)
+    # Keys that differ only in punctuation/case would map to one column: keep the first.
+    out, names = [], set()
+    for k in sorted(vals):
+        w = _ompl_words(k)
+        if w in names:
+            continue
+        names.add(w)
+        integral = all(math.isfinite(v) and float(v).is_integer() for v in vals[k])
+        out.append((k, "INTEGER" if integral else "REAL"))
+    return out
+
+
+def _ompl_value(v, typ):
+    if typ == "INTEGER":
+        return "" if v is None or not math.isfinite(v) else str(int(v))
+    return _real(v)
+
+
+def _ompl_planner(f, rf, statuses, backends, stat_types):
     """One planner block: the front-end's settings, property names, one run per seed."""
     params = _flatten(_decoded(rf[0].get("params")).get(f))
-    lines = [f, f"{len(params)} common properties"] + [f"{k} = {params[k]}" for k in sorted(params)]
-    stat_keys = sorted({k for r in rf for k, v in (_decoded(r.get("stats")).get("frontend") or
-                                                    {}).items()
-                        if isinstance(v, (int, float)) and not isinstance(v, bool)})
-    cols = ["time REAL", "memory REAL", "solved BOOLEAN", "status ENUM", "path length REAL",
-            "seed INTEGER"] + [f"{k.replace('_', ' ')} REAL" for k in stat_keys]
-    for b in backends:
-        cols += [f"{b} success BOOLEAN", f"{b} total time REAL", f"{b} trajectory duration REAL"]
+    lines = [f, f"{len(params)} common properties"]
+    lines += [f"{k} = {_oneline(params[k])}" for k in sorted(params)]
+    cols = _ompl_columns(stat_types, backends)
     seeds = sorted({r["seed"] for r in rf})
-    lines += [f"{len(cols)} properties for each run"] + cols + [f"{len(seeds)} runs"]
+    lines += [f"{len(cols)} properties for each run"] + [f"{n} {t}" for n, t, _ in cols]
+    lines.append(f"{len(seeds)} runs")
     for s in seeds:
         # The front-end's own numbers: from its front-end-only run if any, else any back-end's.
         rep = min((r for r in rf if r["seed"] == s),
@@ -666,43 +731,62 @@ def _ompl_planner(f, rf, statuses, backends):
                 _real(_scaled(rep.get("peak_rss_kb"), 1.0 / 1024.0)),
                 "1" if fe_success(rep) else "0",
                 str(statuses.index(rep.get("frontend_status") or "none")),
-                _real(rep.get("path_length")), str(s)] + [_real(fst.get(k)) for k in stat_keys]
+                _real(rep.get("path_length")), str(s)]
+        vals += [_ompl_value(fst.get(k), t) for k, t in stat_types]
         for b in backends:
             rb = next((r for r in rf if r["seed"] == s and r["backend"] == b), None)
-            vals += (["", "", ""] if rb is None else
+            vals += (["", "", "", "", "", ""] if rb is None else
                      ["1" if is_success(rb) else "0", _real(_scaled(rb.get("total_ms"), 1e-3)),
-                      _real(rb.get("traj_duration"))])
+                      _real(rb.get("traj_duration")), _real(rb.get("jerk_integral")),
+                      _real(rb.get("tracking_error_mean")), _real(rb.get("energy_rpm3"))])
+        assert len(vals) == len(cols)
         lines.append("".join(f"{v}; " for v in vals))
     lines.append(".")
     return lines
+
+
+def _oneline(v):
+    return " ".join(str(v).split())
+
+
+def _ompl_log_names(maps):
+    """Experiment (and file) name per map id: <type>_<seed>, with the experiment id in front
+    when the export spans experiments that share a map."""
+    base = {m["id"]: f"{_nospace(m['map_type'])}_{m['map_seed']}" for m in maps}
+    if len(set(base.values())) == len(base):
+        return base
+    return {m["id"]: f"e{m['experiment_id']}_{base[m['id']]}" for m in maps}
 
 
 def export_ompl(runs, maps, experiments, out_dir):
     """One OMPL benchmark log per map (front-ends as planners); returns the file paths.
 
     Format: the log grammar documented by OMPL (doc/markdown/benchmark.md, "The benchmark
-    log file format"), readable by ompl_benchmark_statistics.py and Planner Arena. The
-    status enum lists every front-end status of the export, so logs load into one database.
+    log file format"), as ompl_benchmark_statistics (the `ompl` wheel's reader) loads it into
+    Planner Arena's database. The status enum lists every front-end status of the export, so
+    the logs of one export load into one database.
     """
     os.makedirs(out_dir, exist_ok=True)
     exps = {e["id"]: e for e in experiments}
-    maps_by_id = {m["id"]: m for m in maps}
     statuses = sorted({r.get("frontend_status") or "none" for r in runs})
     backends = backends_in(runs)
+    stat_types = _ompl_stat_types(runs)
     by_map = {}
     for r in runs:
         by_map.setdefault(r["map_id"], []).append(r)
+    used = [m for m in maps if m["id"] in by_map]
+    names = _ompl_log_names(used)
     files = []
-    for map_id, rs in sorted(by_map.items()):
-        m = maps_by_id.get(map_id)
-        if m is None:
-            continue
-        lines = _ompl_preamble(m, exps.get(m["experiment_id"], {}), rs, statuses, backends)
+    for m in sorted(used, key=lambda m: m["id"]):
+        rs = by_map[m["id"]]
+        lines = _ompl_preamble(m, exps.get(m["experiment_id"], {}), rs, statuses, backends,
+                               names[m["id"]])
         fes = frontends_in(rs)
         lines.append(f"{len(fes)} planners")
         for f in fes:
-            lines += _ompl_planner(f, [r for r in rs if r["frontend"] == f], statuses, backends)
-        path = os.path.join(out_dir, f"{_nospace(m['map_type'])}_{m['map_seed']}.log")
+            lines += _ompl_planner(f, [r for r in rs if r["frontend"] == f], statuses, backends,
+                                   stat_types)
+        path = os.path.join(out_dir, f"{names[m['id']]}.log")
         with open(path, "w") as fh:
             fh.write("\n".join(lines) + "\n")
         files.append(path)

@@ -216,16 +216,18 @@ def test_ompl_log_parse_back(tmp_path):
     assert set(log["planners"]) == {"jps", "rrt_star"}
     jps = log["planners"]["jps"]
     assert jps["props"]["time"] == "REAL" and jps["props"]["solved"] == "BOOLEAN"
-    assert jps["props"]["path length"] == "REAL" and jps["props"]["status"] == "ENUM"
+    assert jps["props"]["solution length"] == "REAL"
+    assert jps["props"]["frontend status"] == "ENUM"
+    assert jps["props"]["frontend expansions"] == "INTEGER"
     (run,) = jps["runs"]
     assert run["solved"] == "1" and float(run["time"]) == pytest.approx(0.030)  # 'none' run
-    assert run["gcopter success"] == "1" and run["altro success"] == "0"
+    assert run["gcopter solved"] == "1" and run["altro solved"] == "0"
     assert float(run["gcopter total time"]) == pytest.approx(0.1)
-    assert log["enums"]["status"][int(run["status"])] == "success"
+    assert log["enums"]["frontend_status"][int(run["frontend status"])] == "success"
     log = read_ompl_log(tmp_path / "ompl" / "obstacles_21.log")
     (run,) = log["planners"]["rrt_star"]["runs"]
     assert run["solved"] == "0" and run["time"] is None
-    assert log["enums"]["status"][int(run["status"])] == "none"
+    assert log["enums"]["frontend_status"][int(run["frontend status"])] == "none"
     assert ids  # maps were created
 
 
