@@ -44,7 +44,6 @@
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>tf2_msgs</exec_depend>
-  <exec_depend>python3-scipy</exec_depend>
   <test_depend>python3-pandas</test_depend>
   <test_depend>python3-venv</test_depend>
   <test_depend>rostest</test_depend>

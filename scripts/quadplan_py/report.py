@@ -574,14 +574,92 @@ def _cell(v):
     return v
 
 
+# Type (Table Schema names: string, integer, number, boolean), unit and meaning of every CSV
+# column, written next to the CSV as <name>.schema.json. Booleans are 0/1, missing values empty.
+CSV_SCHEMA = {
+    "map_type": ("string", "", "maze | obstacles | real"),
+    "map_seed": ("integer", "", "seed the map was generated with"),
+    "density": ("number", "1", "ECS density: occupied share of the box, [0, 1]"),
+    "clutter": ("number", "1", "ECS clutter: robot radius / largest free distance (empty: undefined)"),
+    "structure": ("number", "1", "ECS structure: share of occupied voxels with a free 6-neighbour"),
+    "start": ("string", "m", "start position, JSON [x, y, z]"),
+    "goal": ("string", "m", "goal position, JSON [x, y, z]"),
+    "frontend": ("string", "", "front-end planner"),
+    "backend": ("string", "", "back-end ('none': front-end only)"),
+    "seed": ("integer", "", "episode seed"),
+    "status": ("string", "", "success | <stage>:<status> | crash:SIG.. | timeout | oom | ..."),
+    "failed_stage": ("string", "", "'' | frontend | corridor | backend | validation | flight"),
+    "frontend_ms": ("number", "ms", "front-end compute time"),
+    "corridor_ms": ("number", "ms", "corridor compute time"),
+    "backend_ms": ("number", "ms", "back-end compute time"),
+    "traj_duration": ("number", "s", "trajectory duration"),
+    "jerk_integral": ("number", "m^2/s^5", "integral of the squared jerk"),
+    "tracking_error_mean": ("number", "m", "mean |p - p_ref| over the flight"),
+    "energy_rpm3": ("number", "RPM^3", "mean rotor speed cubed over rotors and time"),
+    "collision": ("boolean", "", "the independent check found a collision with the map"),
+    "experiment": ("string", "", "experiment name"),
+    "map_index": ("integer", "", "position of the map in the sweep"),
+    "total_ms": ("number", "ms", "frontend_ms + corridor_ms + backend_ms"),
+    "validation_ms": ("number", "ms", "independent check time"),
+    "path_length": ("number", "m", "front-end path length"),
+    "num_polytopes": ("integer", "", "corridor polytopes"),
+    "distance_to_goal": ("number", "m", "trajectory end to goal"),
+    "max_speed": ("number", "m/s", "maximum trajectory speed"),
+    "max_acc": ("number", "m/s^2", "maximum trajectory acceleration"),
+    "tracking_error_max": ("number", "m", "maximum |p - p_ref| over the flight"),
+    "flight_duration": ("number", "s", "time until the vehicle stayed in the goal region"),
+    "crashed": ("boolean", "", "the flight crashed"),
+    "reached_goal": ("boolean", "", "the flight ended in the goal region"),
+    "frontend_status": ("string", "", "front-end status"),
+    "corridor_status": ("string", "", "corridor status"),
+    "backend_status": ("string", "", "back-end status"),
+    "validation_status": ("string", "", "independent check status"),
+    "flight_status": ("string", "", "flight status"),
+    "exit_code": ("integer", "", "exit code of the episode process"),
+    "wall_s": ("number", "s", "wall time of the episode process"),
+    "peak_rss_kb": ("integer", "KiB", "peak resident memory of the episode process"),
+    "mode": ("string", "", "batch | ros"),
+    "worker": ("string", "", "host (and worker) that ran the episode"),
+    "message": ("string", "", "failure reasons"),
+}
+# pandas dtypes for the schema types (nullable, since any measurement may be missing).
+PANDAS_DTYPES = {"string": "string", "integer": "Int64", "number": "float64",
+                 "boolean": "boolean"}
+
+
+def csv_schema():
+    cols = CSV_COLUMNS + CSV_EXTRA
+    missing = [c for c in cols if c not in CSV_SCHEMA]
+    if missing:
+        raise KeyError(f"CSV columns without a schema entry: {missing}")
+    return {"fields": [{"name": c, "type": CSV_SCHEMA[c][0], "unit": CSV_SCHEMA[c][1],
+                        "description": CSV_SCHEMA[c][2]} for c in cols],
+            "missingValues": [""], "trueValues": ["1"], "falseValues": ["0"]}
+
+
+def schema_path(csv_path):
+    base = csv_path[:-4] if csv_path.lower().endswith(".csv") else csv_path
+    return base + ".schema.json"
+
+
+def pandas_dtypes(schema):
+    """{column: pandas dtype} for pandas.read_csv(..., dtype=..., keep_default_na=False,
+    na_values=[""]) from a schema written by export_csv."""
+    return {f["name"]: PANDAS_DTYPES[f["type"]] for f in schema["fields"]}
+
+
 def export_csv(runs, path):
     cols = CSV_COLUMNS + CSV_EXTRA
+    schema = csv_schema()
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(cols)
         for r in runs:
             w.writerow([_cell(r.get(c)) for c in cols])
+    with open(schema_path(path), "w") as f:
+        json.dump(schema, f, indent=1)
+        f.write("\n")
     return len(runs)
 
 
@@ -943,7 +1021,8 @@ def main(argv=None):
         description="Tables, figures and exports from a benchmark results database.")
     ap.add_argument("db", help="results database written by `quadplan bench`")
     ap.add_argument("--out", help="folder for report.md, report.html and PNGs")
-    ap.add_argument("--csv", help="write one row per run to this CSV file")
+    ap.add_argument("--csv", help="write one row per run to this CSV file, with its column "
+                    "types and units in <name>.schema.json")
     ap.add_argument("--ompl-log", metavar="DIR", help="write OMPL benchmark logs (one per map)")
     ap.add_argument("--experiment", action="append", help="id or name (repeatable; default all)")
     ap.add_argument("--bins", type=int, default=5, help="ECS bins for success-vs-ECS (default 5)")
@@ -975,7 +1054,7 @@ def main(argv=None):
         conn.close()
     if a.csv:
         n = export_csv(runs, a.csv)
-        print(f"wrote {a.csv} ({n} runs)")
+        print(f"wrote {a.csv} ({n} runs) and {schema_path(a.csv)}")
     if a.ompl_log:
         files = export_ompl(runs, maps, exps, a.ompl_log)
         print(f"wrote {len(files)} OMPL benchmark log(s) to {a.ompl_log}")

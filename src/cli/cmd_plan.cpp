@@ -51,6 +51,18 @@ Json samplesJson(const Trajectory& t, double dt) {
   }
   return rows;
 }
+// Rows [t, px, py, pz, vx, vy, vz, qw, qx, qy, qz, rpm0..rpm3, ref_x, ref_y, ref_z] in s, m,
+// m/s (world), body->world quaternion, RPM, m.
+Json flightLogJson(const std::vector<FlightSample>& log) {
+  Json rows = Json::array();
+  for (const auto& s : log) {
+    rows.push_back(Json::array({s.t, s.pos.x(), s.pos.y(), s.pos.z(), s.vel.x(), s.vel.y(),
+                                s.vel.z(), s.att.w(), s.att.x(), s.att.y(), s.att.z(), s.rpm[0],
+                                s.rpm[1], s.rpm[2], s.rpm[3], s.ref_pos.x(), s.ref_pos.y(),
+                                s.ref_pos.z()}));
+  }
+  return rows;
+}
 }  // namespace
 
 int cmdList(int argc, char** argv) {
@@ -170,6 +182,8 @@ int cmdPlan(int argc, char** argv) {
                    {"reached_goal", f.reached_goal},
                    {"duration", f.duration},
                    {"flight_time", f.flight_time}};
+    // The flight trace (config flight.log_rate > 0) for export-bag; one row per sample.
+    if (!f.log.empty()) j["flight"]["log"] = flightLogJson(f.log);
   }
   if (args.flag("json")) {
     std::printf("%s\n", j.dump().c_str());
