@@ -337,7 +337,7 @@ def write_bag(data, out_path):
         created = 1.0
     t0 = rospy.Time.from_sec(max(created, 1.0))
     counts = {}
-    latched = {"latching": "1"}
+    latched = True
 
     def at(t):
         return t0 + rospy.Duration.from_sec(float(t))
@@ -345,8 +345,12 @@ def write_bag(data, out_path):
     os.makedirs(os.path.dirname(os.path.abspath(out_path)) or ".", exist_ok=True)
     tmp = out_path + ".tmp"
     with rosbag.Bag(tmp, "w") as bag:
-        def write(topic, msg, stamp, header=None):
-            if header:
+        def write(topic, msg, stamp, latch=False):
+            if latch:
+                # rosbag takes a given connection header as it is: it needs every field.
+                header = {"topic": topic, "type": msg._type, "md5sum": msg._md5sum,
+                          "message_definition": msg._full_text, "latching": "1",
+                          "callerid": "/quadplan_export_bag"}
                 bag.write(topic, msg, stamp, connection_header=header)
             else:
                 bag.write(topic, msg, stamp)

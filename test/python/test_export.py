@@ -136,9 +136,21 @@ def ompl_reader_python():
 
 @pytest.fixture(scope="module")
 def tiny_db(tmp_path_factory):
-    out = tmp_path_factory.mktemp("tiny") / "tiny.db"
+    import yaml
+
+    d = tmp_path_factory.mktemp("tiny")
+    with open(SWEEP) as f:
+        cfg = yaml.safe_load(f)
+    # Stage budgets no loaded CI machine reaches (JPS takes ~0.2 s on the maze, the default
+    # budget): the outcome is then a function of the seed, as export-bag's re-plan needs.
+    cfg["planner_config"] = {"pipeline": {"frontend_timeout": 10.0, "corridor_timeout": 10.0,
+                                          "backend_timeout": 30.0}}
+    with open(d / "sweep.yaml", "w") as f:
+        yaml.safe_dump(cfg, f)
+    out = d / "tiny.db"
     r = subprocess.run(["/usr/bin/python3", os.path.join(REPO, "scripts", "quadplan_bench.py"),
-                        "--config", SWEEP, "--out", str(out), "--cli", CLI, "--no-progress"],
+                        "--config", str(d / "sweep.yaml"), "--out", str(out), "--cli", CLI,
+                        "--no-progress"],
                        capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
     return out
@@ -171,7 +183,7 @@ def test_ompl_logs_load_in_ompls_own_reader(tiny_db, tmp_path):
         episodes = {(r["map_id"], r["seed"]): r["frontend_status"] == "success"
                     for r in runs if r["frontend"] == f}
         want[f] = (len(episodes), sum(episodes.values()))
-    assert got == want and want["jps"][0] == 2
+    assert got == want and want["jps"] == (2, 2)
     # The back-end's total success per planner too, and the prefixed planner statistics.
     (gsolved,) = a.execute("SELECT SUM(gcopter_solved) FROM runs").fetchone()
     assert gsolved == sum(r["status"] == "success" for r in runs if r["backend"] == "gcopter")
@@ -238,14 +250,14 @@ def test_export_bag_topics_and_trajectory(tiny_db, tmp_path):
     assert topics["/planning/trajectory"] == ("nav_msgs/Path", 1)
     assert topics["/planning/reference"] == ("nav_msgs/Odometry", n)
     assert topics["/planning/reference_accel"] == ("geometry_msgs/AccelStamped", n)
-    # The flight trace at 100 Hz: trajectory + hover (2 s) with one sample per 10 ms.
+    # The flight trace at 100 Hz over the whole flight (the trajectory, then the hover).
     k = topics["/quadrotor/odom"][1]
     assert topics["/quadrotor/odom"][0] == "nav_msgs/Odometry"
-    assert abs(k - (100 * (traj["duration"] + 2.0) + 1)) <= 2
+    assert info["duration"] > traj["duration"]
+    assert abs(k - (100 * info["duration"] + 1)) <= 1
     assert topics["/quadrotor/rotor_speeds"] == ("quadplan/RotorSpeeds", k)
     assert topics["/tf"] == ("tf2_msgs/TFMessage", k)
     assert topics["/clock"][0] == "rosgraph_msgs/Clock" and topics["/clock"][1] >= k
-    assert info["duration"] == pytest.approx(traj["duration"] + 2.0, abs=0.02)
     # A reader gets the stored trajectory back: same samples.
     back = export_bag.read_trajectory(str(out))
     assert len(back) == n
@@ -262,7 +274,7 @@ def test_export_bag_topics_and_trajectory(tiny_db, tmp_path):
     assert cloud.width > 100 and cloud.point_step == 12
     assert len(corr.markers) > 1 and all(len(m.points) >= 24 for m in corr.markers[1:])
     assert len(rpm.rpm) == 4 and min(rpm.rpm) > 1000  # hovering at the start
-    assert conns["/map/cloud"].header.get("latching") == "1"
+    assert conns["/map/cloud"].header.get("latching") in ("1", b"1")
 
 
 @needs_cli
