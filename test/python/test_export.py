@@ -102,6 +102,42 @@ def test_ompl_log_names_span_experiments(tmp_path):
 
 
 # --------------------------------------------------------------------------------------------
+# export-bag helpers without ROS.
+
+
+def test_polytope_edges_of_a_box():
+    from quadplan_py import export_bag
+
+    A = [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]]
+    b = [1, 1, 2, 2, 3, 3]
+    edges = export_bag.polytope_edges(A, b)
+    assert len(edges) == 12
+    lengths = sorted(round(float(((p - q) ** 2).sum() ** 0.5), 9) for p, q in edges)
+    assert lengths == [2.0] * 4 + [4.0] * 4 + [6.0] * 4
+    # A redundant face adds no vertex and no edge.
+    assert len(export_bag.polytope_edges(A + [[1, 1, 0]], b + [10])) == 12
+
+
+def test_read_pcd_ascii_and_binary(tmp_path):
+    import numpy as np
+
+    from quadplan_py import export_bag
+
+    pts = np.array([[0.5, -1.25, 2.0], [3.0, 4.0, -5.5]])
+    head = ("VERSION .7\nFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"
+            "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\n")
+    (tmp_path / "a.pcd").write_text(head + "DATA ascii\n" +
+                                    "".join(f"{x} {y} {z} 7\n" for x, y, z in pts))
+    body = np.hstack([pts, np.full((2, 1), 7.0)]).astype("<f4").tobytes()
+    (tmp_path / "b.pcd").write_bytes((head + "DATA binary\n").encode() + body)
+    for name in ("a.pcd", "b.pcd"):
+        assert export_bag.read_pcd(str(tmp_path / name)).tolist() == pts.tolist()
+    (tmp_path / "c.pcd").write_bytes((head + "DATA binary\n").encode() + body[:20])
+    with pytest.raises(export_bag.ExportError, match="shorter"):
+        export_bag.read_pcd(str(tmp_path / "c.pcd"))
+
+
+# --------------------------------------------------------------------------------------------
 # The real CLI: a tiny sweep, its OMPL logs in OMPL's reader, a run as a rosbag.
 
 
@@ -275,6 +311,38 @@ def test_export_bag_topics_and_trajectory(tiny_db, tmp_path):
     assert len(corr.markers) > 1 and all(len(m.points) >= 24 for m in corr.markers[1:])
     assert len(rpm.rpm) == 4 and min(rpm.rpm) > 1000  # hovering at the start
     assert conns["/map/cloud"].header.get("latching") in ("1", b"1")
+
+
+@needs_cli
+def test_export_bag_replans_without_stored_trajectories(tiny_db, tmp_path):
+    """No trajectories row: the re-plan (same config, map, seed) gives the same samples; and
+    --no-flight writes no flight topics."""
+    pytest.importorskip("rosbag")
+    import shutil
+
+    from quadplan_py import export_bag
+
+    rid = _run_id(tiny_db, "jps", "gcopter", "obstacles")
+    traj, _ = _stored_trajectory(tiny_db, rid)
+    copy = tmp_path / "nostore.db"
+    shutil.copy(tiny_db, copy)
+    c = sqlite3.connect(copy)
+    c.execute("DELETE FROM trajectories")
+    c.commit()
+    c.close()
+    env = dict(os.environ, QUADPLAN_CLI=CLI)
+    for args, flight in (([], True), (["--no-flight"], False)):
+        out = tmp_path / f"r{len(args)}.bag"
+        r = subprocess.run(["/usr/bin/python3", os.path.join(REPO, "scripts",
+                                                             "quadplan_export_bag.py"),
+                            str(copy), "--run", str(rid), str(out), *args],
+                           capture_output=True, text=True, timeout=600, env=env)
+        assert r.returncode == 0, r.stderr
+        assert "plan re-planned" in r.stdout
+        topics, _ = _bag_info(out)
+        assert ("/quadrotor/odom" in topics) == flight and ("/tf" in topics) == flight
+        back = export_bag.read_trajectory(str(out))
+        assert [b[1:] for b in back] == [s[1:] for s in traj["samples"]]
 
 
 @needs_cli
