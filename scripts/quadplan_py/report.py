@@ -705,6 +705,7 @@ def _ompl_preamble(m, e, rs, statuses, backends, name):
     props = [("map_seed", "INTEGER", m["map_seed"]), ("map_index", "INTEGER", m.get("map_index"))]
     props += [(k, "REAL", m.get(k)) for k in ECS_INDICES] + [("p", "REAL", req.get("p"))]
     props = [(k, t, v) for k, t, v in props if v is not None]
+    assert not {k for k, _, _ in props} & OMPL_EXPERIMENT_COLUMNS
     lines = ["quadplan version 0.1.0", f"Experiment {name}",
              f"{len(props)} experiment properties"]
     lines += [f"{k} {t} = {v}" for k, t, v in props]
@@ -730,6 +731,9 @@ def _ompl_preamble(m, e, rs, statuses, backends, name):
 # Planner Arena looks it up; "frontend_status" keeps it apart from OMPL's own `status` enum.
 OMPL_TYPES = ("BOOLEAN", "INTEGER", "REAL", "ENUM")
 OMPL_RESERVED = {"id", "experimentid", "plannerid"}
+# The reader's own experiments columns, which experiment properties must not repeat.
+OMPL_EXPERIMENT_COLUMNS = {"id", "name", "totaltime", "timelimit", "memorylimit", "runcount",
+                           "version", "hostname", "cpuinfo", "date", "seed", "setup"}
 OMPL_STATUS_ENUM = "frontend_status"
 
 
