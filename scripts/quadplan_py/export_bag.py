@@ -27,6 +27,7 @@ import argparse
 import json
 import os
 import shutil
+import sqlite3
 import subprocess
 import sys
 import tempfile
@@ -329,7 +330,7 @@ def corridor_msg(R, corridor, stamp):
 def write_bag(data, out_path):
     """Writes the bag; returns {topic: message count}."""
     R = _ros()
-    rospy, rosbag = R["rospy"], R["rosbag"]
+    rospy = R["rospy"]
     run = data["run"]
     try:
         created = datetime.fromisoformat(str(run.get("created"))).timestamp()
@@ -337,13 +338,25 @@ def write_bag(data, out_path):
         created = 1.0
     t0 = rospy.Time.from_sec(max(created, 1.0))
     counts = {}
-    latched = True
 
     def at(t):
         return t0 + rospy.Duration.from_sec(float(t))
 
     os.makedirs(os.path.dirname(os.path.abspath(out_path)) or ".", exist_ok=True)
     tmp = out_path + ".tmp"
+    try:
+        _write_messages(R, data, tmp, t0, at, counts)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise
+    os.replace(tmp, out_path)
+    return counts
+
+
+def _write_messages(R, data, tmp, t0, at, counts):
+    rosbag = R["rosbag"]
+    latched = True
     with rosbag.Bag(tmp, "w") as bag:
         def write(topic, msg, stamp, latch=False):
             if latch:
@@ -410,8 +423,6 @@ def write_bag(data, out_path):
                 tf.transform.translation = _vec3(R, r[1:4])
                 tf.transform.rotation = o
                 write("/tf", R["TFMessage"](transforms=[tf]), st)
-    os.replace(tmp, out_path)
-    return counts
 
 
 def _rotate_inverse(q, v):
@@ -486,8 +497,8 @@ def main(argv=None):
     except ExportError as e:
         print(f"quadplan: error: export-bag: {e}", file=sys.stderr)
         return 2
-    except (OSError, subprocess.SubprocessError) as e:
-        print(f"quadplan: error: export-bag: {e}", file=sys.stderr)
+    except (OSError, subprocess.SubprocessError, sqlite3.Error) as e:
+        print(f"quadplan: error: export-bag: {a.db}: {e}", file=sys.stderr)
         return 2
     finally:
         conn.close()
