@@ -592,14 +592,92 @@ def _cell(v):
     return v
 
 
+# Type (Table Schema names: string, integer, number, boolean), unit and meaning of every CSV
+# column, written next to the CSV as <name>.schema.json. Booleans are 0/1, missing values empty.
+CSV_SCHEMA = {
+    "map_type": ("string", "", "maze | obstacles | real"),
+    "map_seed": ("integer", "", "seed the map was generated with"),
+    "density": ("number", "1", "ECS density: occupied share of the box, [0, 1]"),
+    "clutter": ("number", "1", "ECS clutter: robot radius / largest free distance (empty: undefined)"),
+    "structure": ("number", "1", "ECS structure: share of occupied voxels with a free 6-neighbour"),
+    "start": ("string", "m", "start position, JSON [x, y, z]"),
+    "goal": ("string", "m", "goal position, JSON [x, y, z]"),
+    "frontend": ("string", "", "front-end planner"),
+    "backend": ("string", "", "back-end ('none': front-end only)"),
+    "seed": ("integer", "", "episode seed"),
+    "status": ("string", "", "success | <stage>:<status> | crash:SIG.. | timeout | oom | ..."),
+    "failed_stage": ("string", "", "'' | frontend | corridor | backend | validation | flight"),
+    "frontend_ms": ("number", "ms", "front-end compute time"),
+    "corridor_ms": ("number", "ms", "corridor compute time"),
+    "backend_ms": ("number", "ms", "back-end compute time"),
+    "traj_duration": ("number", "s", "trajectory duration"),
+    "jerk_integral": ("number", "m^2/s^5", "integral of the squared jerk"),
+    "tracking_error_mean": ("number", "m", "mean |p - p_ref| over the flight"),
+    "energy_rpm3": ("number", "RPM^3", "mean rotor speed cubed over rotors and time"),
+    "collision": ("boolean", "", "the independent check found a collision with the map"),
+    "experiment": ("string", "", "experiment name"),
+    "map_index": ("integer", "", "position of the map in the sweep"),
+    "total_ms": ("number", "ms", "frontend_ms + corridor_ms + backend_ms"),
+    "validation_ms": ("number", "ms", "independent check time"),
+    "path_length": ("number", "m", "front-end path length"),
+    "num_polytopes": ("integer", "", "corridor polytopes"),
+    "distance_to_goal": ("number", "m", "trajectory end to goal"),
+    "max_speed": ("number", "m/s", "maximum trajectory speed"),
+    "max_acc": ("number", "m/s^2", "maximum trajectory acceleration"),
+    "tracking_error_max": ("number", "m", "maximum |p - p_ref| over the flight"),
+    "flight_duration": ("number", "s", "time until the vehicle stayed in the goal region"),
+    "crashed": ("boolean", "", "the flight crashed"),
+    "reached_goal": ("boolean", "", "the flight ended in the goal region"),
+    "frontend_status": ("string", "", "front-end status"),
+    "corridor_status": ("string", "", "corridor status"),
+    "backend_status": ("string", "", "back-end status"),
+    "validation_status": ("string", "", "independent check status"),
+    "flight_status": ("string", "", "flight status"),
+    "exit_code": ("integer", "", "exit code of the episode process"),
+    "wall_s": ("number", "s", "wall time of the episode process"),
+    "peak_rss_kb": ("integer", "KiB", "peak resident memory of the episode process"),
+    "mode": ("string", "", "batch | ros"),
+    "worker": ("string", "", "host (and worker) that ran the episode"),
+    "message": ("string", "", "failure reasons"),
+}
+# pandas dtypes for the schema types (nullable, since any measurement may be missing).
+PANDAS_DTYPES = {"string": "string", "integer": "Int64", "number": "float64",
+                 "boolean": "boolean"}
+
+
+def csv_schema():
+    cols = CSV_COLUMNS + CSV_EXTRA
+    missing = [c for c in cols if c not in CSV_SCHEMA]
+    if missing:
+        raise KeyError(f"CSV columns without a schema entry: {missing}")
+    return {"fields": [{"name": c, "type": CSV_SCHEMA[c][0], "unit": CSV_SCHEMA[c][1],
+                        "description": CSV_SCHEMA[c][2]} for c in cols],
+            "missingValues": [""], "trueValues": ["1"], "falseValues": ["0"]}
+
+
+def schema_path(csv_path):
+    base = csv_path[:-4] if csv_path.lower().endswith(".csv") else csv_path
+    return base + ".schema.json"
+
+
+def pandas_dtypes(schema):
+    """{column: pandas dtype} for pandas.read_csv(..., dtype=..., keep_default_na=False,
+    na_values=[""]) from a schema written by export_csv."""
+    return {f["name"]: PANDAS_DTYPES[f["type"]] for f in schema["fields"]}
+
+
 def export_csv(runs, path):
     cols = CSV_COLUMNS + CSV_EXTRA
+    schema = csv_schema()
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     with fileio.atomic_open(path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(cols)
         for r in runs:
             w.writerow([_cell(r.get(c)) for c in cols])
+    with fileio.atomic_open(schema_path(path), "w") as f:
+        json.dump(schema, f, indent=1)
+        f.write("\n")
     return len(runs)
 
 
@@ -632,7 +710,7 @@ def _scaled(v, factor):
     return None if v is None else v * factor
 
 
-def _ompl_preamble(m, e, rs, statuses, backends):
+def _ompl_preamble(m, e, rs, statuses, backends, name):
     """Experiment part of one log: the map, the machine, limits, the status enum."""
     try:
         import yaml
@@ -641,10 +719,12 @@ def _ompl_preamble(m, e, rs, statuses, backends):
     except Exception:  # noqa: BLE001 - the log is still useful without the limits
         budgets = {}
     req = (m.get("params") or {}).get("request") or {}
+    # Experiment properties become columns of OMPL's experiments table: one token each.
     props = [("map_seed", "INTEGER", m["map_seed"]), ("map_index", "INTEGER", m.get("map_index"))]
     props += [(k, "REAL", m.get(k)) for k in ECS_INDICES] + [("p", "REAL", req.get("p"))]
     props = [(k, t, v) for k, t, v in props if v is not None]
-    lines = ["quadplan version 0.1.0", f"Experiment {_nospace(m['map_type'])}_{m['map_seed']}",
+    assert not {k for k, _, _ in props} & OMPL_EXPERIMENT_COLUMNS
+    lines = ["quadplan version 0.1.0", f"Experiment {name}",
              f"{len(props)} experiment properties"]
     lines += [f"{k} {t} = {v}" for k, t, v in props]
     lines += [f"Running on {_nospace(rs[0].get('worker') or e.get('hostname'))}",
@@ -658,23 +738,90 @@ def _ompl_preamble(m, e, rs, statuses, backends):
               f"{float(budgets.get('memory_mb') or 0)!r} MB per run",
               f"{len({r['seed'] for r in rs})} runs per planner",
               f"{sum(r.get('wall_s') or 0.0 for r in rs)!r} seconds spent to collect the data",
-              "1 enum type", "|".join(["status"] + statuses)]
+              "1 enum type", "|".join([OMPL_STATUS_ENUM] + statuses)]
     return lines
 
 
-def _ompl_planner(f, rf, statuses, backends):
+# OMPL's reader turns "<name words> <TYPE>" into a column <name_words> of the runs table, so
+# names must be unique, SQL identifiers once joined by '_', and must not be the table's own
+# columns; planner statistics get a "frontend " prefix (a planner's own `time` statistic
+# would otherwise clash with OMPL's run time `time`). The enum is named after its column, as
+# Planner Arena looks it up; "frontend_status" keeps it apart from OMPL's own `status` enum.
+OMPL_TYPES = ("BOOLEAN", "INTEGER", "REAL", "ENUM")
+OMPL_RESERVED = {"id", "experimentid", "plannerid"}
+# The reader's own experiments columns, which experiment properties must not repeat.
+OMPL_EXPERIMENT_COLUMNS = {"id", "name", "totaltime", "timelimit", "memorylimit", "runcount",
+                           "version", "hostname", "cpuinfo", "date", "seed", "setup"}
+OMPL_STATUS_ENUM = "frontend_status"
+
+
+def _ompl_words(s):
+    """A property name as space-separated lowercase [a-z0-9] words (no leading digit)."""
+    words = "".join(ch if ch.isascii() and ch.isalnum() else " " for ch in str(s).lower()).split()
+    if not words:
+        return "unnamed"
+    if words[0][0].isdigit():
+        words[0] = "n" + words[0]
+    return " ".join(words)
+
+
+def _ompl_columns(stat_types, backends):
+    """(property name, OMPL type, unit) of every run column, in log order."""
+    cols = [("time", "REAL", "s"), ("memory", "REAL", "MB"), ("solved", "BOOLEAN", ""),
+            (OMPL_STATUS_ENUM.replace("_", " "), "ENUM", ""), ("solution length", "REAL", "m"),
+            ("seed", "INTEGER", "")]
+    cols += [("frontend " + _ompl_words(k), t, "") for k, t in stat_types]
+    for b in backends:
+        w = _ompl_words(b)
+        cols += [(f"{w} solved", "BOOLEAN", ""), (f"{w} total time", "REAL", "s"),
+                 (f"{w} trajectory duration", "REAL", "s"),
+                 (f"{w} jerk integral", "REAL", "m^2/s^5"),
+                 (f"{w} tracking error mean", "REAL", "m"),
+                 (f"{w} energy rpm3", "REAL", "RPM^3")]
+    seen = set()
+    for name, typ, _ in cols:
+        col = name.replace(" ", "_")
+        if typ not in OMPL_TYPES or col in OMPL_RESERVED or col in seen:
+            raise ValueError(f"OMPL log: bad or duplicate property '{name} {typ}'")
+        seen.add(col)
+    return cols
+
+
+def _ompl_stat_types(runs):
+    """Front-end statistic keys over the export with INTEGER/REAL types (one type per key for
+    every log, so logs of one export load into one database)."""
+    vals = {}
+    for r in runs:
+        for k, v in (_decoded(r.get("stats")).get("frontend") or {}).items():
+            if isinstance(v, (int, float)) and not isinstance(v, bool):
+                vals.setdefault(k, []).append(v)
+    # Keys that differ only in punctuation/case would map to one column: keep the first.
+    out, names = [], set()
+    for k in sorted(vals):
+        w = _ompl_words(k)
+        if w in names:
+            continue
+        names.add(w)
+        integral = all(math.isfinite(v) and float(v).is_integer() for v in vals[k])
+        out.append((k, "INTEGER" if integral else "REAL"))
+    return out
+
+
+def _ompl_value(v, typ):
+    if typ == "INTEGER":
+        return "" if v is None or not math.isfinite(v) else str(int(v))
+    return _real(v)
+
+
+def _ompl_planner(f, rf, statuses, backends, stat_types):
     """One planner block: the front-end's settings, property names, one run per seed."""
     params = _flatten(_decoded(rf[0].get("params")).get(f))
-    lines = [f, f"{len(params)} common properties"] + [f"{k} = {params[k]}" for k in sorted(params)]
-    stat_keys = sorted({k for r in rf for k, v in (_decoded(r.get("stats")).get("frontend") or
-                                                    {}).items()
-                        if isinstance(v, (int, float)) and not isinstance(v, bool)})
-    cols = ["time REAL", "memory REAL", "solved BOOLEAN", "status ENUM", "path length REAL",
-            "seed INTEGER"] + [f"{k.replace('_', ' ')} REAL" for k in stat_keys]
-    for b in backends:
-        cols += [f"{b} success BOOLEAN", f"{b} total time REAL", f"{b} trajectory duration REAL"]
+    lines = [f, f"{len(params)} common properties"]
+    lines += [f"{k} = {_oneline(params[k])}" for k in sorted(params)]
+    cols = _ompl_columns(stat_types, backends)
     seeds = sorted({r["seed"] for r in rf})
-    lines += [f"{len(cols)} properties for each run"] + cols + [f"{len(seeds)} runs"]
+    lines += [f"{len(cols)} properties for each run"] + [f"{n} {t}" for n, t, _ in cols]
+    lines.append(f"{len(seeds)} runs")
     for s in seeds:
         # The front-end's own numbers: from its front-end-only run if any, else any back-end's.
         rep = min((r for r in rf if r["seed"] == s),
@@ -684,43 +831,62 @@ def _ompl_planner(f, rf, statuses, backends):
                 _real(_scaled(rep.get("peak_rss_kb"), 1.0 / 1024.0)),
                 "1" if fe_success(rep) else "0",
                 str(statuses.index(rep.get("frontend_status") or "none")),
-                _real(rep.get("path_length")), str(s)] + [_real(fst.get(k)) for k in stat_keys]
+                _real(rep.get("path_length")), str(s)]
+        vals += [_ompl_value(fst.get(k), t) for k, t in stat_types]
         for b in backends:
             rb = next((r for r in rf if r["seed"] == s and r["backend"] == b), None)
-            vals += (["", "", ""] if rb is None else
+            vals += (["", "", "", "", "", ""] if rb is None else
                      ["1" if is_success(rb) else "0", _real(_scaled(rb.get("total_ms"), 1e-3)),
-                      _real(rb.get("traj_duration"))])
+                      _real(rb.get("traj_duration")), _real(rb.get("jerk_integral")),
+                      _real(rb.get("tracking_error_mean")), _real(rb.get("energy_rpm3"))])
+        assert len(vals) == len(cols)
         lines.append("".join(f"{v}; " for v in vals))
     lines.append(".")
     return lines
+
+
+def _oneline(v):
+    return " ".join(str(v).split())
+
+
+def _ompl_log_names(maps):
+    """Experiment (and file) name per map id: <type>_<seed>, with the experiment id in front
+    when the export spans experiments that share a map."""
+    base = {m["id"]: f"{_nospace(m['map_type'])}_{m['map_seed']}" for m in maps}
+    if len(set(base.values())) == len(base):
+        return base
+    return {m["id"]: f"e{m['experiment_id']}_{base[m['id']]}" for m in maps}
 
 
 def export_ompl(runs, maps, experiments, out_dir):
     """One OMPL benchmark log per map (front-ends as planners); returns the file paths.
 
     Format: the log grammar documented by OMPL (doc/markdown/benchmark.md, "The benchmark
-    log file format"), readable by ompl_benchmark_statistics.py and Planner Arena. The
-    status enum lists every front-end status of the export, so logs load into one database.
+    log file format"), as ompl_benchmark_statistics (the `ompl` wheel's reader) loads it into
+    Planner Arena's database. The status enum lists every front-end status of the export, so
+    the logs of one export load into one database.
     """
     os.makedirs(out_dir, exist_ok=True)
     exps = {e["id"]: e for e in experiments}
-    maps_by_id = {m["id"]: m for m in maps}
     statuses = sorted({r.get("frontend_status") or "none" for r in runs})
     backends = backends_in(runs)
+    stat_types = _ompl_stat_types(runs)
     by_map = {}
     for r in runs:
         by_map.setdefault(r["map_id"], []).append(r)
+    used = [m for m in maps if m["id"] in by_map]
+    names = _ompl_log_names(used)
     files = []
-    for map_id, rs in sorted(by_map.items()):
-        m = maps_by_id.get(map_id)
-        if m is None:
-            continue
-        lines = _ompl_preamble(m, exps.get(m["experiment_id"], {}), rs, statuses, backends)
+    for m in sorted(used, key=lambda m: m["id"]):
+        rs = by_map[m["id"]]
+        lines = _ompl_preamble(m, exps.get(m["experiment_id"], {}), rs, statuses, backends,
+                               names[m["id"]])
         fes = frontends_in(rs)
         lines.append(f"{len(fes)} planners")
         for f in fes:
-            lines += _ompl_planner(f, [r for r in rs if r["frontend"] == f], statuses, backends)
-        path = os.path.join(out_dir, f"{_nospace(m['map_type'])}_{m['map_seed']}.log")
+            lines += _ompl_planner(f, [r for r in rs if r["frontend"] == f], statuses, backends,
+                                   stat_types)
+        path = os.path.join(out_dir, f"{names[m['id']]}.log")
         fileio.atomic_write(path, "\n".join(lines) + "\n")
         files.append(path)
     return files
@@ -876,7 +1042,8 @@ def main(argv=None):
         description="Tables, figures and exports from a benchmark results database.")
     ap.add_argument("db", help="results database written by `quadplan bench`")
     ap.add_argument("--out", help="folder for report.md, report.html and PNGs")
-    ap.add_argument("--csv", help="write one row per run to this CSV file")
+    ap.add_argument("--csv", help="write one row per run to this CSV file, with its column "
+                    "types and units in <name>.schema.json")
     ap.add_argument("--ompl-log", metavar="DIR", help="write OMPL benchmark logs (one per map)")
     ap.add_argument("--experiment", action="append", help="id or name (repeatable; default all)")
     ap.add_argument("--bins", type=int, default=5, help="ECS bins for success-vs-ECS (default 5)")
@@ -908,7 +1075,7 @@ def main(argv=None):
         conn.close()
     if a.csv:
         n = export_csv(runs, a.csv)
-        print(f"wrote {a.csv} ({n} runs)")
+        print(f"wrote {a.csv} ({n} runs) and {schema_path(a.csv)}")
     if a.ompl_log:
         files = export_ompl(runs, maps, exps, a.ompl_log)
         print(f"wrote {len(files)} OMPL benchmark log(s) to {a.ompl_log}")
