@@ -19,8 +19,8 @@ if(PYTHON_EXECUTABLE AND NOT Python3_EXECUTABLE)
 endif()
 
 set(QP_ROS_COMPONENTS
-  roscpp std_msgs std_srvs geometry_msgs sensor_msgs nav_msgs visualization_msgs
-  tf2_ros nodelet pluginlib pcl_conversions message_generation)
+  roscpp rosgraph_msgs std_msgs std_srvs geometry_msgs sensor_msgs nav_msgs visualization_msgs
+  tf2_ros nodelet pluginlib message_generation)
 find_package(catkin REQUIRED COMPONENTS ${QP_ROS_COMPONENTS})
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(octomap REQUIRED)
@@ -32,42 +32,76 @@ pkg_check_modules(PCLIO REQUIRED pcl_io pcl_common)
 pkg_check_modules(OMPL REQUIRED ompl)  # RRT*, SST
 find_package(Ceres REQUIRED)           # L-BFGS (GradientProblemSolver)
 
+# scripts/quadplan_py as a Python package (setup.py), importable from devel and install spaces.
+catkin_python_setup()
+
 file(GLOB QP_MSGS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/msg ${CMAKE_CURRENT_SOURCE_DIR}/msg/*.msg)
 file(GLOB QP_SRVS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/srv ${CMAKE_CURRENT_SOURCE_DIR}/srv/*.srv)
 add_message_files(FILES ${QP_MSGS})
 add_service_files(FILES ${QP_SRVS})
 generate_messages(DEPENDENCIES std_msgs geometry_msgs sensor_msgs nav_msgs)
 
+set(QP_LIB_EXPORTS quadplan_core quadplan_map quadplan_dynamics quadplan_check quadplan_ecs
+  quadplan_sim quadplan_mapgen quadplan_frontend quadplan_corridor quadplan_control
+  quadplan_backend quadplan_eval)
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES quadplan quadplan_ros
+  LIBRARIES ${QP_LIB_EXPORTS} quadplan_ros
   CATKIN_DEPENDS roscpp std_msgs geometry_msgs sensor_msgs nav_msgs message_runtime
   DEPENDS EIGEN3)
 
-# --- ROS-free algorithm library -----------------------------------------------------------
-# Every module folder under src/ except ros/, nodes/, nodelets/ and cli/ belongs here, so new
-# modules (front-ends, back-ends, ...) need no CMake change.
-set(QP_LIB_MODULES core map mapgen ecs frontend corridor backend dynamics sim control eval)
-set(QP_LIB_SOURCES)
-foreach(m ${QP_LIB_MODULES})
-  file(GLOB_RECURSE _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${m}/*.cpp)
-  list(APPEND QP_LIB_SOURCES ${_srcs})
-endforeach()
+# --- ROS-free algorithm libraries: one per module, in the layer order of GUIDE §3 ----------
+# qp_module(NAME DEPS <lower modules> [PRIVATE_LIBS ...]) builds src/NAME/**/*.cpp into
+# quadplan_NAME, linked only to the modules below it. Shared libraries are linked with
+# --no-undefined, so calling into a module that is not a declared dependency (an include
+# running the wrong way) is a link error; test/python/test_layers.py checks the include lines
+# against the same table.
+set(QP_MODULES)
+function(qp_module name)
+  cmake_parse_arguments(M "" "" "DEPS;PUBLIC_LIBS;PRIVATE_LIBS;PRIVATE_INCLUDES" ${ARGN})
+  file(GLOB_RECURSE _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp)
+  add_library(quadplan_${name} ${_srcs})
+  target_include_directories(quadplan_${name} PUBLIC include)
+  target_include_directories(quadplan_${name} PRIVATE ${M_PRIVATE_INCLUDES})
+  set(_deps)
+  foreach(d ${M_DEPS})
+    list(APPEND _deps quadplan_${d})
+  endforeach()
+  target_link_libraries(quadplan_${name} PUBLIC ${_deps} ${M_PUBLIC_LIBS} PRIVATE ${M_PRIVATE_LIBS})
+  target_link_options(quadplan_${name} PRIVATE -Wl,--no-undefined)
+  set(QP_MODULES ${QP_MODULES} quadplan_${name} PARENT_SCOPE)
+endfunction()
 
-add_library(quadplan ${QP_LIB_SOURCES})
-target_include_directories(quadplan PUBLIC include ${OCTOMAP_INCLUDE_DIRS}
-  ${YAMLCPP_INCLUDE_DIRS})
-# PCL and OMPL headers are slow to compile: only .cpp files include them (PRIVATE).
-target_include_directories(quadplan PRIVATE ${PCLIO_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
-target_link_libraries(quadplan PUBLIC Eigen3::Eigen ${OCTOMAP_LIBRARIES} ${YAMLCPP_LIBRARIES}
-  PRIVATE ${PCLIO_LIBRARIES} ${OMPL_LIBRARIES} Ceres::ceres)
+# layer 1
+qp_module(core PUBLIC_LIBS Eigen3::Eigen ${YAMLCPP_LIBRARIES})
+target_include_directories(quadplan_core PUBLIC ${YAMLCPP_INCLUDE_DIRS})
+# layer 2 (PCL and OctoMap headers are slow to compile and stay inside the loaders)
+qp_module(map DEPS core PRIVATE_INCLUDES ${PCLIO_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS}
+  PRIVATE_LIBS ${PCLIO_LIBRARIES} ${OCTOMAP_LIBRARIES})
+qp_module(dynamics DEPS core)
+# layer 3
+qp_module(check DEPS core map dynamics)
+qp_module(ecs DEPS core map dynamics)
+qp_module(sim DEPS core dynamics)
+# layer 4
+qp_module(mapgen DEPS core map dynamics)
+qp_module(frontend DEPS core map PRIVATE_INCLUDES ${OMPL_INCLUDE_DIRS} PRIVATE_LIBS ${OMPL_LIBRARIES})
+qp_module(corridor DEPS core map)
+qp_module(control DEPS core dynamics)
+# layer 5
+qp_module(backend DEPS core map dynamics check PRIVATE_LIBS Ceres::ceres)
+# layer 6
+qp_module(eval DEPS core map dynamics check ecs sim mapgen frontend corridor control backend)
+if(NOT "${QP_MODULES}" STREQUAL "${QP_LIB_EXPORTS}")
+  message(FATAL_ERROR "QP_LIB_EXPORTS (catkin_package) must list the modules in layer order: ${QP_MODULES}")
+endif()
 
 # --- ROS layer: conversions, parameter loading, nodelets ----------------------------------
 file(GLOB_RECURSE QP_ROS_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/ros/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/nodelets/*.cpp)
 add_library(quadplan_ros ${QP_ROS_SOURCES})
 target_include_directories(quadplan_ros PUBLIC include ${catkin_INCLUDE_DIRS})
-target_link_libraries(quadplan_ros PUBLIC quadplan ${catkin_LIBRARIES})
+target_link_libraries(quadplan_ros PUBLIC quadplan_eval ${catkin_LIBRARIES})
 add_dependencies(quadplan_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 
 # --- nodes: src/nodes/<name>.cpp -> executable <name> ---------------------------------------
@@ -83,35 +117,41 @@ endforeach()
 # --- CLI (ROS-free): scripts/quadplan calls it for generate/ecs/plan/bench -------------------
 file(GLOB QP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(quadplan_cli ${QP_CLI_SOURCES})
-target_link_libraries(quadplan_cli quadplan)
+target_link_libraries(quadplan_cli quadplan_eval)
 
 # --- benchmarks: bench/<name>.cpp -> executable bench_<name> ---------------------------------
 file(GLOB QP_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
 foreach(src ${QP_BENCH_SOURCES})
   get_filename_component(b ${src} NAME_WE)
   add_executable(bench_${b} ${src})
-  target_link_libraries(bench_${b} quadplan)
+  target_link_libraries(bench_${b} quadplan_eval)
 endforeach()
 
-install(TARGETS quadplan quadplan_ros quadplan_cli ${QP_NODES}
+install(TARGETS ${QP_MODULES} quadplan_ros quadplan_cli ${QP_NODES}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(DIRECTORY launch config maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(PROGRAMS scripts/benchmark_orchestrator.py
-  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY scripts/quadplan_py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# Every user-facing script (catkin fixes the interpreter line); quadplan_py is installed by
+# catkin_python_setup().
+file(GLOB QP_PY_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/*.py)
+catkin_install_python(PROGRAMS ${QP_PY_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS scripts/quadplan DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # --- tests --------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
   # All library unit tests in one gtest binary (test/unit/*.cpp): no roscore needed.
   file(GLOB QP_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/*.cpp)
   catkin_add_gtest(quadplan_unit_tests ${QP_UNIT_TESTS})
-  target_link_libraries(quadplan_unit_tests quadplan)
+  target_link_libraries(quadplan_unit_tests quadplan_eval)
   target_compile_definitions(quadplan_unit_tests PRIVATE
     QP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  # ROS-layer unit tests (message conversions; no roscore needed).
+  file(GLOB QP_ROS_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/ros_unit/*.cpp)
+  catkin_add_gtest(quadplan_ros_unit_tests ${QP_ROS_UNIT_TESTS})
+  target_link_libraries(quadplan_ros_unit_tests quadplan_ros)
 
   # rostests: test/rostest/<name>.test, with optional gtest node test/rostest/<name>.cpp.
   find_package(rostest REQUIRED)

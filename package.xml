@@ -12,8 +12,11 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>python3-catkin-pkg</build_depend>
 
   <depend>roscpp</depend>
+  <depend>rospy</depend>
+  <depend>rosgraph_msgs</depend>
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>
   <depend>geometry_msgs</depend>
@@ -23,7 +26,6 @@
   <depend>tf2_ros</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
-  <depend>pcl_conversions</depend>
   <depend>eigen</depend>
   <depend>libpcl-all-dev</depend>
   <depend>octomap</depend>

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bench_util.h"
+#include "quadplan/eval/map_feasibility.h"
 #include "quadplan/core/stop_condition.h"
 #include "quadplan/ecs/ecs.h"
 #include "quadplan/mapgen/mapgen.h"
@@ -22,7 +23,7 @@ int main(int argc, char** argv) {
   std::printf("%-10s %6s %12s %12s %12s %10s\n", "map", "reps", "median_ms", "edt_ms",
               "voxels", "target_ms");
   for (const std::string type : {"maze", "obstacles"}) {
-    auto map = generateMap(type, 1, params);
+    auto map = generateMap(type, 1, params, nullptr, productMapGenHooks(params));
     if (!map.ok()) {
       std::fprintf(stderr, "bench_ecs: %s\n", map.message.c_str());
       return 1;

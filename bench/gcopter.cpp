@@ -26,7 +26,7 @@
 #include "quadplan/backend/gcopter/synthetic_corridors.h"
 #include "quadplan/core/log.h"
 #include "quadplan/core/rng.h"
-#include "quadplan/eval/trajectory_check.h"
+#include "quadplan/check/trajectory_check.h"
 
 using namespace quadplan;
 using bench::cpuSeconds;

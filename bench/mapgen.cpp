@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bench_util.h"
+#include "quadplan/eval/map_feasibility.h"
 #include "quadplan/core/stop_condition.h"
 #include "quadplan/mapgen/mapgen.h"
 
@@ -27,7 +28,7 @@ int main(int argc, char** argv) {
     int failed = 0;
     for (int s = 1; s <= seeds; ++s) {
       const Stopwatch w;
-      auto r = generateMap(type, static_cast<uint64_t>(s), params);
+      auto r = generateMap(type, static_cast<uint64_t>(s), params, nullptr, productMapGenHooks(params));
       total.push_back(1e3 * w.seconds());
       if (!r.ok()) {
         ++failed;

@@ -53,7 +53,7 @@ double medianWall(int reps, F&& f) {
 int main(int argc, char** argv) {
   const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 11;
   const Trajectory traj = figureEight10s();
-  const VehicleParams vp;
+  const VehicleModel vp;
   const TrackerParams tp;
   FlightOptions fo;
   fo.hover_after = 0.0;  // exactly 10 s simulated

@@ -1,5 +1,5 @@
 # Falcon 250 v2 quadrotor (GUIDE §5) and the simulator settings.
-# Mirrors quadplan::VehicleParams (section `vehicle`) and quadplan::SimParams (`simulator`).
+# Mirrors quadplan::VehicleModel (section `vehicle`) and quadplan::SimParams (`simulator`).
 # Check: hover speed sqrt(m g / (4 k_f)) = sqrt(1.5 * 9.81 / 4 / 2.63e-8) = 11 830 RPM,
 # max total thrust 4 k_f rpm_max^2 = 30.7 N (thrust / weight 2.1). The loader refuses a
 # vehicle whose max thrust does not exceed its weight.
@@ -12,9 +12,10 @@ vehicle:
   motor_time_constant: 0.05           # [s] first-order rotor speed lag
   rpm_min: 1500                       # [RPM] idle speed while armed
   rpm_max: 17096                      # [RPM] full throttle
-  layout: "x"                         # "x" or "+"; rotor order in dynamics/vehicle_params.h
+  layout: "x"                         # "x" or "+"; rotor order in dynamics/vehicle_model.h
   drag_coefficient: [0.0, 0.0, 0.0]   # [N s/m] linear drag per body axis (0 = off)
   gravity: 9.81                       # [m/s^2]
+  radius: 0.2                         # [m] collision sphere (planning, checks, crash test)
 
 simulator:
   rate: 1000                # [Hz] RK4 integration rate

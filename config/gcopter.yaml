@@ -15,17 +15,10 @@ sphere_norm_weight: 1.0    # [-] (|xi|^2 - 1)^2 keeps the waypoint coordinates s
 max_piece_length: .inf     # [m] pieces per polytope = 1 + floor(path length / this)
 
 # --- limits ---------------------------------------------------------------------------------
-min_thrust: 2.0            # [N] away from free fall (physical minimum ~0.24 N at 1500 RPM)
-max_thrust: 31.0           # [N] Falcon 250 v2
+# Mass, drag and the maximum thrust (4 k_f rpm_max^2) come from the vehicle model.
+min_thrust: 2.0            # [N] planning floor, away from free fall (vehicle's own ~0.24 N)
 max_body_rate: 2.1         # [rad/s]
 max_tilt: 1.05             # [rad]
-vehicle:
-  mass: 1.5                # [kg]
-  gravity: 9.81            # [m/s^2]
-  drag_h: 0.0              # [kg/s] linear drag, horizontal (world frame)
-  drag_v: 0.0              # [kg/s] linear drag, vertical
-  min_thrust_norm: 1.0e-9  # [N] free-fall guard of the flatness map
-  min_one_plus_cos: 1.0e-6 # [-] upside-down guard of the flatness map
 
 # --- optimiser ------------------------------------------------------------------------------
 optimizer: lbfgs           # lbfgs (hand-written, Lewis-Overton weak Wolfe) | ceres

@@ -30,9 +30,7 @@ flight:
   sim_rate: 1000          # [Hz] RK4 rate
   control_rate: 500       # [Hz] tracker rate (sim_rate / control_rate must be an integer)
   hover_after: 2.0        # [s] hold at the end point after the trajectory
-  goal_tolerance: 1.0     # [m] radius of the goal region (front-end goal tolerance)
   check_collision: true   # vehicle sphere against the raw (not inflated) map
-  robot_radius: 0.2       # [m]
   stop_on_crash: true     # end the flight at the first crash
   divergence_error: 5.0   # [m] tracking error that counts as a crash
   log_rate: 0.0           # [Hz] logged samples (0 = none)

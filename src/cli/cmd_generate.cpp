@@ -3,6 +3,7 @@
 
 #include "args.h"
 #include "common.h"
+#include "quadplan/eval/map_feasibility.h"
 #include "quadplan/core/yaml_params.h"
 #include "quadplan/map/cloud_io.h"
 #include "quadplan/mapgen/mapgen.h"
@@ -47,7 +48,7 @@ int cmdGenerate(int argc, char** argv) {
     cloud = std::move(loaded.value);
     cloud_ptr = &cloud;
   }
-  auto map = generateMap(type, seed, params, cloud_ptr);
+  auto map = generateMap(type, seed, params, cloud_ptr, productMapGenHooks(params));
   if (!map.ok())
     return fail("generate " + type + ": " + map.message,
                 map.status == Status::kUnknownName || map.status == Status::kInvalidInput

@@ -46,10 +46,34 @@ Json samplesJson(const Trajectory& t, double dt) {
   for (int i = 0; i <= n + 1; ++i) {
     const double ti = i <= n ? i * dt : T;  // always end exactly at T
     if (i == n + 1 && std::abs(ti - n * dt) < 1e-12) break;
-    const Vec3 p = t.evaluate(ti, 0), v = t.evaluate(ti, 1), a = t.evaluate(ti, 2);
-    rows.push_back(Json::array({ti, p.x(), p.y(), p.z(), v.x(), v.y(), v.z(), a.x(), a.y(), a.z()}));
+    const TrajectorySample s = t.sample(ti);
+    rows.push_back(Json::array({ti, s.pos.x(), s.pos.y(), s.pos.z(), s.vel.x(), s.vel.y(),
+                                s.vel.z(), s.acc.x(), s.acc.y(), s.acc.z()}));
   }
   return rows;
+}
+
+// The knot form as stored: rows [t, x, y, z, vx, vy, vz, ax, ay, az, qw, qx, qy, qz, wx, wy, wz]
+// (attitude and body rate null when absent) and rotor thrust rows [t, f0, f1, f2, f3].
+Json knotsJson(const KnotSequence& k) {
+  Json states = Json::array(), inputs = Json::array();
+  for (size_t i = 0; i < k.size(); ++i) {
+    const Vec3 &p = k.positions[i], &v = k.velocities[i], &a = k.accelerations[i];
+    Json row = Json::array({i * k.dt, p.x(), p.y(), p.z(), v.x(), v.y(), v.z(), a.x(), a.y(), a.z()});
+    for (int c = 0; c < 7; ++c) row.push_back(nullptr);
+    if (!k.attitudes.empty()) {
+      const auto& q = k.attitudes[i];
+      row[10] = q.w(), row[11] = q.x(), row[12] = q.y(), row[13] = q.z();
+    }
+    if (!k.body_rates.empty())
+      for (int c = 0; c < 3; ++c) row[14 + c] = k.body_rates[i](c);
+    states.push_back(row);
+  }
+  for (size_t i = 0; i < k.rotor_thrusts.size(); ++i) {
+    const auto& u = k.rotor_thrusts[i];
+    inputs.push_back(Json::array({i * k.dt, u(0), u(1), u(2), u(3)}));
+  }
+  return {{"dt", k.dt}, {"states", states}, {"rotor_thrusts", inputs}};
 }
 }  // namespace
 
@@ -78,7 +102,7 @@ int cmdList(int argc, char** argv) {
 int cmdPlan(int argc, char** argv) {
   Args args;
   OptionSpec spec{{"map", "origin", "size", "resolution", "start", "goal", "frontend", "backend",
-                   "seed", "config", "samples-dt"},
+                   "seed", "config", "samples-dt", "start-vel", "start-acc", "goal-vel"},
                   {"json", "fly"}};
   std::string err;
   if (!args.parse(std::vector<std::string>(argv, argv + argc), spec, &err)) return fail(err);
@@ -97,7 +121,10 @@ int cmdPlan(int argc, char** argv) {
   if (!args.getVec3("origin", &cfg.pipeline.grid.origin, &err) ||
       !args.getVec3("size", &cfg.pipeline.grid.size, &err) ||
       !args.getDouble("resolution", &cfg.pipeline.grid.resolution, &err) ||
-      !args.getVec3("start", &req.start, &err) || !args.getVec3("goal", &req.goal, &err) ||
+      !args.getVec3("start", &req.start.pos, &err) || !args.getVec3("goal", &req.goal.pos, &err) ||
+      !args.getVec3("start-vel", &req.start.vel, &err) ||
+      !args.getVec3("start-acc", &req.start.acc, &err) ||
+      !args.getVec3("goal-vel", &req.goal.vel, &err) ||
       !args.getUint64("seed", &req.seed, &err) || !args.getDouble("samples-dt", &samples_dt, &err))
     return fail(err);
   if (!(samples_dt > 0.0)) return fail("--samples-dt must be positive");
@@ -115,7 +142,7 @@ int cmdPlan(int argc, char** argv) {
 
   auto cloud = loadCloud(*args.get("map"));
   if (!cloud.ok()) return fail(cloud.message);
-  auto map = buildPlanningMap(cloud.value, cfg.pipeline);
+  auto map = buildPlanningMap(cloud.value, cfg.pipeline, cfg.vehicle.radius);
   if (!map.ok()) return fail("plan: " + map.message);
 
   const EpisodeResult e = runEpisode(map.value, req, cfg);
@@ -126,8 +153,11 @@ int cmdPlan(int argc, char** argv) {
   j["frontend"] = req.frontend;
   j["backend"] = req.backend;
   j["seed"] = req.seed;
-  j["start"] = toJson(req.start);
-  j["goal"] = toJson(req.goal);
+  j["start"] = toJson(req.start.pos);
+  j["goal"] = toJson(req.goal.pos);
+  j["start_velocity"] = toJson(req.start.vel);
+  j["start_acceleration"] = toJson(req.start.acc);
+  j["goal_velocity"] = toJson(req.goal.vel);
   Json stages = Json::object();
   for (const char* s : {"frontend", "corridor", "backend", "validation", "flight"}) {
     auto it = e.stages.find(s);
@@ -148,6 +178,8 @@ int cmdPlan(int argc, char** argv) {
     tj["duration"] = e.trajectory.duration();
     tj["jerk_integral"] = e.trajectory.integralSquaredDerivative(3);
     tj["pieces"] = e.trajectory.numPieces();
+    tj["kind"] = e.trajectory.kind();
+    if (const KnotSequence* k = e.trajectory.knots()) tj["knots"] = knotsJson(*k);
     tj["samples_dt"] = samples_dt;
     tj["samples"] = samplesJson(e.trajectory, samples_dt);
     j["trajectory"] = tj;

@@ -15,34 +15,19 @@ Reference sampleTrajectory(const Trajectory& traj, double t, double yaw, double 
     r.pos = traj.evaluate(t < 0.0 ? 0.0 : T, 0);
     return r;
   }
-  r.pos = traj.evaluate(t, 0);
-  r.vel = traj.evaluate(t, 1);
-  r.acc = traj.evaluate(t, 2);
-  r.jerk = traj.evaluate(t, 3);
+  const TrajectorySample s = traj.sample(t);
+  r.pos = s.pos;
+  r.vel = s.vel;
+  r.acc = s.acc;
+  r.jerk = s.jerk;
   return r;
-}
-
-Trajectory::Coeffs quinticCoeffs(const State& a, const State& b, double T) {
-  Trajectory::Coeffs c(3, 6);
-  const double T2 = T * T, T3 = T2 * T, T4 = T3 * T, T5 = T4 * T;
-  for (int i = 0; i < 3; ++i) {
-    const double p0 = a.pos(i), v0 = a.vel(i), a0 = a.acc(i);
-    const double p1 = b.pos(i), v1 = b.vel(i), a1 = b.acc(i);
-    c(i, 0) = p0;
-    c(i, 1) = v0;
-    c(i, 2) = 0.5 * a0;
-    c(i, 3) = (20.0 * (p1 - p0) - (8.0 * v1 + 12.0 * v0) * T - (3.0 * a0 - a1) * T2) / (2.0 * T3);
-    c(i, 4) =
-        (30.0 * (p0 - p1) + (14.0 * v1 + 16.0 * v0) * T + (3.0 * a0 - 2.0 * a1) * T2) / (2.0 * T4);
-    c(i, 5) = (12.0 * (p1 - p0) - 6.0 * (v1 + v0) * T - (a0 - a1) * T2) / (2.0 * T5);
-  }
-  return c;
 }
 
 Trajectory minimumJerkMove(const State& start, const Vec3& goal, double duration) {
   State end;
   end.pos = goal;
-  return Trajectory({duration}, {quinticCoeffs(start, end, duration)});
+  return Trajectory({duration}, {hermiteQuintic(start.pos, start.vel, start.acc, end.pos, end.vel,
+                                                end.acc, duration)});
 }
 
 Result<Trajectory> quinticHermite(const std::vector<State>& states) {
@@ -63,7 +48,7 @@ Result<Trajectory> quinticHermite(const std::vector<State>& states) {
         !b.vel.allFinite() || !b.acc.allFinite())
       return Result<Trajectory>::failure(Status::kInvalidInput, "non-finite state");
     durations.push_back(T);
-    coeffs.push_back(quinticCoeffs(a, b, T));
+    coeffs.push_back(hermiteQuintic(a.pos, a.vel, a.acc, b.pos, b.vel, b.acc, T));
   }
   return Result<Trajectory>::success(Trajectory(std::move(durations), std::move(coeffs)));
 }

@@ -1,5 +1,7 @@
 #include "quadplan/control/so3_controller.h"
 
+#include "quadplan/dynamics/flatness.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -18,21 +20,6 @@ Vec3 clampNorm(const Vec3& v, double max_norm) {
 
 Vec3 vee(const Eigen::Matrix3d& S) { return Vec3(S(2, 1), S(0, 2), S(1, 0)); }
 
-// Body rates of the flat outputs (Mellinger and Kumar 2011, made exact for the desired frame
-// of attitudeFromThrust). With thrust acceleration c and desired frame [b1 b2 b3]:
-//   b3' = (j - (b3 . j) b3) / c,  omega_x = -b3' . b2,  omega_y = b3' . b1,
-// and, differentiating b2 = (b3 x h) / |b3 x h| with heading h = (cos yaw, sin yaw, 0),
-//   omega_z = b2 . b1' = (yaw_rate (h_perp . b2) - b3' . (h x b1)) / |b3 x h|.
-Vec3 flatBodyRates(const Eigen::Matrix3d& Rd, double c, const Vec3& jerk, double yaw,
-                   double yaw_rate) {
-  const Vec3 b1 = Rd.col(0), b2 = Rd.col(1), b3 = Rd.col(2);
-  const Vec3 b3_dot = (jerk - b3.dot(jerk) * b3) / c;
-  const Vec3 h(std::cos(yaw), std::sin(yaw), 0.0);
-  const Vec3 h_perp(-std::sin(yaw), std::cos(yaw), 0.0);
-  const double n = b3.cross(h).norm();
-  const double wz = n > 1e-6 ? (yaw_rate * h_perp.dot(b2) - b3_dot.dot(h.cross(b1))) / n : 0.0;
-  return Vec3(-b3_dot.dot(b2), b3_dot.dot(b1), wz);
-}
 }  // namespace
 
 std::string SupervisorParams::validate() const {
@@ -73,31 +60,7 @@ std::string TrackerParams::validate() const {
   return supervisor.validate();
 }
 
-Eigen::Matrix3d attitudeFromThrust(const Vec3& b3, double yaw) {
-  const Vec3 b1c(std::cos(yaw), std::sin(yaw), 0.0);
-  Vec3 b2 = b3.cross(b1c);
-  if (b2.norm() < 1e-6) b2 = Vec3(-std::sin(yaw), std::cos(yaw), 0.0);  // b3 along b1c
-  b2.normalize();
-  Eigen::Matrix3d R;
-  R.col(0) = b2.cross(b3);
-  R.col(1) = b2;
-  R.col(2) = b3;
-  return R;
-}
-
-ControlFlatState flatState(const Reference& ref, const VehicleParams& vehicle) {
-  ControlFlatState f;
-  Vec3 a = ref.acc + Vec3(0.0, 0.0, vehicle.gravity);
-  const double c = a.norm();
-  const Vec3 b3 = c > 1e-9 ? Vec3(a / c) : Vec3::UnitZ();
-  const Eigen::Matrix3d Rd = attitudeFromThrust(b3, ref.yaw);
-  f.att = Eigen::Quaterniond(Rd);
-  f.thrust = vehicle.mass * c;
-  f.omega = c > 1e-9 ? flatBodyRates(Rd, c, ref.jerk, ref.yaw, ref.yaw_rate) : Vec3::Zero();
-  return f;
-}
-
-So3Controller::So3Controller(const VehicleParams& vehicle, const TrackerParams& params)
+So3Controller::So3Controller(const VehicleModel& vehicle, const TrackerParams& params)
     : vp_(vehicle), tp_(params), mixer_(vehicle), J_(vehicle.inertiaMatrix()) {}
 
 ControlOutput So3Controller::compute(const VehicleState& s, const Reference& ref) const {
@@ -116,15 +79,17 @@ ControlOutput So3Controller::compute(const VehicleState& s, const Reference& ref
     a.head<2>() *= h_max / h;
     out.tilt_limited = true;
   }
-  const double c = a.norm();
-  const Vec3 b3d = a / c;
-  const Eigen::Matrix3d Rd = attitudeFromThrust(b3d, ref.yaw);
-  // Lee et al.: collective thrust is the desired force projected on the current body z.
-  out.thrust = std::clamp(vp_.mass * a.dot(R.col(2)), tp_.min_thrust_ratio * vp_.weight(),
-                          tp_.max_thrust_ratio * vp_.maxTotalThrust());
-
+  // Desired attitude and feed-forward rates from the project's flatness map (one attitude
+  // convention for planners, checks and tracker), evaluated at the commanded acceleration.
   const Vec3 jerk = tp_.jerk_feedforward ? ref.jerk : Vec3::Zero();
-  const Vec3 omega_d = flatBodyRates(Rd, c, jerk, ref.yaw, ref.yaw_rate);
+  FlatnessMap flat(vp_);
+  const FlatState fs = flat.forward(ref.vel, a - Vec3(0.0, 0.0, vp_.gravity), jerk, ref.yaw,
+                                    ref.yaw_rate);
+  const Eigen::Matrix3d Rd = fs.attitude().toRotationMatrix();
+  // Lee et al.: collective thrust is the desired force projected on the current body z.
+  out.thrust = std::clamp(fs.thrust * fs.z_body.dot(R.col(2)), tp_.min_thrust_ratio * vp_.weight(),
+                          tp_.max_thrust_ratio * vp_.maxTotalThrust());
+  const Vec3 omega_d = fs.body_rate;
   const Eigen::Matrix3d RtRd = R.transpose() * Rd;
   const Vec3 e_R = 0.5 * vee(Rd.transpose() * R - RtRd);
   const Vec3 omega_d_body = RtRd * omega_d;  // desired rates in the current body frame

@@ -34,7 +34,7 @@ const char* toString(TrackerMode m) {
   return "unknown";
 }
 
-Tracker::Tracker(const VehicleParams& vehicle, const TrackerParams& params)
+Tracker::Tracker(const VehicleModel& vehicle, const TrackerParams& params)
     : controller_(vehicle, params), vp_(vehicle), tp_(params) {}
 
 bool Tracker::airborne() const { return report_.armed && report_.mode != TrackerMode::kLand; }

@@ -1,3 +1,4 @@
+#include "quadplan/core/limits.h"
 #include "quadplan/core/types.h"
 
 #include <algorithm>
@@ -5,6 +6,27 @@
 #include <limits>
 
 namespace quadplan {
+
+std::string DynamicLimits::validate() const {
+  if (!(v_max > 0.0) || !std::isfinite(v_max)) return "v_max must be positive";
+  if (!(a_max > 0.0) || !std::isfinite(a_max)) return "a_max must be positive";
+  return "";
+}
+
+Polytope intersect(const Polytope& a, const Polytope& b) {
+  Polytope out;
+  out.A.resize(a.numFaces() + b.numFaces(), 3);
+  out.b.resize(a.numFaces() + b.numFaces());
+  if (a.numFaces()) {
+    out.A.topRows(a.numFaces()) = a.A;
+    out.b.head(a.numFaces()) = a.b;
+  }
+  if (b.numFaces()) {
+    out.A.bottomRows(b.numFaces()) = b.A;
+    out.b.tail(b.numFaces()) = b.b;
+  }
+  return out;
+}
 
 double Path::length() const {
   double len = 0.0;
@@ -41,6 +63,73 @@ Polytope Polytope::fromBox(const Box& box) {
 
 Trajectory::Trajectory(std::vector<double> durations, std::vector<Coeffs> coeffs)
     : durations_(std::move(durations)), coeffs_(std::move(coeffs)) {}
+
+Trajectory::Coeffs hermiteQuintic(const Vec3& p0, const Vec3& v0, const Vec3& a0, const Vec3& p1,
+                                  const Vec3& v1, const Vec3& a1, double T) {
+  const double T2 = T * T, T3 = T2 * T, T4 = T3 * T, T5 = T4 * T;
+  Trajectory::Coeffs c(3, 6);
+  c.col(0) = p0;
+  c.col(1) = v0;
+  c.col(2) = 0.5 * a0;
+  c.col(3) = (20 * (p1 - p0) - (8 * v1 + 12 * v0) * T - (3 * a0 - a1) * T2) / (2 * T3);
+  c.col(4) = (30 * (p0 - p1) + (14 * v1 + 16 * v0) * T + (3 * a0 - 2 * a1) * T2) / (2 * T4);
+  c.col(5) = (12 * (p1 - p0) - 6 * (v1 + v0) * T - (a0 - a1) * T2) / (2 * T5);
+  return c;
+}
+
+std::string KnotSequence::validate() const {
+  const size_t n = positions.size();
+  if (!(dt > 0.0) || !std::isfinite(dt)) return "knots: dt must be positive";
+  if (n < 2) return "knots: need at least 2 knots";
+  if (velocities.size() != n || accelerations.size() != n)
+    return "knots: positions, velocities and accelerations must have the same length";
+  if ((!attitudes.empty() && attitudes.size() != n) || (!body_rates.empty() && body_rates.size() != n))
+    return "knots: attitudes and body rates must be empty or one per knot";
+  if (!rotor_thrusts.empty() && rotor_thrusts.size() != n - 1)
+    return "knots: rotor thrusts must be empty or one per step (knots - 1)";
+  for (size_t k = 0; k < n; ++k)
+    if (!positions[k].allFinite() || !velocities[k].allFinite() || !accelerations[k].allFinite() ||
+        (!attitudes.empty() && !attitudes[k].coeffs().allFinite()) ||
+        (!body_rates.empty() && !body_rates[k].allFinite()))
+      return "knots: non-finite state at knot " + std::to_string(k);
+  for (const auto& u : rotor_thrusts)
+    if (!u.allFinite()) return "knots: non-finite rotor thrust";
+  return "";
+}
+
+Result<Trajectory> Trajectory::fromKnots(KnotSequence knots) {
+  const std::string err = knots.validate();
+  if (!err.empty()) return Result<Trajectory>::failure(Status::kInvalidInput, err);
+  std::vector<double> durations(knots.size() - 1, knots.dt);
+  std::vector<Coeffs> coeffs;
+  for (size_t k = 0; k + 1 < knots.size(); ++k)
+    coeffs.push_back(hermiteQuintic(knots.positions[k], knots.velocities[k],
+                                    knots.accelerations[k], knots.positions[k + 1],
+                                    knots.velocities[k + 1], knots.accelerations[k + 1], knots.dt));
+  Trajectory t(std::move(durations), std::move(coeffs));
+  t.knots_ = std::make_shared<const KnotSequence>(std::move(knots));
+  return Result<Trajectory>::success(t);
+}
+
+TrajectorySample Trajectory::sample(double t) const {
+  TrajectorySample s;
+  s.t = t;
+  s.pos = evaluate(t, 0);
+  s.vel = evaluate(t, 1);
+  s.acc = evaluate(t, 2);
+  s.jerk = evaluate(t, 3);
+  s.snap = evaluate(t, 4);
+  if (!knots_) return s;
+  const KnotSequence& k = *knots_;
+  const double u = std::clamp(t, 0.0, duration()) / k.dt;
+  const size_t i = std::min(static_cast<size_t>(u), k.size() - 2);
+  const double w = std::clamp(u - static_cast<double>(i), 0.0, 1.0);
+  if (!k.attitudes.empty()) s.attitude = k.attitudes[i].slerp(w, k.attitudes[i + 1]);
+  if (!k.body_rates.empty()) s.body_rate = (1.0 - w) * k.body_rates[i] + w * k.body_rates[i + 1];
+  if (!k.rotor_thrusts.empty())
+    s.rotor_thrusts = k.rotor_thrusts[std::min(static_cast<size_t>(u), k.rotor_thrusts.size() - 1)];
+  return s;
+}
 
 double Trajectory::duration() const {
   double t = 0.0;

@@ -8,7 +8,7 @@
 
 #include "../frontend/configure_yaml.h"
 #include "quadplan/corridor/polytope_utils.h"
-#include "quadplan/frontend/path_utils.h"
+#include "quadplan/map/path_utils.h"
 
 namespace quadplan {
 

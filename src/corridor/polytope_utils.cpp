@@ -7,21 +7,6 @@
 
 namespace quadplan {
 
-Polytope intersect(const Polytope& a, const Polytope& b) {
-  Polytope out;
-  out.A.resize(a.numFaces() + b.numFaces(), 3);
-  out.b.resize(a.numFaces() + b.numFaces());
-  if (a.numFaces()) {
-    out.A.topRows(a.numFaces()) = a.A;
-    out.b.head(a.numFaces()) = a.b;
-  }
-  if (b.numFaces()) {
-    out.A.bottomRows(b.numFaces()) = b.A;
-    out.b.tail(b.numFaces()) = b.b;
-  }
-  return out;
-}
-
 bool clipSegment(const Polytope& poly, const Vec3& p, const Vec3& q, double* t0, double* t1,
                  double tol) {
   double lo = 0.0, hi = 1.0;

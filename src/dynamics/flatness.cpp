@@ -5,24 +5,19 @@
 
 namespace quadplan {
 
-std::string FlatnessParams::validate() const {
-  if (!(mass > 0.0) || !std::isfinite(mass)) return "flatness: mass must be > 0";
-  if (!(gravity > 0.0) || !std::isfinite(gravity)) return "flatness: gravity must be > 0";
-  if (!(drag_h >= 0.0) || !(drag_v >= 0.0) || !std::isfinite(drag_h) || !std::isfinite(drag_v))
-    return "flatness: drag coefficients must be finite and >= 0";
-  if (!(min_thrust_norm > 0.0)) return "flatness: min_thrust_norm must be > 0";
-  if (!(min_one_plus_cos > 0.0) || !(min_one_plus_cos < 1.0))
-    return "flatness: min_one_plus_cos must be in (0, 1)";
-  return "";
-}
+FlatnessMap::FlatnessMap(const VehicleModel& vehicle)
+    : mass_(vehicle.mass),
+      gravity_(vehicle.gravity),
+      drag_h_(0.5 * (vehicle.drag_coefficient.x() + vehicle.drag_coefficient.y())),
+      drag_v_(vehicle.drag_coefficient.z()) {}
 
 FlatState FlatnessMap::forward(const Vec3& vel, const Vec3& acc, const Vec3& jerk, double yaw,
                                double yaw_rate) {
-  const Vec3 drag(p_.drag_h, p_.drag_h, p_.drag_v);
-  z_ = p_.mass * (acc + p_.gravity * Vec3::UnitZ()) + drag.cwiseProduct(vel);
-  dz_ = p_.mass * jerk + drag.cwiseProduct(acc);
+  const Vec3 drag(drag_h_, drag_h_, drag_v_);
+  z_ = mass_ * (acc + gravity_ * Vec3::UnitZ()) + drag.cwiseProduct(vel);
+  dz_ = mass_ * jerk + drag.cwiseProduct(acc);
   const double norm = z_.norm();
-  if (norm >= p_.min_thrust_norm) {
+  if (norm >= kMinThrustNorm) {
     f_ = norm;
     n_ = z_ / f_;
     dn_ = (dz_ - n_ * n_.dot(dz_)) / f_;
@@ -33,7 +28,7 @@ FlatState FlatnessMap::forward(const Vec3& vel, const Vec3& acc, const Vec3& jer
     n_ = Vec3::UnitZ();
     dn_.setZero();
   }
-  opc_ = std::max(1.0 + n_.z(), p_.min_one_plus_cos);
+  opc_ = std::max(1.0 + n_.z(), kMinOnePlusCos);
   s_ = std::sqrt(2.0 * opc_);
   if (yaw == 0.0) {  // the back-ends' case: skip four trigonometric calls per sample
     cy_ = ch_ = 1.0;
@@ -69,7 +64,7 @@ void FlatnessMap::backward(double grad_thrust, const Vec3& grad_z_body,
   const double da = dn_.x(), db = dn_.y(), dc = dn_.z();
   const double r = dc / opc_;
   const double g1 = grad_body_rate.x(), g2 = grad_body_rate.y(), g3 = grad_body_rate.z();
-  const bool clamped = 1.0 + n_.z() < p_.min_one_plus_cos;
+  const bool clamped = 1.0 + n_.z() < kMinOnePlusCos;
 
   // Body rate -> (n, dn, yaw, yaw rate).
   Vec3 gn = grad_z_body;
@@ -100,7 +95,7 @@ void FlatnessMap::backward(double grad_thrust, const Vec3& grad_z_body,
   // (n, dn) -> (z, dz).
   Vec3 gz = Vec3::Zero(), gdz = Vec3::Zero();
   const double norm = z_.norm();
-  if (norm >= p_.min_thrust_norm) {
+  if (norm >= kMinThrustNorm) {
     double gf = grad_thrust - dn_.dot(gdn) / f_;
     gdz = (gdn - n_ * n_.dot(gdn)) / f_;
     gn -= (dz_ * n_.dot(gdn) + n_.dot(dz_) * gdn) / f_;
@@ -110,10 +105,10 @@ void FlatnessMap::backward(double grad_thrust, const Vec3& grad_z_body,
   }
 
   // (z, dz) -> (v, a, j).
-  const Vec3 drag(p_.drag_h, p_.drag_h, p_.drag_v);
+  const Vec3 drag(drag_h_, drag_h_, drag_v_);
   if (grad_vel) *grad_vel = drag.cwiseProduct(gz);
-  if (grad_acc) *grad_acc = p_.mass * gz + drag.cwiseProduct(gdz);
-  if (grad_jerk) *grad_jerk = p_.mass * gdz;
+  if (grad_acc) *grad_acc = mass_ * gz + drag.cwiseProduct(gdz);
+  if (grad_jerk) *grad_jerk = mass_ * gdz;
   if (grad_yaw) *grad_yaw = g_yaw;
   if (grad_yaw_rate) *grad_yaw_rate = g3;
 }

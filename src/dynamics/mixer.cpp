@@ -18,7 +18,7 @@ double feasibleScale(const Vec4& base, const Vec4& d, double lo, double hi) {
 }
 }  // namespace
 
-Mixer::Mixer(const VehicleParams& p)
+Mixer::Mixer(const VehicleModel& p)
     : geom_(rotorGeometry(p)),
       kf_(p.thrust_coefficient),
       f_min_(p.minRotorThrust()),

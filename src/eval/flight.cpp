@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "quadplan/control/tracker.h"
+#include "quadplan/dynamics/flatness.h"
 #include "quadplan/core/stop_condition.h"
 #include "quadplan/sim/simulator.h"
 
@@ -19,9 +20,6 @@ std::string FlightOptions::validate() const {
   if (std::abs(ratio - std::round(ratio)) > 1e-9)
     return "flight.sim_rate must be an integer multiple of flight.control_rate";
   if (!std::isfinite(hover_after) || hover_after < 0.0) return "flight.hover_after must be >= 0";
-  if (!std::isfinite(goal_tolerance) || goal_tolerance <= 0.0)
-    return "flight.goal_tolerance must be positive";
-  if (!std::isfinite(robot_radius) || robot_radius < 0.0) return "flight.robot_radius must be >= 0";
   if (!std::isfinite(divergence_error) || divergence_error <= 0.0)
     return "flight.divergence_error must be positive";
   if (!std::isfinite(log_rate) || log_rate < 0.0) return "flight.log_rate must be >= 0";
@@ -69,8 +67,9 @@ VehicleState measure(const SimState& s) {
 }  // namespace
 
 Result<FlightResult> flyTrajectory(const Trajectory& traj, const VoxelGrid* raw_map,
-                                   const VehicleParams& vehicle, const TrackerParams& tracker,
-                                   const FlightOptions& options, const Vec3* goal) {
+                                   const VehicleModel& vehicle, const TrackerParams& tracker,
+                                   const FlightOptions& options, const Vec3* goal,
+                                   double goal_tolerance) {
   using R = Result<FlightResult>;
   Stopwatch watch;
   for (const std::string& err :
@@ -94,12 +93,13 @@ Result<FlightResult> flyTrajectory(const Trajectory& traj, const VoxelGrid* raw_
 
   // Start exactly on the trajectory, in the flat-output state.
   const Reference ref0 = sampleTrajectory(traj, 0.0);
-  const ControlFlatState flat = flatState(ref0, vehicle);
+  FlatnessMap flatness(vehicle);
+  const FlatState flat = flatness.forward(ref0.vel, ref0.acc, ref0.jerk, ref0.yaw, ref0.yaw_rate);
   SimState s0;
   s0.pos = ref0.pos;
   s0.vel = ref0.vel;
-  s0.att = flat.att;
-  s0.omega = flat.omega;
+  s0.att = flat.attitude();
+  s0.omega = flat.body_rate;
   s0.rpm = Mixer(vehicle).mix(flat.thrust, Vec3::Zero()).rpm;
   sim.setState(s0);
   sim.setCommand(s0.rpm, true);
@@ -112,7 +112,7 @@ Result<FlightResult> flyTrajectory(const Trajectory& traj, const VoxelGrid* raw_
     return R::failure(Status::kInternalError, "flyTrajectory: " + accepted.message);
 
   std::unique_ptr<SphereCollisionChecker> checker;
-  if (check_map) checker = std::make_unique<SphereCollisionChecker>(*raw_map, options.robot_radius);
+  if (check_map) checker = std::make_unique<SphereCollisionChecker>(*raw_map, vehicle.radius);
 
   FlightResult res;
   double err_sum = 0.0, energy_sum = 0.0;
@@ -157,7 +157,7 @@ Result<FlightResult> flyTrajectory(const Trajectory& traj, const VoxelGrid* raw_
       if (s.pos.z() < raw_map->box().lo.z()) crash("below the map floor", t, s.pos);
     }
     if (checker && checker->collides(s.pos)) crash("collision with the map", t, s.pos);
-    if ((s.pos - goal_pos).norm() <= options.goal_tolerance) {
+    if ((s.pos - goal_pos).norm() <= goal_tolerance) {
       if (in_goal_since < 0.0) in_goal_since = t;
     } else {
       in_goal_since = -1.0;

@@ -15,7 +15,6 @@ std::string PipelineParams::validate() const {
   if (!e.empty()) return e;
   e = limits.validate();
   if (!e.empty()) return e;
-  if (!(robot_radius > 0.0)) return "robot_radius must be positive";
   if (!(inflation >= 0.0)) return "inflation must be >= 0";
   if (!(goal_tolerance >= 0.0)) return "goal_tolerance must be >= 0";
   if (!(frontend_timeout > 0.0) || !(corridor_timeout > 0.0) || !(backend_timeout > 0.0))
@@ -107,27 +106,30 @@ std::string PipelineConfig::plannerYaml(const std::string& name) const {
   return it == planner_yaml.end() ? std::string() : it->second;
 }
 
-Result<PlanningMap> buildPlanningMap(const std::vector<Vec3>& points, const PipelineParams& p) {
+Result<PlanningMap> buildPlanningMap(const std::vector<Vec3>& points, const PipelineParams& p,
+                                     double radius) {
   const std::string err = p.validate();
   if (!err.empty()) return Result<PlanningMap>::failure(Status::kInvalidInput, err);
+  if (!(radius > 0.0) || !std::isfinite(radius))
+    return Result<PlanningMap>::failure(Status::kInvalidInput, "vehicle.radius must be positive");
   auto grid = VoxelGrid::create(p.grid);
   if (!grid.ok()) return Result<PlanningMap>::failureFrom(grid);
   PlanningMap m;
   m.insert_stats = grid.value.insertPoints(points);
   auto raw = std::make_shared<VoxelGrid>(std::move(grid.value));
   // One distance transform (exact up to the larger radius) serves both inflations.
-  const std::vector<float> dist = truncatedDistanceField(*raw, p.robot_radius + p.inflation);
-  m.inflated = std::make_shared<VoxelGrid>(raw->inflated(p.robot_radius + p.inflation, dist));
-  m.collision = std::make_shared<VoxelGrid>(raw->inflated(p.robot_radius, dist));
+  const std::vector<float> dist = truncatedDistanceField(*raw, radius + p.inflation);
+  m.inflated = std::make_shared<VoxelGrid>(raw->inflated(radius + p.inflation, dist));
+  m.collision = std::make_shared<VoxelGrid>(raw->inflated(radius, dist));
   m.raw = raw;
   return Result<PlanningMap>::success(m);
 }
 
-Result<Path> runFrontEndStage(FrontEnd& frontend, const PlanningMap& map, const Vec3& start,
-                              const Vec3& goal, uint64_t seed, const PipelineConfig& cfg) {
+Result<Path> runFrontEndStage(FrontEnd& frontend, const PlanningMap& map, const State& start,
+                              const State& goal, uint64_t seed, const PipelineConfig& cfg) {
   Problem prob;
-  prob.start.pos = start;
-  prob.goal.pos = goal;
+  prob.start = start;
+  prob.goal = goal;
   prob.map = map.inflated;
   prob.limits = cfg.pipeline.limits;
   prob.goal_tolerance = cfg.pipeline.goal_tolerance;
@@ -140,7 +142,7 @@ Result<Path> runFrontEndStage(FrontEnd& frontend, const PlanningMap& map, const 
     return Result<Path>::failure(Status::kInternalError,
                                  frontend.name() + " returned an empty path");
   if (!r.value.timed()) {
-    auto timed = timeParametrize(r.value, cfg.pipeline.limits, cfg.time_param);
+    auto timed = timeParametrize(r.value, cfg.pipeline.limits, cfg.time_param, start, goal);
     if (!timed.ok()) {
       Result<Path> f = Result<Path>::failureFrom(timed);
       f.stats = r.stats;
@@ -151,6 +153,18 @@ Result<Path> runFrontEndStage(FrontEnd& frontend, const PlanningMap& map, const 
   }
   return r;
 }
+
+namespace {
+// Knot i of a timed path as a full state (missing derivatives are zero).
+State boundaryState(const Path& p, size_t i) {
+  State s;
+  s.pos = p.positions[i];
+  if (p.velocities.size() == p.size()) s.vel = p.velocities[i];
+  if (p.accelerations.size() == p.size()) s.acc = p.accelerations[i];
+  if (p.timed()) s.t = p.times[i];
+  return s;
+}
+}  // namespace
 
 Result<Corridor> runCorridorStage(CorridorGenerator& gen, const Path& timed_path,
                                   const PlanningMap& map, const PipelineConfig& cfg) {
@@ -175,12 +189,13 @@ Result<Trajectory> runBackEndStage(BackEnd* backend, const Path& timed_path,
     return r;
   }
   BackEndInput in;
-  in.start.pos = timed_path.positions.front();
-  in.goal.pos = timed_path.positions.back();
+  in.start = boundaryState(timed_path, 0);
+  in.goal = boundaryState(timed_path, timed_path.size() - 1);
   in.reference = timed_path;
   in.corridor = corridor;
   in.limits = cfg.pipeline.limits;
   in.map = map.collision;
+  in.vehicle = cfg.vehicle;
   Result<Trajectory> r =
       backend->optimize(in, StopCondition::afterSeconds(cfg.pipeline.backend_timeout));
   r.stats["time"] = sw.seconds();
@@ -190,9 +205,10 @@ Result<Trajectory> runBackEndStage(BackEnd* backend, const Path& timed_path,
 TrajectoryCheckReport runValidationStage(const Trajectory& traj, const Path& timed_path,
                                          const PlanningMap& map, const PipelineConfig& cfg) {
   CheckTarget target;
-  target.start.pos = timed_path.positions.front();
-  target.goal.pos = timed_path.positions.back();
+  target.start = boundaryState(timed_path, 0);
+  target.goal = boundaryState(timed_path, timed_path.size() - 1);
   target.map = map.collision.get();
+  target.vehicle = cfg.vehicle;
   return checkTrajectory(traj, target, cfg.limits, cfg.check);
 }
 
@@ -264,7 +280,7 @@ EpisodeResult runEpisode(const PlanningMap& map, const EpisodeRequest& req,
     return e;
   }
   e.path = path.value;
-  e.distance_to_goal = (e.path.positions.back() - req.goal).norm();
+  e.distance_to_goal = (e.path.positions.back() - req.goal.pos).norm();
 
   auto corridor = runCorridorStage(*corridor_gen, e.path, map, cfg);
   record(&e, "corridor", corridor);
@@ -281,7 +297,7 @@ EpisodeResult runEpisode(const PlanningMap& map, const EpisodeRequest& req,
     return e;
   }
   e.trajectory = traj.value;
-  e.distance_to_goal = (e.trajectory.evaluate(e.trajectory.duration()) - req.goal).norm();
+  e.distance_to_goal = (e.trajectory.evaluate(e.trajectory.duration()) - req.goal.pos).norm();
 
   Stopwatch sw;
   e.check = runValidationStage(e.trajectory, e.path, map, cfg);
@@ -301,7 +317,7 @@ EpisodeResult runEpisode(const PlanningMap& map, const EpisodeRequest& req,
   if (req.fly) {
     Stopwatch fw;
     auto flight = flyTrajectory(e.trajectory, map.raw.get(), cfg.vehicle, cfg.tracker,
-                                cfg.flight, &req.goal);
+                                cfg.flight, &req.goal.pos, cfg.pipeline.goal_tolerance);
     StageRecord f{flight.status, fw.seconds(), flight.message, flight.stats};
     if (flight.ok()) {
       e.flight = flight.value;

@@ -5,12 +5,6 @@
 
 namespace quadplan {
 
-std::string DynamicLimits::validate() const {
-  if (!(v_max > 0.0) || !std::isfinite(v_max)) return "v_max must be positive";
-  if (!(a_max > 0.0) || !std::isfinite(a_max)) return "a_max must be positive";
-  return "";
-}
-
 Registry<FrontEnd>& frontEndRegistry() {
   static Registry<FrontEnd> registry;
   return registry;

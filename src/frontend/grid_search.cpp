@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "quadplan/frontend/jps.h"
-#include "quadplan/frontend/path_utils.h"
+#include "quadplan/map/path_utils.h"
 
 namespace quadplan {
 

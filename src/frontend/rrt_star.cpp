@@ -18,7 +18,7 @@
 #include "configure_yaml.h"
 #include "quadplan/core/log.h"
 #include "quadplan/core/rng.h"
-#include "quadplan/frontend/path_utils.h"
+#include "quadplan/map/path_utils.h"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;

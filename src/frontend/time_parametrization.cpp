@@ -19,11 +19,35 @@ std::string TimeParamParams::validate() const {
   return "";
 }
 
+namespace {
+// Sampled peaks of speed, acceleration and jerk of one quintic piece within the limits.
+bool withinLimits(const Trajectory::Coeffs& c, double T, const DynamicLimits& limits,
+                  double max_jerk) {
+  const Trajectory piece({T}, {c});
+  constexpr int kSamples = 64;
+  for (int k = 0; k <= kSamples; ++k) {
+    const double t = T * k / kSamples;
+    if (piece.evaluate(t, 1).norm() > limits.v_max || piece.evaluate(t, 2).norm() > limits.a_max ||
+        piece.evaluate(t, 3).norm() > max_jerk)
+      return false;
+  }
+  return true;
+}
+}  // namespace
+
 Result<Path> timeParametrize(const Path& path, const DynamicLimits& limits,
-                             const TimeParamParams& params) {
+                             const TimeParamParams& params, const State& start,
+                             const State& goal) {
   if (path.empty()) return Result<Path>::failure(Status::kInvalidInput, "empty path");
   std::string err = limits.validate();
   if (err.empty()) err = params.validate();
+  for (const State* s : {&start, &goal})
+    if (err.empty() && (!s->vel.allFinite() || !s->acc.allFinite()))
+      err = "start/goal velocity and acceleration must be finite";
+  if (err.empty() && (start.vel.norm() > limits.v_max || goal.vel.norm() > limits.v_max))
+    err = "start/goal speed exceeds v_max";
+  if (err.empty() && (start.acc.norm() > limits.a_max || goal.acc.norm() > limits.a_max))
+    err = "start/goal acceleration exceeds a_max";
   if (!err.empty()) return Result<Path>::failure(Status::kInvalidInput, err);
   Path out;
   for (const Vec3& p : path.positions) {
@@ -43,8 +67,36 @@ Result<Path> timeParametrize(const Path& path, const DynamicLimits& limits,
     t += T;
     out.times.push_back(t);
   }
-  out.velocities.assign(out.positions.size(), Vec3::Zero());
-  out.accelerations.assign(out.positions.size(), Vec3::Zero());
+  const size_t n = out.positions.size();
+  out.velocities.assign(n, Vec3::Zero());
+  out.accelerations.assign(n, Vec3::Zero());
+  out.velocities.front() = start.vel;
+  out.accelerations.front() = start.acc;
+  if (n >= 2) {
+    out.velocities.back() = goal.vel;
+    out.accelerations.back() = goal.acc;
+  }
+  // Stretch the end segments whose boundary state is not rest until the Hermite piece fits.
+  constexpr double kStretch = 1.1;
+  constexpr int kMaxStretches = 200;
+  for (size_t i = 0; i + 1 < n; ++i) {
+    auto moving = [](const State& s) { return s.vel.squaredNorm() + s.acc.squaredNorm() > 0.0; };
+    const bool moving_end = (i == 0 && moving(start)) || (i + 2 == n && moving(goal));
+    if (!moving_end) continue;
+    double T = out.times[i + 1] - out.times[i];
+    int k = 0;
+    for (; k < kMaxStretches; ++k, T *= kStretch)
+      if (withinLimits(hermiteQuintic(out.positions[i], out.velocities[i], out.accelerations[i],
+                                      out.positions[i + 1], out.velocities[i + 1],
+                                      out.accelerations[i + 1], T),
+                       T, limits, params.max_jerk))
+        break;
+    if (k == kMaxStretches)
+      return Result<Path>::failure(Status::kInvalidInput,
+                                   "no segment duration meets the limits from the end state");
+    const double shift = T - (out.times[i + 1] - out.times[i]);
+    for (size_t j = i + 1; j < n; ++j) out.times[j] += shift;
+  }
   return Result<Path>::success(out);
 }
 
@@ -61,19 +113,9 @@ Trajectory timedPathToTrajectory(const Path& p) {
   for (size_t i = 0; i + 1 < p.size(); ++i) {
     const double T = p.times[i + 1] - p.times[i];
     if (!(T > 1e-9)) continue;
-    // Quintic matching p, v, a at both ends (Hermite basis in closed form).
-    const Vec3 p0 = p.positions[i], v0 = vel(i), a0 = acc(i);
-    const Vec3 p1 = p.positions[i + 1], v1 = vel(i + 1), a1 = acc(i + 1);
-    const double T2 = T * T, T3 = T2 * T, T4 = T3 * T, T5 = T4 * T;
-    Trajectory::Coeffs c(3, 6);
-    c.col(0) = p0;
-    c.col(1) = v0;
-    c.col(2) = 0.5 * a0;
-    c.col(3) = (20 * (p1 - p0) - (8 * v1 + 12 * v0) * T - (3 * a0 - a1) * T2) / (2 * T3);
-    c.col(4) = (30 * (p0 - p1) + (14 * v1 + 16 * v0) * T + (3 * a0 - 2 * a1) * T2) / (2 * T4);
-    c.col(5) = (12 * (p1 - p0) - 6 * (v1 + v0) * T - (a0 - a1) * T2) / (2 * T5);
     durations.push_back(T);
-    coeffs.push_back(c);
+    coeffs.push_back(hermiteQuintic(p.positions[i], vel(i), acc(i), p.positions[i + 1],
+                                    vel(i + 1), acc(i + 1), T));
   }
   return Trajectory(durations, coeffs);
 }

@@ -1,7 +1,5 @@
 #include "quadplan/mapgen/feasibility.h"
 
-#include "quadplan/frontend/frontend.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -89,20 +87,6 @@ bool gridReachable(const VoxelGrid& inflated, const Vec3& start, const Vec3& goa
 FeasibilityPredicate makeGridReachability(double goal_tolerance) {
   return [goal_tolerance](const VoxelGrid& inflated, const Vec3& start, const Vec3& goal) {
     return gridReachable(inflated, start, goal, goal_tolerance);
-  };
-}
-
-FeasibilityPredicate makeJpsFeasibility(double goal_tolerance) {
-  if (!frontEndRegistry().has("jps")) return makeGridReachability(goal_tolerance);
-  return [goal_tolerance](const VoxelGrid& inflated, const Vec3& start, const Vec3& goal) {
-    auto jps = frontEndRegistry().create("jps");
-    Problem problem;
-    problem.start.pos = start;
-    problem.goal.pos = goal;
-    // Non-owning: the grid outlives the call.
-    problem.map = std::shared_ptr<const VoxelGrid>(&inflated, [](const VoxelGrid*) {});
-    problem.goal_tolerance = goal_tolerance;
-    return jps->plan(problem, StopCondition()).ok();
   };
 }
 

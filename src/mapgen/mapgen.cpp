@@ -55,7 +55,7 @@ Result<GeneratedMap> generateMap(const std::string& type, uint64_t seed,
   }
 
   const FeasibilityPredicate feasible =
-      hooks.feasible ? hooks.feasible : makeJpsFeasibility(params.feasibility.goal_tolerance);
+      hooks.feasible ? hooks.feasible : makeGridReachability(params.feasibility.goal_tolerance);
   const std::string params_yaml = toYaml(params);
   Rng master(seed);
   std::string last_reason;

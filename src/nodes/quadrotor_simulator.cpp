@@ -35,11 +35,12 @@ class SimulatorNode {
   explicit SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh) {
     std::string config;
     if (!pnh.getParam("vehicle_config", config)) fail("~vehicle_config (YAML path) is required");
-    auto vp = loadYamlFile<VehicleParams>(config, "vehicle");
+    auto vp = loadYamlFile<VehicleModel>(config, "vehicle");
     if (!vp.ok()) fail(vp.message);
     auto sp = loadYamlFile<SimParams>(config, "simulator");
     if (!sp.ok()) fail(sp.message);
     vp_ = vp.value;
+    robot_radius_ = vp_.radius;  // the vehicle's sphere, as in planning and the checks
     sp_ = sp.value;
     pnh.param("ground_enabled", sp_.ground_enabled, true);
     pnh.param("ground_height", sp_.ground_height, sp_.ground_height);
@@ -59,7 +60,6 @@ class SimulatorNode {
     pnh.param("real_time_factor", real_time_factor_, 1.0);
     pnh.param("initial_time", initial_time_, 1.0);
     pnh.param("map_resolution", map_resolution_, 0.1);
-    pnh.param("robot_radius", robot_radius_, 0.2);
     pnh.param("stop_on_collision", stop_on_collision_, true);
     std::vector<double> p0{0.0, 0.0, 0.0};
     pnh.param("initial_position", p0, p0);
@@ -69,7 +69,7 @@ class SimulatorNode {
     if (!(control_rate_ > 0.0) || std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0)
       fail("~control_rate must divide the simulator rate");
     if (p0.size() != 3) fail("~initial_position must have 3 entries");
-    if (!(map_resolution_ > 0.0) || !(robot_radius_ >= 0.0) || !(lockstep_timeout_ > 0.0) ||
+    if (!(map_resolution_ > 0.0) || !(lockstep_timeout_ > 0.0) ||
         !(initial_time_ > 0.0))
       fail("~map_resolution, ~lockstep_timeout and ~initial_time must be positive");
     steps_per_period_ = static_cast<int>(std::lround(ratio));
@@ -299,7 +299,7 @@ class SimulatorNode {
   }
 
   ros::NodeHandle nh_;
-  VehicleParams vp_;
+  VehicleModel vp_;
   SimParams sp_;
   std::unique_ptr<Simulator> sim_;
   std::unique_ptr<VoxelGrid> map_;
@@ -308,7 +308,7 @@ class SimulatorNode {
   ros_conv::TwistFrame twist_frame_ = ros_conv::TwistFrame::kChild;
   bool publish_tf_ = true, lockstep_ = true, stop_on_collision_ = true;
   double control_rate_ = 500.0, lockstep_timeout_ = 1.0, real_time_factor_ = 1.0;
-  double initial_time_ = 1.0, map_resolution_ = 0.1, robot_radius_ = 0.2;
+  double initial_time_ = 1.0, map_resolution_ = 0.1, robot_radius_ = 0.0;
   int steps_per_period_ = 2;
   double last_cmd_stamp_ = -1.0;
   bool crashed_ = false, ground_reported_ = false;

@@ -29,7 +29,7 @@ class TrackerNode {
       fail("~vehicle_config (YAML path) is required");
     if (!pnh.getParam("tracker_config", tracker_config))
       fail("~tracker_config (YAML path) is required");
-    auto vp = loadYamlFile<VehicleParams>(vehicle_config, "vehicle");
+    auto vp = loadYamlFile<VehicleModel>(vehicle_config, "vehicle");
     if (!vp.ok()) fail(vp.message);
     auto tp = loadYamlFile<TrackerParams>(tracker_config, "tracker");
     if (!tp.ok()) fail(tp.message);

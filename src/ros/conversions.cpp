@@ -93,6 +93,15 @@ geometry_msgs::Point toPoint(const Vec3& p) {
 
 Vec3 fromPoint(const geometry_msgs::Point& p) { return Vec3(p.x, p.y, p.z); }
 
+geometry_msgs::Vector3 toVector3(const Vec3& v) {
+  geometry_msgs::Vector3 m;
+  m.x = v.x();
+  m.y = v.y();
+  m.z = v.z();
+  return m;
+}
+Vec3 fromVector3(const geometry_msgs::Vector3& m) { return Vec3(m.x, m.y, m.z); }
+
 quadplan::ECS toEcsMsg(const Ecs& e, const EcsParams& params) {
   quadplan::ECS m;
   m.density = e.density;

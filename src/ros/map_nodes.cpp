@@ -1,3 +1,4 @@
+#include "quadplan/eval/map_feasibility.h"
 #include "quadplan/ros/map_nodes.h"
 
 #include <yaml-cpp/yaml.h>
@@ -120,7 +121,7 @@ void MapGeneratorServer::generate(const std::string& type, uint64_t seed,
     cloud = std::move(loaded.value);
     cloud_ptr = &cloud;
   }
-  auto map = generateMap(type, seed, params, cloud_ptr);
+  auto map = generateMap(type, seed, params, cloud_ptr, productMapGenHooks(params));
   if (!map.ok()) {
     res->status = toString(map.status);
     res->message = map.message;

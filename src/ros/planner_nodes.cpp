@@ -38,7 +38,7 @@ void PlanningMapHolder::onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
     ROS_ERROR_STREAM(who_ << ": map ignored: " << err);
     return;
   }
-  auto m = buildPlanningMap(pts, cfg_.pipeline);
+  auto m = buildPlanningMap(pts, cfg_.pipeline, cfg_.vehicle.radius);
   if (!m.ok()) {
     ROS_ERROR_STREAM(who_ << ": map ignored: " << m.message);
     return;
@@ -90,8 +90,13 @@ void FrontEndServer::onRequest(const PlanRequestConstPtr& req) {
     out.status = stageStatus("frontend", Status::kInvalidInput);
     out.message = e;
   } else {
-    auto r = runFrontEndStage(*planner, *map, ros_conv::fromPoint(req->start),
-                              ros_conv::fromPoint(req->goal), req->seed, map_.config());
+    State start, goal;
+    start.pos = ros_conv::fromPoint(req->start);
+    start.vel = ros_conv::fromVector3(req->start_velocity);
+    start.acc = ros_conv::fromVector3(req->start_acceleration);
+    goal.pos = ros_conv::fromPoint(req->goal);
+    goal.vel = ros_conv::fromVector3(req->goal_velocity);
+    auto r = runFrontEndStage(*planner, *map, start, goal, req->seed, map_.config());
     out.status = stageStatus("frontend", r.status);
     out.message = r.message;
     out.compute_time = r.stats["time"];

@@ -7,17 +7,6 @@
 namespace quadplan {
 namespace ros_conv {
 
-namespace {
-geometry_msgs::Vector3 toVector3(const Vec3& v) {
-  geometry_msgs::Vector3 m;
-  m.x = v.x();
-  m.y = v.y();
-  m.z = v.z();
-  return m;
-}
-Vec3 fromVector3(const geometry_msgs::Vector3& m) { return Vec3(m.x, m.y, m.z); }
-}  // namespace
-
 quadplan::PlannedPath toPathMsg(const Path& path) {
   quadplan::PlannedPath m;
   for (const Vec3& p : path.positions) m.positions.push_back(toPoint(p));

@@ -1,5 +1,7 @@
 #include "quadplan/ros/trajectory_conversions.h"
 
+#include "quadplan/ros/conversions.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -24,14 +26,54 @@ TrajectoryMsg toTrajectoryMsg(const Trajectory& traj, const std::string& frame_i
   for (const auto& c : traj.coeffs())
     for (int axis = 0; axis < 3; ++axis)
       for (int k = 0; k < cols; ++k) msg.coefficients.push_back(k < c.cols() ? c(axis, k) : 0.0);
+  if (const KnotSequence* k = traj.knots()) {
+    msg.knots.dt = k->dt;
+    for (size_t i = 0; i < k->size(); ++i) {
+      msg.knots.positions.push_back(toPoint(k->positions[i]));
+      msg.knots.velocities.push_back(toVector3(k->velocities[i]));
+      msg.knots.accelerations.push_back(toVector3(k->accelerations[i]));
+    }
+    for (const auto& q : k->attitudes) {
+      geometry_msgs::Quaternion m;
+      m.w = q.w();
+      m.x = q.x();
+      m.y = q.y();
+      m.z = q.z();
+      msg.knots.attitudes.push_back(m);
+    }
+    for (const Vec3& w : k->body_rates) msg.knots.body_rates.push_back(toVector3(w));
+    for (const auto& u : k->rotor_thrusts)
+      for (int r = 0; r < 4; ++r) msg.knots.rotor_thrusts.push_back(u(r));
+  }
   return msg;
 }
+
+namespace {
+Result<Trajectory> fromKnotMsg(const KnotTrajectory& m) {
+  KnotSequence k;
+  k.dt = m.dt;
+  for (const auto& p : m.positions) k.positions.push_back(fromPoint(p));
+  for (const auto& v : m.velocities) k.velocities.push_back(fromVector3(v));
+  for (const auto& a : m.accelerations) k.accelerations.push_back(fromVector3(a));
+  for (const auto& q : m.attitudes) k.attitudes.emplace_back(q.w, q.x, q.y, q.z);
+  for (const auto& w : m.body_rates) k.body_rates.push_back(fromVector3(w));
+  if (m.rotor_thrusts.size() % 4 != 0)
+    return Result<Trajectory>::failure(Status::kInvalidInput,
+                                       "knots: rotor_thrusts must have 4 entries per step");
+  for (size_t i = 0; i + 3 < m.rotor_thrusts.size(); i += 4)
+    k.rotor_thrusts.emplace_back(m.rotor_thrusts[i], m.rotor_thrusts[i + 1],
+                                 m.rotor_thrusts[i + 2], m.rotor_thrusts[i + 3]);
+  return Trajectory::fromKnots(std::move(k));
+}
+}  // namespace
 
 Result<Trajectory> fromTrajectoryMsg(const TrajectoryMsg& msg) {
   using R = Result<Trajectory>;
   if (!msg.status.empty() && msg.status != "success")
     return R::failure(Status::kInvalidInput,
                       "trajectory from '" + msg.source + "' has status '" + msg.status + "'");
+  // Knot form: the knots define the trajectory (its pieces are their Hermite interpolation).
+  if (!msg.knots.positions.empty()) return fromKnotMsg(msg.knots);
   const size_t n = msg.durations.size();
   if (n == 0) return R::failure(Status::kInvalidInput, "trajectory message has no pieces");
   if (msg.degree > 63) return R::failure(Status::kInvalidInput, "trajectory degree > 63");

@@ -13,7 +13,7 @@ std::string SimParams::validate() const {
   return "";
 }
 
-Simulator::Simulator(const VehicleParams& vehicle, const SimParams& sim)
+Simulator::Simulator(const VehicleModel& vehicle, const SimParams& sim)
     : vp_(vehicle),
       sp_(sim),
       mixer_(vehicle),

@@ -93,7 +93,7 @@ TrackerReport replayInProcess(const Vec3& p0, double t0, double takeoff_time, do
   std::string vehicle_config, tracker_config;
   pnh.getParam("vehicle_config", vehicle_config);
   pnh.getParam("tracker_config", tracker_config);
-  auto vp = loadYamlFile<VehicleParams>(vehicle_config, "vehicle");
+  auto vp = loadYamlFile<VehicleModel>(vehicle_config, "vehicle");
   auto sp = loadYamlFile<SimParams>(vehicle_config, "simulator");
   auto tp = loadYamlFile<TrackerParams>(tracker_config, "tracker");
   EXPECT_TRUE(vp.ok() && sp.ok() && tp.ok()) << vp.message << sp.message << tp.message;

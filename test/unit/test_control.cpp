@@ -7,16 +7,14 @@
 #include "quadplan/control/so3_controller.h"
 #include "quadplan/core/rng.h"
 #include "quadplan/core/yaml_params.h"
+#include "quadplan/dynamics/flatness.h"
 
 using namespace quadplan;
 
-namespace {
-Vec3 vee(const Eigen::Matrix3d& S) { return Vec3(S(2, 1), S(0, 2), S(1, 0)); }
-}  // namespace
 
 TEST(Mixer, UnsaturatedRoundTripBothLayouts) {
   for (const char* layout : {"x", "+"}) {
-    VehicleParams vp;
+    VehicleModel vp;
     vp.layout = layout;
     Mixer mixer(vp);
     Rng rng(7);
@@ -37,7 +35,7 @@ TEST(Mixer, UnsaturatedRoundTripBothLayouts) {
 }
 
 TEST(Mixer, SaturationKeepsThrustThenRollPitchThenYaw) {
-  VehicleParams vp;
+  VehicleModel vp;
   Mixer mixer(vp);
   const double f_max = vp.maxRotorThrust(), f_min = vp.minRotorThrust();
   // Near full thrust a large roll/pitch request is scaled along its direction, thrust kept.
@@ -79,7 +77,7 @@ TEST(Reference, QuinticMatchesBoundaryConditions) {
   b.vel = Vec3(1, 1, 1);
   b.acc = Vec3(-0.5, 0, 0.7);
   const double T = 1.7;
-  Trajectory traj({T}, {quinticCoeffs(a, b, T)});
+  Trajectory traj({T}, {hermiteQuintic(a.pos, a.vel, a.acc, b.pos, b.vel, b.acc, T)});
   EXPECT_LT((traj.evaluate(0, 0) - a.pos).norm(), 1e-12);
   EXPECT_LT((traj.evaluate(0, 1) - a.vel).norm(), 1e-12);
   EXPECT_LT((traj.evaluate(0, 2) - a.acc).norm(), 1e-12);
@@ -117,44 +115,36 @@ TEST(Reference, HermiteAndSampling) {
   EXPECT_FALSE(checkTrajectory(Trajectory({-1.0}, {Trajectory::Coeffs::Zero(3, 2)})).empty());
 }
 
-TEST(ControlFlatState, KnownTiltAndThrust) {
-  VehicleParams vp;
-  Reference ref;
-  ref.acc = Vec3(vp.gravity, 0, 0);  // 45 degree pitch forward
-  const ControlFlatState f = flatState(ref, vp);
-  const Vec3 b3 = f.att * Vec3::UnitZ();
-  EXPECT_LT((b3 - Vec3(1, 0, 1).normalized()).norm(), 1e-12);
-  EXPECT_NEAR(f.thrust, vp.mass * vp.gravity * std::sqrt(2.0), 1e-12);
-  EXPECT_LT((f.att * Vec3::UnitX()).y(), 1e-12);  // yaw 0 keeps body x in the x-z plane
-}
-
-TEST(ControlFlatState, BodyRatesMatchFiniteDifferences) {
-  // Body rates from jerk (differential flatness) vs. finite differences of the attitude.
-  VehicleParams vp;
-  auto refAt = [](double t) {
+// One attitude convention: on the reference with zero error, the controller's desired attitude
+// and feed-forward rates are the flatness map's (the one GCOPTER and the check use).
+TEST(So3Controller, DesiredAttitudeAndRatesAreTheFlatnessMaps) {
+  VehicleModel vp;
+  vp.drag_coefficient = Vec3(0.1, 0.1, 0.05);
+  So3Controller ctl(vp, TrackerParams());
+  FlatnessMap flat(vp);
+  for (double t : {0.0, 0.7, 1.9, 3.3}) {
     Reference r;
-    r.pos = Vec3(std::sin(1.3 * t), std::cos(0.7 * t), 0.2 * std::sin(2 * t));
+    r.pos = Vec3(std::sin(1.3 * t), std::cos(0.7 * t), 1.0 + 0.2 * std::sin(2 * t));
+    r.vel = Vec3(1.3 * std::cos(1.3 * t), -0.7 * std::sin(0.7 * t), 0.4 * std::cos(2 * t));
     r.acc = Vec3(-1.69 * std::sin(1.3 * t), -0.49 * std::cos(0.7 * t), -0.8 * std::sin(2 * t));
     r.jerk = Vec3(-2.197 * std::cos(1.3 * t), 0.343 * std::sin(0.7 * t), -1.6 * std::cos(2 * t));
     r.yaw = 0.4 * t;
     r.yaw_rate = 0.4;
-    return r;
-  };
-  for (double t : {0.0, 0.7, 1.9, 3.3}) {
-    const double h = 1e-6;
-    const Eigen::Matrix3d R0 = flatState(refAt(t - h), vp).att.toRotationMatrix();
-    const Eigen::Matrix3d R1 = flatState(refAt(t + h), vp).att.toRotationMatrix();
-    const Eigen::Matrix3d R = flatState(refAt(t), vp).att.toRotationMatrix();
-    const Eigen::Matrix3d W = R.transpose() * (R1 - R0) / (2 * h);  // skew(omega)
-    const Vec3 fd = vee(W);
-    const Vec3 an = flatState(refAt(t), vp).omega;
-    EXPECT_LT((fd - an).norm(), 1e-6)
-        << "t " << t << " fd " << fd.transpose() << " an " << an.transpose();
+    const FlatState fs = flat.forward(r.vel, r.acc, r.jerk, r.yaw, r.yaw_rate);
+    VehicleState s;
+    s.pos = r.pos;
+    s.vel = r.vel;
+    s.att = fs.attitude();
+    s.omega = fs.body_rate;
+    const ControlOutput out = ctl.compute(s, r);
+    EXPECT_LT(out.att_des.angularDistance(fs.attitude()), 1e-9) << "t " << t;
+    EXPECT_LT((out.omega_des - fs.body_rate).norm(), 1e-9) << "t " << t;
+    EXPECT_NEAR(out.thrust, fs.thrust, 1e-9) << "t " << t;
   }
 }
 
 TEST(So3Controller, HoverEquilibriumAndRestoringMoments) {
-  VehicleParams vp;
+  VehicleModel vp;
   TrackerParams tp;
   So3Controller ctl(vp, tp);
   VehicleState s;

@@ -12,7 +12,7 @@ namespace {
 
 // Simulator with ground + tracker at 500 Hz on simulated time, as the nodes run them.
 struct Rig {
-  VehicleParams vp;
+  VehicleModel vp;
   TrackerParams tp;
   SimParams sp;
   Simulator sim;
@@ -148,7 +148,7 @@ TEST(Tracker, EstopCutsTheMotors) {
 
 TEST(Tracker, HoverArmsInTheAir) {
   // A vehicle teleported into the air, disarmed: hover arms and holds where it is.
-  VehicleParams vp;
+  VehicleModel vp;
   Simulator sim(vp, SimParams());
   SimState s;
   s.pos = Vec3(0, 0, 5);

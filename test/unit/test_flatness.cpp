@@ -40,7 +40,7 @@ struct Loss {
 }  // namespace
 
 TEST(Flatness, HoverAndKnownTilt) {
-  FlatnessParams p;
+  VehicleModel p;
   FlatnessMap map(p);
   FlatState s = map.forward(Vec3::Zero(), Vec3::Zero(), Vec3::Zero());
   EXPECT_NEAR(s.thrust, p.mass * p.gravity, 1e-12);
@@ -59,8 +59,7 @@ TEST(Flatness, HoverAndKnownTilt) {
               1e-12);
   EXPECT_NEAR(s.body_rate.z(), 0.3, 1e-12);
   // Linear drag adds D v to the thrust vector.
-  p.drag_h = 0.2;
-  p.drag_v = 0.1;
+  p.drag_coefficient = Vec3(0.2, 0.2, 0.1);
   FlatnessMap drag(p);
   s = drag.forward(Vec3(1.0, 0.0, 0.0), Vec3::Zero(), Vec3::Zero());
   EXPECT_NEAR(s.thrust, std::hypot(0.2, p.mass * p.gravity), 1e-12);
@@ -70,9 +69,8 @@ TEST(Flatness, HoverAndKnownTilt) {
 // smooth trajectory (finite differences in time): checks the Hopf-fibration formulas
 // independently of their derivation.
 TEST(Flatness, BodyRateMatchesAttitudeDerivative) {
-  FlatnessParams p;
-  p.drag_h = 0.3;
-  p.drag_v = 0.2;
+  VehicleModel p;
+  p.drag_coefficient = Vec3(0.3, 0.3, 0.2);
   FlatnessMap map(p);
   Rng rng(7);
   for (int trial = 0; trial < 20; ++trial) {
@@ -100,9 +98,8 @@ TEST(Flatness, BodyRateMatchesAttitudeDerivative) {
 }
 
 TEST(Flatness, BackwardMatchesFiniteDifferences) {
-  FlatnessParams p;
-  p.drag_h = 0.25;
-  p.drag_v = 0.15;
+  VehicleModel p;
+  p.drag_coefficient = Vec3(0.25, 0.25, 0.15);
   FlatnessMap map(p);
   Rng rng(11);
   const double h = 1e-6;
@@ -137,7 +134,7 @@ TEST(Flatness, BackwardMatchesFiniteDifferences) {
 }
 
 TEST(Flatness, FreeFallAndUpsideDownStayFinite) {
-  FlatnessParams p;
+  VehicleModel p;
   FlatnessMap map(p);
   const Vec3 g(0, 0, -p.gravity);
   for (const Vec3& acc : {g, Vec3(0, 0, -2 * p.gravity), Vec3(1e-12, 0, -p.gravity)}) {
@@ -149,8 +146,4 @@ TEST(Flatness, FreeFallAndUpsideDownStayFinite) {
     map.backward(1.0, Vec3::Ones(), Eigen::Vector4d::Ones(), Vec3::Ones(), &gv, &ga, &gj);
     EXPECT_TRUE(gv.allFinite() && ga.allFinite() && gj.allFinite());
   }
-  EXPECT_EQ(FlatnessParams().validate(), "");
-  FlatnessParams bad;
-  bad.mass = 0.0;
-  EXPECT_NE(bad.validate(), "");
 }

@@ -63,7 +63,7 @@ struct StepResponse {
   double min_rpm = 1e9, max_rpm = 0;
   int saturated_steps = 0;  // control steps where the mixer could not meet the request
 };
-StepResponse stepResponse(const VehicleParams& vp, const TrackerParams& tp, const SimState& s0,
+StepResponse stepResponse(const VehicleModel& vp, const TrackerParams& tp, const SimState& s0,
                           const Vec3& target, double duration) {
   Simulator sim(vp, SimParams());
   sim.setState(s0);
@@ -98,7 +98,7 @@ StepResponse stepResponse(const VehicleParams& vp, const TrackerParams& tp, cons
   return r;
 }
 
-SimState hoverAt(const Vec3& p, const VehicleParams& vp) {
+SimState hoverAt(const Vec3& p, const VehicleModel& vp) {
   SimState s;
   s.pos = p;
   s.rpm = Vec4::Constant(vp.hoverRpm());
@@ -108,7 +108,7 @@ SimState hoverAt(const Vec3& p, const VehicleParams& vp) {
 }  // namespace
 
 TEST(Flight, HoverHoldsPositionAtHoverEnergy) {
-  VehicleParams vp;
+  VehicleModel vp;
   auto r = flyTrajectory(constantPoint(Vec3(1, 2, 1.5), 10.0), nullptr, vp, TrackerParams(),
                          FlightOptions());
   ASSERT_TRUE(r.ok()) << r.message;
@@ -124,7 +124,7 @@ TEST(Flight, HoverRecoversFromAPerturbedStartAndSettles) {
   // Off by 0.5 m, tilted 0.5 rad, spinning, moving: after 5 s the error is < 1 cm and the
   // rotors are back at the analytic hover speed (mean rpm^3 within 1 %).
   for (const char* layout : {"x", "+"}) {
-    VehicleParams vp;
+    VehicleModel vp;
     vp.layout = layout;
     Simulator sim(vp, SimParams());
     SimState s0 = hoverAt(Vec3(0.3, -0.3, 1.8), vp);
@@ -162,7 +162,7 @@ TEST(Flight, PositionStepSettlesWithBoundedOvershoot) {
   // A 1 m reference step (no feed-forward). The position loop alone (kx 6, kv 3) is a
   // second-order system with damping 0.61, i.e. 8.9 % overshoot; rotor lag and the attitude
   // loop add a few percent. Bound: overshoot < 15 % of the step, inside +-2 cm within 3 s.
-  VehicleParams vp;
+  VehicleModel vp;
   TrackerParams tp;
   for (const Vec3& step : {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)}) {
     const SimState s0 = hoverAt(Vec3(0, 0, 2), vp);
@@ -189,7 +189,7 @@ TEST(Flight, RotorSaturationDoesNotDiverge) {
   for (const Setup& su :
        {Setup{"default", 1.5, 0.9, false}, Setup{"thrust-priority", 1.5, 1.0, true},
         Setup{"heavy", 2.2, 0.9, true}}) {
-    VehicleParams vp;
+    VehicleModel vp;
     vp.mass = su.mass;
     TrackerParams tp;
     tp.max_thrust_ratio = su.max_thrust_ratio;
@@ -217,7 +217,7 @@ TEST(Flight, RotorSaturationDoesNotDiverge) {
 TEST(Flight, RecoversFromNearlyInverted) {
   // 150 degree roll, spinning: the thrust floor keeps moment authority, the thrust ceiling
   // keeps it near full thrust; the vehicle rights itself and returns to the hover point.
-  VehicleParams vp;
+  VehicleModel vp;
   TrackerParams tp;
   SimState s0 = hoverAt(Vec3(0, 0, 20), vp);
   s0.att = Eigen::Quaterniond(Eigen::AngleAxisd(2.6, Vec3::UnitX()));
@@ -230,7 +230,7 @@ TEST(Flight, RecoversFromNearlyInverted) {
 
 TEST(Flight, FigureEightAt3mps) {
   for (const char* layout : {"x", "+"}) {
-    VehicleParams vp;
+    VehicleModel vp;
     vp.layout = layout;
     const Trajectory traj = figureEight(3.0, 1);
     // Sanity of the reference itself: peak speed 3 m/s.
@@ -257,15 +257,15 @@ TEST(Flight, JerkFeedForwardHelps) {
   TrackerParams with, without;
   without.jerk_feedforward = false;
   const Trajectory traj = figureEight(3.0, 1);
-  auto a = flyTrajectory(traj, nullptr, VehicleParams(), with, FlightOptions());
-  auto b = flyTrajectory(traj, nullptr, VehicleParams(), without, FlightOptions());
+  auto a = flyTrajectory(traj, nullptr, VehicleModel(), with, FlightOptions());
+  auto b = flyTrajectory(traj, nullptr, VehicleModel(), without, FlightOptions());
   ASSERT_TRUE(a.ok() && b.ok());
   EXPECT_LT(a.value.tracking_error_mean, b.value.tracking_error_mean);
 }
 
 TEST(Flight, InfeasibleTrajectoryStaysFinite) {
   // 12 m/s figure-eight: accelerations beyond the thrust limit. Metrics must stay finite.
-  auto r = flyTrajectory(figureEight(12.0, 1), nullptr, VehicleParams(), TrackerParams(),
+  auto r = flyTrajectory(figureEight(12.0, 1), nullptr, VehicleModel(), TrackerParams(),
                          FlightOptions());
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_TRUE(std::isfinite(r.value.tracking_error_mean));
@@ -278,8 +278,8 @@ TEST(Flight, Deterministic) {
   const Trajectory traj = figureEight(3.0, 1);
   FlightOptions fo;
   fo.log_rate = 50.0;
-  auto a = flyTrajectory(traj, nullptr, VehicleParams(), TrackerParams(), fo);
-  auto b = flyTrajectory(traj, nullptr, VehicleParams(), TrackerParams(), fo);
+  auto a = flyTrajectory(traj, nullptr, VehicleModel(), TrackerParams(), fo);
+  auto b = flyTrajectory(traj, nullptr, VehicleModel(), TrackerParams(), fo);
   ASSERT_TRUE(a.ok() && b.ok());
   EXPECT_EQ(a.value.tracking_error_mean, b.value.tracking_error_mean);
   EXPECT_EQ(a.value.energy_rpm3, b.value.energy_rpm3);
@@ -290,14 +290,14 @@ TEST(Flight, Deterministic) {
 
 TEST(Flight, GoalRegionAndDuration) {
   const Trajectory traj = line(Vec3(0, 0, 1), Vec3(6, 0, 1), 4.0);
-  auto r = flyTrajectory(traj, nullptr, VehicleParams(), TrackerParams(), FlightOptions());
+  auto r = flyTrajectory(traj, nullptr, VehicleModel(), TrackerParams(), FlightOptions());
   ASSERT_TRUE(r.ok());
   EXPECT_TRUE(r.value.reached_goal);
   // Minimum-jerk s(t) reaches 5/6 (1 m from the goal) at t/T ~ 0.73.
   EXPECT_GT(r.value.duration, 2.5);
   EXPECT_LT(r.value.duration, 3.3);
   const Vec3 far_goal(20, 0, 1);
-  r = flyTrajectory(traj, nullptr, VehicleParams(), TrackerParams(), FlightOptions(), &far_goal);
+  r = flyTrajectory(traj, nullptr, VehicleModel(), TrackerParams(), FlightOptions(), &far_goal);
   ASSERT_TRUE(r.ok());
   EXPECT_FALSE(r.value.reached_goal);
   EXPECT_NEAR(r.value.duration, r.value.flight_time, 1e-12);
@@ -316,7 +316,7 @@ TEST(Flight, CollisionsAgainstTheRawMap) {
   const VoxelGrid& map = grid.value;
   FlightOptions fo;
   // Through the wall: crash near x = 5.05 - 0.2.
-  auto r = flyTrajectory(line(Vec3(1, 1, 1.5), Vec3(9, 1, 1.5), 5.0), &map, VehicleParams(),
+  auto r = flyTrajectory(line(Vec3(1, 1, 1.5), Vec3(9, 1, 1.5), 5.0), &map, VehicleModel(),
                          TrackerParams(), fo);
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_TRUE(r.value.crashed);
@@ -325,24 +325,24 @@ TEST(Flight, CollisionsAgainstTheRawMap) {
   EXPECT_FALSE(r.value.reached_goal);
   // Passing the wall's end (last centre y = 1.95) with 0.3 m clearance: safe; with 0.15 m:
   // crash.
-  r = flyTrajectory(line(Vec3(1, 2.25, 1.5), Vec3(9, 2.25, 1.5), 5.0), &map, VehicleParams(),
+  r = flyTrajectory(line(Vec3(1, 2.25, 1.5), Vec3(9, 2.25, 1.5), 5.0), &map, VehicleModel(),
                     TrackerParams(), fo);
   ASSERT_TRUE(r.ok());
   EXPECT_FALSE(r.value.crashed) << r.value.crash_reason;
   EXPECT_TRUE(r.value.reached_goal);
-  r = flyTrajectory(line(Vec3(1, 2.10, 1.5), Vec3(9, 2.10, 1.5), 5.0), &map, VehicleParams(),
+  r = flyTrajectory(line(Vec3(1, 2.10, 1.5), Vec3(9, 2.10, 1.5), 5.0), &map, VehicleModel(),
                     TrackerParams(), fo);
   ASSERT_TRUE(r.ok());
   EXPECT_TRUE(r.value.crashed);
   // No map or check disabled: no crash.
   fo.check_collision = false;
-  r = flyTrajectory(line(Vec3(1, 1, 1.5), Vec3(9, 1, 1.5), 5.0), &map, VehicleParams(),
+  r = flyTrajectory(line(Vec3(1, 1, 1.5), Vec3(9, 1, 1.5), 5.0), &map, VehicleModel(),
                     TrackerParams(), fo);
   ASSERT_TRUE(r.ok());
   EXPECT_FALSE(r.value.crashed);
   // Below the map floor is a crash even without obstacles.
   fo.check_collision = true;
-  r = flyTrajectory(line(Vec3(1, 3, 0.5), Vec3(3, 3, -0.5), 2.0), &map, VehicleParams(),
+  r = flyTrajectory(line(Vec3(1, 3, 0.5), Vec3(3, 3, -0.5), 2.0), &map, VehicleModel(),
                     TrackerParams(), fo);
   ASSERT_TRUE(r.ok());
   EXPECT_TRUE(r.value.crashed);
@@ -381,19 +381,19 @@ TEST(SphereCollisionChecker, MatchesBruteForce) {
 
 TEST(Flight, InvalidInputIsAStatus) {
   FlightOptions fo;
-  EXPECT_EQ(flyTrajectory(Trajectory(), nullptr, VehicleParams(), TrackerParams(), fo).status,
+  EXPECT_EQ(flyTrajectory(Trajectory(), nullptr, VehicleModel(), TrackerParams(), fo).status,
             Status::kInvalidInput);
   Trajectory::Coeffs c = Trajectory::Coeffs::Zero(3, 2);
   c(1, 1) = NAN;
   EXPECT_EQ(
-      flyTrajectory(Trajectory({1.0}, {c}), nullptr, VehicleParams(), TrackerParams(), fo).status,
+      flyTrajectory(Trajectory({1.0}, {c}), nullptr, VehicleModel(), TrackerParams(), fo).status,
       Status::kInvalidInput);
   fo.control_rate = 300.0;  // 1000 / 300 is not an integer
-  auto r = flyTrajectory(constantPoint(Vec3(0, 0, 1), 1.0), nullptr, VehicleParams(),
+  auto r = flyTrajectory(constantPoint(Vec3(0, 0, 1), 1.0), nullptr, VehicleModel(),
                          TrackerParams(), fo);
   EXPECT_EQ(r.status, Status::kInvalidInput);
   EXPECT_NE(r.message.find("integer multiple"), std::string::npos) << r.message;
-  VehicleParams heavy;
+  VehicleModel heavy;
   heavy.mass = 4.0;  // 39 N > 30.7 N max thrust
   EXPECT_EQ(flyTrajectory(constantPoint(Vec3(0, 0, 1), 1.0), nullptr, heavy, TrackerParams(),
                           FlightOptions())
@@ -404,6 +404,6 @@ TEST(Flight, InvalidInputIsAStatus) {
 TEST(Flight, OptionsConfigLoads) {
   auto fo = loadYamlFile<FlightOptions>(QP_SOURCE_DIR "/config/tracker.yaml", "flight");
   ASSERT_TRUE(fo.ok()) << fo.message;
-  EXPECT_DOUBLE_EQ(fo.value.robot_radius, 0.2);
-  EXPECT_DOUBLE_EQ(fo.value.goal_tolerance, 1.0);
+  EXPECT_DOUBLE_EQ(fo.value.divergence_error, FlightOptions().divergence_error);
+  EXPECT_DOUBLE_EQ(fo.value.hover_after, FlightOptions().hover_after);
 }

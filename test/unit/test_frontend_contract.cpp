@@ -6,7 +6,7 @@
 
 #include "quadplan/core/rng.h"
 #include "quadplan/frontend/frontend.h"
-#include "quadplan/frontend/path_utils.h"
+#include "quadplan/map/path_utils.h"
 
 using namespace quadplan;
 

@@ -9,7 +9,7 @@
 #include "quadplan/backend/gcopter/synthetic_corridors.h"
 #include "quadplan/core/rng.h"
 #include "quadplan/core/yaml_params.h"
-#include "quadplan/eval/trajectory_check.h"
+#include "quadplan/check/trajectory_check.h"
 
 using namespace quadplan;
 using namespace quadplan::gcopter;

@@ -101,8 +101,8 @@ PenaltySetup only(const char* which) {
   if (w == "thrust_min") s.w_thrust = 1.0, s.thrust_min = 30.0, s.thrust_max = 1e3;
   if (w == "body_rate") s.w_body_rate = 1.0, s.body_rate_max = 0.3;
   if (w == "tilt") s.w_tilt = 1.0, s.tilt_max = 0.4;
-  s.vehicle.drag_h = 0.1;  // exercise the drag terms of the flatness backward pass
-  s.vehicle.drag_v = 0.05;
+  // Exercise the drag terms of the flatness backward pass.
+  s.vehicle.drag_coefficient = Vec3(0.1, 0.1, 0.05);
   return s;
 }
 
@@ -173,7 +173,7 @@ TEST(GcopterProblem, CostGradientMatchesFiniteDifferences) {
     *weights[w] = 1.0;
     one.max_tilt = 0.2;
     one.max_body_rate = 0.3;
-    one.max_thrust = 15.0;
+    one.min_thrust = 20.0;  // above hover (14.7 N): the thrust penalty is active
     checkProblemGradient(one, 3 + w, names[w]);
   }
   checkProblemGradient(p, 10, "defaults");

@@ -10,7 +10,7 @@
 #include "quadplan/core/rng.h"
 #include "quadplan/frontend/astar.h"
 #include "quadplan/frontend/jps.h"
-#include "quadplan/frontend/path_utils.h"
+#include "quadplan/map/path_utils.h"
 
 using namespace quadplan;
 using jps::cellBit;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "quadplan/eval/map_feasibility.h"
 #include "quadplan/eval/flight.h"
 #include "quadplan/eval/pipeline.h"
 #include "quadplan/mapgen/mapgen.h"
@@ -18,12 +19,12 @@ struct Case {
 
 Case makeCase(const std::string& type, uint64_t seed) {
   Case c;
-  auto m = generateMap(type, seed, MapGenParams());
+  auto m = generateMap(type, seed, MapGenParams(), nullptr, productMapGenHooks(MapGenParams()));
   EXPECT_TRUE(m.ok()) << m.message;
   c.map = m.value;
   PipelineParams p;
   p.grid = c.map.box;
-  auto pm = buildPlanningMap(c.map.points, p);
+  auto pm = buildPlanningMap(c.map.points, p, VehicleModel().radius);
   EXPECT_TRUE(pm.ok()) << pm.message;
   c.planning = pm.value;
   return c;
@@ -33,7 +34,7 @@ Case makeCase(const std::string& type, uint64_t seed) {
 // raw occupancy, speed, and the end point, sampled every 2 ms.
 void verify(const EpisodeResult& e, const Case& c, const PipelineConfig& cfg) {
   ASSERT_FALSE(e.trajectory.empty());
-  const SphereCollisionChecker sphere(*c.planning.raw, cfg.pipeline.robot_radius);
+  const SphereCollisionChecker sphere(*c.planning.raw, cfg.vehicle.radius);
   const double T = e.trajectory.duration();
   for (double t = 0.0; t <= T; t += 2e-3) {
     const Vec3 p = e.trajectory.evaluate(t);
@@ -55,8 +56,8 @@ TEST(Pipeline, JpsGcopterOnGeneratedMaps) {
     for (uint64_t seed : {1, 2, 3}) {
       const Case c = makeCase(type, seed);
       EpisodeRequest req;
-      req.start = c.map.start.pos;
-      req.goal = c.map.goal.pos;
+      req.start.pos = c.map.start.pos;
+      req.goal.pos = c.map.goal.pos;
       req.frontend = "jps";
       req.backend = "gcopter";
       req.seed = seed;
@@ -81,8 +82,8 @@ TEST(Pipeline, TimedReferenceBackEndAndFlight) {
   const PipelineConfig cfg;
   const Case c = makeCase("maze", 4);
   EpisodeRequest req;
-  req.start = c.map.start.pos;
-  req.goal = c.map.goal.pos;
+  req.start.pos = c.map.start.pos;
+  req.goal.pos = c.map.goal.pos;
   req.frontend = "jps";
   req.backend = "none";
   req.fly = true;
@@ -99,8 +100,8 @@ TEST(Pipeline, FailuresAreStatusesNamingTheStage) {
   const PipelineConfig cfg;
   const Case c = makeCase("maze", 1);
   EpisodeRequest req;
-  req.start = c.map.start.pos;
-  req.goal = c.map.goal.pos;
+  req.start.pos = c.map.start.pos;
+  req.goal.pos = c.map.goal.pos;
   req.frontend = "nope";
   req.backend = "gcopter";
   EpisodeResult e = runEpisode(c.planning, req, cfg);
@@ -110,7 +111,7 @@ TEST(Pipeline, FailuresAreStatusesNamingTheStage) {
   e = runEpisode(c.planning, req, cfg);
   EXPECT_EQ(e.status, "backend:unknown_name");
   req.backend = "gcopter";
-  req.start = Vec3(-9.95, -4.0, 1.0);  // inside the inflated border wall
+  req.start.pos = Vec3(-9.95, -4.0, 1.0);  // inside the inflated border wall
   e = runEpisode(c.planning, req, cfg);
   EXPECT_EQ(e.status, "frontend:start_in_collision");
   EXPECT_TRUE(e.trajectory.empty());
@@ -128,13 +129,76 @@ TEST(Pipeline, ConfigSectionsReachTheStages) {
   EXPECT_DOUBLE_EQ(slow.value.time_param.max_jerk, 1.0);
   const Case c = makeCase("maze", 2);
   auto jps = frontEndRegistry().create("jps");
-  auto fast = runFrontEndStage(*jps, c.planning, c.map.start.pos, c.map.goal.pos, 0,
-                               PipelineConfig());
-  auto slowed = runFrontEndStage(*jps, c.planning, c.map.start.pos, c.map.goal.pos, 0, slow.value);
+  auto fast = runFrontEndStage(*jps, c.planning, c.map.start, c.map.goal, 0, PipelineConfig());
+  auto slowed = runFrontEndStage(*jps, c.planning, c.map.start, c.map.goal, 0, slow.value);
   ASSERT_TRUE(fast.ok() && slowed.ok());
   EXPECT_GT(slowed.value.times.back(), fast.value.times.back());
   auto v = PipelineConfig::fromYaml("{pipeline: {limits: {v_max: 2.0}}}");
   ASSERT_TRUE(v.ok());
   EXPECT_DOUBLE_EQ(v.value.limits.v_max, 2.0);
   EXPECT_EQ(PipelineConfig::fromYaml("{limits: {v_max: 5.0}}").status, Status::kInvalidInput);
+}
+
+// One vehicle: the mass set in the config reaches GCOPTER's thrust penalty, the check and the
+// simulator. A 2.9 kg vehicle (thrust/weight 1.08) needs more thrust for the same manoeuvre:
+// a trajectory planned for the default vehicle fails its check, GCOPTER plans one that passes
+// it, and the flight of the heavy vehicle spins its rotors faster.
+TEST(Pipeline, VehicleMassReachesPlannerCheckAndFlight) {
+  const Case c = makeCase("obstacles", 2);
+  auto heavy = PipelineConfig::fromYaml("{vehicle: {mass: 2.9}}");
+  ASSERT_TRUE(heavy.ok()) << heavy.message;
+  const PipelineConfig light;
+  EpisodeRequest req;
+  req.start = c.map.start;
+  req.goal = c.map.goal;
+  req.frontend = "jps";
+  req.backend = "gcopter";
+  req.fly = true;
+  const EpisodeResult a = runEpisode(c.planning, req, light);
+  const EpisodeResult b = runEpisode(c.planning, req, heavy.value);
+  ASSERT_TRUE(a.success()) << a.status;
+  ASSERT_TRUE(b.success()) << b.status;
+  const double w_heavy = 2.9 * 9.81, f_max = heavy.value.vehicle.maxTotalThrust();
+  ASSERT_NE(b.check->find("thrust_max"), nullptr);
+  EXPECT_GE(b.check->find("thrust_max")->worst, w_heavy);  // the check weighs the heavy vehicle
+  EXPECT_LE(b.check->find("thrust_max")->worst, f_max * (1.0 + light.check.relative_tol));
+  // The light vehicle's trajectory, judged for the heavy one, needs more thrust than GCOPTER's
+  // heavy plan (which slowed down to respect it).
+  const TrajectoryCheckReport cross = runValidationStage(a.trajectory, a.path, c.planning, heavy.value);
+  ASSERT_NE(cross.find("thrust_max"), nullptr);
+  EXPECT_GT(cross.find("thrust_max")->worst, b.check->find("thrust_max")->worst);
+  EXPECT_GT(b.trajectory.duration(), a.trajectory.duration());
+  ASSERT_TRUE(a.flight && b.flight);
+  EXPECT_FALSE(b.flight->crashed) << b.flight->crash_reason;
+  EXPECT_GT(b.flight->energy_rpm3, a.flight->energy_rpm3 * 1.5);  // hover thrust ~ rpm^2
+}
+
+// Full boundary states: a plan from a moving start leaves with that velocity, through the
+// timed reference and through GCOPTER, and the check holds it to it.
+TEST(Pipeline, MovingStartKeepsItsVelocity) {
+  const Case c = makeCase("maze", 3);
+  const PipelineConfig cfg;
+  for (const char* backend : {"none", "gcopter"}) {
+    EpisodeRequest req;
+    req.start = c.map.start;
+    req.start.vel = Vec3(0.8, 0.3, 0.0);
+    req.start.acc = Vec3(0.0, 0.2, 0.0);
+    req.goal = c.map.goal;
+    req.frontend = "jps";
+    req.backend = backend;
+    const EpisodeResult e = runEpisode(c.planning, req, cfg);
+    ASSERT_TRUE(e.success()) << backend << ": " << e.status;
+    EXPECT_LT((e.path.velocities.front() - req.start.vel).norm(), 1e-12) << backend;
+    EXPECT_LT((e.trajectory.evaluate(0.0, 1) - req.start.vel).norm(), 1e-3) << backend;
+    EXPECT_LT((e.trajectory.evaluate(0.0, 2) - req.start.acc).norm(), 1e-3) << backend;
+    EXPECT_LT(e.trajectory.evaluate(e.trajectory.duration(), 1).norm(), 1e-3) << backend;
+  }
+  // A start faster than v_max is bad input for the time parametrisation.
+  EpisodeRequest fast;
+  fast.start = c.map.start;
+  fast.start.vel = Vec3(5.0, 0.0, 0.0);
+  fast.goal = c.map.goal;
+  fast.frontend = "jps";
+  fast.backend = "none";
+  EXPECT_EQ(runEpisode(c.planning, fast, cfg).status, "frontend:invalid_input");
 }

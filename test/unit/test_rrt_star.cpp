@@ -4,7 +4,7 @@
 #include <cmath>
 #include <memory>
 
-#include "quadplan/frontend/path_utils.h"
+#include "quadplan/map/path_utils.h"
 #include "quadplan/frontend/rrt_star.h"
 
 using namespace quadplan;

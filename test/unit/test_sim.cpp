@@ -9,8 +9,8 @@
 using namespace quadplan;
 
 namespace {
-VehicleParams freeSpace() {
-  VehicleParams vp;
+VehicleModel freeSpace() {
+  VehicleModel vp;
   vp.gravity = 0.0;
   return vp;
 }
@@ -47,7 +47,7 @@ TEST(Simulator, RotorsOffZeroGravityConservesEnergyAndMomentum) {
 }
 
 TEST(Simulator, FreeFallIsExact) {
-  VehicleParams vp;
+  VehicleModel vp;
   Simulator sim(vp, SimParams());
   SimState s;
   s.pos = Vec3(0, 0, 100);
@@ -59,7 +59,7 @@ TEST(Simulator, FreeFallIsExact) {
 }
 
 TEST(Simulator, HoverRpmIsAnEquilibrium) {
-  VehicleParams vp;
+  VehicleModel vp;
   EXPECT_NEAR(vp.hoverRpm(), 11830.0, 5.0);  // GUIDE §5: ~11 830 (exactly 11 826.9)
   for (const char* layout : {"x", "+"}) {
     vp.layout = layout;
@@ -76,7 +76,7 @@ TEST(Simulator, HoverRpmIsAnEquilibrium) {
 }
 
 TEST(Simulator, RotorsFollowFirstOrderLag) {
-  VehicleParams vp;
+  VehicleModel vp;
   Simulator sim(vp, SimParams());
   SimState s;
   s.rpm = Vec4::Constant(5000.0);
@@ -96,7 +96,7 @@ TEST(Simulator, RotorsFollowFirstOrderLag) {
 TEST(Simulator, SingleRotorMomentMatchesGeometry) {
   // x layout: rotor 0 front-left spinning counter-clockwise. Raising its speed rolls left side
   // up (+x), pitches nose up (-y) and yaws clockwise (-z, reaction of a CCW rotor).
-  VehicleParams vp = freeSpace();
+  VehicleModel vp = freeSpace();
   Simulator sim(vp, SimParams());
   SimState s;
   s.rpm = Vec4(12000, 10000, 10000, 10000);
@@ -116,7 +116,7 @@ TEST(Simulator, SingleRotorMomentMatchesGeometry) {
 }
 
 TEST(Simulator, LinearDragDecaysExponentially) {
-  VehicleParams vp = freeSpace();
+  VehicleModel vp = freeSpace();
   vp.drag_coefficient = Vec3(0.3, 0.3, 0.3);
   Simulator sim(vp, SimParams());
   SimState s;
@@ -130,7 +130,7 @@ TEST(Simulator, LinearDragDecaysExponentially) {
 }
 
 TEST(Simulator, GroundStopsAFallAndRecordsTheImpact) {
-  VehicleParams vp;
+  VehicleModel vp;
   SimParams sp;
   sp.ground_enabled = true;
   Simulator sim(vp, sp);
@@ -151,7 +151,7 @@ TEST(Simulator, GroundStopsAFallAndRecordsTheImpact) {
 }
 
 TEST(Simulator, NonFiniteCommandsAreReplaced) {
-  VehicleParams vp;
+  VehicleModel vp;
   Simulator sim(vp, SimParams());
   sim.setCommand(Vec4(NAN, 1e4, INFINITY, 1e4), true);
   EXPECT_EQ(sim.invalidCommands(), 2);
@@ -160,8 +160,8 @@ TEST(Simulator, NonFiniteCommandsAreReplaced) {
   EXPECT_TRUE(sim.state().pos.allFinite());
 }
 
-TEST(VehicleParams, ConfigFileHoversAndValidates) {
-  auto vp = loadYamlFile<VehicleParams>(QP_SOURCE_DIR "/config/falcon250.yaml", "vehicle");
+TEST(VehicleModel, ConfigFileHoversAndValidates) {
+  auto vp = loadYamlFile<VehicleModel>(QP_SOURCE_DIR "/config/falcon250.yaml", "vehicle");
   ASSERT_TRUE(vp.ok()) << vp.message;
   EXPECT_NEAR(vp.value.hoverRpm(), 11830.0, 5.0);
   EXPECT_NEAR(vp.value.maxTotalThrust(), 30.75, 0.05);  // "about 31 N"
@@ -171,15 +171,15 @@ TEST(VehicleParams, ConfigFileHoversAndValidates) {
   EXPECT_DOUBLE_EQ(sp.value.rate, 1000.0);
 }
 
-TEST(VehicleParams, RejectsAVehicleThatCannotHover) {
-  VehicleParams vp;
+TEST(VehicleModel, RejectsAVehicleThatCannotHover) {
+  VehicleModel vp;
   vp.rpm_max = 9000.0;  // 4 k_f 9000^2 = 8.5 N < 14.7 N
   EXPECT_NE(vp.validate().find("cannot hover"), std::string::npos) << vp.validate();
-  vp = VehicleParams();
+  vp = VehicleModel();
   vp.layout = "h";
   EXPECT_FALSE(vp.validate().empty());
-  vp = VehicleParams();
+  vp = VehicleModel();
   vp.mass = NAN;
   EXPECT_FALSE(vp.validate().empty());
-  EXPECT_TRUE(VehicleParams().validate().empty());
+  EXPECT_TRUE(VehicleModel().validate().empty());
 }

@@ -70,3 +70,37 @@ TEST(TimeParam, EdgeCasesAndBadInput) {
   EXPECT_EQ(timeParametrize(polyline({Vec3(0, 0, 0), Vec3(1, 0, 0)}), lim).status,
             Status::kInvalidInput);
 }
+
+// A moving start (and goal) state: the end segments start/end in those states and are stretched
+// until speed, acceleration and jerk stay within the limits; the interior keeps its timing.
+TEST(TimeParam, MovingBoundaryStatesWithinLimits) {
+  DynamicLimits lim;
+  const Path p = polyline({Vec3(0, 0, 1), Vec3(4, 0, 1), Vec3(4, 3, 1), Vec3(8, 3, 1)});
+  State start, goal;
+  start.vel = Vec3(-1.5, 1.0, 0.0);  // initially moving away from the first vertex
+  start.acc = Vec3(0.0, -0.5, 0.0);
+  goal.vel = Vec3(1.0, 0.0, 0.0);
+  auto rest = timeParametrize(p, lim);
+  auto moving = timeParametrize(p, lim, TimeParamParams(), start, goal);
+  ASSERT_TRUE(rest.ok() && moving.ok()) << moving.message;
+  const Trajectory t = timedPathToTrajectory(moving.value);
+  EXPECT_LT((t.evaluate(0, 1) - start.vel).norm(), 1e-12);
+  EXPECT_LT((t.evaluate(0, 2) - start.acc).norm(), 1e-12);
+  EXPECT_LT((t.evaluate(t.duration(), 1) - goal.vel).norm(), 1e-9);
+  double vmax = 0, amax = 0, jmax = 0;
+  for (double s = 0; s <= t.duration(); s += 1e-3) {
+    vmax = std::max(vmax, t.evaluate(s, 1).norm());
+    amax = std::max(amax, t.evaluate(s, 2).norm());
+    jmax = std::max(jmax, t.evaluate(s, 3).norm());
+  }
+  // Sampled at 64 points per piece while building: allow a small excess between samples.
+  EXPECT_LE(vmax, lim.v_max * 1.01);
+  EXPECT_LE(amax, lim.a_max * 1.01);
+  EXPECT_LE(jmax, TimeParamParams().max_jerk * 1.01);
+  // The middle segment (rest to rest) keeps its duration.
+  EXPECT_NEAR(moving.value.times[2] - moving.value.times[1], rest.value.times[2] - rest.value.times[1],
+              1e-12);
+  EXPECT_GT(moving.value.times[1], rest.value.times[1]);  // the turn-around takes longer
+  start.vel = Vec3(3.5, 0, 0);
+  EXPECT_EQ(timeParametrize(p, lim, TimeParamParams(), start).status, Status::kInvalidInput);
+}

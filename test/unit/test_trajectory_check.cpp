@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "quadplan/eval/trajectory_check.h"
+#include "quadplan/check/trajectory_check.h"
 
 using namespace quadplan;
 
@@ -104,12 +104,13 @@ TEST(TrajectoryCheck, CatchesTiltBodyRateAndThrust) {
   Fixture v(top, bottom);
   v.corridor.polytopes[0] = Polytope::fromBox({Vec3(-1, -1, 0), Vec3(1, 1, 6)});
   v.limits.v_max = 100.0;
+  v.limits.thrust_min_floor = 2.0;  // GCOPTER's planning floor (the vehicle's own is 0.24 N)
   rep = checkTrajectory(restToRest(top, bottom, 1.2), v.target, v.limits, v.params);
   EXPECT_FALSE(rep.find("thrust_min")->ok);  // free fall in the first half
   EXPECT_LT(rep.find("thrust_min")->worst, 2.0 * 0.95);
   EXPECT_FALSE(rep.find("thrust_max")->ok);  // 38.7 N braking in the second half
   rep = checkTrajectory(restToRest(bottom, top, 1.2), v.target, v.limits, v.params);
-  EXPECT_FALSE(rep.ok);  // goal/start swapped, and thrust above 31 N
+  EXPECT_FALSE(rep.ok);  // goal/start swapped, and thrust above 4 k_f rpm_max^2 = 30.75 N
   EXPECT_FALSE(rep.find("thrust_max")->ok);
 }
 

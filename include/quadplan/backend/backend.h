@@ -9,7 +9,8 @@
 #include "quadplan/core/result.h"
 #include "quadplan/core/stop_condition.h"
 #include "quadplan/core/types.h"
-#include "quadplan/frontend/frontend.h"
+#include "quadplan/dynamics/vehicle_model.h"
+#include "quadplan/core/limits.h"
 #include "quadplan/map/voxel_grid.h"
 
 namespace quadplan {
@@ -20,6 +21,7 @@ struct BackEndInput {
   Path reference;  // front-end path, timed (positions, velocities, accelerations, times)
   Corridor corridor;
   DynamicLimits limits;
+  VehicleModel vehicle;  // mass, drag and thrust range the trajectory must respect
   // Collision map (raw occupancy inflated by the robot radius) for the post-check; the corridor
   // was built on the planning map (inflated by radius + safety margin).
   std::shared_ptr<const VoxelGrid> map;

@@ -16,9 +16,6 @@ namespace quadplan {
 Reference sampleTrajectory(const Trajectory& traj, double t, double yaw = 0.0,
                            double yaw_rate = 0.0);
 
-// Quintic on [0, T] per axis matching position, velocity and acceleration at both ends.
-Trajectory::Coeffs quinticCoeffs(const State& a, const State& b, double T);
-
 // One quintic piece from `start` (pos, vel, acc) to rest at `goal` in `duration` seconds
 // (duration > 0).
 Trajectory minimumJerkMove(const State& start, const Vec3& goal, double duration);

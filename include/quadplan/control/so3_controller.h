@@ -10,7 +10,7 @@
 #include <string>
 
 #include "quadplan/dynamics/mixer.h"
-#include "quadplan/dynamics/vehicle_params.h"
+#include "quadplan/dynamics/vehicle_model.h"
 
 namespace quadplan {
 
@@ -117,33 +117,20 @@ struct ControlOutput {
   bool tilt_limited = false;      // the thrust direction was clamped to max_tilt
 };
 
-// Desired attitude for thrust direction `b3` (unit) and yaw: the body x axis is the
-// projection of (cos yaw, sin yaw, 0) on the plane normal to b3.
-Eigen::Matrix3d attitudeFromThrust(const Vec3& b3, double yaw);
-
-// Flat-output state of a vehicle following `ref` exactly (attitude, body rates, hover-like
-// rotor speeds for the required thrust): used to start a simulation on a trajectory.
-struct ControlFlatState {
-  Eigen::Quaterniond att = Eigen::Quaterniond::Identity();
-  Vec3 omega = Vec3::Zero();  // [rad/s] body
-  double thrust = 0.0;        // [N]
-};
-ControlFlatState flatState(const Reference& ref, const VehicleParams& vehicle);
-
 class So3Controller {
  public:
   So3Controller() = default;
   // Both parameter sets must be valid.
-  So3Controller(const VehicleParams& vehicle, const TrackerParams& params);
+  So3Controller(const VehicleModel& vehicle, const TrackerParams& params);
 
   ControlOutput compute(const VehicleState& state, const Reference& ref) const;
 
   const Mixer& mixer() const { return mixer_; }
   const TrackerParams& params() const { return tp_; }
-  const VehicleParams& vehicle() const { return vp_; }
+  const VehicleModel& vehicle() const { return vp_; }
 
  private:
-  VehicleParams vp_;
+  VehicleModel vp_;
   TrackerParams tp_;
   Mixer mixer_;
   Eigen::Matrix3d J_ = Eigen::Matrix3d::Identity();

@@ -41,7 +41,7 @@ struct TrackerOutput {
 class Tracker {
  public:
   // Both parameter sets must be valid.
-  Tracker(const VehicleParams& vehicle, const TrackerParams& params);
+  Tracker(const VehicleModel& vehicle, const TrackerParams& params);
 
   // Feeds the state measured at time t [s] (non-decreasing) and returns the rotor command.
   // Commands below act on the latest update (at least one update must precede them).
@@ -78,7 +78,7 @@ class Tracker {
   void finish(TrackerMode next, const std::string& message);
 
   So3Controller controller_;
-  VehicleParams vp_;
+  VehicleModel vp_;
   TrackerParams tp_;
   TrackerReport report_;
   bool has_state_ = false;

@@ -1,10 +1,15 @@
 // Core value types shared by every stage. SI units, ENU world frame.
 #pragma once
 
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "quadplan/core/result.h"
 
 namespace quadplan {
 
@@ -57,6 +62,9 @@ struct Polytope {
   static Polytope fromBox(const Box& box);
 };
 
+// The faces of a followed by those of b: their intersection.
+Polytope intersect(const Polytope& a, const Polytope& b);
+
 // Ordered, overlapping polytopes along a path, with the time window [t0, t1] of the timed
 // reference spent in each polytope (empty when no timed reference was given).
 struct Corridor {
@@ -65,14 +73,55 @@ struct Corridor {
   size_t size() const { return polytopes.size(); }
 };
 
-// Piecewise polynomial in R^3. Piece i lives on local time tau in [0, durations[i]] and has
-// coefficients coeffs[i] (3 x (degree+1), column k multiplies tau^k).
+// The knot form of a trajectory: states (and inputs) of a full-dynamics solver at a fixed step,
+// knot k at t = k dt. Its interpolation, stated once here: position by the quintic Hermite
+// through each pair of knots' position, velocity and acceleration (C^2, exact at the knots);
+// attitude by slerp; body rate linearly; rotor thrusts held over [t_k, t_k+1) as the solver
+// applied them (the last input holds at the end).
+struct KnotSequence {
+  double dt = 0.1;                               // [s] knot spacing
+  std::vector<Vec3> positions;                   // [m] N knots
+  std::vector<Vec3> velocities;                  // [m/s] N
+  std::vector<Vec3> accelerations;               // [m/s^2] N
+  std::vector<Eigen::Quaterniond> attitudes;     // body -> world, N or empty
+  std::vector<Vec3> body_rates;                  // [rad/s] body frame, N or empty
+  std::vector<Eigen::Vector4d> rotor_thrusts;    // [N] per rotor, N - 1 or empty
+  size_t size() const { return positions.size(); }
+  std::string validate() const;  // "" when sizes agree, dt > 0, N >= 2 and all entries finite
+};
+
+// What any trajectory gives at one instant: position and its derivatives up to snap, and the
+// attitude, body rate and rotor thrusts when the trajectory carries them (knot form).
+struct TrajectorySample {
+  double t = 0.0;  // [s]
+  Vec3 pos = Vec3::Zero(), vel = Vec3::Zero(), acc = Vec3::Zero(), jerk = Vec3::Zero(),
+       snap = Vec3::Zero();
+  std::optional<Eigen::Quaterniond> attitude;
+  std::optional<Vec3> body_rate;           // [rad/s]
+  std::optional<Eigen::Vector4d> rotor_thrusts;  // [N]
+};
+
+// The trajectory contract that every back-end (and a kinodynamic front-end) returns and every
+// consumer (checks, tracker, flight, JSON, messages, markers) reads. Two forms:
+//  - piecewise polynomial: piece i lives on local time tau in [0, durations[i]] with
+//    coefficients coeffs[i] (3 x (degree+1), column k multiplies tau^k);
+//  - knot sequence (fromKnots): the same position curve as quintic Hermite pieces between the
+//    knots, plus the knots themselves for attitude, body rate and inputs (sample()).
+// Position queries (evaluate, state, integrals, pieces) are the same for both, so a consumer
+// that needs only the flat outputs never distinguishes them.
 class Trajectory {
  public:
   using Coeffs = Eigen::Matrix<double, 3, Eigen::Dynamic>;
 
   Trajectory() = default;
   Trajectory(std::vector<double> durations, std::vector<Coeffs> coeffs);
+  // Fails (kInvalidInput) when knots.validate() does.
+  static Result<Trajectory> fromKnots(KnotSequence knots);
+
+  // The knots of the knot form, nullptr for a polynomial.
+  const KnotSequence* knots() const { return knots_.get(); }
+  const char* kind() const { return knots_ ? "knots" : "polynomial"; }
+  TrajectorySample sample(double t) const;
 
   bool empty() const { return durations_.empty(); }
   size_t numPieces() const { return durations_.size(); }
@@ -89,6 +138,11 @@ class Trajectory {
  private:
   std::vector<double> durations_;
   std::vector<Coeffs> coeffs_;
+  std::shared_ptr<const KnotSequence> knots_;  // shared: trajectories are copied by value
 };
+
+// Quintic matching position, velocity and acceleration at both ends of [0, T].
+Trajectory::Coeffs hermiteQuintic(const Vec3& p0, const Vec3& v0, const Vec3& a0, const Vec3& p1,
+                                  const Vec3& v1, const Vec3& a1, double T);
 
 }  // namespace quadplan

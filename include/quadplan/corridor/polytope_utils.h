@@ -1,13 +1,10 @@
-// Small H-polytope helpers for corridors: intersection, segment clipping and the Chebyshev
+// Small H-polytope helpers for corridors: segment clipping and the Chebyshev
 // centre (largest inscribed ball) by a tiny dense simplex.
 #pragma once
 
 #include "quadplan/core/types.h"
 
 namespace quadplan {
-
-// Rows of both (a polytope of a.numFaces() + b.numFaces() faces).
-Polytope intersect(const Polytope& a, const Polytope& b);
 
 // Parameter interval [t0, t1] within [0, 1] of the points p + t (q - p) inside `poly` (with
 // tolerance tol); returns false if empty.

@@ -3,7 +3,8 @@
 //
 // Model: m a = f zb - m g e3 - D v, with collective thrust f [N] along the body z axis zb, and
 // an optional linear drag D = diag(d_h, d_h, d_v) [kg/s] acting on the world-frame velocity
-// (0 by default). Hence the thrust vector z = m (a + g e3) + D v, f = |z|, zb = z / f, and
+// (0 by default), taken from the vehicle model's drag (horizontal = mean of its body x and y
+// coefficients, vertical = its z coefficient: exact for a level vehicle with d_x = d_y). Hence the thrust vector z = m (a + g e3) + D v, f = |z|, zb = z / f, and
 // its time derivative dz = m j + D a gives d(zb)/dt = (I - zb zb^T) dz / f.
 //
 // Attitude and body rates use the Hopf-fibration parametrisation of SO(3) (Watterson & Kumar,
@@ -13,7 +14,10 @@
 //   w2 = cos(yaw) a' + sin(yaw) b' - (a cos(yaw) + b sin(yaw)) c' / (1+c)
 //   w3 = (b a' - a b') / (1+c) + yaw'
 // (body-frame rates). It is singular only upside down (c = -1); there the map clamps 1+c to
-// FlatnessParams::min_one_plus_cos so that it never returns NaN.
+// kMinOnePlusCos so that it never returns NaN.
+//
+// This is the project's one flatness map and its one attitude convention: the GCOPTER-style
+// penalties, the trajectory check, the tracker's feed-forward and the simulator tests use it.
 //
 // Usage: forward() caches the intermediates, backward() then maps gradients of any scalar
 // loss with respect to the outputs (thrust, zb, quaternion, body rate) back to the flat
@@ -21,31 +25,13 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <string>
 
 #include "quadplan/core/types.h"
+#include "quadplan/dynamics/vehicle_model.h"
 
 namespace quadplan {
-
-struct FlatnessParams {
-  double mass = 1.5;               // [kg] vehicle mass (Falcon 250 v2)
-  double gravity = 9.81;           // [m/s^2]
-  double drag_h = 0.0;             // [kg/s] linear drag on horizontal world velocity
-  double drag_v = 0.0;             // [kg/s] linear drag on vertical world velocity
-  double min_thrust_norm = 1e-9;   // [N] floor on |z| so zb stays defined in free fall
-  double min_one_plus_cos = 1e-6;  // [-] floor on 1 + cos(tilt) (Hopf singularity)
-
-  template <class V>
-  void visit(V& v) {
-    v("mass", mass, "kg", "vehicle mass");
-    v("gravity", gravity, "m/s^2", "gravitational acceleration");
-    v("drag_h", drag_h, "kg/s", "linear drag coefficient, horizontal (world frame)");
-    v("drag_v", drag_v, "kg/s", "linear drag coefficient, vertical (world frame)");
-    v("min_thrust_norm", min_thrust_norm, "N", "floor on |thrust vector| (free-fall guard)");
-    v("min_one_plus_cos", min_one_plus_cos, "-", "floor on 1+cos(tilt) (upside-down guard)");
-  }
-  std::string validate() const;
-};
 
 // Outputs of the flatness map at one instant.
 struct FlatState {
@@ -54,13 +40,18 @@ struct FlatState {
   Eigen::Vector4d quat = Eigen::Vector4d(1.0, 0.0, 0.0, 0.0);  // (w, x, y, z) body->world
   Vec3 body_rate = Vec3::Zero();                               // [rad/s] body frame
   double cosTilt() const { return z_body.z(); }                // cos of angle to world z
+  Eigen::Quaterniond attitude() const { return Eigen::Quaterniond(quat(0), quat(1), quat(2), quat(3)); }
 };
 
 class FlatnessMap {
  public:
-  FlatnessMap() = default;
-  explicit FlatnessMap(const FlatnessParams& params) : p_(params) {}
-  const FlatnessParams& params() const { return p_; }
+  // Numerical guards (not physical parameters).
+  static constexpr double kMinThrustNorm = 1e-9;   // [N] floor on |z| (free-fall guard)
+  static constexpr double kMinOnePlusCos = 1e-6;   // [-] floor on 1 + cos(tilt)
+
+  FlatnessMap() : FlatnessMap(VehicleModel()) {}
+  explicit FlatnessMap(const VehicleModel& vehicle);
+  double mass() const { return mass_; }
 
   // Thrust, attitude and body rate from velocity, acceleration, jerk, yaw and yaw rate.
   FlatState forward(const Vec3& vel, const Vec3& acc, const Vec3& jerk, double yaw = 0.0,
@@ -73,7 +64,7 @@ class FlatnessMap {
                 double* grad_yaw = nullptr, double* grad_yaw_rate = nullptr) const;
 
  private:
-  FlatnessParams p_;
+  double mass_ = 0.0, gravity_ = 0.0, drag_h_ = 0.0, drag_v_ = 0.0;
   // Intermediates of the last forward().
   Vec3 z_ = Vec3::Zero();                             // thrust vector m (a + g e3) + D v
   Vec3 dz_ = Vec3::Zero();                            // its time derivative

@@ -4,7 +4,7 @@
 
 #include <Eigen/Core>
 
-#include "quadplan/dynamics/vehicle_params.h"
+#include "quadplan/dynamics/vehicle_model.h"
 
 namespace quadplan {
 
@@ -21,8 +21,8 @@ struct MixResult {
 class Mixer {
  public:
   Mixer() = default;
-  // `p` must be valid (VehicleParams::validate() == "").
-  explicit Mixer(const VehicleParams& p);
+  // `p` must be valid (VehicleModel::validate() == "").
+  explicit Mixer(const VehicleModel& p);
 
   // Allocation with priorities: (1) the collective thrust, clamped to [4 f_min, 4 f_max];
   // (2) the roll/pitch moment, scaled down along its direction until every rotor fits in

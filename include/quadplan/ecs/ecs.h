@@ -5,6 +5,7 @@
 #include <limits>
 #include <vector>
 
+#include "quadplan/dynamics/vehicle_model.h"
 #include "quadplan/core/result.h"
 #include "quadplan/map/voxel_grid.h"
 
@@ -12,7 +13,7 @@ namespace quadplan {
 
 struct EcsParams {
   GridSpec grid;              // box and ECS voxel size (0.1 m = half the robot radius)
-  double robot_radius = 0.2;  // [m] r in eq. (2)
+  double robot_radius = VehicleModel().radius;  // [m] r in eq. (2)
   // [m] clutter first tries a distance transform truncated here (several times faster); the
   // result is exact whenever every free voxel is within it, else the full transform runs.
   double fast_cap = 2.5;

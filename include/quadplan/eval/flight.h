@@ -5,10 +5,11 @@
 #include <string>
 #include <vector>
 
+#include "quadplan/core/limits.h"
 #include "quadplan/control/so3_controller.h"
 #include "quadplan/core/result.h"
 #include "quadplan/core/types.h"
-#include "quadplan/dynamics/vehicle_params.h"
+#include "quadplan/dynamics/vehicle_model.h"
 #include "quadplan/map/voxel_grid.h"
 
 namespace quadplan {
@@ -17,9 +18,7 @@ struct FlightOptions {
   double sim_rate = 1000.0;       // [Hz] RK4 rate
   double control_rate = 500.0;    // [Hz] tracker rate; sim_rate must be an integer multiple
   double hover_after = 2.0;       // [s] flown after the trajectory ends, holding its end point
-  double goal_tolerance = 1.0;    // [m] radius of the goal region
   bool check_collision = true;    // check the vehicle sphere against the raw map
-  double robot_radius = 0.2;      // [m] vehicle sphere radius
   bool stop_on_crash = true;      // end the flight at the first crash
   double divergence_error = 5.0;  // [m] tracking error that ends the flight as a crash
   double log_rate = 0.0;          // [Hz] rate of FlightResult::log samples (0 = no log)
@@ -29,9 +28,7 @@ struct FlightOptions {
     v("sim_rate", sim_rate, "Hz", "simulator integration rate");
     v("control_rate", control_rate, "Hz", "tracker rate (sim_rate / control_rate integer)");
     v("hover_after", hover_after, "s", "hold at the end point after the trajectory");
-    v("goal_tolerance", goal_tolerance, "m", "radius of the goal region");
     v("check_collision", check_collision, "", "check the vehicle sphere against the raw map");
-    v("robot_radius", robot_radius, "m", "vehicle sphere radius for the collision check");
     v("stop_on_crash", stop_on_crash, "", "end the flight at the first crash");
     v("divergence_error", divergence_error, "m", "tracking error that counts as a crash");
     v("log_rate", log_rate, "Hz", "rate of logged samples (0 = none)");
@@ -75,14 +72,15 @@ struct FlightResult {
 // velocity, and the attitude, body rates and rotor speeds of the flat-output map; hovering if
 // the trajectory starts at rest), yaw 0, and the tracker (in-process, simulated time) follows
 // it, then holds the end point for hover_after seconds. Crash = the sphere of radius
-// robot_radius contains the centre of an occupied voxel of `raw_map` (the convention of
+// vehicle.radius contains the centre of an occupied voxel of `raw_map` (the convention of
 // VoxelGrid::inflated), checked at every simulator step; raw_map == nullptr or
 // check_collision = false: no map check. `goal` (nullptr: the trajectory end) is the centre
-// of the goal region. Deterministic. Fails (kInvalidInput) on invalid parameters or
+// of the goal region of radius `goal_tolerance` [m]. Deterministic. Fails (kInvalidInput) on invalid parameters or
 // trajectory; a crash is a successful run with crashed = true.
 Result<FlightResult> flyTrajectory(const Trajectory& traj, const VoxelGrid* raw_map,
-                                   const VehicleParams& vehicle, const TrackerParams& tracker,
-                                   const FlightOptions& options, const Vec3* goal = nullptr);
+                                   const VehicleModel& vehicle, const TrackerParams& tracker,
+                                   const FlightOptions& options, const Vec3* goal = nullptr,
+                                   double goal_tolerance = kDefaultGoalTolerance);
 
 // Collision test of a sphere against the occupied voxel centres of a grid (voxels outside the
 // box are free). Precomputes the voxel offsets that can intersect the sphere.

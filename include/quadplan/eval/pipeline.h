@@ -15,9 +15,9 @@
 #include "quadplan/backend/backend.h"
 #include "quadplan/corridor/corridor_generator.h"
 #include "quadplan/control/so3_controller.h"
-#include "quadplan/dynamics/vehicle_params.h"
+#include "quadplan/dynamics/vehicle_model.h"
 #include "quadplan/eval/flight.h"
-#include "quadplan/eval/trajectory_check.h"
+#include "quadplan/check/trajectory_check.h"
 #include "quadplan/frontend/frontend.h"
 #include "quadplan/frontend/time_parametrization.h"
 #include "quadplan/map/voxel_grid.h"
@@ -26,9 +26,8 @@ namespace quadplan {
 
 struct PipelineParams {
   GridSpec grid;                  // planning map box and voxel size (0.1 m)
-  double robot_radius = 0.2;      // [m]
-  double inflation = 0.3;         // [m] safety margin added to the robot radius
-  double goal_tolerance = 1.0;    // [m] front-end goal region
+  double inflation = kDefaultInflation;           // [m] margin added to the vehicle radius
+  double goal_tolerance = kDefaultGoalTolerance;  // [m] goal region (front-end and flight)
   double frontend_timeout = 0.2;  // [s]
   double corridor_timeout = 1.0;  // [s]
   double backend_timeout = 5.0;   // [s]
@@ -38,7 +37,6 @@ struct PipelineParams {
   template <class V>
   void visit(V& v) {
     v("grid", grid, "", "planning voxel grid (box and resolution)");
-    v("robot_radius", robot_radius, "m", "vehicle sphere radius");
     v("inflation", inflation, "m", "extra obstacle inflation beyond the robot radius");
     v("goal_tolerance", goal_tolerance, "m", "front-end goal region radius");
     v("frontend_timeout", frontend_timeout, "s", "front-end budget");
@@ -60,7 +58,7 @@ struct PipelineConfig {
   TimeParamParams time_param;
   TrajectoryCheckParams check;
   TrajectoryLimits limits;  // limits.v_max always equals pipeline.limits.v_max
-  VehicleParams vehicle;
+  VehicleModel vehicle;
   TrackerParams tracker;
   FlightOptions flight;
   std::map<std::string, std::string> planner_yaml;  // name -> YAML text of its section
@@ -74,8 +72,8 @@ struct PipelineConfig {
 
 struct PlanningMap {
   std::shared_ptr<const VoxelGrid> raw;       // occupancy of the points at grid resolution
-  std::shared_ptr<const VoxelGrid> inflated;  // raw inflated by robot_radius + inflation: planning
-  // raw inflated by robot_radius only: what "collision-free" means for the vehicle sphere. The
+  std::shared_ptr<const VoxelGrid> inflated;  // raw inflated by radius + inflation: planning
+  // raw inflated by the vehicle radius only: what "collision-free" means for the vehicle sphere. The
   // back-ends' post-checks and the independent check use it; the extra `inflation` margin is
   // for planning (a corridor built on voxel centres of the planning map may cut up to half a
   // voxel into it, so checking trajectories against the planning map would reject corridor-
@@ -83,7 +81,9 @@ struct PlanningMap {
   std::shared_ptr<const VoxelGrid> collision;
   InsertStats insert_stats;
 };
-Result<PlanningMap> buildPlanningMap(const std::vector<Vec3>& points, const PipelineParams& p);
+// Grids for the vehicle sphere of `radius` [m] (VehicleModel::radius).
+Result<PlanningMap> buildPlanningMap(const std::vector<Vec3>& points, const PipelineParams& p,
+                                     double radius);
 
 // Stage outcome for records: status, wall time, message, statistics.
 struct StageRecord {
@@ -97,9 +97,11 @@ StageRecord toRecord(const Result<T>& r, double time) {
   return {r.status, time, r.message, r.stats};
 }
 
-// Front-end by name + time parametrisation of geometric paths. Result path is timed.
-Result<Path> runFrontEndStage(FrontEnd& frontend, const PlanningMap& map, const Vec3& start,
-                              const Vec3& goal, uint64_t seed, const PipelineConfig& cfg);
+// Front-end by name + time parametrisation of geometric paths (a kinodynamic front-end's own
+// timing is kept). The timed path's first knot carries the start state and its last the goal
+// velocity/acceleration: the later stages read the boundary states from it.
+Result<Path> runFrontEndStage(FrontEnd& frontend, const PlanningMap& map, const State& start,
+                              const State& goal, uint64_t seed, const PipelineConfig& cfg);
 Result<Corridor> runCorridorStage(CorridorGenerator& gen, const Path& timed_path,
                                   const PlanningMap& map, const PipelineConfig& cfg);
 // backend == nullptr ("none"): the timed reference itself becomes the trajectory.
@@ -112,8 +114,8 @@ TrajectoryCheckReport runValidationStage(const Trajectory& traj, const Path& tim
                                          const PlanningMap& map, const PipelineConfig& cfg);
 
 struct EpisodeRequest {
-  Vec3 start = Vec3::Zero();
-  Vec3 goal = Vec3::Zero();
+  State start;  // position, velocity, acceleration (zero: at rest); t ignored
+  State goal;
   std::string frontend;
   std::string backend;  // "none" for the timed reference
   uint64_t seed = 0;

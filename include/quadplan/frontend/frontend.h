@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "quadplan/core/limits.h"
 #include "quadplan/core/registry.h"
 #include "quadplan/core/result.h"
 #include "quadplan/core/stop_condition.h"
@@ -14,17 +15,6 @@
 
 namespace quadplan {
 
-struct DynamicLimits {
-  double v_max = 3.0;  // [m/s]
-  double a_max = 2.0;  // [m/s^2]
-  template <class V>
-  void visit(V& v) {
-    v("v_max", v_max, "m/s", "maximum speed");
-    v("a_max", a_max, "m/s^2", "maximum acceleration");
-  }
-  std::string validate() const;
-};
-
 struct Problem {
   State start;
   State goal;
@@ -32,7 +22,7 @@ struct Problem {
   // planner treats every occupied voxel as an obstacle and the box as the bounds.
   std::shared_ptr<const VoxelGrid> map;
   DynamicLimits limits;
-  double goal_tolerance = 1.0;  // [m] success when the path ends within this of the goal
+  double goal_tolerance = kDefaultGoalTolerance;  // [m] path must end within this of the goal
   uint64_t seed = 0;            // for sampling-based planners
 };
 

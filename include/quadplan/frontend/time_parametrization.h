@@ -32,9 +32,14 @@ struct TimeParamParams {
 };
 
 // Returns the path with times, velocities and accelerations filled. A single-point path gets
-// time 0. Fails (kInvalidInput) on an empty path, non-finite points or invalid limits.
+// time 0. The first knot carries start.vel/start.acc and the last goal.vel/goal.acc (zero:
+// rest); a segment that touches a moving end is the quintic Hermite between the end states,
+// stretched (factor 1.1 per step) until its sampled speed, acceleration and jerk peaks are
+// within the limits. Fails (kInvalidInput) on an empty path, non-finite points or states, an
+// end speed or acceleration beyond the limits, or invalid limits.
 Result<Path> timeParametrize(const Path& path, const DynamicLimits& limits,
-                             const TimeParamParams& params = TimeParamParams());
+                             const TimeParamParams& params = TimeParamParams(),
+                             const State& start = State(), const State& goal = State());
 
 // Piecewise quintic Hermite through the knots of a timed path (pos, vel, acc at both ends of
 // each piece; missing vel/acc count as zero). Empty if the path has fewer than 2 timed knots.

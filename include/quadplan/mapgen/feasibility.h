@@ -1,22 +1,25 @@
 // Feasibility filter: a map is kept only if start connects to the goal region on the inflated
-// map. The test is a replaceable predicate (the default is grid reachability; a JPS search can
-// be swapped in without touching the generators).
+// map. The test is a replaceable predicate: the generators default to grid reachability, and
+// the product (CLI, nodes, sweeps) injects the paper's JPS filter from eval/map_feasibility.h,
+// since mapgen sits below the front-ends in the layering.
 #pragma once
 
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "quadplan/core/limits.h"
 #include "quadplan/core/types.h"
+#include "quadplan/dynamics/vehicle_model.h"
 #include "quadplan/map/voxel_grid.h"
 
 namespace quadplan {
 
 struct FeasibilityParams {
   bool enabled = true;           // false: accept every map (start/goal still checked)
-  double robot_radius = 0.2;     // [m] paper §V-A
-  double inflation_margin = 0.3; // [m] extra inflation against discretisation error (paper)
-  double goal_tolerance = 1.0;   // [m] goal region radius (front-end goal tolerance)
+  double robot_radius = VehicleModel().radius;     // [m] the vehicle's sphere
+  double inflation_margin = kDefaultInflation;     // [m] extra inflation (paper)
+  double goal_tolerance = kDefaultGoalTolerance;   // [m] goal region radius
   int max_attempts = 50;         // [-] maps generated (derived seeds) before kNoSolution
 
   double inflation() const { return robot_radius + inflation_margin; }
@@ -44,10 +47,6 @@ using FeasibilityPredicate =
 // (or the goal's own voxel). False if start is in collision or out of the box.
 bool gridReachable(const VoxelGrid& inflated, const Vec3& start, const Vec3& goal,
                    double goal_tolerance);
-
-// The paper's filter: JPS (from the front-end registry) finds a path on the inflated map within
-// the goal tolerance. Falls back to gridReachable when no "jps" is registered.
-FeasibilityPredicate makeJpsFeasibility(double goal_tolerance);
 
 // gridReachable with a bound tolerance, as a FeasibilityPredicate.
 FeasibilityPredicate makeGridReachability(double goal_tolerance);

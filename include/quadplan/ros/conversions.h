@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <geometry_msgs/Point.h>
+#include <geometry_msgs/Vector3.h>
 #include <sensor_msgs/PointCloud2.h>
 
 #include "quadplan/core/log.h"
@@ -24,6 +25,8 @@ bool fromCloudMsg(const sensor_msgs::PointCloud2& msg, std::vector<Vec3>* points
 
 geometry_msgs::Point toPoint(const Vec3& p);
 Vec3 fromPoint(const geometry_msgs::Point& p);
+geometry_msgs::Vector3 toVector3(const Vec3& v);
+Vec3 fromVector3(const geometry_msgs::Vector3& m);
 
 quadplan::ECS toEcsMsg(const Ecs& e, const EcsParams& params);
 

@@ -16,7 +16,7 @@
 #include <Eigen/Geometry>
 
 #include "quadplan/dynamics/mixer.h"
-#include "quadplan/dynamics/vehicle_params.h"
+#include "quadplan/dynamics/vehicle_model.h"
 
 namespace quadplan {
 
@@ -51,7 +51,7 @@ struct SimState {
 class Simulator {
  public:
   // Both parameter sets must be valid.
-  Simulator(const VehicleParams& vehicle, const SimParams& sim);
+  Simulator(const VehicleModel& vehicle, const SimParams& sim);
 
   // Teleports (clears the ground-contact state and time-keeps t).
   void setState(const SimState& s);
@@ -80,7 +80,7 @@ class Simulator {
   // Current body wrench from the rotor speeds, [F_z, M_x, M_y, M_z].
   Vec4 wrench() const { return mixer_.wrench(s_.rpm); }
 
-  const VehicleParams& vehicle() const { return vp_; }
+  const VehicleModel& vehicle() const { return vp_; }
   const SimParams& params() const { return sp_; }
 
  private:
@@ -89,7 +89,7 @@ class Simulator {
   X derivative(const X& x) const;
   void applyGround();
 
-  VehicleParams vp_;
+  VehicleModel vp_;
   SimParams sp_;
   Mixer mixer_;
   Eigen::Matrix3d J_, J_inv_;

@@ -18,8 +18,7 @@ std::string GcopterParams::validate() const {
   if (!nonneg(weight_corridor) || !nonneg(weight_speed) || !nonneg(weight_thrust) ||
       !nonneg(weight_body_rate) || !nonneg(weight_tilt) || !nonneg(sphere_norm_weight))
     return "gcopter: penalty weights must be finite and >= 0";
-  if (!nonneg(min_thrust) || !(max_thrust > min_thrust) || !std::isfinite(max_thrust))
-    return "gcopter: need 0 <= min_thrust < max_thrust";
+  if (!nonneg(min_thrust)) return "gcopter: min_thrust must be >= 0";
   if (!positive(max_body_rate)) return "gcopter: max_body_rate must be > 0";
   if (!(max_tilt > 0.0) || !(max_tilt < M_PI)) return "gcopter: max_tilt must be in (0, pi)";
   if (optimizer != "lbfgs" && optimizer != "ceres")
@@ -41,9 +40,7 @@ std::string GcopterParams::validate() const {
   if (max_retries < 0) return "gcopter: max_retries must be >= 0";
   if (!(retry_weight_factor >= 1.0) || !std::isfinite(retry_weight_factor))
     return "gcopter: retry_weight_factor must be >= 1";
-  std::string e = vehicle.validate();
-  if (!e.empty()) return "gcopter: " + e;
-  e = check.validate();
+  const std::string e = check.validate();
   if (!e.empty()) return "gcopter: " + e;
   return "";
 }
@@ -70,11 +67,9 @@ TrajectoryLimits GcopterBackEnd::checkLimits(const BackEndInput& input) const {
   l.v_max = input.limits.v_max;
   l.a_max = input.limits.a_max;
   l.check_acceleration = false;  // the formulation bounds thrust and tilt, not |a|
-  l.thrust_min = params_.min_thrust;
-  l.thrust_max = params_.max_thrust;
+  l.thrust_min_floor = params_.min_thrust;
   l.body_rate_max = params_.max_body_rate;
   l.tilt_max = params_.max_tilt;
-  l.vehicle = params_.vehicle;
   return l;
 }
 
@@ -106,6 +101,7 @@ Result<Trajectory> GcopterBackEnd::optimize(const BackEndInput& input, const Sto
   target.goal = input.goal;
   target.corridor = &input.corridor;
   target.map = input.map.get();
+  target.vehicle = input.vehicle;
 
   // Stage 1 as configured; stage 2 (fallback) with long polytopes split into pieces of
   // retry_piece_length, which gives the trajectory the freedom one quintic per polytope

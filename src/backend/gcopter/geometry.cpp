@@ -14,21 +14,6 @@ namespace {
 constexpr double kParallelSin = 1e-9;
 }  // namespace
 
-Polytope intersect(const Polytope& a, const Polytope& b) {
-  Polytope out;
-  out.A.resize(a.numFaces() + b.numFaces(), 3);
-  out.b.resize(a.numFaces() + b.numFaces());
-  if (a.numFaces() > 0) {
-    out.A.topRows(a.numFaces()) = a.A;
-    out.b.head(a.numFaces()) = a.b;
-  }
-  if (b.numFaces() > 0) {
-    out.A.bottomRows(b.numFaces()) = b.A;
-    out.b.tail(b.numFaces()) = b.b;
-  }
-  return out;
-}
-
 Polytope clipToBox(const Polytope& p, const Box& box) {
   return intersect(p, Polytope::fromBox(box));
 }

@@ -82,11 +82,11 @@ Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& 
   pen_.w_body_rate = params_.weight_body_rate;
   pen_.w_tilt = params_.weight_tilt;
   pen_.v_max = in.limits.v_max;
-  pen_.thrust_min = params_.min_thrust;
-  pen_.thrust_max = params_.max_thrust;
+  pen_.thrust_min = std::max(params_.min_thrust, in.vehicle.minTotalThrust());
+  pen_.thrust_max = in.vehicle.maxTotalThrust();
   pen_.body_rate_max = params_.max_body_rate;
   pen_.tilt_max = params_.max_tilt;
-  pen_.vehicle = params_.vehicle;
+  pen_.vehicle = in.vehicle;
 
   // Overlap vertices by (polytope, polytope) of the input order, computed once.
   std::map<std::pair<int, int>, Result<Eigen::Matrix3Xd>> overlap_cache;

@@ -25,7 +25,7 @@
 
 #include "quadplan/backend/backend.h"
 #include "quadplan/backend/gcopter/params.h"
-#include "quadplan/eval/trajectory_check.h"
+#include "quadplan/check/trajectory_check.h"
 
 namespace quadplan {
 namespace gcopter {

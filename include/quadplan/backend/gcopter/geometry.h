@@ -10,9 +10,6 @@
 namespace quadplan {
 namespace gcopter {
 
-// Face list of a and b stacked (the intersection of the two polytopes).
-Polytope intersect(const Polytope& a, const Polytope& b);
-
 // Adds the six faces of `box` (keeps unbounded corridor cells finite).
 Polytope clipToBox(const Polytope& p, const Box& box);
 

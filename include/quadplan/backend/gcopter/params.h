@@ -5,8 +5,7 @@
 #include <limits>
 #include <string>
 
-#include "quadplan/dynamics/flatness.h"
-#include "quadplan/eval/trajectory_check.h"
+#include "quadplan/check/trajectory_check.h"
 
 namespace quadplan {
 namespace gcopter {
@@ -25,14 +24,13 @@ struct GcopterParams {
   // Pieces per polytope: 1 + floor(initial path length inside it / max_piece_length);
   // infinity = exactly one piece per polytope (public GCOPTER's setting).
   double max_piece_length = std::numeric_limits<double>::infinity();  // [m]
-  // --- limits (v_max comes from BackEndInput::limits) ---------------------------------------
-  // Minimum thrust: 2 N keeps the collective thrust well away from free fall, where the
-  // attitude is undefined (physically 4 x 2.63e-8 N/RPM^2 x 1500^2 RPM^2 ~ 0.24 N).
+  // --- limits (v_max from BackEndInput::limits; thrust range and mass from its vehicle) ------
+  // Planning floor on the collective thrust: 2 N keeps it well away from free fall, where the
+  // attitude is undefined (the vehicle's own minimum, 4 k_f rpm_min^2, is ~0.24 N); the
+  // effective minimum is the larger of the two. The maximum is the vehicle's 4 k_f rpm_max^2.
   double min_thrust = 2.0;     // [N]
-  double max_thrust = 31.0;    // [N] (Falcon 250 v2, 4 x 17096 RPM)
   double max_body_rate = 2.1;  // [rad/s]
   double max_tilt = 1.05;      // [rad]
-  FlatnessParams vehicle;
   // --- optimiser --------------------------------------------------------------------------
   std::string optimizer = "lbfgs";  // "lbfgs" (hand-written, Lewis-Overton) or "ceres"
   double rel_cost_tol = 1e-5;       // relative cost decrease that counts as converged
@@ -72,11 +70,9 @@ struct GcopterParams {
     v("weight_tilt", weight_tilt, "-", "tilt penalty weight");
     v("sphere_norm_weight", sphere_norm_weight, "-", "weight of (|xi|^2 - 1)^2");
     v("max_piece_length", max_piece_length, "m", "split polytopes into pieces of this length");
-    v("min_thrust", min_thrust, "N", "minimum collective thrust");
-    v("max_thrust", max_thrust, "N", "maximum collective thrust");
+    v("min_thrust", min_thrust, "N", "planning floor on the collective thrust");
     v("max_body_rate", max_body_rate, "rad/s", "maximum body-rate norm");
     v("max_tilt", max_tilt, "rad", "maximum tilt angle");
-    v("vehicle", vehicle, "", "flatness-map vehicle parameters");
     v("optimizer", optimizer, "-", "lbfgs (hand-written) or ceres");
     v("rel_cost_tol", rel_cost_tol, "-", "relative cost tolerance");
     v("max_iterations", max_iterations, "-", "iteration limit per attempt");

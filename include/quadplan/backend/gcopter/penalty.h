@@ -31,11 +31,11 @@ struct PenaltySetup {
   double smoothing = 1e-2;  // mu
   double w_corridor = 1e4, w_speed = 1e4, w_thrust = 1e5, w_body_rate = 1e4, w_tilt = 1e4;
   double v_max = 3.0;          // [m/s]
-  double thrust_min = 2.0;     // [N]
-  double thrust_max = 31.0;    // [N]
+  double thrust_min = 2.0;                                // [N] planner floor / vehicle
+  double thrust_max = VehicleModel().maxTotalThrust();    // [N] set from the vehicle
   double body_rate_max = 2.1;  // [rad/s]
   double tilt_max = 1.05;      // [rad]
-  FlatnessParams vehicle;
+  VehicleModel vehicle;
 };
 
 // Each term already weighted and time-integrated.

@@ -1,5 +1,7 @@
-// Physical parameters of a quadrotor (defaults: Falcon 250 v2, GUIDE §5) and the rotor
-// geometry derived from them. Body frame FLU (x forward, y left, z up), world frame ENU.
+// The one vehicle model: physical parameters of a quadrotor (defaults: Falcon 250 v2, GUIDE §5)
+// and what follows from them (collective thrust limits, hover speed, rotor geometry). Planners,
+// checks, the tracker, the simulator and the onboard bridge all read it from here; nothing
+// restates a vehicle fact. Body frame FLU (x forward, y left, z up), world frame ENU.
 #pragma once
 
 #include <Eigen/Core>
@@ -10,7 +12,7 @@
 
 namespace quadplan {
 
-struct VehicleParams {
+struct VehicleModel {
   double mass = 1.5;                            // [kg]
   Vec3 inertia = Vec3(6.7e-3, 7.0e-3, 6.3e-3);  // [kg m^2] principal moments (diagonal)
   double thrust_coefficient = 2.63e-8;          // [N/RPM^2] k_f: rotor thrust = k_f rpm^2
@@ -22,6 +24,7 @@ struct VehicleParams {
   std::string layout = "x";                     // "x" or "+" (see rotorPositions())
   Vec3 drag_coefficient = Vec3::Zero();         // [N s/m] linear drag per body axis
   double gravity = 9.81;                        // [m/s^2]
+  double radius = 0.2;                          // [m] collision sphere (paper §V-A)
 
   template <class V>
   void visit(V& v) {
@@ -36,6 +39,7 @@ struct VehicleParams {
     v("layout", layout, "", "rotor layout: 'x' or '+'");
     v("drag_coefficient", drag_coefficient, "N s/m", "linear drag per body axis (0 = off)");
     v("gravity", gravity, "m/s^2", "gravitational acceleration (0 for free-space tests)");
+    v("radius", radius, "m", "radius of the sphere that must stay clear of obstacles");
   }
   // "" when valid. Besides ranges, checks that the vehicle can hover: 4 k_f rpm_max^2 must
   // exceed m g, and the hover speed must lie inside [rpm_min, rpm_max].
@@ -45,6 +49,7 @@ struct VehicleParams {
   double maxRotorThrust() const { return thrust_coefficient * rpm_max * rpm_max; }  // [N]
   double minRotorThrust() const { return thrust_coefficient * rpm_min * rpm_min; }  // [N]
   double maxTotalThrust() const { return 4.0 * maxRotorThrust(); }                  // [N]
+  double minTotalThrust() const { return 4.0 * minRotorThrust(); }                  // [N]
   // Rotor speed at which the four rotors carry the weight [RPM] (11 830 for the defaults).
   double hoverRpm() const;
   Eigen::Matrix3d inertiaMatrix() const { return inertia.asDiagonal(); }
@@ -64,7 +69,7 @@ struct RotorGeometry {
   Eigen::Matrix4d allocation_inverse;
 };
 
-// Geometry for a validated VehicleParams (layout "x" or "+").
-RotorGeometry rotorGeometry(const VehicleParams& p);
+// Geometry for a validated VehicleModel (layout "x" or "+").
+RotorGeometry rotorGeometry(const VehicleModel& p);
 
 }  // namespace quadplan

@@ -12,6 +12,7 @@
 #include "quadplan/core/result.h"
 #include "quadplan/core/types.h"
 #include "quadplan/dynamics/flatness.h"
+#include "quadplan/dynamics/vehicle_model.h"
 #include "quadplan/map/voxel_grid.h"
 
 namespace quadplan {
@@ -21,22 +22,20 @@ struct TrajectoryLimits {
   double v_max = 3.0;               // [m/s]
   double a_max = 2.0;               // [m/s^2] only checked if check_acceleration
   bool check_acceleration = false;  // GCOPTER bounds thrust/tilt, not |a|
-  double thrust_min = 2.0;          // [N] collective
-  double thrust_max = 31.0;         // [N] collective
+  // Collective thrust range: the vehicle's [4 k_f rpm_min^2, 4 k_f rpm_max^2], with the lower
+  // end raised to thrust_min_floor (a planner's margin from free fall; 0 = the vehicle's own).
+  double thrust_min_floor = 0.0;    // [N]
   double body_rate_max = 2.1;       // [rad/s] norm of the body rate
   double tilt_max = 1.05;           // [rad] angle between body z and world z
-  FlatnessParams vehicle;
 
   template <class V>
   void visit(V& v) {
     v("v_max", v_max, "m/s", "maximum speed");
     v("a_max", a_max, "m/s^2", "maximum acceleration norm (if check_acceleration)");
     v("check_acceleration", check_acceleration, "-", "check |a| <= a_max");
-    v("thrust_min", thrust_min, "N", "minimum collective thrust");
-    v("thrust_max", thrust_max, "N", "maximum collective thrust");
+    v("thrust_min_floor", thrust_min_floor, "N", "raise the vehicle's minimum thrust to this");
     v("body_rate_max", body_rate_max, "rad/s", "maximum body-rate norm");
     v("tilt_max", tilt_max, "rad", "maximum tilt angle");
-    v("vehicle", vehicle, "", "flatness-map vehicle parameters");
   }
   std::string validate() const;
 };
@@ -69,6 +68,7 @@ struct CheckTarget {
   State goal;
   const Corridor* corridor = nullptr;
   const VoxelGrid* map = nullptr;  // inflated map
+  VehicleModel vehicle;            // mass, drag and thrust range of the flatness checks
 };
 
 struct ConstraintCheck {

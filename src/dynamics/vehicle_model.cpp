@@ -1,4 +1,4 @@
-#include "quadplan/dynamics/vehicle_params.h"
+#include "quadplan/dynamics/vehicle_model.h"
 
 #include <Eigen/LU>
 #include <cmath>
@@ -10,7 +10,7 @@ namespace {
 bool positive(double x) { return std::isfinite(x) && x > 0.0; }
 }  // namespace
 
-std::string VehicleParams::validate() const {
+std::string VehicleModel::validate() const {
   std::ostringstream os;
   if (!positive(mass)) return "vehicle.mass must be positive";
   for (int i = 0; i < 3; ++i)
@@ -28,6 +28,7 @@ std::string VehicleParams::validate() const {
     if (!std::isfinite(drag_coefficient(i)) || drag_coefficient(i) < 0.0)
       return "vehicle.drag_coefficient entries must be >= 0";
   if (!std::isfinite(gravity) || gravity < 0.0) return "vehicle.gravity must be >= 0";
+  if (!std::isfinite(radius) || radius < 0.0) return "vehicle.radius must be >= 0";
   // The authors' launch files paired a 1.5 kg mass with rotor limits that cannot lift it:
   // refuse such a vehicle instead of simulating a crash.
   if (maxTotalThrust() <= weight()) {
@@ -42,9 +43,9 @@ std::string VehicleParams::validate() const {
   return "";
 }
 
-double VehicleParams::hoverRpm() const { return std::sqrt(weight() / (4.0 * thrust_coefficient)); }
+double VehicleModel::hoverRpm() const { return std::sqrt(weight() / (4.0 * thrust_coefficient)); }
 
-RotorGeometry rotorGeometry(const VehicleParams& p) {
+RotorGeometry rotorGeometry(const VehicleModel& p) {
   RotorGeometry g;
   const double offset = p.layout == "x" ? M_PI / 4.0 : 0.0;
   const double yaw_ratio = p.moment_coefficient / p.thrust_coefficient;  // [m]

@@ -1,4 +1,4 @@
-// Geometric path helpers shared by the front-ends: conservative segment checks, collinear-point
+// Geometric path helpers on a voxel grid (front-ends, corridor, tests): conservative segment checks, collinear-point
 // removal, line-of-sight shortcutting and an independent dense collision check.
 #pragma once
 

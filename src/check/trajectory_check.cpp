@@ -1,4 +1,4 @@
-#include "quadplan/eval/trajectory_check.h"
+#include "quadplan/check/trajectory_check.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,11 +10,10 @@ namespace quadplan {
 std::string TrajectoryLimits::validate() const {
   if (!(v_max > 0.0)) return "limits: v_max must be > 0";
   if (!(a_max > 0.0)) return "limits: a_max must be > 0";
-  if (!(thrust_min >= 0.0) || !(thrust_max > thrust_min))
-    return "limits: need 0 <= thrust_min < thrust_max";
+  if (!(thrust_min_floor >= 0.0)) return "limits: thrust_min_floor must be >= 0";
   if (!(body_rate_max > 0.0)) return "limits: body_rate_max must be > 0";
   if (!(tilt_max > 0.0) || !(tilt_max < M_PI)) return "limits: tilt_max must be in (0, pi)";
-  return vehicle.validate();
+  return "";
 }
 
 std::string TrajectoryCheckParams::validate() const {
@@ -118,6 +117,7 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
   };
   std::string err = limits.validate();
   if (err.empty()) err = params.validate();
+  if (err.empty()) err = target.vehicle.validate();
   if (!err.empty()) return fail_early("params", err);
 
   bool finite = !traj.empty();
@@ -138,9 +138,10 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
   Tracker map_hits("map", 0.0, 0.0, "samples", false);
   Tracker speed("speed", limits.v_max, limits.v_max * rt, "m/s", false);
   Tracker acc("acceleration", limits.a_max, limits.a_max * rt, "m/s^2", false);
-  Tracker thr_max("thrust_max", limits.thrust_max, limits.thrust_max * rt, "N", false);
-  Tracker thr_min("thrust_min", limits.thrust_min, limits.thrust_min * (1.0 - params.relative_tol),
-                  "N", true);
+  const double thrust_max = target.vehicle.maxTotalThrust();
+  const double thrust_min = std::max(limits.thrust_min_floor, target.vehicle.minTotalThrust());
+  Tracker thr_max("thrust_max", thrust_max, thrust_max * rt, "N", false);
+  Tracker thr_min("thrust_min", thrust_min, thrust_min * (1.0 - params.relative_tol), "N", true);
   Tracker rate("body_rate", limits.body_rate_max, limits.body_rate_max * rt, "rad/s", false);
   Tracker tilt("tilt", limits.tilt_max, limits.tilt_max * rt, "rad", false);
 
@@ -151,7 +152,7 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
 
   const bool use_corridor = target.corridor && target.corridor->size() > 0;
   const bool use_map = params.check_map && target.map && target.map->numVoxels() > 0;
-  FlatnessMap flat(limits.vehicle);
+  FlatnessMap flat(target.vehicle);
   size_t last_poly = 0;
   double hits = 0.0, first_hit = 0.0;
   double min_cos = 1.0, min_cos_t = 0.0;

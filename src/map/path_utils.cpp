@@ -1,4 +1,4 @@
-#include "quadplan/frontend/path_utils.h"
+#include "quadplan/map/path_utils.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
