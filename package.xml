@@ -12,8 +12,11 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>python3-catkin-pkg</build_depend>
 
   <depend>roscpp</depend>
+  <depend>rospy</depend>
+  <depend>rosgraph_msgs</depend>
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>
   <depend>geometry_msgs</depend>
@@ -23,7 +26,6 @@
   <depend>tf2_ros</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
-  <depend>pcl_conversions</depend>
   <depend>eigen</depend>
   <depend>libpcl-all-dev</depend>
   <depend>octomap</depend>
@@ -44,7 +46,6 @@
   <exec_depend>python3-distributed</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
   <exec_depend>rosbag</exec_depend>
-  <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>tf2_msgs</exec_depend>
   <test_depend>python3-pandas</test_depend>
   <test_depend>python3-venv</test_depend>

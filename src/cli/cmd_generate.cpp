@@ -5,6 +5,7 @@
 #include "common.h"
 #include "config_files.h"
 #include "quadplan/core/atomic_file.h"
+#include "quadplan/eval/map_feasibility.h"
 #include "quadplan/core/yaml_params.h"
 #include "quadplan/map/cloud_io.h"
 #include "quadplan/mapgen/mapgen.h"
@@ -59,7 +60,7 @@ int cmdGenerate(int argc, char** argv) {
     cloud = std::move(loaded.value);
     cloud_ptr = &cloud;
   }
-  auto map = generateMap(type, seed, params, cloud_ptr);
+  auto map = generateMap(type, seed, params, cloud_ptr, productMapGenHooks(params));
   if (!map.ok())
     return fail("generate " + type + ": " + map.message,
                 map.status == Status::kUnknownName || map.status == Status::kInvalidInput

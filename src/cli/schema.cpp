@@ -70,7 +70,7 @@ Json pipelineSchema() {
   addSection<TimeParamParams>(&s, "time_parametrization");
   addSection<TrajectoryCheckParams>(&s, "check");
   addSection<TrajectoryLimits>(&s, "limits");
-  addSection<VehicleParams>(&s, "vehicle");
+  addSection<VehicleModel>(&s, "vehicle");
   addSection<TrackerParams>(&s, "tracker");
   addSection<FlightOptions>(&s, "flight");
   for (const auto& n : frontEndRegistry().names())

@@ -5,10 +5,6 @@
 
 namespace quadplan {
 
-std::string DynamicLimits::validate() const {
-  return checkRanges(*this);
-}
-
 Registry<FrontEnd>& frontEndRegistry() {
   static Registry<FrontEnd> registry;
   return registry;

@@ -104,7 +104,7 @@ TrackerReport replayInProcess(const Vec3& p0, double t0, double takeoff_time, do
   pnh.getParam("vehicle_config", vehicle_config);
   pnh.getParam("tracker_config", tracker_config);
   pnh.getParam("sim_config", sim_config);
-  auto vp = loadYamlFile<VehicleParams>(vehicle_config, "vehicle");
+  auto vp = loadYamlFile<VehicleModel>(vehicle_config, "vehicle");
   auto sp = loadYamlFile<SimParams>(sim_config, "simulator");
   auto tp = loadYamlFile<TrackerParams>(tracker_config, "tracker");
   // A helper cannot ASSERT; throwing fails this test (gtest catches it) instead of flying a

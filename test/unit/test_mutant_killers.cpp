@@ -118,14 +118,14 @@ TEST(FlightDivergence, LargeTrackingErrorIsACrash) {
   const Trajectory traj = line(Vec3(0, 0, 2), Vec3(14, 0, 2), 2.0);
   FlightOptions loose;
   loose.divergence_error = 1e6;
-  auto free_run = flyTrajectory(traj, nullptr, VehicleParams(), TrackerParams(), loose);
+  auto free_run = flyTrajectory(traj, nullptr, VehicleModel(), TrackerParams(), loose);
   ASSERT_TRUE(free_run.ok()) << free_run.message;
   ASSERT_FALSE(free_run.value.crashed) << free_run.value.crash_reason;
   const double max_err = free_run.value.tracking_error_max;
   ASSERT_GT(max_err, 0.5);
   FlightOptions tight;
   tight.divergence_error = 0.5 * max_err;
-  auto r = flyTrajectory(traj, nullptr, VehicleParams(), TrackerParams(), tight);
+  auto r = flyTrajectory(traj, nullptr, VehicleModel(), TrackerParams(), tight);
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_TRUE(r.value.crashed);
   EXPECT_EQ(r.value.crash_reason.rfind("diverged", 0), 0u) << r.value.crash_reason;

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "quadplan/eval/trajectory_check.h"
+#include "quadplan/check/trajectory_check.h"
 #include "quadplan/verify/verify.h"
 
 using namespace quadplan;

@@ -13,12 +13,8 @@ std::string GcopterParams::validate() const {
   // Ranges are stated in visit(); only the rules that relate fields are written here.
   std::string e = checkRanges(*this);
   if (!e.empty()) return "gcopter: " + e;
-  if (!(min_thrust >= 0.0) || !(max_thrust > min_thrust) || !std::isfinite(max_thrust))
-    return "gcopter: need 0 <= min_thrust < max_thrust";
   if (optimizer != "lbfgs" && optimizer != "ceres")
     return "gcopter: optimizer must be 'lbfgs' or 'ceres', got '" + optimizer + "'";
-  e = vehicle.validate();
-  if (!e.empty()) return "gcopter: " + e;
   e = check.validate();
   if (!e.empty()) return "gcopter: " + e;
   return "";
@@ -49,11 +45,9 @@ TrajectoryLimits GcopterBackEnd::checkLimits(const BackEndInput& input) const {
   l.v_max = input.limits.v_max;
   l.a_max = input.limits.a_max;
   l.check_acceleration = false;  // the formulation bounds thrust and tilt, not |a|
-  l.thrust_min = params_.min_thrust;
-  l.thrust_max = params_.max_thrust;
+  l.thrust_min_floor = params_.min_thrust;
   l.body_rate_max = params_.max_body_rate;
   l.tilt_max = params_.max_tilt;
-  l.vehicle = params_.vehicle;
   return l;
 }
 
@@ -85,6 +79,7 @@ Result<Trajectory> GcopterBackEnd::optimize(const BackEndInput& input, const Sto
   target.goal = input.goal;
   target.corridor = &input.corridor;
   target.map = input.map.get();
+  target.vehicle = input.vehicle;
 
   // Stage 1 as configured; stage 2 (fallback) with long polytopes split into pieces of
   // retry_piece_length, which gives the trajectory the freedom one quintic per polytope
