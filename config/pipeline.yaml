@@ -9,7 +9,6 @@ pipeline:
     origin: [-10.0, -5.0, 0.0]            # [m] lower corner of the map box
     size: [20.0, 10.0, 5.0]               # [m] map box extent x, y, z
     resolution: 0.1                       # [m] voxel edge length
-  robot_radius: 0.2                       # [m] vehicle sphere radius
   inflation: 0.3                          # [m] extra obstacle inflation beyond the robot radius
   goal_tolerance: 1.0                     # [m] front-end goal region radius
   frontend_timeout: 0.2                   # [s] front-end budget
@@ -38,17 +37,9 @@ limits:
   # v_max: the speed limit is pipeline.limits.v_max
   a_max: 2.0                              # [m/s^2] maximum acceleration norm (if check_acceleration)
   check_acceleration: false               # check |a| <= a_max
-  thrust_min: 2.0                         # [N] minimum collective thrust
-  thrust_max: 31.0                        # [N] maximum collective thrust
+  thrust_min_floor: 0.0                   # [N] raise the vehicle's minimum thrust to this
   body_rate_max: 2.1                      # [rad/s] maximum body-rate norm
   tilt_max: 1.05                          # [rad] maximum tilt angle
-  vehicle:
-    mass: 1.5                             # [kg] vehicle mass
-    gravity: 9.81                         # [m/s^2] gravitational acceleration
-    drag_h: 0.0                           # [kg/s] linear drag coefficient, horizontal (world frame)
-    drag_v: 0.0                           # [kg/s] linear drag coefficient, vertical (world frame)
-    min_thrust_norm: 1.0e-09              # [N] floor on |thrust vector| (free-fall guard)
-    min_one_plus_cos: 1.0e-06             # floor on 1+cos(tilt) (upside-down guard)
 
 vehicle:
   mass: 1.5                               # [kg] vehicle mass
@@ -62,6 +53,7 @@ vehicle:
   layout: "x"                             # rotor layout: 'x' or '+'
   drag_coefficient: [0.0, 0.0, 0.0]       # [N s/m] linear drag per body axis (0 = off)
   gravity: 9.81                           # [m/s^2] gravitational acceleration (0 for free-space tests)
+  radius: 0.2                             # [m] radius of the sphere that must stay clear of obstacles
 
 tracker:
   kx: [6.0, 6.0, 8.0]                     # [1/s^2] position gain per unit mass (x, y, z)
@@ -93,9 +85,7 @@ flight:
   sim_rate: 1000.0                        # [Hz] simulator integration rate
   control_rate: 500.0                     # [Hz] tracker rate (sim_rate / control_rate integer)
   hover_after: 2.0                        # [s] hold at the end point after the trajectory
-  goal_tolerance: 1.0                     # [m] radius of the goal region
   check_collision: true                   # check the vehicle sphere against the raw map
-  robot_radius: 0.2                       # [m] vehicle sphere radius for the collision check
   stop_on_crash: true                     # end the flight at the first crash
   divergence_error: 5.0                   # [m] tracking error that counts as a crash
   log_rate: 0.0                           # [Hz] rate of logged samples (0 = none)
@@ -146,17 +136,9 @@ gcopter:
   weight_tilt: 10000.0                    # tilt penalty weight (>= 0)
   sphere_norm_weight: 1.0                 # weight of (|xi|^2 - 1)^2 (>= 0)
   max_piece_length: .inf                  # [m] split polytopes into pieces of this length (> 0 or .inf)
-  min_thrust: 2.0                         # [N] minimum collective thrust
-  max_thrust: 31.0                        # [N] maximum collective thrust
+  min_thrust: 2.0                         # [N] planning floor on the collective thrust (>= 0)
   max_body_rate: 2.1                      # [rad/s] maximum body-rate norm (> 0)
   max_tilt: 1.05                          # [rad] maximum tilt angle ((0, 3.14159265358979))
-  vehicle:
-    mass: 1.5                             # [kg] vehicle mass
-    gravity: 9.81                         # [m/s^2] gravitational acceleration
-    drag_h: 0.0                           # [kg/s] linear drag coefficient, horizontal (world frame)
-    drag_v: 0.0                           # [kg/s] linear drag coefficient, vertical (world frame)
-    min_thrust_norm: 1.0e-09              # [N] floor on |thrust vector| (free-fall guard)
-    min_one_plus_cos: 1.0e-06             # floor on 1+cos(tilt) (upside-down guard)
   optimizer: "lbfgs"                      # lbfgs (hand-written) or ceres
   rel_cost_tol: 1.0e-05                   # relative cost tolerance (> 0)
   max_iterations: 5000                    # iteration limit per attempt ([1, 1000000])

@@ -1,5 +1,6 @@
 #include "quadplan/eval/pipeline.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -219,15 +220,16 @@ VerifyReport runVerifyStage(const Trajectory& traj, const PlanningMap& map,
   L.v_max = cfg.limits.v_max;
   L.a_max = cfg.limits.a_max;
   L.check_acceleration = cfg.limits.check_acceleration;
-  L.thrust_min = cfg.limits.thrust_min;
-  L.thrust_max = cfg.limits.thrust_max;
+  // The vehicle's collective thrust range (the check's rule: the lower end raised to the floor).
+  L.thrust_min = std::max(cfg.limits.thrust_min_floor, cfg.vehicle.minTotalThrust());
+  L.thrust_max = cfg.vehicle.maxTotalThrust();
   L.body_rate_max = cfg.limits.body_rate_max;
   L.tilt_max = cfg.limits.tilt_max;
   L.relative_tol = cfg.check.relative_tol;
-  L.mass = cfg.limits.vehicle.mass;
-  L.gravity = cfg.limits.vehicle.gravity;
-  L.drag_h = cfg.limits.vehicle.drag_h;
-  L.drag_v = cfg.limits.vehicle.drag_v;
+  L.mass = cfg.vehicle.mass;
+  L.gravity = cfg.vehicle.gravity;
+  L.drag_h = 0.5 * (cfg.vehicle.drag_coefficient.x() + cfg.vehicle.drag_coefficient.y());
+  L.drag_v = cfg.vehicle.drag_coefficient.z();
   VerifyTarget target;
   target.points = map.points.get();
   target.robot_radius = cfg.vehicle.radius;

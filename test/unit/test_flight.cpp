@@ -357,7 +357,7 @@ TEST(Flight, CollisionsAgainstTheRawMap) {
     ASSERT_TRUE(r.ok());
     EXPECT_TRUE(r.value.crashed);
     EXPECT_EQ(r.value.crash_reason, "touched the map floor");
-    EXPECT_NEAR(r.value.crash_position.z(), fo.robot_radius, 0.01);
+    EXPECT_NEAR(r.value.crash_position.z(), VehicleModel().radius, 0.01);
     EXPECT_FALSE(r.value.left_map);
     r = flyTrajectory(line(Vec3(1, 3, 1.0), Vec3(3, 3, 0.25), 2.0), &map, VehicleModel(),
                       TrackerParams(), fo);

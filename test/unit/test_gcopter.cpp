@@ -24,9 +24,8 @@ namespace {
 void expectValid(const BackEndInput& in, const Trajectory& traj, const GcopterBackEnd& be,
                  const std::string& what) {
   const GcopterParams& gp = be.params();
-  const double m = gp.vehicle.mass, g = gp.vehicle.gravity, tol = 0.05;
-  ASSERT_EQ(gp.vehicle.drag_h, 0.0);  // the thrust below assumes no drag
-  ASSERT_EQ(gp.vehicle.drag_v, 0.0);
+  const double m = in.vehicle.mass, g = in.vehicle.gravity, tol = 0.05;
+  ASSERT_EQ(in.vehicle.drag_coefficient.norm(), 0.0);  // the thrust below assumes no drag
   ASSERT_GT(traj.numPieces(), 0u) << what;
   for (size_t i = 0; i < traj.numPieces(); ++i) {
     ASSERT_TRUE(traj.coeffs()[i].allFinite()) << what;
@@ -56,7 +55,7 @@ void expectValid(const BackEndInput& in, const Trajectory& traj, const GcopterBa
     const double tilt = std::acos(std::clamp(zb.z(), -1.0, 1.0));
     const bool in_map = in.map && in.map->inBounds(p) && in.map->occupied(in.map->toIndex(p));
     if (outside > 0.01 || v.norm() > in.limits.v_max * (1 + tol) ||
-        thrust > gp.max_thrust * (1 + tol) || thrust < gp.min_thrust * (1 - tol) ||
+        thrust > in.vehicle.maxTotalThrust() * (1 + tol) || thrust < gp.min_thrust * (1 - tol) ||
         tilt > gp.max_tilt * (1 + tol) || zb_rate > gp.max_body_rate * (1 + tol) || in_map) {
       if (++bad <= 3)
         ADD_FAILURE() << what << " at t=" << t << ": outside " << outside << " m, speed "

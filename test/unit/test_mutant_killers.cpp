@@ -147,11 +147,11 @@ MazeEpisode mazeEpisode() {
   m.map = g.value;
   PipelineParams p;
   p.grid = m.map.box;
-  auto pm = buildPlanningMap(m.map.points, p);
+  auto pm = buildPlanningMap(m.map.points, p, VehicleModel().radius);
   testing_util::requireOk(pm);
   m.planning = pm.value;
-  m.req.start = m.map.start.pos;
-  m.req.goal = m.map.goal.pos;
+  m.req.start.pos = m.map.start.pos;
+  m.req.goal.pos = m.map.goal.pos;
   m.req.frontend = "jps";
   m.req.backend = "none";
   m.req.fly = true;
@@ -196,7 +196,7 @@ TEST(ValidationStage, JudgesTheVehicleSphereNotTheRawVoxels) {
   p.grid.resolution = 0.1;
   p.inflation = 0.0;
   const Vec3 obstacle(5.05, 0.05, 1.05);  // a voxel centre
-  auto pm = buildPlanningMap({obstacle}, p);
+  auto pm = buildPlanningMap({obstacle}, p, VehicleModel().radius);
   ASSERT_TRUE(pm.ok()) << pm.message;
   const Vec3 a(0, 0.22, 1.05), b(10, 0.22, 1.05);  // 0.17 m beside the voxel centre
   const Trajectory traj = line(a, b, 10.0);

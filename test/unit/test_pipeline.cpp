@@ -286,6 +286,8 @@ TEST(Pipeline, TheFloorIsAnObstacleNoSqueezingUnderAWall) {
         }
       }
   }
+}
+
 // One vehicle: the mass set in the config reaches GCOPTER's thrust penalty, the check and the
 // simulator. A 2.9 kg vehicle (thrust/weight 1.08): the check weighs it (the same trajectory
 // needs m |a + g|, so 2.9/1.5 times the thrust), and GCOPTER plans within its thrust range.

@@ -2,6 +2,7 @@
 // its agreement with the check on the quantities both compute.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "quadplan/check/trajectory_check.h"
@@ -30,19 +31,20 @@ Trajectory restToRest(const Vec3& a, const Vec3& b, double T) {
   return Trajectory({T}, {c});
 }
 
-// Limits from the check's defaults (one statement of them).
-VerifyLimits limitsOf(const TrajectoryLimits& t, double relative_tol = 0.05) {
+// Limits from the check's defaults and the vehicle model (one statement of them).
+VerifyLimits limitsOf(const TrajectoryLimits& t, double relative_tol = 0.05,
+                      const VehicleModel& vehicle = VehicleModel()) {
   VerifyLimits L;
   L.v_max = t.v_max;
   L.a_max = t.a_max;
   L.check_acceleration = t.check_acceleration;
-  L.thrust_min = t.thrust_min;
-  L.thrust_max = t.thrust_max;
+  L.thrust_min = std::max(t.thrust_min_floor, vehicle.minTotalThrust());
+  L.thrust_max = vehicle.maxTotalThrust();
   L.body_rate_max = t.body_rate_max;
   L.tilt_max = t.tilt_max;
   L.relative_tol = relative_tol;
-  L.mass = t.vehicle.mass;
-  L.gravity = t.vehicle.gravity;
+  L.mass = vehicle.mass;
+  L.gravity = vehicle.gravity;
   return L;
 }
 
