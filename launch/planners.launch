@@ -3,8 +3,8 @@
      nodelets:=true puts the planners in one nodelet manager (zero-copy map and messages);
      no bonds: on a loaded machine a missed bond heartbeat would unload a planner mid-sweep. -->
 <launch>
-  <!-- config/pipeline.yaml is every node's default; planner_config (the file `plan` takes as
-       --config) is merged over it. -->
+  <!-- config/pipeline.yaml is every node's default; planner_config (the file that `plan` takes
+       as its config option) is merged over it. -->
   <arg name="pipeline_defaults" default="$(find quadplan)/config/pipeline.yaml"/>
   <arg name="planner_config" default=""/>
   <arg name="mapgen_config" default="$(find quadplan)/config/mapgen.yaml"/>

@@ -137,9 +137,20 @@ def map_cloud(mp, cli, timeout_s):
     return read_pcd(path), path
 
 
+def _integral_floats_to_int(x):
+    # JSON gives 2000000.0 for an integer parameter; yaml-cpp reads "2000000" as int or double.
+    if isinstance(x, dict):
+        return {k: _integral_floats_to_int(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [_integral_floats_to_int(v) for v in x]
+    if isinstance(x, float) and x.is_integer() and abs(x) < 2**53:
+        return int(x)
+    return x
+
+
 def replan(cli, run, mp, map_file, log_rate, timeout_s):
     """`plan --json` of the run, flown with a trace at log_rate Hz (0: plan as stored)."""
-    params = json.loads(json.dumps(run.get("params") or {}))
+    params = _integral_floats_to_int(json.loads(json.dumps(run.get("params") or {})))
     fly = run.get("flight_status") is not None or run.get("reached_goal") is not None
     if fly and log_rate > 0:
         params.setdefault("flight", {})["log_rate"] = float(log_rate)

@@ -52,7 +52,7 @@ OPTIONS = {
     "list": ((), ("json",)),
     "generate": (("seed", "p", "cloud", "config", "out"), ("json",)),
     "plan": (("map", "origin", "size", "resolution", "start", "goal", "frontend", "backend",
-              "seed", "config", "samples-dt"), ("json", "fly")),
+              "seed", "config", "samples-dt", "start-vel", "start-acc", "goal-vel"), ("json", "fly")),
 }
 # Parameter groups of `plan --config` besides the registered planners (PipelineConfig).
 PLAN_SECTIONS = ("pipeline", "time_parametrization", "check", "limits", "vehicle", "tracker",
@@ -427,7 +427,9 @@ def cmd_plan(registry, pos, opts):
     p_fe = FRONTEND_P.get(fe, 0.75) * (1.0 - 0.3 * hardness) * scale
     p_be = BACKEND_P.get(be, 0.7) * (1.0 - 0.3 * hardness) * scale
     doc = {"status": "success", "failed_stage": "", "frontend": fe, "backend": be, "seed": seed,
-           "start": start, "goal": goal, "stages": {}, "path": [], "path_times": [],
+           "start": start, "goal": goal, "start_velocity": [0.0, 0.0, 0.0],
+           "start_acceleration": [0.0, 0.0, 0.0], "goal_velocity": [0.0, 0.0, 0.0],
+           "stages": {}, "path": [], "path_times": [],
            "corridor": {"polytopes": [], "time_windows": []},
            "metrics": {"path_length": 0.0, "num_polytopes": 0, "distance_to_goal": None}}
     if registry.get("schema"):
@@ -473,11 +475,17 @@ def cmd_plan(registry, pos, opts):
             samples = [[dur * i / n] + [a + (b - a) * i / n for a, b in zip(start, goal)] +
                        [0.0] * 6 for i in range(n + 1)]
             doc["stages"]["validation"] = stage("success", 0.001, samples=len(samples))
+            clearance = 0.3 + 0.5 * u01("cl", *epb)
+            doc["stages"]["verify"] = stage(
+                "success", 0.005, "ok", disagrees_with_check=0.0, max_arc_step=0.006,
+                min_clearance=clearance, min_floor_clearance=0.5, samples=len(samples))
             doc["trajectory"] = {"duration": dur, "jerk_integral": 2 + 4 * u01("j", *epb),
-                                 "pieces": npoly, "samples_dt": samples_dt, "samples": samples}
+                                 "kind": "polynomial", "pieces": npoly,
+                                 "samples_dt": samples_dt, "samples": samples}
             doc["metrics"].update(
                 traj_duration=dur, jerk_integral=doc["trajectory"]["jerk_integral"],
-                collision=False, max_speed=2.0 + u01("ms", *epb), max_acc=1.0 + u01("ma", *epb))
+                collision=False, max_speed=2.0 + u01("ms", *epb), max_acc=1.0 + u01("ma", *epb),
+                min_clearance=clearance, verdicts_disagree=False)
             if opts.get("fly"):
                 crashed = u01("crash", *epb) < 0.05 or seed in seeds(fake, "flight_crash")
                 reached = not crashed and u01("reach", *epb) < 0.98

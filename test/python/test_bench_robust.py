@@ -64,14 +64,13 @@ def test_out_that_is_not_sqlite_is_bad_input(tmp_path, fake_cli):
             assert p.read_text().startswith("not a database")  # left untouched
 
 
-def test_generation_failure_does_not_exit_0(tmp_path, fake_cli):
+def test_generation_failure_does_not_exit_0(tmp_path, fake_cli, fake_behaviour):
     probe = sweep.Sweep(small_config())
     bad = probe.maps[0].seed
-    gen_cfg = tmp_path / "gen.yaml"
-    gen_cfg.write_text(f"fake: {{gen_fail: [{bad}]}}\n")
+    fake_behaviour({"gen_fail": [bad]})
     cfg = tmp_path / "sweep.yaml"
-    cfg.write_text(f"name: test\nseed: 7\nmaps: {{maze: {{count: 2}}}}\ncombos: [jps+gcopter]\n"
-                   f"generate_config: {gen_cfg}\nfly: false\n")
+    cfg.write_text("name: test\nseed: 7\nmaps: {maze: {count: 2}}\ncombos: [jps+gcopter]\n"
+                   "fly: false\n")
     for _ in range(2):  # also on a resume: the sweep is still incomplete
         r = bench("--config", cfg, "--out", tmp_path / "r.db", "--cli", fake_cli, "--no-progress")
         assert r.returncode == 1, r.stdout + r.stderr
@@ -135,14 +134,14 @@ def _plan_keys(call_log):
     return keys
 
 
-def test_two_bench_processes_share_the_episodes(tmp_path, fake_cli):
+def test_two_bench_processes_share_the_episodes(tmp_path, fake_cli, fake_behaviour):
     """Two concurrent clients on one database: every episode runs exactly once."""
     log = tmp_path / "calls.log"
     cfg = tmp_path / "tiny.yaml"
     # test/data/sweep_tiny.yaml with 3 episode seeds per map and a slow fake planner, so the
     # two processes overlap for several seconds.
-    cfg.write_text(open(TINY).read() + "episodes_per_map: 3\nfly: false\n"
-                   "planner_config: {fake: {sleep_s: 0.4}}\n")
+    cfg.write_text(open(TINY).read() + "episodes_per_map: 3\nfly: false\n")
+    fake_behaviour({"sleep_s": 0.4})
     env = dict(os.environ, FAKE_QP_CALL_LOG=str(log))
     cmd = [sys.executable, BENCH, "--config", str(cfg), "--out", str(tmp_path / "r.db"),
            "--cli", fake_cli, "--no-progress"]

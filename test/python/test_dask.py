@@ -16,7 +16,7 @@ from quadplan_py import distributed, runner, sweep
 
 STARTUP_S = 60.0
 IGNORED = {"id", "map_id", "experiment_id", "frontend_ms", "corridor_ms", "backend_ms",
-           "validation_ms", "total_ms", "wall_s", "peak_rss_kb", "worker", "created"}
+           "validation_ms", "verify_ms", "total_ms", "wall_s", "peak_rss_kb", "worker", "created"}
 
 
 def _cmd(name, module):

@@ -56,11 +56,14 @@ def test_bench_resume_store_and_report_on_real_maps(tmp_path, real_cli):
     conn = sqlite3.connect(str(db_path))
     fe = [s for (s,) in conn.execute("SELECT frontend_status FROM runs")]
     assert fe == ["success"] * 8
-    # Every episode flew (fly: true): a stored success never crashed and reached the goal;
-    # a flight that crashed or missed the goal is never stored as a success.
+    # Every planned episode flew (fly: true; a plan that failed its check or verification does
+    # not fly): a stored success never crashed and reached the goal; a flight that crashed or
+    # missed the goal is never stored as a success.
     for st, crashed, reached, fstat in conn.execute(
             "SELECT status, crashed, reached_goal, flight_status FROM runs"):
-        assert fstat is not None
+        if fstat is None:
+            assert st.split(":")[0] in ("validation", "verify", "backend", "corridor"), st
+            continue
         if st == "success":
             assert crashed == 0 and reached == 1
         if crashed:
@@ -311,12 +314,12 @@ def test_fake_accepts_what_the_real_cli_accepts(tmp_path, real_cli):
         docs[(exe == FAKE_CLI, "generate")] = gd
     for backend in ("gcopter", "none"):
         real, fake = docs[(False, backend)], docs[(True, backend)]
-        # Same document shape and the same stages (corridor, backend, validation and flight
-        # also for back-end none).
+        # Same document shape and the same stages (corridor, backend, validation, verify and
+        # flight also for back-end none).
         assert set(fake) == set(real), (backend, set(fake) ^ set(real))
         # The same stages in the same order, and the same fields everywhere.
         assert list(fake["stages"]) == list(real["stages"]) == [
-            "frontend", "corridor", "backend", "validation", "flight"], backend
+            "frontend", "corridor", "backend", "validation", "verify", "flight"], backend
         for k in ("metrics", "trajectory", "flight", "corridor"):
             assert set(fake[k]) == set(real[k]), (backend, k, set(fake[k]) ^ set(real[k]))
         for name, st in real["stages"].items():
