@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+
+#include "test_util.h"
 #include <unistd.h>
 
 #include <algorithm>
@@ -356,16 +358,12 @@ TEST_F(CloudIo, SaveRejectsBadInput) {
 // --- real maps ---------------------------------------------------------------------------
 
 namespace {
-// QP_SOURCE_DIR/../shared/realmaps/ (the main checkout's layout); QUADPLAN_REALMAPS_DIR
-// overrides it for checkouts elsewhere (e.g. git worktrees).
-const std::string kRealMaps = [] {
-  const char* env = std::getenv("QUADPLAN_REALMAPS_DIR");
-  return env && *env ? std::string(env) + "/" : std::string(QP_SOURCE_DIR) + "/../shared/realmaps/";
-}();
+// <shared>/realmaps/ ($QUADPLAN_SHARED_DIR, the one variable; see test_util.h).
+const std::string kRealMaps = testing_util::sharedDir() + "realmaps/";
 }  // namespace
 
 TEST(CloudIoRealMaps, BinaryPcdCountsMatchReadme) {
-  if (!fs::is_directory(kRealMaps)) GTEST_SKIP() << "no " << kRealMaps;
+  QP_REQUIRE_REAL_MAPS(fs::is_directory(kRealMaps), kRealMaps);
   const std::vector<std::pair<const char*, int64_t>> files = {
       {"forest_tls_lonestar_pdal.pcd", 255864},       {"forest_als_bcts1_lasR.pcd", 336912},
       {"urban_als_ahn_2386_9702.pcd", 43536},         {"street_pandar64_pjlab.pcd", 94816},
@@ -381,7 +379,7 @@ TEST(CloudIoRealMaps, BinaryPcdCountsMatchReadme) {
 }
 
 TEST(CloudIoRealMaps, CompressedPcdEqualsUncompressedTwin) {
-  if (!fs::is_directory(kRealMaps)) GTEST_SKIP() << "no " << kRealMaps;
+  QP_REQUIRE_REAL_MAPS(fs::is_directory(kRealMaps), kRealMaps);
   for (const char* stem : {"street_pandar64_pjlab", "indoor_room_pcl_room_scan1"}) {
     auto plain = loadCloud(kRealMaps + stem + ".pcd");
     auto comp = loadCloud(kRealMaps + stem + ".compressed.pcd");
@@ -393,7 +391,7 @@ TEST(CloudIoRealMaps, CompressedPcdEqualsUncompressedTwin) {
 }
 
 TEST(CloudIoRealMaps, OctomapBtMatchesItsVoxelCentreTwin) {
-  if (!fs::is_directory(kRealMaps)) GTEST_SKIP() << "no " << kRealMaps;
+  QP_REQUIRE_REAL_MAPS(fs::is_directory(kRealMaps), kRealMaps);
   auto bt = loadCloud(kRealMaps + "indoor_corridor_octomap_geb079.bt");
   ASSERT_TRUE(bt.ok()) << bt.message;
   auto pcd = loadCloud(kRealMaps + "indoor_corridor_octomap_geb079.pcd");
