@@ -278,13 +278,15 @@ def get_or_create_experiment(conn, key, name, config_yaml, repo, cli):
     if row is not None:
         return row[0]
     m = machine_info()
-    cur = conn.execute(
-        "INSERT INTO experiments (key, name, created, config, git_revision, hostname, cpu,"
-        " cores, cli) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
+    # Another bench process on the same database may create it at the same moment: insert if
+    # absent, then read whichever row won.
+    conn.execute(
+        "INSERT OR IGNORE INTO experiments (key, name, created, config, git_revision, hostname,"
+        " cpu, cores, cli) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
         (key, name, now_iso(), config_yaml, git_revision(repo), m["hostname"], m["cpu"],
          m["cores"], cli))
     conn.commit()
-    return cur.lastrowid
+    return conn.execute("SELECT id FROM experiments WHERE key = ?", (key,)).fetchone()[0]
 
 
 def _json(v):
