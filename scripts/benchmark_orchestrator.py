@@ -396,6 +396,8 @@ class Orchestrator:
                     "energy_rpm3": float(np.mean(window)) if window else None,
                     "crashed": self.crash is not None, "reached_goal": bool(
                         ok and self.crash is None and end_dist <= self.goal_tol),
+                    # Not done within ~flight_timeout (wall): not a missed goal.
+                    "timed_out": bool(not ok and self.crash is None),
                     "duration": T}
         finally:
             self.recording = False

@@ -451,8 +451,8 @@ def record_from_plan(doc):
         rec["flight_duration"] = _num(fl.get("duration"))
         rec["crashed"] = _flag(fl.get("crashed"))
         rec["reached_goal"] = _flag(fl.get("reached_goal"))
-        outcome = ("crashed" if fl.get("crashed") else "success" if fl.get("reached_goal")
-                   else "goal_not_reached")
+        outcome = ("crashed" if fl.get("crashed") else "timeout" if fl.get("timed_out")
+                   else "success" if fl.get("reached_goal") else "goal_not_reached")
         if rec.get("flight_status") in (None, "success"):
             rec["flight_status"] = outcome
         # A flown run succeeds only if it neither crashed nor missed the goal, whoever produced

@@ -148,6 +148,10 @@ def test_flown_crash_or_missed_goal_is_never_success():
         "flight:crashed", "flight", "crashed")
     r = runner.record_from_plan({**base, "flight": {"crashed": False, "reached_goal": False}})
     assert r["status"] == "flight:goal_not_reached" and r["flight_status"] == "goal_not_reached"
+    # A ROS flight the tracker did not finish within the wall-clock flight timeout.
+    r = runner.record_from_plan({**base, "flight": {"crashed": False, "reached_goal": False,
+                                                    "timed_out": True}})
+    assert r["status"] == "flight:timeout" and r["flight_status"] == "timeout"
     r = runner.record_from_plan({**base, "flight": {"crashed": False, "reached_goal": True}})
     assert r["status"] == "success" and r["flight_status"] == "success"
     assert r["verify_status"] == "success" and r["verdicts_disagree"] == 0
