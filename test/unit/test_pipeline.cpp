@@ -153,13 +153,7 @@ PlanningMap boxMap(const std::vector<Vec3>& pts, const GridSpec& grid, double in
 }
 
 Trajectory straight(const Vec3& a, const Vec3& b, double T) {
-  Trajectory::Coeffs c = Trajectory::Coeffs::Zero(3, 6);
-  const Vec3 d = b - a;
-  c.col(0) = a;
-  c.col(3) = 10.0 * d / std::pow(T, 3);
-  c.col(4) = -15.0 * d / std::pow(T, 4);
-  c.col(5) = 6.0 * d / std::pow(T, 5);
-  return Trajectory({T}, {c});
+  return testing_util::restToRest(a, b, T);
 }
 
 Path endpoints(const Trajectory& t) {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "test_util.h"
+
 #include <cmath>
 
 #include "quadplan/check/trajectory_check.h"
@@ -8,16 +10,7 @@ using namespace quadplan;
 
 namespace {
 
-// Rest-to-rest minimum-jerk quintic from a to b in T seconds (peak speed 1.875 |b-a| / T).
-Trajectory restToRest(const Vec3& a, const Vec3& b, double T) {
-  Trajectory::Coeffs c = Trajectory::Coeffs::Zero(3, 6);
-  const Vec3 d = b - a;
-  c.col(0) = a;
-  c.col(3) = 10.0 * d / std::pow(T, 3);
-  c.col(4) = -15.0 * d / std::pow(T, 4);
-  c.col(5) = 6.0 * d / std::pow(T, 5);
-  return Trajectory({T}, {c});
-}
+using testing_util::restToRest;
 
 struct Fixture {
   Corridor corridor;

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "quadplan/core/types.h"
+
 #include "quadplan/core/result.h"
 
 namespace quadplan {
@@ -29,6 +31,11 @@ namespace testing_util {
 inline std::string sharedDir() {
   const char* env = std::getenv("QUADPLAN_SHARED_DIR");
   return (env && *env ? std::string(env) : std::string(QP_SOURCE_DIR) + "/../shared") + "/";
+}
+// Rest-to-rest minimum-jerk quintic from a to b in T seconds (peak speed 1.875 |b-a| / T).
+inline Trajectory restToRest(const Vec3& a, const Vec3& b, double T) {
+  return Trajectory({T}, {hermiteQuintic(a, Vec3::Zero(), Vec3::Zero(), b, Vec3::Zero(),
+                                         Vec3::Zero(), T)});
 }
 inline bool inCi() {
   const char* ci = std::getenv("CI");

@@ -2,6 +2,8 @@
 // its agreement with the check on the quantities both compute.
 #include <gtest/gtest.h>
 
+#include "test_util.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -20,16 +22,7 @@ Trajectory constantVelocity(const Vec3& a, const Vec3& b, double T) {
   return Trajectory({T}, {c});
 }
 
-// Rest-to-rest minimum-jerk quintic.
-Trajectory restToRest(const Vec3& a, const Vec3& b, double T) {
-  Trajectory::Coeffs c = Trajectory::Coeffs::Zero(3, 6);
-  const Vec3 d = b - a;
-  c.col(0) = a;
-  c.col(3) = 10.0 * d / std::pow(T, 3);
-  c.col(4) = -15.0 * d / std::pow(T, 4);
-  c.col(5) = 6.0 * d / std::pow(T, 5);
-  return Trajectory({T}, {c});
-}
+using testing_util::restToRest;
 
 // Limits from the check's defaults and the vehicle model (one statement of them).
 VerifyLimits limitsOf(const TrajectoryLimits& t, double relative_tol = 0.05,
