@@ -37,7 +37,26 @@ TIE_EPS = 1e-9
 CONST_EPS = 1e-3
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-DEFAULT_MODEL = os.path.join(REPO, "config", "selector_model.yaml")
+MODEL_FILE = "selector_model.yaml"
+
+
+def config_dir(module_file=__file__, env=None):
+    """The package's config/ folder, found as quadplan_cli finds it (src/cli/config_files.cpp):
+    $QUADPLAN_CONFIG_DIR, else the install space's share/quadplan/config (this module lives in
+    <prefix>/lib/python3*/{dist,site}-packages/quadplan_py/ there, for catkin and colcon alike),
+    else the source tree's config/ (the devel space imports the module from the source)."""
+    env = os.environ if env is None else env
+    if env.get("QUADPLAN_CONFIG_DIR"):
+        return env["QUADPLAN_CONFIG_DIR"]
+    here = os.path.dirname(os.path.abspath(module_file))
+    prefix = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(here))))
+    installed = os.path.join(prefix, "share", "quadplan", "config")
+    if os.path.isdir(installed):
+        return installed
+    return os.path.join(os.path.dirname(os.path.dirname(here)), "config")
+
+
+DEFAULT_MODEL = os.path.join(config_dir(), MODEL_FILE)
 
 
 class SelectionError(ValueError):
@@ -408,22 +427,66 @@ class Predictor:
 # Held-out evaluation.
 
 
-def evaluate(model, test_maps):
+BOOTSTRAP_RESAMPLES = 10000
+BOOTSTRAP_SEED = 18  # the CI is deterministic: same maps, same interval
+
+
+def best_fixed_of(model, allowed=None):
+    """The fixed combination a user would pick from the training maps alone: the highest
+    training success rate (model stats), ties to the lower median compute time, then name.
+    Choosing it on the held-out maps instead would give the baseline hindsight."""
+    st = model["stats"]
+
+    def key(c):
+        comp = st[c].get("median_compute_ms")
+        return (-round(st[c]["success_rate"] / TIE_EPS) * TIE_EPS,
+                comp if comp is not None else math.inf, c)
+
+    return min([c for c in model["combos"] if allowed is None or c in allowed], key=key)
+
+
+def paired_stats(diffs, resamples=BOOTSTRAP_RESAMPLES, seed=BOOTSTRAP_SEED):
+    """Selector minus baseline over maps (per-map success differences): the mean, a 95 %
+    percentile bootstrap interval over maps, the maps won / lost, and the two-sided exact
+    sign-test p-value over the maps that differ (ties dropped)."""
+    d = np.asarray(diffs, dtype=float)
+    n = len(d)
+    wins, losses = int((d > 1e-12).sum()), int((d < -1e-12).sum())
+    out = {"maps": n, "mean": float(d.mean()) if n else 0.0, "wins": wins, "losses": losses}
+    if n:
+        rng = np.random.default_rng(seed)
+        means = d[rng.integers(0, n, size=(resamples, n))].mean(axis=1)
+        lo, hi = np.percentile(means, [2.5, 97.5])
+        out["ci95"] = [float(lo), float(hi)]
+    m = wins + losses
+    if m:
+        k = min(wins, losses)
+        tail = sum(math.comb(m, i) for i in range(k + 1)) / 2.0 ** m
+        out["sign_p"] = float(min(1.0, 2 * tail))
+    else:
+        out["sign_p"] = 1.0
+    return out
+
+
+def evaluate(model, test_maps, allowed=None):
     """Success on test maps of the selected combination, of every fixed combination and of
-    the oracle (a map counts when any combination succeeded on it)."""
+    the oracle (the best combination per map); the baseline is the best fixed combination
+    chosen on the training maps (best_fixed_of), compared map by map (paired_stats)."""
     pr = Predictor(model)
-    combos = pr.combos
+    combos = [c for c in pr.combos if allowed is None or c in allowed]
     n = len(test_maps)
     if n == 0:
         raise SelectionError("no held-out maps to evaluate on (every map of the database was "
                              "used for training; train with --holdout F)")
+    baseline = best_fixed_of(model, allowed)
     sel_succ, chosen, sel_ms = 0.0, {}, []
     fixed = {c: 0.0 for c in combos}
     fixed_ms = {c: [] for c in combos}
     oracle = 0.0
     per_type = {}
+    diffs, per_map = [], []
     for m in test_maps:
-        c = pr.recommend(m["ecs"], n_evidence=0)["combo"]
+        c = pr.recommend(m["ecs"], allowed, n_evidence=0)["combo"]
         s = m["success"].get(c, 0.0)
         sel_succ += s
         chosen[c] = chosen.get(c, 0) + 1
@@ -433,22 +496,33 @@ def evaluate(model, test_maps):
             fixed_ms[f] += m["compute_ms"].get(f, [])
         o = max([m["success"].get(f, 0.0) for f in combos] or [0.0])
         oracle += o
-        t = per_type.setdefault(m["type"], {"maps": 0, "selected": 0.0, "oracle": 0.0})
+        b = m["success"].get(baseline, 0.0)
+        diffs.append(s - b)
+        per_map.append({"type": m["type"], "seed": m["seed"], "selected": c,
+                        "selected_success": s, "best_fixed_success": b})
+        t = per_type.setdefault(m["type"], {"maps": 0, "selected": 0.0, "oracle": 0.0,
+                                            "best_fixed": 0.0})
         t["maps"] += 1
         t["selected"] += s
         t["oracle"] += o
-    # Ties as the selector breaks them: the faster combination is the better fixed choice.
-    best_fixed = min(combos, key=lambda c: (-fixed[c], _median(fixed_ms[c]) or math.inf, c))
+        t["best_fixed"] += b
+    # The best fixed combination in hindsight (on these maps): shown, not the baseline.
+    hindsight = min(combos, key=lambda c: (-fixed[c], _median(fixed_ms[c]) or math.inf, c))
     return {"maps": n, "selected": sel_succ / n, "oracle": oracle / n,
             "fixed": {c: fixed[c] / n for c in combos},
-            "best_fixed": best_fixed, "best_fixed_rate": fixed[best_fixed] / n,
+            "best_fixed": baseline, "best_fixed_rate": fixed[baseline] / n,
+            "best_fixed_chosen_on": "training maps",
+            "hindsight_best": hindsight, "hindsight_best_rate": fixed[hindsight] / n,
+            "selector_minus_best_fixed": paired_stats(diffs),
             # Median compute time (front-end + corridor + back-end) of the runs chosen.
             "selected_compute_ms": _median(sel_ms),
-            "best_fixed_compute_ms": _median(fixed_ms[best_fixed]),
+            "best_fixed_compute_ms": _median(fixed_ms[baseline]),
             "chosen": dict(sorted(chosen.items(), key=lambda kv: -kv[1])),
             "per_type": {k: {"maps": v["maps"], "selected": v["selected"] / v["maps"],
+                             "best_fixed": v["best_fixed"] / v["maps"],
                              "oracle": v["oracle"] / v["maps"]}
-                         for k, v in sorted(per_type.items())}}
+                         for k, v in sorted(per_type.items())},
+            "per_map": per_map}
 
 
 def table_median_ms(table, combo):
@@ -457,12 +531,14 @@ def table_median_ms(table, combo):
 
 
 def cross_validate(table, method="knn", k=None, folds=5):
-    """Every map held out once (deterministic folds by map hash): the pooled evaluation."""
+    """Every map held out once (deterministic folds by map hash): the pooled evaluation. In
+    each fold the baseline is the best fixed combination of that fold's training maps."""
     maps = table["maps"]
     fold_of = [int(hashlib.sha256(f"cv|{m['type']}|{m['seed']}".encode()).hexdigest()[:8], 16)
                % folds for m in maps]
-    sel = orc = 0.0
+    sel = orc = base = 0.0
     fixed = {c: 0.0 for c in table["combos"]}
+    diffs, baselines = [], {}
     n = 0
     for f in range(folds):
         tr = [m for m, g in zip(maps, fold_of) if g != f]
@@ -472,23 +548,38 @@ def cross_validate(table, method="knn", k=None, folds=5):
         ev = evaluate(train({"maps": tr, "combos": table["combos"]}, method, k), te)
         sel += ev["selected"] * ev["maps"]
         orc += ev["oracle"] * ev["maps"]
+        base += ev["best_fixed_rate"] * ev["maps"]
+        baselines[ev["best_fixed"]] = baselines.get(ev["best_fixed"], 0) + 1
+        diffs += [p["selected_success"] - p["best_fixed_success"] for p in ev["per_map"]]
         for c in fixed:
             fixed[c] += ev["fixed"][c] * ev["maps"]
         n += ev["maps"]
     if n == 0:
         raise SelectionError("cross-validation needs at least two maps")
-    best = min(fixed, key=lambda c: (-round(fixed[c], 9),
-                                     table_median_ms(table, c), c))
+    hindsight = min(fixed, key=lambda c: (-round(fixed[c], 9), table_median_ms(table, c), c))
     return {"maps": n, "folds": folds, "selected": sel / n, "oracle": orc / n,
-            "fixed": {c: v / n for c, v in fixed.items()}, "best_fixed": best,
-            "best_fixed_rate": fixed[best] / n}
+            "fixed": {c: v / n for c, v in fixed.items()},
+            "best_fixed": "/".join(sorted(baselines)), "best_fixed_rate": base / n,
+            "best_fixed_chosen_on": "each fold's training maps",
+            "hindsight_best": hindsight, "hindsight_best_rate": fixed[hindsight] / n,
+            "selector_minus_best_fixed": paired_stats(diffs)}
 
 
 def evaluation_lines(ev, title):
     lines = [f"{title}: {ev['maps']} maps",
              f"  selector        {100 * ev['selected']:5.1f}%",
              f"  oracle          {100 * ev['oracle']:5.1f}%  (best combination per map)",
-             f"  best fixed      {100 * ev['best_fixed_rate']:5.1f}%  ({ev['best_fixed']})"]
+             f"  best fixed      {100 * ev['best_fixed_rate']:5.1f}%  ({ev['best_fixed']}, "
+             f"chosen on {ev.get('best_fixed_chosen_on', 'training maps')})"]
+    d = ev.get("selector_minus_best_fixed")
+    if d:
+        ci = d.get("ci95") or [float("nan")] * 2
+        lines.append(f"  selector - best fixed {100 * d['mean']:+5.1f} points (95 % bootstrap CI "
+                     f"{100 * ci[0]:+.1f} .. {100 * ci[1]:+.1f}); maps won {d['wins']}, lost "
+                     f"{d['losses']}, sign test p = {d['sign_p']:.3g}")
+    if ev.get("hindsight_best"):
+        lines.append(f"  best fixed in hindsight (on these maps) "
+                     f"{100 * ev['hindsight_best_rate']:5.1f}%  ({ev['hindsight_best']})")
     for c, v in sorted(ev["fixed"].items(), key=lambda kv: -kv[1]):
         lines.append(f"    fixed {c:22s} {100 * v:5.1f}%")
     if ev.get("selected_compute_ms") is not None:
@@ -602,7 +693,7 @@ def build_arg_parser():
     ap.add_argument("--size", help="ECS box extent x,y,z [m] (ecs --size)")
     ap.add_argument("--ecs", help="the ECS itself: density,clutter,structure")
     ap.add_argument("--model", default=DEFAULT_MODEL,
-                    help="model YAML (default config/selector_model.yaml)")
+                    help=f"model YAML (default {DEFAULT_MODEL})")
     ap.add_argument("--combos", help="only these combinations FRONT+BACK,...")
     ap.add_argument("--evidence", type=int, default=5, help="nearest training maps to show")
     ap.add_argument("--json", action="store_true", help="print JSON")
@@ -640,6 +731,12 @@ def _cli_path(a):
     from . import sweep
 
     cli = os.path.abspath(a.cli) if a.cli else sweep.default_cli()
+    if not a.cli and not os.environ.get("QUADPLAN_CLI") and not os.path.isfile(cli):
+        # An install space has no build/ folder: the CLI is <prefix>/lib/quadplan/quadplan_cli.
+        installed = os.path.join(os.path.dirname(os.path.dirname(config_dir())), "..", "lib",
+                                 "quadplan", "quadplan_cli")
+        if os.path.isfile(installed):
+            cli = os.path.normpath(installed)
     if not (os.path.isfile(cli) and os.access(cli, os.X_OK)):
         raise SelectionError(f"quadplan_cli not found or not executable: {cli} "
                              "(build first or pass --cli PATH)")

@@ -133,8 +133,45 @@ def test_evaluation_counts_selected_fixed_and_oracle(tmp_path):
     assert ev["oracle"] == 1.0
     assert ev["fixed"]["jps+gcopter"] == pytest.approx(low)
     assert ev["fixed"]["rrt_star+altro"] == pytest.approx(1 - low)
-    assert ev["best_fixed_rate"] == max(low, 1 - low) < 0.8
+    # The baseline is the specialist that won on the training maps, scored on the held-out.
+    train_low = sum(m["ecs"][0] < 0.1 for m in tr["maps"]) / len(tr["maps"])
+    assert ev["best_fixed"] == ("jps+gcopter" if train_low > 0.5 else "rrt_star+altro")
+    assert ev["best_fixed"] == selection.best_fixed_of(model)
+    assert ev["best_fixed_rate"] == ev["fixed"][ev["best_fixed"]] < 0.8
+    assert ev["hindsight_best_rate"] == max(low, 1 - low)
     assert ev["selected"] >= 0.9 > ev["best_fixed_rate"]
+    d = ev["selector_minus_best_fixed"]
+    assert d["maps"] == len(te["maps"]) and d["mean"] == pytest.approx(
+        ev["selected"] - ev["best_fixed_rate"])
+    assert d["wins"] > d["losses"] and d["ci95"][0] > 0 and d["sign_p"] < 0.01
+
+
+def test_paired_statistics_of_selector_minus_baseline():
+    d = selection.paired_stats([1, 1, 1, 0, 0, -1])
+    assert (d["wins"], d["losses"], d["maps"]) == (3, 1, 6)
+    assert d["mean"] == pytest.approx(2 / 6)
+    assert d["sign_p"] == pytest.approx(2 * 5 / 16)  # P(X <= 1 | 4 maps, 1/2), two-sided
+    assert d["ci95"][0] < d["mean"] < d["ci95"][1]
+    assert selection.paired_stats([1, 1, 1, 0, 0, -1]) == d  # seeded bootstrap
+    tie = selection.paired_stats([0, 0, 0])
+    assert tie["sign_p"] == 1.0 and tie["ci95"] == [0.0, 0.0]
+
+
+def test_default_model_is_found_in_an_install_space(tmp_path):
+    """catkin and colcon install quadplan_py into <prefix>/lib/python3/dist-packages and
+    config/ into <prefix>/share/quadplan/config: the default --model is the installed one."""
+    prefix = tmp_path / "install"
+    module = prefix / "lib" / "python3" / "dist-packages" / "quadplan_py" / "selection.py"
+    module.parent.mkdir(parents=True)
+    module.write_text("")
+    assert "share" not in selection.config_dir(str(module), env={})
+    (prefix / "share" / "quadplan" / "config").mkdir(parents=True)
+    assert selection.config_dir(str(module), env={}) == str(
+        prefix / "share" / "quadplan" / "config")
+    assert selection.config_dir(str(module), env={"QUADPLAN_CONFIG_DIR": "/x"}) == "/x"
+    # In the source tree (and the devel space, which imports the source) it is config/.
+    assert selection.config_dir(env={}) == os.path.join(REPO, "config")
+    assert selection.DEFAULT_MODEL == SHIPPED or os.environ.get("QUADPLAN_CONFIG_DIR")
 
 
 def test_model_file_round_trip_and_the_committed_two_regime_model(tmp_path):
