@@ -13,7 +13,9 @@ Model file (version 1):
   planners were), knn {k} or logistic {combo: {coef, intercept}},
   stats {combo: {runs, success_rate, median_compute_ms, median_traj_duration_s}},
   training_maps [{type, seed, index, ecs, success: {combo: rate}}],
-  held_out [{type, seed}], source {database, experiments, maps, runs}.
+  held_out [{type, seed}], source {database, experiments, maps, runs};
+  optional ecs_resolution [m]: the voxel size the training maps' ECS were computed at
+  (`recommend CLOUD` computes the ECS at it; a generator of another resolution is refused).
 """
 
 import hashlib
@@ -142,7 +144,8 @@ def table_from_rows(runs, maps, what="the database"):
             comp[c] = [r["total_ms"] for r in rs if r.get("total_ms") is not None]
             traj[c] = [r["traj_duration"] for r in ok if r.get("traj_duration") is not None]
         out.append({"type": m["map_type"], "seed": int(m["map_seed"]),
-                    "index": m.get("map_index"), "ecs": x, "success": succ,
+                    "index": m.get("map_index"), "ecs": x, "resolution": map_resolution(m),
+                    "success": succ,
                     "compute_ms": comp, "traj_s": traj, "runs": sum(len(v) for v in
                                                                    e["runs"].values())})
     if not out:
@@ -150,6 +153,27 @@ def table_from_rows(runs, maps, what="the database"):
                              + (f" ({undefined} map(s) with an undefined ECS)" if undefined
                                 else ""))
     return {"maps": out, "combos": sorted(combos)}
+
+
+def map_resolution(m):
+    """The generator grid's voxel size of a map row [m] (the ECS is computed on it), or None
+    when the row does not say (older or synthetic databases)."""
+    try:
+        return float(m["params"]["parameters"]["box"]["resolution"])
+    except (KeyError, TypeError, ValueError):
+        return None
+
+
+def ecs_resolution_of(maps):
+    """The one ECS resolution of the maps (None if no map records it). The structure index
+    depends strongly on the voxel size (a maze: 0.75 at 0.1 m, 0.38 at 0.05 m), so one model
+    never mixes resolutions."""
+    res = sorted({m.get("resolution") for m in maps} - {None})
+    if len(res) > 1:
+        raise SelectionError(f"the maps' ECS were computed at different resolutions "
+                             f"({', '.join(f'{r:g}' for r in res)} m); train on one "
+                             f"(--experiment)")
+    return res[0] if res else None
 
 
 def select_combos(table, combos):
@@ -251,6 +275,9 @@ def train(table, method="knn", k=None, registered=None, source=None, held_out=()
             coefs[c] = {"coef": [float(v) for v in lr.coef_[0]],
                         "intercept": float(lr.intercept_[0])}
         model["logistic"] = coefs
+    res = ecs_resolution_of(maps)
+    if res is not None:
+        model["ecs_resolution"] = res  # [m] voxel size the features were computed at
     model["stats"] = combo_stats(maps, combos)
     model["training_maps"] = [
         {"type": m["type"], "seed": m["seed"], "index": m["index"],
@@ -320,6 +347,9 @@ def check_model(m, what="model"):
             raise SelectionError(f"{what}: knn needs training_maps and knn.k >= 1")
     elif set((m.get("logistic") or {})) != set(combos):
         raise SelectionError(f"{what}: logistic coefficients must name every combination")
+    r = m.get("ecs_resolution")
+    if r is not None and not (isinstance(r, (int, float)) and r > 0):
+        raise SelectionError(f"{what}: ecs_resolution must be a positive voxel size [m]")
     for c in combos:
         if c not in (m.get("stats") or {}):
             raise SelectionError(f"{what}: no stats for {c}")
@@ -608,6 +638,17 @@ def _run_cli(cmd, what):
         raise SelectionError(f"{what}: the CLI printed no JSON")
 
 
+def generator_resolution(gen_config=None):
+    """box.resolution of a generator YAML (default: the package's config/mapgen.yaml), None
+    if it cannot be read (the CLI then reports the problem)."""
+    path = gen_config or os.path.join(config_dir(), "mapgen.yaml")
+    try:
+        with open(path) as f:
+            return float(yaml.safe_load(f)["box"]["resolution"])
+    except (OSError, yaml.YAMLError, KeyError, TypeError, ValueError):
+        return None
+
+
 def registry_of(cli):
     return _run_cli([cli, "list", "--json"], "list")
 
@@ -780,6 +821,10 @@ def cmd_evaluate(a):
     missing = [c for c in model["combos"] if c not in table["combos"]]
     if missing:
         raise SelectionError(f"the database has no runs of {', '.join(missing)}")
+    res, dres = model.get("ecs_resolution"), ecs_resolution_of(table["maps"])
+    if res is not None and dres is not None and abs(res - dres) > 1e-9:
+        raise SelectionError(f"the model's ECS are at {res:g} m voxels, the database's maps at "
+                             f"{dres:g} m")
     test = [m for m in table["maps"] if (m["type"], m["seed"]) not in trained]
     ev = evaluate(model, test)
     cv = cross_validate(select_combos(table, model["combos"]), model["method"],
@@ -821,13 +866,22 @@ def cmd_recommend(a):
             extra += ["--origin=" + a.origin]
         if a.size:
             extra += ["--size=" + a.size]
+        res = model.get("ecs_resolution")
         if a.cloud:
+            if res is not None:  # the ECS on the voxel size the model was trained on
+                extra += [f"--resolution={res:g}"]
             e = ecs_of_cloud(cli, a.cloud, extra)
             source = a.cloud
         else:
             if a.origin or a.size:
                 raise SelectionError("--origin/--size apply to a CLOUD (a generated map "
                                      "has its generator's box)")
+            gres = generator_resolution(a.gen_config)
+            if res is not None and gres is not None and abs(gres - res) > 1e-9:
+                raise SelectionError(
+                    f"the model's ECS are at {res:g} m voxels, the generator's "
+                    f"({a.gen_config or 'config/mapgen.yaml'}) at {gres:g} m: pass --gen-config "
+                    f"with box.resolution {res:g} (e.g. config/selector_mapgen_fine.yaml)")
             gx = (["--p", str(a.p)] if a.p is not None else []) + \
                 (["--config", a.gen_config] if a.gen_config else [])
             e = ecs_of_generated(cli, a.type, a.seed, gx)
@@ -918,15 +972,23 @@ def report_rows(runs, maps, holdout=0.3, method="knn"):
     if len(tr["maps"]) >= 2 and te["maps"]:
         evs.append((f"held out ({len(te['maps'])} maps)", evaluate(train(tr, method), te["maps"])))
     evs.append((f"5-fold ({len(table['maps'])} maps)", cross_validate(table, method)))
-    headers = ["evaluation", "selector", "oracle", "best fixed"] + table["combos"]
+    headers = ["evaluation", "selector", "oracle", "best fixed",
+               "selector - best fixed (95 % CI)", "maps won / lost (sign p)"] + table["combos"]
     rows = []
     for name, ev in evs:
+        d = ev["selector_minus_best_fixed"]
+        ci = d.get("ci95") or [0.0, 0.0]
         rows.append([name, f"{100 * ev['selected']:.1f}%", f"{100 * ev['oracle']:.1f}%",
-                     f"{100 * ev['best_fixed_rate']:.1f}% ({ev['best_fixed']})"] +
+                     f"{100 * ev['best_fixed_rate']:.1f}% ({ev['best_fixed']})",
+                     f"{100 * d['mean']:+.1f} ({100 * ci[0]:+.1f} .. {100 * ci[1]:+.1f})",
+                     f"{d['wins']} / {d['losses']} ({d['sign_p']:.2g})"] +
                     [f"{100 * ev['fixed'][c]:.1f}%" for c in table["combos"]])
     note = ("Success rate on maps not used for training: the combination the ECS selector "
             f"({method}, standardised density, clutter, structure) picks per map, the oracle "
-            "(best combination per map) and every fixed combination. Maps are held out by a "
-            "hash of (type, seed), as `scripts/quadplan recommend --train --holdout "
-            f"{holdout}`.")
+            "(best combination per map) and every fixed combination. The best fixed "
+            "combination is the one with the highest success on the training maps (per fold "
+            "in the cross-validation), not on the held-out ones; selector minus best fixed is "
+            "paired per map (percentile bootstrap over maps; exact sign test over the maps "
+            "where they differ). Maps are held out by a hash of (type, seed), as "
+            f"`scripts/quadplan recommend --train --holdout {holdout}`.")
     return ("Planner selection from the ECS", headers, rows, note), None

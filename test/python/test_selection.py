@@ -360,3 +360,29 @@ def test_the_selector_sweep_regenerates_the_shipped_model_data():
     held = {(h["type"], h["seed"]) for h in model["held_out"]}
     swept = {(m.type, m.seed) for m in s.maps}
     assert {k for k in trained | held if k[0] in types} <= swept and not trained & held
+
+
+def test_the_model_records_its_ecs_resolution_and_refuses_another(tmp_path, capsys):
+    """The structure index depends on the voxel size: a model trained on 5 cm maps records
+    it, `recommend` computes a cloud's ECS at it and refuses a generator at 10 cm, and one
+    model never mixes resolutions."""
+    cli = require_real_cli()
+    path = synthetic_db(tmp_path / "r.db", n=30)
+    conn = db.connect(path)
+    conn.execute("UPDATE maps SET params = ?",
+                 (json.dumps({"parameters": {"box": {"resolution": 0.05}}}),))
+    conn.commit()
+    table = selection.load_table(path)
+    model = selection.train(table, "knn")
+    assert model["ecs_resolution"] == 0.05
+    m = tmp_path / "m.yaml"
+    selection.save_model(model, str(m))
+    assert selection.load_model(str(m))["ecs_resolution"] == 0.05
+    err = one_error_line(run_here(capsys, "--model", str(m), "--cli", cli, "--type", "maze"))
+    assert "0.05 m voxels" in err and "config/mapgen.yaml) at 0.1 m" in err
+    conn.execute("UPDATE maps SET params = ? WHERE map_index < 5",
+                 (json.dumps({"parameters": {"box": {"resolution": 0.1}}}),))
+    conn.commit()
+    conn.close()
+    with pytest.raises(selection.SelectionError, match="different resolutions"):
+        selection.train(selection.load_table(path), "knn")
