@@ -827,8 +827,9 @@ def cmd_evaluate(a):
                              f"{dres:g} m")
     test = [m for m in table["maps"] if (m["type"], m["seed"]) not in trained]
     ev = evaluate(model, test)
-    cv = cross_validate(select_combos(table, model["combos"]), model["method"],
-                        (model.get("knn") or {}).get("k"))
+    # k is chosen inside each fold (leave-one-out on that fold's training maps) unless --k is
+    # given: the model's own k was chosen on maps that are test maps of some fold.
+    cv = cross_validate(select_combos(table, model["combos"]), model["method"], a.k)
     if a.json:
         print(json.dumps({"held_out": ev, "cross_validation": cv}, indent=2))
     else:
@@ -969,9 +970,13 @@ def report_rows(runs, maps, holdout=0.3, method="knn"):
                       f"{REPORT_MIN_MAPS} maps and 2 combinations")
     tr, te = split_table(table, holdout)
     evs = []
-    if len(tr["maps"]) >= 2 and te["maps"]:
-        evs.append((f"held out ({len(te['maps'])} maps)", evaluate(train(tr, method), te["maps"])))
-    evs.append((f"5-fold ({len(table['maps'])} maps)", cross_validate(table, method)))
+    try:
+        if len(tr["maps"]) >= 2 and te["maps"]:
+            evs.append((f"held out ({len(te['maps'])} maps)",
+                        evaluate(train(tr, method), te["maps"])))
+        evs.append((f"5-fold ({len(table['maps'])} maps)", cross_validate(table, method)))
+    except SelectionError as e:  # e.g. maps of two ECS resolutions in one database
+        return None, str(e)
     headers = ["evaluation", "selector", "oracle", "best fixed",
                "selector - best fixed (95 % CI)", "maps won / lost (sign p)"] + table["combos"]
     rows = []

@@ -324,12 +324,16 @@ def test_bad_inputs_give_one_error_line_and_exit_2(tmp_path, capsys):
 
 
 def test_shipped_model_is_valid_and_names_registered_planners(real_cli):
-    model = selection.load_model(SHIPPED)
     reg = json.loads(subprocess.run([real_cli, "list", "--json"], capture_output=True,
                                     check=True, timeout=60).stdout)
+    model = selection.load_model(SHIPPED)
     selection.check_registered(model, reg)
     assert len(model["combos"]) >= 12 and len(model["training_maps"]) >= 30
     assert model["held_out"], "the shipped model holds maps out for the evaluation"
+    fine = selection.load_model(FINE)
+    selection.check_registered(fine, reg)
+    assert len(fine["training_maps"]) >= 30 and fine["held_out"]
+    assert fine["ecs_resolution"] == 0.05
 
 
 def test_report_section_from_the_database(tmp_path):
@@ -347,14 +351,23 @@ def test_report_section_from_the_database(tmp_path):
     assert none is None and "at least 10 maps" in why
 
 
-def test_the_selector_sweep_regenerates_the_shipped_model_data():
+FINE = os.path.join(REPO, "config", "selector_model_fine.yaml")
+
+
+@pytest.mark.parametrize("sweep_file,model_file", [("selector.yaml", SHIPPED),
+                                                   ("selector_fine.yaml", FINE)])
+def test_the_selector_sweeps_regenerate_the_shipped_models_data(sweep_file, model_file):
     from quadplan_py import sweep
 
-    s = sweep.Sweep(sweep.load_config(os.path.join(REPO, "config", "sweeps", "selector.yaml")))
+    s = sweep.Sweep(sweep.load_config(os.path.join(REPO, "config", "sweeps", sweep_file)))
     assert not s.fly
     types = {m.type for m in s.maps}  # 'real' only where the shared clouds are
     assert types in ({"maze", "obstacles", "real"}, {"maze", "obstacles"})
-    model = selection.load_model(SHIPPED)
+    model = selection.load_model(model_file)
+    if s.gen_config:  # the model's features were computed on the sweep generator's grid
+        assert model["ecs_resolution"] == selection.generator_resolution(s.gen_config)
+        assert s.cfg["planner_config"]["pipeline"]["grid"]["resolution"] == \
+            model["ecs_resolution"]
     assert sorted(c.name for c in s.combos(None)) == sorted(model["combos"])
     trained = {(t["type"], t["seed"]) for t in model["training_maps"]}
     held = {(h["type"], h["seed"]) for h in model["held_out"]}
