@@ -354,24 +354,28 @@ def test_report_section_from_the_database(tmp_path):
 FINE = os.path.join(REPO, "config", "selector_model_fine.yaml")
 
 
-@pytest.mark.parametrize("sweep_file,model_file", [("selector.yaml", SHIPPED),
-                                                   ("selector_fine.yaml", FINE)])
-def test_the_selector_sweeps_regenerate_the_shipped_models_data(sweep_file, model_file):
+@pytest.mark.parametrize("sweep_files,model_file", [
+    (["selector.yaml"], SHIPPED), (["selector_fine.yaml", "selector_fine_dense.yaml"], FINE)])
+def test_the_selector_sweeps_regenerate_the_shipped_models_data(sweep_files, model_file):
     from quadplan_py import sweep
 
-    s = sweep.Sweep(sweep.load_config(os.path.join(REPO, "config", "sweeps", sweep_file)))
-    assert not s.fly
+    sweeps = [sweep.Sweep(sweep.load_config(os.path.join(REPO, "config", "sweeps", f)))
+              for f in sweep_files]
+    model = selection.load_model(model_file)
+    for s in sweeps:
+        assert not s.fly
+        assert sorted(c.name for c in s.combos(None)) == sorted(model["combos"])
+        if s.gen_config:  # the model's features were computed on the sweep generator's grid
+            assert model["ecs_resolution"] == selection.generator_resolution(s.gen_config)
+            assert s.cfg["planner_config"]["pipeline"]["grid"]["resolution"] == \
+                model["ecs_resolution"]
+    s = sweeps[0]
     types = {m.type for m in s.maps}  # 'real' only where the shared clouds are
     assert types in ({"maze", "obstacles", "real"}, {"maze", "obstacles"})
-    model = selection.load_model(model_file)
-    if s.gen_config:  # the model's features were computed on the sweep generator's grid
-        assert model["ecs_resolution"] == selection.generator_resolution(s.gen_config)
-        assert s.cfg["planner_config"]["pipeline"]["grid"]["resolution"] == \
-            model["ecs_resolution"]
     assert sorted(c.name for c in s.combos(None)) == sorted(model["combos"])
     trained = {(t["type"], t["seed"]) for t in model["training_maps"]}
     held = {(h["type"], h["seed"]) for h in model["held_out"]}
-    swept = {(m.type, m.seed) for m in s.maps}
+    swept = {(m.type, m.seed) for s in sweeps for m in s.maps}
     assert {k for k in trained | held if k[0] in types} <= swept and not trained & held
 
 
