@@ -3,10 +3,10 @@
 # planned on 5 cm voxels instead of 10 cm (narrow gaps, indoor flight). Grid searches scale
 # with the voxel count (8x here), sampling planners do not: JPS then times out in the long
 # mazes, RRT* still fails in dense clutter, the kinodynamic lattices fail in clutter too.
-# Planning only (fly: false): in every pilot flown at 10 cm every planned trajectory flew.
+# Planning only (fly: false), like config/sweeps/selector.yaml: the grid changes planning.
 # Combinations: the four front-ends that succeed anywhere at 5 cm (A* timed out on every pilot
 # map, SST fails most maps already at 10 cm) with GCOPTER (the back-end does not change
-# front-end timeouts, and GCOPTER succeeded wherever ALTRO did in every pilot).
+# front-end timeouts; with JPS, RRT* and MPL GCOPTER succeeded wherever ALTRO did in every pilot).
 #   scripts/quadplan bench --config config/sweeps/selector_fine.yaml --jobs 1 \
 #       --out out/selector_fine/results.db
 #   scripts/quadplan recommend --train out/selector_fine/results.db \
