@@ -1,108 +1,185 @@
-// Corridor benchmark: ellipsoid decomposition along JPS paths (timed by the trapezoidal
-// profile) on maze-like and obstacle-like maps, paper setup. Prints medians.
-//   bench_corridor [--maps N] [--repeats R] [--config YAML]
-#include <time.h>
-
+// Corridor benchmark on the product's inputs: maps from generateMap() (same seeds and maze
+// spread as bench_stages), buildPlanningMap(), the JPS stage's timed path, then the corridor
+// stage (runCorridorStage, as the pipeline runs it) R times per map. Prints per map type and
+// variant the median of per-map medians (wall and thread CPU time), the p90 and max, and the
+// corridor statistics; every corridor is re-checked (path inside, no occupied voxel centre of
+// the inflated map inside any polytope, consecutive overlaps >= min_overlap_radius).
+//   bench_corridor [--maps N] [--repeats R] [--types maze,obstacles,real] [--realmaps DIR]
+//                  [--config YAML] [--dump FILE]
+// --dump writes every default-variant corridor (faces at full precision) for A/B equality checks.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "bench_util.h"
-#include "bench_maps.h"
+#include "product_cases.h"
 #include "quadplan/core/log.h"
 #include "quadplan/corridor/corridor_generator.h"
-#include "quadplan/frontend/frontend.h"
-#include "quadplan/frontend/time_parametrization.h"
+#include "quadplan/corridor/polytope_utils.h"
 
 using namespace quadplan;
-using bench::cpuSeconds;
 using bench::median;
 
 namespace {
 
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const size_t lo = static_cast<size_t>(pos), hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
 
-constexpr double kInflation = 0.5;  // robot radius 0.2 m + margin 0.3 m (paper)
+// "" if the corridor keeps its guarantees, else what is wrong.
+std::string recheck(const Corridor& c, const Path& path, const VoxelGrid& map, double min_overlap) {
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    bool in = false;
+    for (const Polytope& P : c.polytopes) {
+      double t0, t1;
+      if (clipSegment(P, path.positions[i], path.positions[i + 1], &t0, &t1, 1e-6) && t0 <= 1e-9 &&
+          t1 >= 1.0 - 1e-9) {
+        in = true;
+        break;
+      }
+    }
+    // A segment may pass from one polytope to the next: check its points finely instead.
+    if (!in) {
+      const Vec3 a = path.positions[i], b = path.positions[i + 1];
+      const int n = 1 + static_cast<int>((b - a).norm() / 0.01);
+      for (int k = 0; k <= n; ++k) {
+        const Vec3 p = a + (b - a) * (static_cast<double>(k) / n);
+        bool pin = false;
+        for (const Polytope& P : c.polytopes) pin = pin || P.contains(p, 1e-6);
+        if (!pin) return "path point outside the corridor";
+      }
+    }
+  }
+  const std::vector<Vec3> occupied = map.occupiedCenters();
+  for (size_t k = 0; k < c.polytopes.size(); ++k) {
+    const Polytope& P = c.polytopes[k];
+    for (const Vec3& q : occupied) {
+      bool inside = true;  // strictly inside every face
+      for (int f = 0; f < P.numFaces() && inside; ++f) inside = P.A.row(f).dot(q) < P.b(f) - 1e-9;
+      if (inside) {
+        std::ostringstream os;
+        os << "polytope " << k << " contains occupied voxel centre " << q.transpose();
+        return os.str();
+      }
+    }
+    if (k + 1 < c.polytopes.size()) {
+      const ChebyshevBall b = chebyshevCenter(intersect(P, c.polytopes[k + 1]), 10.0);
+      if (!b.ok || b.radius < min_overlap - 1e-9) return "thin overlap";
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int maps = 10, repeats = 3;
-  std::string config;
+  std::string config, types = "maze,obstacles", realmaps = "../shared/realmaps", dump;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--maps")) maps = std::atoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--repeats")) repeats = std::atoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--config")) config = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--repeats")) repeats = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--config")) config = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--types")) types = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--realmaps")) realmaps = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--dump")) dump = argv[i + 1];
+    else {
+      std::fprintf(stderr, "bench_corridor: error: unknown option %s\n", argv[i]);
+      return 2;
+    }
+  }
+  if (maps < 1 || repeats < 1) {
+    std::fprintf(stderr, "bench_corridor: error: --maps and --repeats must be >= 1\n");
+    return 2;
   }
   setLogLevel(LogLevel::kWarn);
-  std::printf("%-10s %-8s %5s %9s %8s %10s %9s %7s %9s %10s\n", "map", "variant", "ok", "wall[ms]",
-              "cpu[ms]", "polytopes", "unpruned", "faces", "obstacles", "overlap[m]");
+  std::vector<std::string> type_list;
+  {
+    std::stringstream ss(types);
+    for (std::string t; std::getline(ss, t, ',');)
+      if (!t.empty()) type_list.push_back(t);
+  }
+  double load[3] = {0, 0, 0};
+  getloadavg(load, 3);
+  const PipelineConfig cfg;
+  const std::vector<bench::ProductCase> cases =
+      bench::productCases(type_list, maps, realmaps, cfg);
+  std::printf("bench_corridor: %zu generated maps (JPS stage paths), %d runs each; load average "
+              "%.2f %.2f %.2f\n",
+              cases.size(), repeats, load[0], load[1], load[2]);
+  std::printf("%-10s %-8s %5s %9s %8s %8s %8s %10s %9s %7s %9s %10s\n", "map", "variant", "ok",
+              "wall[ms]", "cpu[ms]", "p90[ms]", "max[ms]", "polytopes", "unpruned", "faces",
+              "obstacles", "overlap[m]");
   struct Variant {
     const char* name;
     const char* yaml;
   };
   const std::vector<Variant> variants = {
       {"default", ""}, {"no_prune", "{prune: false}"}, {"voxels", "{voxel_margin: true}"}};
-  for (const char* kind : {"maze", "obstacles"}) {
-    // Paths once per map (JPS, then the timed reference).
-    std::vector<std::pair<std::shared_ptr<VoxelGrid>, Path>> cases;
-    for (int i = 0; i < maps * 4 && static_cast<int>(cases.size()) < maps; ++i) {
-      std::shared_ptr<VoxelGrid> map;
-      Vec3 s(-9, -4, 1), g(9, 4, 1);
-      if (std::string(kind) == "maze") {
-        benchmaps::MazeSpec ms;
-        map = std::make_shared<VoxelGrid>(benchmaps::buildMaze(ms, 1000 + i).inflated(kInflation));
-      } else {
-        GridSpec spec;
-        map = std::make_shared<VoxelGrid>(
-            benchmaps::buildObstacles(spec, 0.08, 2000 + i).inflated(kInflation));
-        s = Vec3(-9, -4, 1.5);
-        g = Vec3(9, 4, 2.5);
-      }
-      if (map->pointCollides(s) || map->pointCollides(g)) continue;
-      Problem p;
-      p.map = map;
-      p.start.pos = s;
-      p.goal.pos = g;
-      p.goal_tolerance = 1.0;
-      auto path = frontEndRegistry().create("jps")->plan(p, StopCondition());
-      if (!path.ok()) continue;
-      auto t = timeParametrize(path.value, p.limits);
-      if (t.ok()) cases.emplace_back(map, t.value);
-    }
+  int bad = 0;
+  FILE* dump_file = dump.empty() ? nullptr : std::fopen(dump.c_str(), "w");
+  for (const std::string& type : type_list) {
     for (const Variant& v : variants) {
-      auto gen = corridorRegistry().create("ellipsoid");
-      const std::string yaml = config.empty() ? v.yaml : config;
-      if (!gen->configure(yaml).empty()) continue;
+      auto gen = corridorRegistry().create(cfg.pipeline.corridor);
+      std::string yaml = config.empty() ? cfg.plannerYaml(cfg.pipeline.corridor) : config;
+      if (!gen->configure(yaml).empty() || !gen->configure(v.yaml).empty()) continue;
       std::vector<double> wall, cpu, polys, unpruned, faces, obstacles, overlap;
-      int ok = 0;
-      for (const auto& [map, path] : cases) {
-        double best_wall = 1e9, best_cpu = 1e9;
+      int ok = 0, n = 0;
+      for (const bench::ProductCase& c : cases) {
+        if (c.type != type) continue;
+        ++n;
+        std::vector<double> w, u;
         Result<Corridor> r;
         for (int k = 0; k < repeats; ++k) {
-          const double c0 = cpuSeconds();
-          r = gen->generate(path, *map, StopCondition());
-          best_cpu = std::min(best_cpu, cpuSeconds() - c0);
-          best_wall = std::min(best_wall, r.stats["time"]);
+          r = runCorridorStage(*gen, c.path, c.map, cfg);
+          w.push_back(r.stats["time"]);
+          u.push_back(r.stats["cpu_time"]);
+        }
+        if (dump_file && v.yaml == std::string("")) {
+          std::fprintf(dump_file, "%s %llu status %d polytopes %zu\n", type.c_str(),
+                       static_cast<unsigned long long>(c.seed), static_cast<int>(r.status),
+                       r.ok() ? r.value.size() : 0);
+          if (r.ok())
+            for (const Polytope& P : r.value.polytopes)
+              for (int f = 0; f < P.numFaces(); ++f)
+                std::fprintf(dump_file, "%.17g %.17g %.17g %.17g\n", P.A(f, 0), P.A(f, 1),
+                             P.A(f, 2), P.b(f));
         }
         if (!r.ok()) continue;
+        const std::string err =
+            recheck(r.value, c.path, *c.map.inflated, 0.01);
+        if (!err.empty() && std::string(v.name) != "voxels") {
+          ++bad;
+          std::fprintf(stderr, "bench_corridor: %s seed %llu (%s): %s\n", type.c_str(),
+                       static_cast<unsigned long long>(c.seed), v.name, err.c_str());
+        }
         ++ok;
-        wall.push_back(best_wall * 1e3);
-        cpu.push_back(best_cpu * 1e3);
+        wall.push_back(median(w) * 1e3);
+        cpu.push_back(median(u) * 1e3);
         polys.push_back(r.stats["polytopes"]);
         unpruned.push_back(r.stats["polytopes_unpruned"]);
         faces.push_back(r.stats["faces"]);
         obstacles.push_back(r.stats["obstacles"]);
         overlap.push_back(r.stats["min_overlap_radius"]);
       }
-      std::printf("%-10s %-8s %2d/%-2zu %9.2f %8.2f %10.1f %9.1f %7.0f %9.0f %10.3f\n", kind,
-                  v.name, ok, cases.size(), median(wall), median(cpu), median(polys),
+      std::printf("%-10s %-8s %2d/%-2d %9.2f %8.2f %8.2f %8.2f %10.1f %9.1f %7.0f %9.0f %10.3f\n",
+                  type.c_str(), v.name, ok, n, median(wall), median(cpu), quantile(wall, 0.9),
+                  wall.empty() ? NAN : *std::max_element(wall.begin(), wall.end()), median(polys),
                   median(unpruned), median(faces), median(obstacles), median(overlap));
       if (!config.empty()) break;
     }
   }
-  std::printf("target: corridor <= 3 ms (issue #11); the product figure is bench_stages' on generated maps\n");
-  return 0;
+  if (dump_file) std::fclose(dump_file);
+  getloadavg(load, 3);
+  std::printf("load average after: %.2f %.2f %.2f; target: corridor <= 3 ms (issue #11)%s\n",
+              load[0], load[1], load[2], bad ? "; RECHECK FAILURES (see stderr)" : "");
+  return bad ? 1 : 0;
 }

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -33,31 +34,48 @@ struct Ellipsoid {
   double dist2(const Vec3& p) const { return local(p).cwiseQuotient(r).squaredNorm(); }
 };
 
-// Centres of the occupied voxels meeting `box`: surface ones (some in-map 6-neighbour free)
-// and, separately, interior ones.
-void collectOccupied(const VoxelGrid& map, const Box& box, std::vector<Vec3>* surface,
-                     std::vector<Vec3>* interior) {
+// Occupied voxels of `map` in the index range [lo, hi], classified in one pass: flag 1 =
+// surface (some in-map 6-neighbour free), 2 = interior, 0 = free; flags are stored x-fastest
+// for the range. Surface centres are appended to *surface in z, y, x order. The inner loop
+// has no branches so the compiler vectorises it (the scan of a long segment's box visits
+// ~10^5 voxels; the per-voxel branches of a naive scan dominated the corridor's time).
+void classifyOccupied(const VoxelGrid& map, const Vec3i& lo, const Vec3i& hi,
+                      std::vector<Vec3>* surface, std::vector<uint8_t>* flags) {
   surface->clear();
-  interior->clear();
   const Vec3i& dims = map.dims();
-  const Vec3i lo = map.toIndex(box.lo).cwiseMax(Vec3i::Zero());
-  const Vec3i hi = map.toIndex(box.hi).cwiseMin(dims - Vec3i::Ones());
-  const std::vector<uint8_t>& occ = map.data();
+  const int nx = hi.x() - lo.x() + 1, ny = hi.y() - lo.y() + 1, nz = hi.z() - lo.z() + 1;
+  flags->assign(static_cast<size_t>(std::max(nx, 0)) * std::max(ny, 0) * std::max(nz, 0), 0);
+  if (nx <= 0 || ny <= 0 || nz <= 0) return;
+  const uint8_t* occ = map.data().data();
   const int64_t sy = dims.x(), sz = static_cast<int64_t>(dims.x()) * dims.y();
+  // Neighbours outside the map count as occupied (only an in-map free neighbour makes a
+  // surface voxel): rows beyond the map read this row of ones.
+  const std::vector<uint8_t> ones(dims.x() + 2, 1);
+  std::vector<uint8_t> cur(dims.x() + 2);
   const double res = map.resolution();
   const Vec3 c0 = map.origin() + Vec3::Constant(0.5 * res);
+  uint8_t* f = flags->data();
   for (int k = lo.z(); k <= hi.z(); ++k)
-    for (int j = lo.y(); j <= hi.y(); ++j) {
+    for (int j = lo.y(); j <= hi.y(); ++j, f += nx) {
       const int64_t row = k * sz + j * sy;
-      const double y = c0.y() + j * res, z = c0.z() + k * res;
+      const uint8_t* ym = j > 0 ? occ + row - sy : ones.data();
+      const uint8_t* yp = j + 1 < dims.y() ? occ + row + sy : ones.data();
+      const uint8_t* zm = k > 0 ? occ + row - sz : ones.data();
+      const uint8_t* zp = k + 1 < dims.z() ? occ + row + sz : ones.data();
+      // The row with a one on either side (x neighbours outside the map).
+      cur[0] = 1;
+      cur[dims.x() + 1] = 1;
+      std::copy(occ + row, occ + row + dims.x(), cur.begin() + 1);
+      const uint8_t* c = cur.data() + 1;
       for (int i = lo.x(); i <= hi.x(); ++i) {
-        const int64_t v = row + i;
-        if (!occ[v]) continue;
-        const bool surf = (i > 0 && !occ[v - 1]) || (i + 1 < dims.x() && !occ[v + 1]) ||
-                          (j > 0 && !occ[v - sy]) || (j + 1 < dims.y() && !occ[v + sy]) ||
-                          (k > 0 && !occ[v - sz]) || (k + 1 < dims.z() && !occ[v + sz]);
-        (surf ? surface : interior)->emplace_back(c0.x() + i * res, y, z);
+        const uint8_t o = c[i] != 0;
+        const uint8_t all = (c[i - 1] != 0) & (c[i + 1] != 0) & (ym[i] != 0) & (yp[i] != 0) &
+                            (zm[i] != 0) & (zp[i] != 0);
+        f[i - lo.x()] = static_cast<uint8_t>(o * (1 + all));
       }
+      const double y = c0.y() + j * res, z = c0.z() + k * res;
+      for (int i = 0; i < nx; ++i)
+        if (f[i] == 1) surface->emplace_back(c0.x() + (lo.x() + i) * res, y, z);
     }
 }
 
@@ -151,8 +169,11 @@ Polytope EllipsoidDecomposition::decomposeSegment(const Vec3& a, const Vec3& b,
   const Vec3 m = Vec3::Constant(p.map_margin);
   box.lo = box.lo.cwiseMax((mb.lo + m).cwiseMin(a.cwiseMin(b)));
   box.hi = box.hi.cwiseMin((mb.hi - m).cwiseMax(a.cwiseMax(b)));
-  std::vector<Vec3> obs, interior;
-  collectOccupied(map, box, &obs, &interior);
+  const Vec3i lo = map.toIndex(box.lo).cwiseMax(Vec3i::Zero());
+  const Vec3i hi = map.toIndex(box.hi).cwiseMin(map.dims() - Vec3i::Ones());
+  std::vector<Vec3> obs;
+  std::vector<uint8_t> flags;
+  classifyOccupied(map, lo, hi, &obs, &flags);
   if (obstacles) *obstacles = static_cast<int>(obs.size());
   const Ellipsoid E = fitEllipsoid(a, b, obs, 0.5 * box.size().minCoeff());
 
@@ -164,17 +185,23 @@ Polytope EllipsoidDecomposition::decomposeSegment(const Vec3& a, const Vec3& b,
   // plane; each plane typically cuts off most of the rest, so this beats sorting.
   auto addPlanes = [&](const std::vector<Vec3>& pts) {
     std::vector<std::pair<double, int>> live(pts.size());
-    for (size_t i = 0; i < pts.size(); ++i) live[i] = {E.dist2(pts[i]), static_cast<int>(i)};
+    size_t best = 0;
+    for (size_t i = 0; i < pts.size(); ++i) {
+      live[i] = {E.dist2(pts[i]), static_cast<int>(i)};
+      if (live[i].first < live[best].first) best = i;
+    }
     while (!live.empty()) {
-      size_t best = 0;
-      for (size_t i = 1; i < live.size(); ++i)
-        if (live[i].first < live[best].first) best = i;
       const Vec3 o = pts[live[best].second];
       live[best] = live.back();
       live.pop_back();
       Vec3 n = M * (o - E.c);
       const double nn = n.norm();
-      if (!(nn > 0.0)) continue;
+      if (!(nn > 0.0)) {
+        best = 0;
+        for (size_t i = 1; i < live.size(); ++i)
+          if (live[i].first < live[best].first) best = i;
+        continue;
+      }
       n /= nn;
       // Half-cube support along n (voxel_margin), or a hair so the centre is strictly
       // outside; never cut the seed segment.
@@ -183,21 +210,56 @@ Polytope EllipsoidDecomposition::decomposeSegment(const Vec3& a, const Vec3& b,
       normals.push_back(n);
       offsets.push_back(off);
       supports.push_back(support);
+      // Keep the obstacles this plane does not cut off (order kept) and find the closest.
       size_t k = 0;
+      best = 0;
       for (size_t i = 0; i < live.size(); ++i)
-        if (n.dot(pts[live[i].second]) - support < off - kInsideEps) live[k++] = live[i];
+        if (n.dot(pts[live[i].second]) - support < off - kInsideEps) {
+          live[k] = live[i];
+          if (live[k].first < live[best].first) best = k;
+          ++k;
+        }
       live.resize(k);
     }
   };
   addPlanes(obs);
   // Interior voxels are normally behind the surface planes, but a sliver polytope can reach
   // one through a staircase edge between two surface voxels: cut those off as well.
+  // Only the x-interval of each row that every plane admits is tested (widened by a voxel
+  // against rounding; the exact test follows), so free space and walls behind the planes
+  // cost one interval per row.
   std::vector<Vec3> reached;
-  for (const Vec3& q : interior) {
-    bool inside = true;
-    for (size_t f = 0; f < normals.size() && inside; ++f)
-      inside = normals[f].dot(q) - supports[f] < offsets[f] - kInsideEps;
-    if (inside && box.contains(q)) reached.push_back(q);
+  {
+    const int nx = hi.x() - lo.x() + 1;
+    const double res = map.resolution();
+    const Vec3 c0 = map.origin() + Vec3::Constant(0.5 * res);
+    const uint8_t* f = flags.data();
+    for (int k = lo.z(); k <= hi.z(); ++k)
+      for (int j = lo.y(); j <= hi.y(); ++j, f += nx) {
+        const double y = c0.y() + j * res, z = c0.z() + k * res;
+        double xlo = -std::numeric_limits<double>::infinity(), xhi = -xlo;
+        for (size_t pl = 0; pl < normals.size() && xlo <= xhi; ++pl) {
+          const Vec3& n = normals[pl];
+          const double r = offsets[pl] - kInsideEps + supports[pl] - n.y() * y - n.z() * z;
+          if (n.x() > 0.0)
+            xhi = std::min(xhi, r / n.x());
+          else if (n.x() < 0.0)
+            xlo = std::max(xlo, r / n.x());
+          else if (!(r > 0.0))
+            xhi = -std::numeric_limits<double>::infinity();
+        }
+        if (!(xlo <= xhi)) continue;
+        const double ilo = std::max(std::floor((xlo - c0.x()) / res) - 1.0, double(lo.x()));
+        const double ihi = std::min(std::ceil((xhi - c0.x()) / res) + 1.0, double(hi.x()));
+        for (int i = static_cast<int>(ilo); i <= static_cast<int>(ihi); ++i) {
+          if (f[i - lo.x()] != 2) continue;
+          const Vec3 q(c0.x() + i * res, y, z);
+          bool inside = true;
+          for (size_t pl = 0; pl < normals.size() && inside; ++pl)
+            inside = normals[pl].dot(q) - supports[pl] < offsets[pl] - kInsideEps;
+          if (inside && box.contains(q)) reached.push_back(q);
+        }
+      }
   }
   addPlanes(reached);
   Polytope poly;
