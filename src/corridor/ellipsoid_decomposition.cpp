@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <vector>
@@ -66,16 +68,38 @@ void classifyOccupied(const VoxelGrid& map, const Vec3i& lo, const Vec3i& hi,
       cur[0] = 1;
       cur[dims.x() + 1] = 1;
       std::copy(occ + row, occ + row + dims.x(), cur.begin() + 1);
-      const uint8_t* c = cur.data() + 1;
-      for (int i = lo.x(); i <= hi.x(); ++i) {
-        const uint8_t o = c[i] != 0;
-        const uint8_t all = (c[i - 1] != 0) & (c[i + 1] != 0) & (ym[i] != 0) & (yp[i] != 0) &
-                            (zm[i] != 0) & (zp[i] != 0);
-        f[i - lo.x()] = static_cast<uint8_t>(o * (1 + all));
+      // Local restrict pointers and bounds: uint8_t stores alias everything otherwise and
+      // the loop would reload its bounds and not vectorise.
+      const uint8_t* __restrict c = cur.data() + 1 + lo.x();
+      const uint8_t* __restrict a = ym + lo.x();
+      const uint8_t* __restrict b = yp + lo.x();
+      const uint8_t* __restrict d = zm + lo.x();
+      const uint8_t* __restrict e = zp + lo.x();
+      uint8_t* __restrict out = f;
+      uint8_t any_surface = 0;
+      for (int t = 0; t < nx; ++t) {
+        const uint8_t o = c[t] != 0;
+        const uint8_t all = (c[t - 1] != 0) & (c[t + 1] != 0) & (a[t] != 0) & (b[t] != 0) &
+                            (d[t] != 0) & (e[t] != 0);
+        out[t] = static_cast<uint8_t>(o * (1 + all));
+        any_surface |= o & (all ^ 1);
       }
+      if (!any_surface) continue;
       const double y = c0.y() + j * res, z = c0.z() + k * res;
-      for (int i = 0; i < nx; ++i)
-        if (f[i] == 1) surface->emplace_back(c0.x() + (lo.x() + i) * res, y, z);
+      // Surface flags are the bytes with bit 0 set (flags are 0, 1, 2): 8 at a time.
+      int t = 0;
+      for (; t + 8 <= nx; t += 8) {
+        uint64_t w;
+        std::memcpy(&w, f + t, 8);
+        w &= 0x0101010101010101ULL;
+        while (w) {
+          const int i = t + __builtin_ctzll(w) / 8;
+          surface->emplace_back(c0.x() + (lo.x() + i) * res, y, z);
+          w &= w - 1;
+        }
+      }
+      for (; t < nx; ++t)
+        if (f[t] == 1) surface->emplace_back(c0.x() + (lo.x() + t) * res, y, z);
     }
 }
 
@@ -97,26 +121,34 @@ Ellipsoid fitEllipsoid(const Vec3& a, const Vec3& b, const std::vector<Vec3>& ob
   E.R.col(1) = e2;
   E.R.col(2) = e1.cross(e2);
   E.r = Vec3::Constant(0.5 * len);
+  // Obstacles strictly inside E, in index order, and the closest of them (first on ties);
+  // refilter() recomputes both after E shrank (it only shrinks: no obstacle re-enters).
   std::vector<int> inside;
-  for (int i = 0; i < static_cast<int>(obs.size()); ++i)
-    if (E.dist2(obs[i]) < 1.0 - kInsideEps) inside.push_back(i);
-  auto closest = [&]() {
-    int best = inside[0];
-    double bd = E.dist2(obs[best]);
+  int nearest = -1;
+  for (int i = 0; i < static_cast<int>(obs.size()); ++i) {
+    const double d = E.dist2(obs[i]);
+    if (d < 1.0 - kInsideEps) {
+      if (inside.empty() || d < E.dist2(obs[nearest])) nearest = i;
+      inside.push_back(i);
+    }
+  }
+  auto closest = [&]() { return nearest; };
+  auto refilter = [&](int drop) {
+    size_t k = 0;
+    double bd = std::numeric_limits<double>::infinity();
+    nearest = -1;
     for (int i : inside) {
+      if (i == drop) continue;
       const double d = E.dist2(obs[i]);
-      if (d < bd) {
-        bd = d;
-        best = i;
+      if (d < 1.0 - kInsideEps) {
+        if (d < bd) {
+          bd = d;
+          nearest = i;
+        }
+        inside[k++] = i;
       }
     }
-    return best;
-  };
-  auto refilter = [&](int drop) {
-    std::vector<int> keep;
-    for (int i : inside)
-      if (i != drop && E.dist2(obs[i]) < 1.0 - kInsideEps) keep.push_back(i);
-    inside.swap(keep);
+    inside.resize(k);
   };
   if (!inside.empty()) {
     // Axis 2 towards the closest obstacle, shrunk to put it on the boundary.
