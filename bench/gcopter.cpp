@@ -2,6 +2,14 @@
 //
 //   bench_gcopter [--runs N] [--seed S] [--optimizer lbfgs|ceres|both]
 //                 [--piece-length L|inf|sweep] [--width W] [--config YAML]
+//   bench_gcopter --maps N [--repeats R] [--types maze,obstacles,real] [--realmaps DIR]
+//                 [--frontend jps] [--config YAML]
+//
+// --maps: the product's inputs instead of synthetic corridors: N generated maps per type (same
+// seeds as bench_stages), the front-end and corridor stages once, then the back-end stage as
+// the pipeline runs it R times per map; every success goes through the validation and verify
+// stages. Prints the median of per-map medians (wall, CPU), p90, iterations, evaluations and
+// the setup / optimise / post-check split.
 //
 // --config applies a YAML mapping of GcopterParams keys first (e.g. "rel_cost_tol: 1e-6").
 // Prints per set: success rate, median back-end time (wall and thread CPU time), median
@@ -20,10 +28,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "product_cases.h"
 #include "quadplan/backend/gcopter/synthetic_corridors.h"
+#include "quadplan/corridor/corridor_generator.h"
 #include "quadplan/core/log.h"
 #include "quadplan/core/rng.h"
 #include "quadplan/check/trajectory_check.h"
@@ -117,9 +128,138 @@ void print(const char* set, const char* config, const SetResult& r, double targe
     std::printf("%12s failure x%d: %s\n", "", kv.second, kv.first.c_str());
 }
 
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const size_t lo = static_cast<size_t>(pos), hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+int productMain(int maps, int repeats, const std::string& types, const std::string& realmaps,
+                const std::string& frontend, const std::string& config_yaml, bool verbose) {
+  std::vector<std::string> type_list;
+  {
+    std::stringstream ss(types);
+    for (std::string t; std::getline(ss, t, ',');)
+      if (!t.empty()) type_list.push_back(t);
+  }
+  PipelineConfig cfg;
+  if (!config_yaml.empty()) {
+    auto c = PipelineConfig::fromYaml(config_yaml);
+    if (!c.ok()) {
+      std::fprintf(stderr, "bench_gcopter: error: --config: %s\n", c.message.c_str());
+      return 2;
+    }
+    cfg = c.value;
+  }
+  double load[3] = {0, 0, 0};
+  getloadavg(load, 3);
+  const auto cases = bench::productCases(type_list, maps, realmaps, cfg, 1, frontend);
+  std::printf("bench_gcopter: %zu generated maps, %s paths, %d back-end runs each; load average "
+              "%.2f %.2f %.2f\n",
+              cases.size(), frontend.c_str(), repeats, load[0], load[1], load[2]);
+  std::printf("%-10s %7s %6s %9s %8s %8s %8s %6s %6s %7s %7s %7s %7s %9s %8s\n", "map", "ok",
+              "valid", "wall[ms]", "cpu[ms]", "p90[ms]", "max[ms]", "iters", "evals", "setup",
+              "opt", "check", "pieces", "dur[s]", "jerk");
+  int invalid = 0;
+  for (const std::string& type : type_list) {
+    std::vector<double> wall, cpu, iters, evals, setup, opt, check, pieces, duration, jerk;
+    int n = 0, ok = 0, valid = 0;
+    std::map<std::string, int> failures;
+    for (const auto& c : cases) {
+      if (c.type != type) continue;
+      auto gen = corridorRegistry().create(cfg.pipeline.corridor);
+      gen->configure(cfg.plannerYaml(cfg.pipeline.corridor));
+      const auto corridor = runCorridorStage(*gen, c.path, c.map, cfg);
+      if (!corridor.ok()) continue;
+      ++n;
+      auto be = backEndRegistry().create("gcopter");
+      be->configure(cfg.plannerYaml("gcopter"));
+      std::vector<double> w, u;
+      Result<Trajectory> r;
+      for (int k = 0; k < repeats; ++k) {
+        r = runBackEndStage(be.get(), c.path, corridor.value, c.map, cfg);
+        w.push_back(r.stats["time"]);
+        u.push_back(r.stats["cpu_time"]);
+      }
+      if (!r.ok()) {
+        ++failures[std::string(toString(r.status)) + ": " + r.message.substr(0, 60)];
+        continue;
+      }
+      ++ok;
+      const auto v = runValidationStage(r.value, c.path, c.map, cfg);
+      const auto vr = runVerifyStage(r.value, c.map, cfg);
+      if (v.ok && vr.ok) {
+        ++valid;
+      } else {
+        ++invalid;
+        std::fprintf(stderr, "bench_gcopter: %s seed %llu: success NOT valid: %s %s\n",
+                     type.c_str(), static_cast<unsigned long long>(c.seed), v.message.c_str(),
+                     vr.message.c_str());
+      }
+      wall.push_back(1e3 * median(w));
+      cpu.push_back(1e3 * median(u));
+      iters.push_back(r.stats["iterations"]);
+      evals.push_back(r.stats["evaluations"]);
+      setup.push_back(1e3 * r.stats["setup_time"]);
+      opt.push_back(1e3 * r.stats["opt_time"]);
+      check.push_back(1e3 * r.stats["check_time"]);
+      pieces.push_back(r.stats["pieces"]);
+      duration.push_back(r.value.duration());
+      jerk.push_back(r.value.integralSquaredDerivative(3));
+    }
+    std::printf(
+        "%-10s %3d/%-3d %6d %9.2f %8.2f %8.2f %8.2f %6.0f %6.0f %7.2f %7.2f %7.2f %7.1f %9.3f "
+        "%8.2f\n",
+        type.c_str(), ok, n, valid, median(wall), median(cpu), quantile(wall, 0.9),
+        wall.empty() ? NAN : *std::max_element(wall.begin(), wall.end()), median(iters),
+        median(evals), median(setup), median(opt), median(check), median(pieces),
+        median(duration), median(jerk));
+    if (verbose)
+      for (size_t i = 0; i < duration.size(); ++i)
+        std::printf("  %s map %zu: duration %.4f s jerk %.3f iterations %.0f\n", type.c_str(), i,
+                    duration[i], jerk[i], iters[i]);
+    for (const auto& kv : failures)
+      std::printf("%12s failure x%d: %s\n", "", kv.second, kv.first.c_str());
+  }
+  getloadavg(load, 3);
+  std::printf("load average after: %.2f %.2f %.2f; targets (issue #11): <= 5 ms mazes, <= 8 ms "
+              "obstacle maps%s\n",
+              load[0], load[1], load[2], invalid ? "; INVALID SUCCESSES (see stderr)" : "");
+  return invalid ? 1 : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  for (int i = 1; i + 1 < argc; i += 2)
+    if (std::string(argv[i]) == "--maps") {
+      int maps = 10, repeats = 3;
+      std::string types = "maze,obstacles", realmaps = "../shared/realmaps", frontend = "jps",
+                  config;
+      for (int j = 1; j + 1 < argc; j += 2) {
+        const std::string k = argv[j], v = argv[j + 1];
+        if (k == "--maps") maps = std::atoi(v.c_str());
+        else if (k == "--repeats") repeats = std::atoi(v.c_str());
+        else if (k == "--types") types = v;
+        else if (k == "--realmaps") realmaps = v;
+        else if (k == "--frontend") frontend = v;
+        else if (k == "--config") config = v;
+        else {
+          std::fprintf(stderr, "bench_gcopter: error: unknown option %s\n", k.c_str());
+          return 2;
+        }
+      }
+      if (maps < 1 || repeats < 1) {
+        std::fprintf(stderr, "bench_gcopter: error: --maps and --repeats must be >= 1\n");
+        return 2;
+      }
+      setLogLevel(LogLevel::kWarn);
+      return productMain(maps, repeats, types, realmaps, frontend, config,
+                         std::getenv("BENCH_VERBOSE") != nullptr);
+    }
+
   int runs = 50;
   uint64_t seed = 1;
   std::string optimizer = "both", piece = "default";

@@ -82,27 +82,26 @@ Result<Eigen::Matrix3Xd> enumerateVertices(const Polytope& p, double tol, double
   return R::success(out);
 }
 
-Vec3 sphereToHull(const Eigen::Matrix3Xd& V, const Eigen::VectorXd& xi) {
+Vec3 sphereToHull(const Eigen::Matrix3Xd& V, const Eigen::Ref<const Eigen::VectorXd>& xi) {
   const double n2 = xi.squaredNorm();
   Vec3 q = V.col(0);
   for (int j = 1; j < V.cols(); ++j) q += (xi(j) * xi(j) / n2) * (V.col(j) - V.col(0));
   return q;
 }
 
-void sphereToHullGradient(const Eigen::Matrix3Xd& V, const Eigen::VectorXd& xi, const Vec3& grad_q,
-                          Eigen::Ref<Eigen::VectorXd> grad_xi) {
+void sphereToHullGradient(const Eigen::Matrix3Xd& V, const Eigen::Ref<const Eigen::VectorXd>& xi,
+                          const Vec3& grad_q, Eigen::Ref<Eigen::VectorXd> grad_xi) {
   // q = v0 + sum_j w_j e_j with w_j = xi_j^2 / |xi|^2:
   //   dw_j/dxi_i = 2 xi_j delta_ij / |xi|^2 - 2 xi_j^2 xi_i / |xi|^4.
+  // Two passes over g_j = grad_q . e_j instead of a temporary: this runs for every waypoint
+  // in every cost evaluation.
   const int k = static_cast<int>(V.cols());
   const double n2 = xi.squaredNorm();
-  double s = 0.0;  // sum_j g_j w_j with g_j = grad_q . e_j
-  Eigen::VectorXd g(k);
-  g(0) = 0.0;
-  for (int j = 1; j < k; ++j) {
-    g(j) = grad_q.dot(V.col(j) - V.col(0));
-    s += g(j) * xi(j) * xi(j) / n2;
-  }
-  for (int i = 0; i < k; ++i) grad_xi(i) += 2.0 * xi(i) * (g(i) - s) / n2;
+  const Vec3 v0 = V.col(0);
+  double s = 0.0;  // sum_j g_j w_j
+  for (int j = 1; j < k; ++j) s += grad_q.dot(V.col(j) - v0) * xi(j) * xi(j) / n2;
+  grad_xi(0) += 2.0 * xi(0) * (0.0 - s) / n2;
+  for (int i = 1; i < k; ++i) grad_xi(i) += 2.0 * xi(i) * (grad_q.dot(V.col(i) - v0) - s) / n2;
 }
 
 Eigen::VectorXd centroidSphereCoords(int k) {

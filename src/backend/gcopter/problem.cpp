@@ -349,7 +349,7 @@ double GcopterProblem::cost(const Eigen::VectorXd& x, Eigen::VectorXd* grad) {
   for (int j = 0; j < m_; ++j) (*grad)(j) = gT_(j) * dTimeDTau(x(j));
   for (int j = 0; j + 1 < m_; ++j) {
     const Waypoint& w = waypoints_[j];
-    const Eigen::VectorXd seg = x.segment(w.offset, w.k);
+    const auto seg = x.segment(w.offset, w.k);
     sphereToHullGradient(*w.vertices, seg, gq_.col(j), grad->segment(w.offset, w.k));
     const double r = seg.squaredNorm() - 1.0;
     terms_.norm += params_.sphere_norm_weight * r * r;

@@ -31,9 +31,10 @@ Result<Eigen::Matrix3Xd> enumerateVertices(const Polytope& p, double tol = 1e-9,
 //   q(xi) = v_0 + sum_{j=1}^{k-1} u_j^2 (v_j - v_0)
 // covers the whole convex hull (u_0^2 is the weight of v_0). Smooth for xi != 0; the cost is
 // invariant to |xi|, which a separate norm term keeps near 1.
-Vec3 sphereToHull(const Eigen::Matrix3Xd& V, const Eigen::VectorXd& xi);
+Vec3 sphereToHull(const Eigen::Matrix3Xd& V, const Eigen::Ref<const Eigen::VectorXd>& xi);
 // Adds dL/dxi given dL/dq to *grad_xi (size k).
-void sphereToHullGradient(const Eigen::Matrix3Xd& V, const Eigen::VectorXd& xi, const Vec3& grad_q,
+void sphereToHullGradient(const Eigen::Matrix3Xd& V, const Eigen::Ref<const Eigen::VectorXd>& xi,
+                          const Vec3& grad_q,
                           Eigen::Ref<Eigen::VectorXd> grad_xi);
 // xi with q(xi) = vertex centroid (every weight 1/k).
 Eigen::VectorXd centroidSphereCoords(int k);
