@@ -35,7 +35,9 @@ struct GcopterParams {
   double max_tilt = 1.05;      // [rad]
   // --- optimiser --------------------------------------------------------------------------
   std::string optimizer = "lbfgs";  // "lbfgs" (hand-written, Lewis-Overton) or "ceres"
-  double rel_cost_tol = 1e-5;       // relative cost decrease that counts as converged
+  // 5e-5 (was 1e-5): on the generated maps 24 % (mazes) / 48 % (obstacle maps) fewer
+  // iterations, trajectory durations +0.1 / +0.5 % on average (bench_gcopter --maps 10).
+  double rel_cost_tol = 5e-5;       // relative cost decrease that counts as converged
   int max_iterations = 5000;        // per optimisation attempt
   int lbfgs_memory = 32;            // L-BFGS history length
   int lbfgs_past = 3;               // relative decrease measured over this many iterations
