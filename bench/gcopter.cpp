@@ -164,7 +164,8 @@ int productMain(int maps, int repeats, const std::string& types, const std::stri
               "opt", "check", "pieces", "dur[s]", "jerk");
   int invalid = 0;
   for (const std::string& type : type_list) {
-    std::vector<double> wall, cpu, iters, evals, setup, opt, check, pieces, duration, jerk;
+    std::vector<double> wall, cpu, iters, evals, setup, opt, check, pieces, duration, jerk,
+        attempts;
     int n = 0, ok = 0, valid = 0;
     std::map<std::string, int> failures;
     for (const auto& c : cases) {
@@ -207,6 +208,7 @@ int productMain(int maps, int repeats, const std::string& types, const std::stri
       check.push_back(1e3 * r.stats["check_time"]);
       pieces.push_back(r.stats["pieces"]);
       duration.push_back(r.value.duration());
+      attempts.push_back(r.stats["attempts"]);
       jerk.push_back(r.value.integralSquaredDerivative(3));
     }
     std::printf(
@@ -218,8 +220,9 @@ int productMain(int maps, int repeats, const std::string& types, const std::stri
         median(duration), median(jerk));
     if (verbose)
       for (size_t i = 0; i < duration.size(); ++i)
-        std::printf("  %s map %zu: duration %.4f s jerk %.3f iterations %.0f\n", type.c_str(), i,
-                    duration[i], jerk[i], iters[i]);
+        std::printf("  %s map %zu: duration %.4f s jerk %.3f iterations %.0f attempts %.0f "
+                    "cpu %.2f ms\n",
+                    type.c_str(), i, duration[i], jerk[i], iters[i], attempts[i], cpu[i]);
     for (const auto& kv : failures)
       std::printf("%12s failure x%d: %s\n", "", kv.second, kv.first.c_str());
   }

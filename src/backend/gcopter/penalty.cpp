@@ -1,5 +1,6 @@
 #include "quadplan/backend/gcopter/penalty.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace quadplan {
@@ -19,6 +20,42 @@ double smoothedL1(double x, double mu, double* grad) {
   return x - 0.5 * mu;
 }
 
+namespace {
+
+// True if thrust, tilt and body rate (yaw 0, as FlatnessMap::forward in the loop below) are
+// provably inside their limits at this sample, from z = m (a + g e3) + D v and dz = m j + D a
+// alone: then forward() would add no penalty and can be skipped (most samples of a feasible
+// trajectory; forward() was a third of the cost function's time). Bound: with n = z/f,
+// dn = (I - n n^T) dz / f, |dn| <= |dz| / f =: d, and for yaw 0 the body rate is
+// (-dn_y + n_y r, dn_x - n_x r, (n_y dn_x - n_x dn_y) / o) with r = dn_z / o, o = 1 + n_z
+// (floored as forward() does), so |w|^2 <= d^2 (2 (1 + 1/o)^2 + 1/o^2). Margins of 1e-9
+// (thrust, tilt) and 1 % (rate) keep the decision on the safe side of rounding.
+struct FlatScreen {
+  double mass, gravity, drag_h, drag_v;
+  double thrust_min, thrust_max, cos_tilt_max, w2max;
+  bool thrust, tilt, rate;
+  bool satisfied(const Vec3& vel, const Vec3& acc, const Vec3& jer) const {
+    const Vec3 drag(drag_h, drag_h, drag_v);
+    const Vec3 z = mass * (acc + gravity * Vec3::UnitZ()) + drag.cwiseProduct(vel);
+    const double f = z.norm();
+    if (!(f > 1e-3)) return false;
+    if (thrust && !(f >= thrust_min * (1.0 + 1e-9) && f <= thrust_max * (1.0 - 1e-9)))
+      return false;
+    const double nz = z.z() / f;
+    if (tilt && !(nz >= cos_tilt_max + 1e-9)) return false;
+    if (rate) {
+      const Vec3 dz = mass * jer + drag.cwiseProduct(acc);
+      const double o = std::max(1.0 + nz, FlatnessMap::kMinOnePlusCos);
+      const double d2 = dz.squaredNorm() / (f * f);
+      const double k = 1.0 + 1.0 / o;
+      if (!(d2 * (2.0 * k * k + 1.0 / (o * o)) <= 0.99 * w2max)) return false;
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
 double addSampledPenalties(const PenaltySetup& s, const std::vector<Polytope>& polys,
                            const Eigen::MatrixX3d& coeffs, const Eigen::VectorXd& T,
                            Eigen::MatrixX3d* grad_c, Eigen::VectorXd* grad_t, PenaltyTerms* terms) {
@@ -31,6 +68,17 @@ double addSampledPenalties(const PenaltySetup& s, const std::vector<Polytope>& p
   const double cos_tilt_max = std::cos(s.tilt_max);
   const bool need_flat = s.w_thrust > 0.0 || s.w_body_rate > 0.0 || s.w_tilt > 0.0;
   FlatnessMap flat(s.vehicle);
+  const FlatScreen screen{s.vehicle.mass,
+                          s.vehicle.gravity,
+                          0.5 * (s.vehicle.drag_coefficient.x() + s.vehicle.drag_coefficient.y()),
+                          s.vehicle.drag_coefficient.z(),
+                          s.thrust_min,
+                          s.thrust_max,
+                          cos_tilt_max,
+                          w2max,
+                          s.w_thrust > 0.0,
+                          s.w_tilt > 0.0,
+                          s.w_body_rate > 0.0};
   const Eigen::Vector4d zero4 = Eigen::Vector4d::Zero();
   Eigen::Matrix<double, 6, 1> b0, b1, b2, b3, b4;
   for (int i = 0; i < n; ++i) {
@@ -71,7 +119,7 @@ double addSampledPenalties(const PenaltySetup& s, const std::vector<Polytope>& p
           gv += s.w_speed * d * 2.0 * vel;
         }
       }
-      if (need_flat) {
+      if (need_flat && !screen.satisfied(vel, acc, jer)) {
         const FlatState fs = flat.forward(vel, acc, jer);
         double g_thr = 0.0;
         Vec3 g_zb = Vec3::Zero(), g_w = Vec3::Zero();
