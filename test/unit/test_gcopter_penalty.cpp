@@ -226,3 +226,61 @@ TEST(GcopterProblem, PathLengthGradientMatchesFiniteDifferences) {
     EXPECT_NEAR(g(i), fd, 1e-6 * (1.0 + std::abs(fd)));
   }
 }
+
+// The penalty loop skips the flatness map where a bound proves thrust, tilt and body rate
+// inside their limits; the terms must equal a direct evaluation at every sample, over
+// trajectories and limits where some samples violate and others do not.
+TEST(GcopterPenalty, FlatnessScreenKeepsEveryTerm) {
+  Rng rng(23);
+  int active = 0, quiet = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    PenaltySetup s;
+    s.w_corridor = s.w_speed = 0.0;
+    s.samples = 16;
+    s.vehicle.drag_coefficient = Vec3(0.1, 0.1, 0.05);
+    s.thrust_min = rng.uniform(0.0, 12.0);
+    s.thrust_max = rng.uniform(13.0, 30.0);
+    s.body_rate_max = rng.uniform(0.2, 3.0);
+    s.tilt_max = rng.uniform(0.1, 1.2);
+    Eigen::MatrixX3d c = Eigen::MatrixX3d::Zero(6, 3);
+    const double scale = rng.uniform(0.05, 2.0);
+    for (int r = 1; r < 6; ++r)
+      for (int k = 0; k < 3; ++k) c(r, k) = scale * rng.uniform(-1.0, 1.0);
+    Eigen::VectorXd T(1);
+    T(0) = rng.uniform(0.5, 3.0);
+    const std::vector<Polytope> polys{
+        Polytope::fromBox({Vec3::Constant(-1e3), Vec3::Constant(1e3)})};
+    Eigen::MatrixX3d gc = Eigen::MatrixX3d::Zero(6, 3);
+    Eigen::VectorXd gt = Eigen::VectorXd::Zero(1);
+    PenaltyTerms terms;
+    addSampledPenalties(s, polys, c, T, &gc, &gt, &terms);
+
+    FlatnessMap flat(s.vehicle);
+    double thrust = 0.0, rate = 0.0, tilt = 0.0, d = 0.0;
+    const double h = T(0) / s.samples;
+    for (int j = 0; j <= s.samples; ++j) {
+      const double t = j * h, wq = (j == 0 || j == s.samples ? 0.5 : 1.0) * h;
+      const Eigen::Matrix<double, 6, 3> cc = c;
+      const Vec3 v = (quinticBasis(t, 1) * cc).transpose();
+      const Vec3 a = (quinticBasis(t, 2) * cc).transpose();
+      const Vec3 jr = (quinticBasis(t, 3) * cc).transpose();
+      const FlatState fs = flat.forward(v, a, jr);
+      if (fs.thrust > s.thrust_max)
+        thrust += wq * s.w_thrust * smoothedL1(fs.thrust - s.thrust_max, s.smoothing, &d);
+      if (fs.thrust < s.thrust_min)
+        thrust += wq * s.w_thrust * smoothedL1(s.thrust_min - fs.thrust, s.smoothing, &d);
+      const double rv = fs.body_rate.squaredNorm() - s.body_rate_max * s.body_rate_max;
+      if (rv > 0.0) rate += wq * s.w_body_rate * smoothedL1(rv, s.smoothing, &d);
+      const double tv = std::cos(s.tilt_max) - fs.cosTilt();
+      if (tv > 0.0) tilt += wq * s.w_tilt * smoothedL1(tv, s.smoothing, &d);
+    }
+    const double tol = 1e-9;
+    EXPECT_NEAR(terms.thrust, thrust, tol * (1.0 + thrust)) << "trial " << trial;
+    EXPECT_NEAR(terms.body_rate, rate, tol * (1.0 + rate)) << "trial " << trial;
+    EXPECT_NEAR(terms.tilt, tilt, tol * (1.0 + tilt)) << "trial " << trial;
+    (thrust + rate + tilt > 0.0 ? active : quiet) += 1;
+  }
+  // Both regimes occur, so the comparison covers skipped and evaluated samples.
+  EXPECT_GT(active, 20);
+  EXPECT_GT(quiet, 5);
+}
