@@ -8,15 +8,21 @@
 // Prints per map type and planner: success, median over maps of the front-end time (each map
 // planned --reps times; per-map median first), next to the paper's Table I / II.
 //   bench_kinodynamic [--maps N] [--real N] [--realmaps DIR] [--reps R] [--only a,b]
-//                     [--timeout S] [--config YAML] [--verbose]
+//                     [--types maze,obstacles,real] [--pick i,j] [--timeout S]
+//                     [--config YAML] [--verbose] [--diagnose]
+// --types / --pick: only these map types / map indices (0-based, as printed by --verbose).
 // --config: a pipeline YAML (planner sections such as `mpl: {...}` are applied).
 // --verbose: one line per failed run (message and the planner's statistics).
+// --diagnose: --verbose plus the map's narrowest passage and JPS's view of it (diagnose()).
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <deque>
+#include <climits>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <queue>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -28,6 +34,7 @@
 #include "quadplan/frontend/frontend.h"
 #include "quadplan/map/cloud_io.h"
 #include "quadplan/map/path_utils.h"
+#include "quadplan/mapgen/feasibility.h"
 #include "quadplan/mapgen/mapgen.h"
 
 using namespace quadplan;
@@ -62,6 +69,142 @@ std::string checkPath(const Path& p, const Problem& prob) {
   return "";
 }
 
+// --diagnose: why a failed map is hard, independently of the planner. On the planning map:
+// the 6-connected reachability (gridReachable: a face-connected voxel path, whose centre-to-
+// centre segments every exact segment check accepts), JPS and whether its segments pass the
+// conservative segment check, the widest route start -> goal (max over 6-connected voxel paths
+// of the minimum free clearance, i.e. the narrowest passage the map forces) with its location,
+// the start / goal clearance, and an x-y slice around the bottleneck.
+void diagnose(const Problem& prob, const std::string& tag) {
+  const VoxelGrid& map = *prob.map;
+  const double res = map.resolution();
+  const std::vector<float> dist = map.distanceField();  // [m] to the nearest occupied voxel
+  const Vec3i n = map.dims();
+  const bool reach6 = gridReachable(map, prob.start.pos, prob.goal.pos, prob.goal_tolerance);
+  std::string jps_info = "no jps";
+  if (frontEndRegistry().has("jps")) {
+    auto jps = frontEndRegistry().create("jps");
+    auto r = jps->plan(prob, StopCondition());
+    if (!r.ok()) {
+      jps_info = std::string("jps ") + toString(r.status);
+    } else {
+      int bad = 0;
+      for (size_t k = 0; k + 1 < r.value.size(); ++k)
+        bad += segmentCollidesConservative(map, r.value.positions[k], r.value.positions[k + 1]);
+      jps_info = "jps ok (" + std::to_string(r.value.size()) + " points, " + std::to_string(bad) +
+                 " segments rejected by the conservative check)";
+    }
+  }
+  // Widest path (bottleneck Dijkstra: maximise the minimum clearance along the route).
+  const int64_t s0 = map.linear(map.toIndex(prob.start.pos));
+  std::vector<float> width(map.numVoxels(), -1.0f);
+  std::vector<int64_t> parent(map.numVoxels(), -1);
+  std::priority_queue<std::pair<float, int64_t>> open;
+  width[s0] = dist[s0];
+  open.push({dist[s0], s0});
+  int64_t reached = -1;
+  const double tol2 = prob.goal_tolerance * prob.goal_tolerance;
+  while (!open.empty()) {
+    const auto [w, v] = open.top();
+    open.pop();
+    if (w < width[v]) continue;
+    const Vec3i c = map.unlinear(v);
+    if ((map.center(c) - prob.goal.pos).squaredNorm() <= tol2) {
+      reached = v;
+      break;
+    }
+    for (int a = 0; a < 3; ++a)
+      for (int d = -1; d <= 1; d += 2) {
+        Vec3i m = c;
+        m(a) += d;
+        if (!map.inBounds(m) || map.occupied(m)) continue;
+        const int64_t mi = map.linear(m);
+        const float wm = std::min(w, dist[mi]);
+        if (wm > width[mi]) {
+          width[mi] = wm;
+          parent[mi] = v;
+          open.push({wm, mi});
+        }
+      }
+  }
+  const double cs = dist[s0], cg = dist[map.linear(map.toIndex(prob.goal.pos))];
+  std::fprintf(stderr, "  [%s] 6-connected reachable: %s; %s; start clearance %.2f m, goal %.2f m\n",
+               tag.c_str(), reach6 ? "yes" : "NO", jps_info.c_str(), cs, cg);
+  if (reached < 0) return;
+  // The narrowest clearance every route must pass (c*), then the route with the fewest voxels
+  // of clearance <= c* (0-1 BFS): those voxels are the passage; render the slice through them.
+  const float cstar = width[reached];
+  std::vector<int> cnt(map.numVoxels(), INT32_MAX);
+  std::fill(parent.begin(), parent.end(), -1);
+  std::deque<int64_t> dq;
+  cnt[s0] = dist[s0] <= cstar + 1e-6f;
+  dq.push_back(s0);
+  int64_t end_v = -1;
+  while (!dq.empty()) {
+    const int64_t v = dq.front();
+    dq.pop_front();
+    const Vec3i c = map.unlinear(v);
+    if ((map.center(c) - prob.goal.pos).squaredNorm() <= tol2) {
+      if (end_v < 0 || cnt[v] < cnt[end_v]) end_v = v;
+      continue;
+    }
+    for (int a = 0; a < 3; ++a)
+      for (int d = -1; d <= 1; d += 2) {
+        Vec3i m = c;
+        m(a) += d;
+        if (!map.inBounds(m) || map.occupied(m)) continue;
+        const int64_t mi = map.linear(m);
+        const int w = dist[mi] <= cstar + 1e-6f;
+        if (cnt[v] + w < cnt[mi]) {
+          cnt[mi] = cnt[v] + w;
+          parent[mi] = v;
+          w ? dq.push_back(mi) : dq.push_front(mi);
+        }
+      }
+  }
+  std::vector<int64_t> narrow;
+  double route = 0.0;
+  std::vector<char> mark(map.numVoxels(), 0);
+  for (int64_t v = end_v; v >= 0; v = parent[v]) {
+    mark[v] = 1;
+    if (dist[v] <= cstar + 1e-6f) narrow.push_back(v);
+    if (parent[v] >= 0) route += res;
+  }
+  std::reverse(narrow.begin(), narrow.end());
+  const Vec3i bc = map.unlinear(narrow.empty() ? end_v : narrow[narrow.size() / 2]);
+  const Vec3 bp = map.center(bc);
+  std::fprintf(stderr,
+               "  [%s] every route passes clearance %.2f m (%.2f voxels); fewest such voxels on a "
+               "route: %zu (route %.1f m), middle one at (%.2f, %.2f, %.2f), %.1f m from the "
+               "start, %.1f m from the goal\n",
+               tag.c_str(), cstar, cstar / res, narrow.size(), route, bp.x(), bp.y(), bp.z(),
+               (bp - prob.start.pos).norm(), (bp - prob.goal.pos).norm());
+  if (!narrow.empty()) {
+    const Vec3 a = map.center(map.unlinear(narrow.front())),
+               z = map.center(map.unlinear(narrow.back()));
+    std::fprintf(stderr, "  [%s] narrow stretch from (%.2f, %.2f, %.2f) to (%.2f, %.2f, %.2f)\n",
+                 tag.c_str(), a.x(), a.y(), a.z(), z.x(), z.y(), z.z());
+  }
+  // x-y and x-z slices through it, 41 x 41 voxels: # occupied, . free, o the route, B centre.
+  for (int plane = 0; plane < 2; ++plane) {
+    const int ax2 = plane == 0 ? 1 : 2;  // vertical axis of the picture: y or z
+    std::fprintf(stderr, "  [%s] %s slice at %s = %.2f (rows: %s descending)\n", tag.c_str(),
+                 plane == 0 ? "x-y" : "x-z", plane == 0 ? "z" : "y",
+                 plane == 0 ? bp.z() : bp.y(), plane == 0 ? "y" : "z");
+    for (int j = std::min(n(ax2) - 1, bc(ax2) + 20); j >= std::max(0, bc(ax2) - 20); --j) {
+      std::string row = "    ";
+      for (int i = std::max(0, bc.x() - 20); i <= std::min(n.x() - 1, bc.x() + 20); ++i) {
+        Vec3i c = bc;
+        c.x() = i;
+        c(ax2) = j;
+        const int64_t li = map.linear(c);
+        row += c == bc ? 'B' : map.occupied(c) ? '#' : mark[li] ? 'o' : '.';
+      }
+      std::fprintf(stderr, "%s\n", row.c_str());
+    }
+  }
+}
+
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
   std::stringstream ss(s);
@@ -74,16 +217,18 @@ std::vector<std::string> split(const std::string& s) {
   if (!msg.empty()) std::fprintf(stderr, "quadplan: error: %s\n", msg.c_str());
   std::fprintf(stderr,
                "usage: bench_kinodynamic [--maps N] [--real N] [--realmaps DIR] [--reps R] "
-               "[--only a,b] [--timeout S] [--config YAML] [--verbose]\n");
+               "[--only a,b] [--types maze,obstacles,real] [--pick i,j] [--timeout S] [--config YAML] "
+               "[--verbose] [--diagnose]\n");
   std::exit(2);
 }
 }  // namespace
 
 int main(int argc, char** argv) {
   int maps = 10, real = 0, reps = 1;
-  std::string only, config_path, realmaps;
+  std::string only, config_path, realmaps, types = "maze,obstacles,real";
+  std::vector<int> pick;  // map indices to run (empty: all)
   double timeout = -1;
-  bool verbose = false;
+  bool verbose = false, diag = false;
   for (int i = 1; i < argc; ++i) {
     auto value = [&]() -> std::string {
       if (i + 1 >= argc) usage(std::string(argv[i]) + " needs a value");
@@ -95,9 +240,13 @@ int main(int argc, char** argv) {
     else if (a == "--realmaps") realmaps = value();
     else if (a == "--reps") reps = std::max(1, std::atoi(value().c_str()));
     else if (a == "--only") only = value();
+    else if (a == "--types") types = value();
+    else if (a == "--pick")
+      for (const std::string& x : split(value())) pick.push_back(std::atoi(x.c_str()));
     else if (a == "--timeout") timeout = std::atof(value().c_str());
     else if (a == "--config") config_path = value();
     else if (a == "--verbose") verbose = true;
+    else if (a == "--diagnose") verbose = diag = true;
     else usage("unknown argument '" + a + "'");
   }
   setLogLevel(LogLevel::kWarn);
@@ -148,9 +297,10 @@ int main(int argc, char** argv) {
   }();
   MapGenParams gen;
   std::map<std::string, std::map<std::string, Summary>> sum;  // type -> planner -> summary
-  for (const std::string type : {"maze", "obstacles", "real"}) {
+  for (const std::string& type : split(types)) {
     const int count = type == "real" ? real : maps;
     for (int i = 0; i < count; ++i) {
+      if (!pick.empty() && std::find(pick.begin(), pick.end(), i) == pick.end()) continue;
       MapGenParams mp = gen;
       if (type == "maze") mp.maze.p = count > 1 ? 0.5 * i / (count - 1) : 0.1;
       const std::vector<Vec3>* cloud = type == "real" ? &clouds[i % clouds.size()] : nullptr;
@@ -190,6 +340,7 @@ int main(int argc, char** argv) {
                            bad.c_str(), res.message.c_str());
               for (const auto& [k, v] : res.stats) std::fprintf(stderr, " %s=%g", k.c_str(), v);
               std::fprintf(stderr, "\n");
+              if (diag) diagnose(prob, type + " " + std::to_string(i));
             }
           }
           all_ok = all_ok && bad.empty();

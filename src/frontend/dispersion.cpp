@@ -178,9 +178,14 @@ Result<Path> DispersionFrontEnd::plan(const Problem& problem, const StopConditio
   if (P.guide_cells > 0 && !guide.build(map, goal, static_cast<int>(P.guide_cells), stop))
     return stop.cancelled() ? R::failure(Status::kCancelled, "dispersion: cancelled")
                             : R::failure(Status::kTimeout, "dispersion: deadline reached");
+  detail::VoxelRoute route;
+  if (P.route_heuristic && !route.build(map, goal, tol, stop))
+    return stop.cancelled() ? R::failure(Status::kCancelled, "dispersion: cancelled")
+                            : R::failure(Status::kTimeout, "dispersion: deadline reached");
   auto heuristic = [&](const State& s) {
     double t = minTimeToGoal(s, goal, tol, h_v, h_a, lim.v_max);
     if (guide.built()) t = std::max(t, (guide.lowerBound(s.pos) - tol) / lim.v_max);
+    if (route.built()) t = std::max(t, detail::routeLowerBound(route, s.pos, map) / lim.v_max);
     return P.heuristic_weight * G.build.rho * t;
   };
   if (!std::isfinite(heuristic(start)))

@@ -124,4 +124,102 @@ std::vector<Vec3> GeodesicGuide::pathFrom(const Vec3& p) const {
   return out;
 }
 
+bool VoxelRoute::build(const VoxelGrid& map, const Vec3& goal, double tolerance,
+                       const StopCondition& stop) {
+  map_ = &map;
+  goal_ = goal;
+  const Vec3i n = map.dims();
+  hops_.assign(map.numVoxels(), -1);
+  std::vector<int64_t> queue;
+  queue.reserve(1 << 16);
+  {
+    const double tol = std::max(0.0, tolerance);
+    Vec3i lo, hi;
+    for (int a = 0; a < 3; ++a) {
+      lo(a) = std::max(0, map.toIndex(goal - Vec3::Constant(tol))(a));
+      hi(a) = std::min(n(a) - 1, map.toIndex(goal + Vec3::Constant(tol))(a));
+    }
+    const bool goal_in = map.inBounds(goal);
+    const Vec3i g = goal_in ? map.toIndex(goal) : Vec3i(-1, -1, -1);
+    for (int k = lo.z(); k <= hi.z(); ++k)
+      for (int j = lo.y(); j <= hi.y(); ++j)
+        for (int i = lo.x(); i <= hi.x(); ++i) {
+          const Vec3i c(i, j, k);
+          if (map.occupied(c)) continue;
+          if (c == g || (map.center(c) - goal).squaredNorm() <= tol * tol) {
+            hops_[map.linear(c)] = 0;
+            queue.push_back(map.linear(c));
+          }
+        }
+  }
+  const uint8_t* occ = map.data().data();
+  const int64_t sy = n.x(), sz = static_cast<int64_t>(n.x()) * n.y();
+  for (size_t head = 0; head < queue.size(); ++head) {
+    if ((head & 16383) == 0 && stop.shouldStop()) return false;
+    const int64_t v = queue[head];
+    const int32_t h = hops_[v] + 1;
+    const int64_t k = v / sz, j = (v / sy) % n.y(), i = v % sy;
+    auto visit = [&](int64_t m) {
+      if (occ[m] || hops_[m] >= 0) return;
+      hops_[m] = h;
+      queue.push_back(m);
+    };
+    if (i > 0) visit(v - 1);
+    if (i + 1 < n.x()) visit(v + 1);
+    if (j > 0) visit(v - sy);
+    if (j + 1 < n.y()) visit(v + sy);
+    if (k > 0) visit(v - sz);
+    if (k + 1 < n.z()) visit(v + sz);
+  }
+  return true;
+}
+
+int32_t VoxelRoute::hops(const Vec3& p) const {
+  if (!map_ || hops_.empty() || !map_->inBounds(p)) return -1;
+  return hops_[map_->linear(map_->toIndex(p))];
+}
+
+std::vector<int64_t> VoxelRoute::routeFrom(const Vec3& p) const {
+  std::vector<int64_t> out;
+  if (hops(p) < 0) return out;
+  const Vec3i n = map_->dims();
+  const int64_t sy = n.x(), sz = static_cast<int64_t>(n.x()) * n.y();
+  int64_t v = map_->linear(map_->toIndex(p));
+  out.push_back(v);
+  while (hops_[v] > 0) {
+    const int64_t k = v / sz, j = (v / sy) % n.y(), i = v % sy;
+    const int64_t cand[6] = {i > 0 ? v - 1 : -1,       i + 1 < n.x() ? v + 1 : -1,
+                             j > 0 ? v - sy : -1,      j + 1 < n.y() ? v + sy : -1,
+                             k > 0 ? v - sz : -1,      k + 1 < n.z() ? v + sz : -1};
+    // Among the steps down the hop count, the one most towards the goal: a staircase around
+    // the straight line in open space rather than all of one axis first.
+    const Vec3 to_goal = goal_ - map_->center(map_->unlinear(v));
+    const int axis_of[6] = {0, 0, 1, 1, 2, 2};
+    int64_t next = -1;
+    double best = -INFINITY;
+    for (int c = 0; c < 6; ++c) {
+      const int64_t m = cand[c];
+      if (m < 0 || hops_[m] != hops_[v] - 1) continue;
+      const double score = (c % 2 ? 1.0 : -1.0) * to_goal(axis_of[c]);
+      if (score > best) {
+        best = score;
+        next = m;
+      }
+    }
+    if (next < 0) break;  // cannot happen on a BFS field; guards the loop
+    v = next;
+    out.push_back(v);
+  }
+  return out;
+}
+
+double routeLowerBound(const VoxelRoute& route, const Vec3& p, const VoxelGrid& map) {
+  const int32_t h = route.hops(p);
+  if (h < 0) return std::numeric_limits<double>::infinity();
+  // A path of length L crosses at most sqrt 3 L / res + 3 voxel faces; the end point within
+  // the tolerance may lie in a voxel next to the goal region (centres within it): slack of 4.
+  constexpr int kSlack = 4;
+  return std::max(0, h - kSlack) * map.resolution() / std::sqrt(3.0);
+}
+
 }  // namespace quadplan::detail

@@ -42,4 +42,33 @@ class GeodesicGuide {
   std::vector<float> dist_;
 };
 
+// Exact counterpart on the planning map itself: breadth-first search over the free voxels
+// (6-connected, so a step between voxel centres crosses a shared face and every exact segment
+// check accepts it) from the goal region (free voxels whose centre is within the goal
+// tolerance, plus the goal's voxel). hops() is the number of face steps to the goal region:
+// "unreachable" is exact, and the route follows the real passages, however narrow (a gap the
+// coarse guide's optimistic cells open can be closed here). One pass over the map (~1 M voxels:
+// a few ms), no distances beyond hop counts. Hand-written for the same reason as above.
+class VoxelRoute {
+ public:
+  // False if stopped (or the goal region is empty: then every hop count is unreachable).
+  bool build(const VoxelGrid& map, const Vec3& goal, double tolerance, const StopCondition& stop);
+  bool built() const { return !hops_.empty(); }
+  // Face steps from p's voxel to the goal region; -1 if unreachable or p outside the map.
+  int32_t hops(const Vec3& p) const;
+  // Linear voxel indices from p's voxel down the hop count to the goal region (empty if
+  // unreachable): a 6-connected chain of free voxels.
+  std::vector<int64_t> routeFrom(const Vec3& p) const;
+
+ private:
+  const VoxelGrid* map_ = nullptr;
+  Vec3 goal_ = Vec3::Zero();
+  std::vector<int32_t> hops_;  // per voxel, -1 = unreachable / occupied
+};
+
+// Lower bound [m] of the length of a free path from p to the goal ball implied by the route's
+// hop count (a path of length L crosses at most sqrt 3 L / res + 3 voxel faces, plus a voxel of
+// slack at the ball's edge); +inf where the route marks p unreachable.
+double routeLowerBound(const VoxelRoute& route, const Vec3& p, const VoxelGrid& map);
+
 }  // namespace quadplan::detail

@@ -104,37 +104,51 @@ class SeededSampler : public ob::RealVectorStateSampler {
 
 // Uniform over the free voxels of the map (each voxel's cube uniformly): the uniform
 // distribution on X_free that RRT*'s guarantees assume, instead of the box, where most samples
-// of a cluttered inflated map fall inside obstacles and steer the tree into them.
+// of a cluttered inflated map fall inside obstacles and steer the tree into them. With
+// probability guide_bias the sample is taken near the exact voxel route start -> goal instead
+// (geodesic_guide.h VoxelRoute): a route voxel uniformly, then a free point within
+// guide_spread of it (else a point of that voxel). The mixture keeps a density bounded below on
+// all of X_free, which RRT*'s asymptotic optimality needs, and puts samples into passages one
+// or two voxels wide, which uniform samples almost never hit.
 class FreeSpaceSampler : public ob::StateSampler {
  public:
   FreeSpaceSampler(const ob::StateSpace* space, uint32_t seed, const VoxelGrid& map,
-                   std::shared_ptr<const std::vector<int64_t>> free, std::vector<Vec3> guide,
-                   double guide_bias, double guide_spread)
+                   std::shared_ptr<const std::vector<int64_t>> free,
+                   std::shared_ptr<const std::vector<int64_t>> route, double guide_bias,
+                   double guide_spread)
       : ob::StateSampler(space),
         map_(map),
         free_(std::move(free)),
-        guide_(std::move(guide)),
+        route_(std::move(route)),
         guide_bias_(guide_bias),
         guide_spread_(guide_spread) {
     rng_.setLocalSeed(seed);
   }
   void sampleUniform(ob::State* s) override {
     auto* r = s->as<ob::RealVectorStateSpace::StateType>();
-    if (guide_.size() >= 2 && rng_.uniform01() < guide_bias_) {
-      // Near the coarse geodesic path (a mixture with the uniform density keeps it positive
-      // on all of X_free, which RRT*'s asymptotic optimality needs).
-      const double u = rng_.uniformReal(0.0, static_cast<double>(guide_.size() - 1));
-      const size_t k = std::min(guide_.size() - 2, static_cast<size_t>(u));
-      const Vec3 c = guide_[k] + (u - static_cast<double>(k)) * (guide_[k + 1] - guide_[k]);
+    const double res = map_.resolution();
+    auto inVoxel = [&](int64_t idx) {
+      const Vec3i c = map_.unlinear(idx);
       for (int a = 0; a < 3; ++a)
-        r->values[a] = c(a) + rng_.uniformReal(-guide_spread_, guide_spread_);
+        r->values[a] = map_.origin()(a) + (c(a) + rng_.uniform01()) * res;
+    };
+    if (route_ && !route_->empty() && rng_.uniform01() < guide_bias_) {
+      const int64_t v = (*route_)[rng_.uniformInt(0, static_cast<int>(route_->size()) - 1)];
+      const Vec3 c = map_.center(map_.unlinear(v));
+      constexpr int kTries = 3;  // free points near the route, else the route voxel itself
+      for (int t = 0; t < kTries; ++t) {
+        Vec3 q;
+        for (int a = 0; a < 3; ++a) q(a) = c(a) + rng_.uniformReal(-guide_spread_, guide_spread_);
+        if (!map_.pointCollides(q)) {
+          for (int a = 0; a < 3; ++a) r->values[a] = q(a);
+          return;
+        }
+      }
+      inVoxel(v);
       space_->enforceBounds(s);
       return;
     }
-    const Vec3i c = map_.unlinear((*free_)[rng_.uniformInt(0, static_cast<int>(free_->size()) - 1)]);
-    const double res = map_.resolution();
-    for (int a = 0; a < 3; ++a)
-      r->values[a] = map_.origin()(a) + (c(a) + rng_.uniform01()) * res;
+    inVoxel((*free_)[rng_.uniformInt(0, static_cast<int>(free_->size()) - 1)]);
     space_->enforceBounds(s);
   }
   void sampleUniformNear(ob::State* s, const ob::State* near, double d) override {
@@ -146,8 +160,7 @@ class FreeSpaceSampler : public ob::StateSampler {
 
  private:
   const VoxelGrid& map_;
-  std::shared_ptr<const std::vector<int64_t>> free_;
-  std::vector<Vec3> guide_;
+  std::shared_ptr<const std::vector<int64_t>> free_, route_;
   double guide_bias_, guide_spread_;
   ob::RealVectorStateSampler fallback_{space_};
 };
@@ -190,6 +203,7 @@ Result<Path> RrtStarFrontEnd::plan(const Problem& problem, const StopCondition& 
     bounds.setHigh(a, std::nextafter(box.hi(a), box.lo(a)));
   }
   space->setBounds(bounds);
+  std::map<std::string, double> stats;
   Rng rng(problem.seed);
   const uint32_t sampler_seed = ompl32(rng.next());
   const uint32_t planner_seed = ompl32(rng.next());
@@ -197,16 +211,19 @@ Result<Path> RrtStarFrontEnd::plan(const Problem& problem, const StopCondition& 
     auto free = std::make_shared<std::vector<int64_t>>();
     for (int64_t i = 0; i < map.numVoxels(); ++i)
       if (!map.occupiedLinear(i)) free->push_back(i);
-    std::vector<Vec3> guide_path;
+    std::shared_ptr<const std::vector<int64_t>> route;
     if (p.guide_bias > 0.0) {
-      detail::GeodesicGuide guide;
-      if (guide.build(map, problem.goal.pos, static_cast<int>(p.guide_cells), stop))
-        guide_path = guide.pathFrom(problem.start.pos);
+      Stopwatch guide_watch;
+      detail::VoxelRoute guide;
+      if (guide.build(map, problem.goal.pos, problem.goal_tolerance, stop))
+        route = std::make_shared<const std::vector<int64_t>>(guide.routeFrom(problem.start.pos));
+      stats["guide_time"] = guide_watch.seconds();
+      stats["guide_route_voxels"] = route ? static_cast<double>(route->size()) : 0.0;
     }
     const double bias = p.guide_bias, spread = p.guide_spread;
     space->setStateSamplerAllocator(
-        [sampler_seed, &map, free, guide_path, bias, spread](const ob::StateSpace* s) {
-          return std::make_shared<FreeSpaceSampler>(s, sampler_seed, map, free, guide_path, bias,
+        [sampler_seed, &map, free, route, bias, spread](const ob::StateSpace* s) {
+          return std::make_shared<FreeSpaceSampler>(s, sampler_seed, map, free, route, bias,
                                                     spread);
         });
   } else {
@@ -263,7 +280,6 @@ Result<Path> RrtStarFrontEnd::plan(const Problem& problem, const StopCondition& 
   });
   const ob::PlannerStatus status = planner->solve(ptc);
 
-  std::map<std::string, double> stats;
   stats["samples"] = planner->numIterations();
   stats["expansions"] = static_cast<double>(planner->treeSize());
   if (first_solution_time >= 0.0) stats["first_solution_time"] = first_solution_time;

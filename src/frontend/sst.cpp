@@ -317,14 +317,19 @@ Result<Path> SstFrontEnd::plan(const Problem& problem, const StopCondition& stop
   const uint32_t control_seed = detail::ompl32(rng.next());
   const uint32_t planner_seed = detail::ompl32(rng.next());
   std::vector<Vec3> guide_path;
-  if (p.guide_bias > 0.0 && p.guide_cells > 0) {
+  if (p.guide_bias > 0.0 && p.guide_route) {
+    detail::VoxelRoute route;
+    if (route.build(map, problem.goal.pos, problem.goal_tolerance, stop))
+      for (int64_t v : route.routeFrom(problem.start.pos))
+        guide_path.push_back(map.center(map.unlinear(v)));
+  } else if (p.guide_bias > 0.0 && p.guide_cells > 0) {
     detail::GeodesicGuide guide;
     if (guide.build(map, problem.goal.pos, static_cast<int>(p.guide_cells), stop))
       guide_path = guide.pathFrom(problem.start.pos);
-    if (!guide_path.empty()) {
-      guide_path.front() = problem.start.pos;
-      guide_path.back() = problem.goal.pos;
-    }
+  }
+  if (!guide_path.empty()) {
+    guide_path.front() = problem.start.pos;
+    guide_path.back() = problem.goal.pos;
   }
   const double spread = p.guide_spread;
   const double bias = p.guide_bias;

@@ -82,4 +82,52 @@ INSTANTIATE_TEST_SUITE_P(Planners, KinoRegression,
                            return std::get<0>(info.param) + "_" + std::get<1>(info.param);
                          });
 
+// Issue #12, rrt_star on obstacle maps: on every generated obstacle map where RRT* timed out
+// (7 of 50), every route start -> goal passes free voxels next to an occupied one, i.e. a
+// passage one or two voxels (0.1-0.2 m) wide on the inflated map, often the one-voxel layer
+// under the box ceiling (bench_kinodynamic --diagnose); JPS's path through it passes the exact
+// segment check, so it is no corner-cutting artefact. Uniform free-space samples almost never
+// land in such a passage. The same situation in miniature: a wall whose only opening is a
+// one-voxel tunnel. Same iteration cap, uniform sampling fails, the default (half of the samples
+// near the exact voxel route) passes, collision-free at resolution / 10.
+std::shared_ptr<VoxelGrid> tunnelMap() {
+  auto m = kino_test::emptyMap(Vec3(6, 3, 2));
+  for (int i = 29; i < 32; ++i)
+    for (int j = 0; j < m->dims().y(); ++j)
+      for (int k = 0; k < m->dims().z(); ++k)
+        if (j != 7 || k != 12) m->setOccupied(Vec3i(i, j, k));
+  return m;
+}
+
+TEST(KinoRegressionNarrow, RrtStarPassesAOneVoxelTunnel) {
+  Problem p;
+  p.map = tunnelMap();
+  p.start.pos = Vec3(1.0, 2.0, 0.6);
+  p.goal.pos = Vec3(5.0, 2.2, 1.5);
+  p.goal_tolerance = 0.5;
+  p.seed = 5;
+  auto plan = [&](const std::string& yaml) {
+    auto fe = frontEndRegistry().create("rrt_star");
+    EXPECT_EQ(fe->configure(yaml), "");
+    return fe->plan(p, StopCondition());
+  };
+  const std::string cap = "max_iterations: 3000, time_budget: 60";
+  const auto uniform = plan("{" + cap + ", guide_bias: 0}");
+  EXPECT_FALSE(uniform.ok()) << "the tunnel should be hard for uniform sampling";
+  const auto guided = plan("{" + cap + "}");
+  ASSERT_TRUE(guided.ok()) << guided.message;
+  EXPECT_LE((guided.value.positions.back() - p.goal.pos).norm(), p.goal_tolerance + 1e-9);
+  EXPECT_EQ(firstCollidingSegmentDense(guided.value, *p.map, p.map->resolution() / 10), -1);
+  // The path goes through the tunnel (the wall has no other opening).
+  bool through = false;
+  for (size_t k = 0; k + 1 < guided.value.size(); ++k) {
+    const Vec3 a = guided.value.positions[k], b = guided.value.positions[k + 1];
+    if ((a.x() - 3.05) * (b.x() - 3.05) <= 0) {
+      const Vec3 c = a + (3.05 - a.x()) / (b.x() - a.x()) * (b - a);
+      through = through || (c.y() >= 0.7 && c.y() <= 0.8 && c.z() >= 1.2 && c.z() <= 1.3);
+    }
+  }
+  EXPECT_TRUE(through);
+}
+
 }  // namespace

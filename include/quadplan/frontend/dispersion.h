@@ -161,6 +161,7 @@ struct DispersionParams {
   double goal_reach = 2.0;         // [m] terminal manoeuvre from within tolerance + this
   std::vector<double> stop_durations = {0.5, 1.0, 1.5, 2.0, 3.0, 4.0};  // [s]
   int64_t guide_cells = 4;  // voxels per coarse geodesic-heuristic cell (as mpl), 0 = off
+  bool route_heuristic = false;  // also bound the heuristic by the exact voxel route (as mpl)
 
   template <class V>
   void visit(V& v) {
@@ -185,6 +186,8 @@ struct DispersionParams {
     v("guide_cells", guide_cells, "voxels",
       "cell size of the coarse geodesic heuristic (0 = Euclidean minimum time only)",
       ParamRange::between(0, 64));
+    v("route_heuristic", route_heuristic, "",
+      "also bound the heuristic by the exact voxel route to the goal (drops cut-off states)");
   }
   std::string validate() const;
 };

@@ -60,6 +60,11 @@ struct MplParams {
   // Voxels per cell of the coarse geodesic guide (geodesic_guide.h): the heuristic is the max
   // of the minimum-time bound and the corridor distance at v_max; 0 = Euclidean only.
   int64_t guide_cells = 4;
+  // Also bound the heuristic by the exact voxel route (geodesic_guide.h VoxelRoute: face steps
+  // over the free voxels of the planning map, / sqrt 3 so that it stays a lower bound of the
+  // Euclidean length): states in pockets cut off from the goal are dropped exactly, and where
+  // the coarse guide opens a gap that the fine map closes the detour counts.
+  bool route_heuristic = false;
 
   template <class V>
   void visit(V& v) {
@@ -95,6 +100,8 @@ struct MplParams {
     v("guide_cells", guide_cells, "voxels",
       "cell size of the coarse geodesic heuristic (0 = Euclidean minimum time only)",
       ParamRange::between(0, 64));
+    v("route_heuristic", route_heuristic, "",
+      "also bound the heuristic by the exact voxel route to the goal (drops cut-off states)");
   }
   std::string validate() const;
 };

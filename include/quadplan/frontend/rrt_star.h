@@ -42,14 +42,11 @@ struct RrtStarParams {
   bool simplify = true;         // drop collinear points + line-of-sight shortcut
   bool connect_goal = true;     // append the exact goal when visible from the path end
   bool sample_free_space = true;  // sample uniformly in the free voxels instead of the box
-  // With sample_free_space: probability of sampling within guide_spread of the coarse
-  // geodesic path start -> goal (geodesic_guide.h, cells of guide_cells voxels) instead.
-  // Off by default: it lowered success on 20 obstacle maps (0: 85 %, 0.3: 75 %, 0.6: 70 %;
-  // the optimistic coarse grid routes through gaps the fine map closes).
-  double guide_bias = 0.0;
-  double guide_spread = 0.5;  // [m]
-  int64_t guide_cells = 4;    // [voxels]
-
+  // With sample_free_space: probability of sampling near the exact voxel route start -> goal
+  // (breadth-first search over the free voxels of the planning map, geodesic_guide.h
+  // VoxelRoute) instead of uniformly; the uniform share keeps RRT* asymptotically optimal.
+  double guide_bias = 0.5;
+  double guide_spread = 0.2;  // [m] half-width of the box around a route voxel
   template <class V>
   void visit(V& v) {
     v("time_budget", time_budget, "s", "planning time budget (anytime: uses all of it)",
@@ -74,12 +71,10 @@ struct RrtStarParams {
     v("sample_free_space", sample_free_space, "",
       "sample uniformly in the free voxels of the map instead of the whole box");
     v("guide_bias", guide_bias, "",
-      "probability of sampling near the coarse geodesic path (0 = uniform only)",
+      "probability of sampling near the exact voxel route to the goal (0 = uniform only)",
       ParamRange::between(0, 0.99));
     v("guide_spread", guide_spread, "m", "half-width of the guided sampling box",
       ParamRange::atLeast(0));
-    v("guide_cells", guide_cells, "voxels", "cell size of the coarse geodesic guide",
-      ParamRange::between(1, 64));
   }
   std::string validate() const;
 };

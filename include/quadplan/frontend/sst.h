@@ -71,6 +71,10 @@ struct SstParams {
   double guide_bias = 0.5;
   double guide_spread = 0.5;  // [m]
   int64_t guide_cells = 4;    // [voxels]
+  // true: the guide is the exact voxel route instead (breadth-first search over the free voxels
+  // of the planning map, geodesic_guide.h VoxelRoute; guide_cells unused): it follows the real
+  // passages, where the coarse guide may route through gaps that the fine map closes.
+  bool guide_route = false;
 
   template <class V>
   void visit(V& v) {
@@ -107,6 +111,8 @@ struct SstParams {
       ParamRange::between(0, 1));
     v("guide_spread", guide_spread, "m", "half-width of the guided sampling box",
       ParamRange::atLeast(0));
+    v("guide_route", guide_route, "",
+      "guide along the exact voxel route (BFS on the planning map) instead of the coarse one");
     v("guide_cells", guide_cells, "voxels", "cell size of the coarse geodesic guide",
       ParamRange::between(1, 64));
   }
