@@ -166,6 +166,7 @@ dispersion:
   goal_reach: 2.0                         # [m] terminal manoeuvre from within goal_tolerance + this (>= 0)
   stop_durations: [0.5, 1.0, 1.5, 2.0, 3.0, 4.0]  # [s] terminal manoeuvre durations, tried in order (> 0)
   guide_cells: 4                          # [voxels] cell size of the coarse geodesic heuristic (0 = Euclidean minimum time only) ([0, 64])
+  route_heuristic: false                  # also bound the heuristic by the exact voxel route to the goal (drops cut-off states)
 
 jps:
   heuristic: "octile"                     # euclidean | octile (octile is exact in free space)
@@ -192,6 +193,7 @@ mpl:
   stop_durations: [0.5, 1.0, 1.5, 2.0, 3.0, 4.0]  # [s] terminal manoeuvre durations, tried in order (> 0)
   state_resolution: 1.0e-06               # lattice state merge resolution (> 0)
   guide_cells: 4                          # [voxels] cell size of the coarse geodesic heuristic (0 = Euclidean minimum time only) ([0, 64])
+  route_heuristic: true                   # also bound the heuristic by the exact voxel route to the goal (drops cut-off states)
 
 rrt_star:
   time_budget: 0.2                        # [s] planning time budget (anytime: uses all of it) ((0, 3600])
@@ -205,9 +207,8 @@ rrt_star:
   simplify: true                          # drop collinear points and shortcut by line of sight
   connect_goal: true                      # append the exact goal if the last segment is free
   sample_free_space: true                 # sample uniformly in the free voxels of the map instead of the whole box
-  guide_bias: 0.0                         # probability of sampling near the coarse geodesic path (0 = uniform only) ([0, 0.99])
-  guide_spread: 0.5                       # [m] half-width of the guided sampling box (>= 0)
-  guide_cells: 4                          # [voxels] cell size of the coarse geodesic guide ([1, 64])
+  guide_bias: 0.5                         # probability of sampling near the exact voxel route to the goal (0 = uniform only) ([0, 0.99])
+  guide_spread: 0.2                       # [m] half-width of the guided sampling box (>= 0)
 
 sst:
   time_budget: 0.2                        # [s] planning time budget (anytime: uses all of it) ((0, 3600])
@@ -225,6 +226,7 @@ sst:
   check_spacing: 0.5                      # [voxel] sample spacing of the collision check (and of the returned path) ([0.01, 1])
   guide_bias: 0.5                         # probability of sampling near the coarse geodesic path (0 = uniform in the box) ([0, 1])
   guide_spread: 0.5                       # [m] half-width of the guided sampling box (>= 0)
+  guide_route: false                      # guide along the exact voxel route (BFS on the planning map) instead of the coarse one
   guide_cells: 4                          # [voxels] cell size of the coarse geodesic guide ([1, 64])
 
 ellipsoid:

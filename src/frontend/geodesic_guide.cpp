@@ -129,7 +129,19 @@ bool VoxelRoute::build(const VoxelGrid& map, const Vec3& goal, double tolerance,
   map_ = &map;
   goal_ = goal;
   const Vec3i n = map.dims();
-  hops_.assign(map.numVoxels(), -1);
+  // Hop counts on a copy padded by one blocked layer (kBlocked): the fill needs no bounds
+  // checks and no index arithmetic beyond the six offsets.
+  const int px = n.x() + 2, py = n.y() + 2, pz = n.z() + 2;
+  sy_ = px;
+  sz_ = static_cast<int64_t>(px) * py;
+  hops_.assign(static_cast<size_t>(sz_) * pz, kBlocked);
+  const uint8_t* occ = map.data().data();
+  for (int k = 0; k < n.z(); ++k)
+    for (int j = 0; j < n.y(); ++j) {
+      const uint8_t* src = occ + (static_cast<int64_t>(k) * n.y() + j) * n.x();
+      int32_t* dst = &hops_[(k + 1) * sz_ + (j + 1) * sy_ + 1];
+      for (int i = 0; i < n.x(); ++i) dst[i] = src[i] ? kBlocked : kUnseen;
+    }
   std::vector<int64_t> queue;
   queue.reserve(1 << 16);
   {
@@ -139,76 +151,70 @@ bool VoxelRoute::build(const VoxelGrid& map, const Vec3& goal, double tolerance,
       lo(a) = std::max(0, map.toIndex(goal - Vec3::Constant(tol))(a));
       hi(a) = std::min(n(a) - 1, map.toIndex(goal + Vec3::Constant(tol))(a));
     }
-    const bool goal_in = map.inBounds(goal);
-    const Vec3i g = goal_in ? map.toIndex(goal) : Vec3i(-1, -1, -1);
+    const Vec3i g = map.inBounds(goal) ? map.toIndex(goal) : Vec3i(-1, -1, -1);
     for (int k = lo.z(); k <= hi.z(); ++k)
       for (int j = lo.y(); j <= hi.y(); ++j)
         for (int i = lo.x(); i <= hi.x(); ++i) {
           const Vec3i c(i, j, k);
           if (map.occupied(c)) continue;
           if (c == g || (map.center(c) - goal).squaredNorm() <= tol * tol) {
-            hops_[map.linear(c)] = 0;
-            queue.push_back(map.linear(c));
+            hops_[padded(c)] = 0;
+            queue.push_back(padded(c));
           }
         }
   }
-  const uint8_t* occ = map.data().data();
-  const int64_t sy = n.x(), sz = static_cast<int64_t>(n.x()) * n.y();
+  const int64_t steps[6] = {1, -1, sy_, -sy_, sz_, -sz_};
   for (size_t head = 0; head < queue.size(); ++head) {
-    if ((head & 16383) == 0 && stop.shouldStop()) return false;
+    if ((head & 65535) == 0 && stop.shouldStop()) return false;
     const int64_t v = queue[head];
     const int32_t h = hops_[v] + 1;
-    const int64_t k = v / sz, j = (v / sy) % n.y(), i = v % sy;
-    auto visit = [&](int64_t m) {
-      if (occ[m] || hops_[m] >= 0) return;
+    for (int64_t d : steps) {
+      const int64_t m = v + d;
+      if (hops_[m] != kUnseen) continue;
       hops_[m] = h;
       queue.push_back(m);
-    };
-    if (i > 0) visit(v - 1);
-    if (i + 1 < n.x()) visit(v + 1);
-    if (j > 0) visit(v - sy);
-    if (j + 1 < n.y()) visit(v + sy);
-    if (k > 0) visit(v - sz);
-    if (k + 1 < n.z()) visit(v + sz);
+    }
   }
   return true;
 }
 
+int64_t VoxelRoute::padded(const Vec3i& c) const {
+  return (c.z() + 1) * sz_ + (c.y() + 1) * sy_ + c.x() + 1;
+}
+
 int32_t VoxelRoute::hops(const Vec3& p) const {
   if (!map_ || hops_.empty() || !map_->inBounds(p)) return -1;
-  return hops_[map_->linear(map_->toIndex(p))];
+  const int32_t h = hops_[padded(map_->toIndex(p))];
+  return h >= 0 ? h : -1;
 }
 
 std::vector<int64_t> VoxelRoute::routeFrom(const Vec3& p) const {
   std::vector<int64_t> out;
   if (hops(p) < 0) return out;
-  const Vec3i n = map_->dims();
-  const int64_t sy = n.x(), sz = static_cast<int64_t>(n.x()) * n.y();
-  int64_t v = map_->linear(map_->toIndex(p));
-  out.push_back(v);
+  Vec3i c = map_->toIndex(p);
+  int64_t v = padded(c);
+  out.push_back(map_->linear(c));
+  const int64_t steps[6] = {-1, 1, -sy_, sy_, -sz_, sz_};
+  const Vec3i unit[6] = {Vec3i(-1, 0, 0), Vec3i(1, 0, 0), Vec3i(0, -1, 0),
+                         Vec3i(0, 1, 0),  Vec3i(0, 0, -1), Vec3i(0, 0, 1)};
   while (hops_[v] > 0) {
-    const int64_t k = v / sz, j = (v / sy) % n.y(), i = v % sy;
-    const int64_t cand[6] = {i > 0 ? v - 1 : -1,       i + 1 < n.x() ? v + 1 : -1,
-                             j > 0 ? v - sy : -1,      j + 1 < n.y() ? v + sy : -1,
-                             k > 0 ? v - sz : -1,      k + 1 < n.z() ? v + sz : -1};
     // Among the steps down the hop count, the one most towards the goal: a staircase around
     // the straight line in open space rather than all of one axis first.
-    const Vec3 to_goal = goal_ - map_->center(map_->unlinear(v));
-    const int axis_of[6] = {0, 0, 1, 1, 2, 2};
-    int64_t next = -1;
+    const Vec3 to_goal = goal_ - map_->center(c);
+    int best_step = -1;
     double best = -INFINITY;
-    for (int c = 0; c < 6; ++c) {
-      const int64_t m = cand[c];
-      if (m < 0 || hops_[m] != hops_[v] - 1) continue;
-      const double score = (c % 2 ? 1.0 : -1.0) * to_goal(axis_of[c]);
+    for (int s = 0; s < 6; ++s) {
+      if (hops_[v + steps[s]] != hops_[v] - 1) continue;
+      const double score = unit[s].cast<double>().dot(to_goal);
       if (score > best) {
         best = score;
-        next = m;
+        best_step = s;
       }
     }
-    if (next < 0) break;  // cannot happen on a BFS field; guards the loop
-    v = next;
-    out.push_back(v);
+    if (best_step < 0) break;  // cannot happen on a BFS field; guards the loop
+    v += steps[best_step];
+    c += unit[best_step];
+    out.push_back(map_->linear(c));
   }
   return out;
 }

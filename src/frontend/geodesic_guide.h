@@ -61,9 +61,12 @@ class VoxelRoute {
   std::vector<int64_t> routeFrom(const Vec3& p) const;
 
  private:
+  static constexpr int32_t kBlocked = -2, kUnseen = -1;
+  int64_t padded(const Vec3i& c) const;  // voxel -> index in the padded hops_
   const VoxelGrid* map_ = nullptr;
   Vec3 goal_ = Vec3::Zero();
-  std::vector<int32_t> hops_;  // per voxel, -1 = unreachable / occupied
+  int64_t sy_ = 0, sz_ = 0;    // strides of the padded grid
+  std::vector<int32_t> hops_;  // padded; kBlocked / kUnseen (unreachable) or the hop count
 };
 
 // Lower bound [m] of the length of a free path from p to the goal ball implied by the route's

@@ -63,8 +63,9 @@ struct MplParams {
   // Also bound the heuristic by the exact voxel route (geodesic_guide.h VoxelRoute: face steps
   // over the free voxels of the planning map, / sqrt 3 so that it stays a lower bound of the
   // Euclidean length): states in pockets cut off from the goal are dropped exactly, and where
-  // the coarse guide opens a gap that the fine map closes the detour counts.
-  bool route_heuristic = false;
+  // the coarse guide opens a gap that the fine map closes the detour counts. On 50 + 50 maps:
+  // obstacles 70 % vs 64-66 % without, mazes 88 % either way, median 46 / 53 ms vs 20 / 49 ms.
+  bool route_heuristic = true;
 
   template <class V>
   void visit(V& v) {
