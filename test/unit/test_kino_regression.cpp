@@ -130,4 +130,34 @@ TEST(KinoRegressionNarrow, RrtStarPassesAOneVoxelTunnel) {
   EXPECT_TRUE(through);
 }
 
+// mpl's route bound: a wall whose free voxels touch across it only along edges (a checkerboard
+// of two layers), closed for every exact segment check, open for the coarse guide (a cell is
+// free if any of its voxels is). With the exact voxel route the start is known to be cut off
+// before any expansion; with the coarse guide alone the lattice is searched until the limit.
+TEST(KinoRegressionNarrow, MplRouteBoundDropsCutOffStarts) {
+  auto m = kino_test::emptyMap(Vec3(6, 3, 2));
+  for (int j = 0; j < m->dims().y(); ++j)
+    for (int k = 0; k < m->dims().z(); ++k) {
+      m->setOccupied(Vec3i(29, j, k), j % 2 == 1);
+      m->setOccupied(Vec3i(30, j, k), j % 2 == 0);
+    }
+  Problem p;
+  p.map = m;
+  p.start.pos = Vec3(1.0, 1.5, 1.0);
+  p.goal.pos = Vec3(5.0, 1.5, 1.0);
+  p.goal_tolerance = 0.5;
+  auto plan = [&](const std::string& yaml) {
+    auto fe = frontEndRegistry().create("mpl");
+    EXPECT_EQ(fe->configure(yaml), "");
+    return fe->plan(p, StopCondition());
+  };
+  const auto route = plan("{}");  // the default
+  ASSERT_FALSE(route.ok());
+  EXPECT_EQ(route.status, Status::kNoSolution);
+  EXPECT_EQ(route.stats.at("expansions"), 0.0) << route.message;
+  const auto coarse = plan("{route_heuristic: false, max_expansions: 300}");
+  ASSERT_FALSE(coarse.ok());
+  EXPECT_GT(coarse.stats.at("expansions"), 0.0) << coarse.message;
+}
+
 }  // namespace
