@@ -3,6 +3,11 @@
 // inflated map, motions checked exactly voxel by voxel (segmentCollidesConservative, i.e. finer
 // than any sampling resolution), path-length objective, goal = OMPL GoalState with threshold
 // (the goal tolerance). Anytime: it runs for the whole budget and reports the best path.
+// Sampling (sample_free_space): uniform over the free voxels, mixed with probability
+// guide_bias with samples near the exact voxel route start -> goal (a breadth-first search over
+// the free voxels, geodesic_guide.h VoxelRoute), which puts samples into passages one voxel
+// wide; the uniform share keeps a density bounded below on X_free (asymptotic optimality).
+// Stats also: "guide_time" [s] (wall) and "guide_route_voxels".
 //
 // Determinism: OMPL's global RNG::setSeed() works only before the first RNG is created in the
 // process, so instead every random decision of a run is taken from RNGs seeded locally from
