@@ -200,7 +200,7 @@ rrt_star:
   max_iterations: 0                       # iteration limit, 0 = none; > 0 with a non-binding time budget is reproducible ([0, 10000000])
   range: 2.0                              # [m] maximum motion length (0 = OMPL default, 20% of the box extent) ([0, 1000])
   goal_bias: 0.05                         # probability of sampling the goal state ([0, 1])
-  rewire_factor: 1.1                      # RRT* rewiring factor (> 1 for asymptotic optimality) ([1, 100])
+  rewire_factor: 1.3                      # RRT* rewiring factor (> 1 for asymptotic optimality) ([1, 100])
   k_nearest: false                        # k-nearest rewiring instead of a radius
   delay_collision_checking: true          # check collisions of rewiring candidates lazily
   goal_threshold: 0.0                     # [m] distance to the goal that counts as reached (0 = Problem::goal_tolerance; clamped to it) ([0, 1000])

@@ -38,7 +38,11 @@ struct RrtStarParams {
   // (20/20 mazes either way).
   double range = 2.0;
   double goal_bias = 0.05;     // probability of sampling the goal
-  double rewire_factor = 1.1;  // scales the RRT* rewiring radius / k
+  // Scales the RRT* rewiring radius / k. 1.3 with the route-guided mixture: the uniform share
+  // (1 - guide_bias = 1/2 of the samples) alone must satisfy RRT*'s radius condition, which
+  // needs gamma x 2^(1/3) = 1.26 gamma for half the samples (OMPL's gamma uses the box volume,
+  // a further margin). Same success as 1.1 on 50 + 50 maps (bench_sampling, 100 / 98 %).
+  double rewire_factor = 1.3;
   // Radius rewiring: ~4x cheaper iterations than k-nearest here (5.3k vs 1.3k vertices in
   // 0.2 s on mazes), 100 % vs 92 % of 50 generated mazes (docs/sampling_planners.md).
   bool k_nearest = false;      // k-nearest (true) or radius rewiring
