@@ -124,4 +124,108 @@ std::vector<Vec3> GeodesicGuide::pathFrom(const Vec3& p) const {
   return out;
 }
 
+bool VoxelRoute::build(const VoxelGrid& map, const Vec3& goal, double tolerance,
+                       const StopCondition& stop) {
+  map_ = &map;
+  goal_ = goal;
+  const Vec3i n = map.dims();
+  // Hop counts on a copy padded by one blocked layer (kBlocked): the fill needs no bounds
+  // checks and no index arithmetic beyond the six offsets.
+  const int px = n.x() + 2, py = n.y() + 2, pz = n.z() + 2;
+  sy_ = px;
+  sz_ = static_cast<int64_t>(px) * py;
+  hops_.assign(static_cast<size_t>(sz_) * pz, kBlocked);
+  const uint8_t* occ = map.data().data();
+  for (int k = 0; k < n.z(); ++k)
+    for (int j = 0; j < n.y(); ++j) {
+      const uint8_t* src = occ + (static_cast<int64_t>(k) * n.y() + j) * n.x();
+      int32_t* dst = &hops_[(k + 1) * sz_ + (j + 1) * sy_ + 1];
+      for (int i = 0; i < n.x(); ++i) dst[i] = src[i] ? kBlocked : kUnseen;
+    }
+  std::vector<int64_t> queue;
+  queue.reserve(1 << 16);
+  {
+    const double tol = std::max(0.0, tolerance);
+    Vec3i lo, hi;
+    for (int a = 0; a < 3; ++a) {
+      lo(a) = std::max(0, map.toIndex(goal - Vec3::Constant(tol))(a));
+      hi(a) = std::min(n(a) - 1, map.toIndex(goal + Vec3::Constant(tol))(a));
+    }
+    const Vec3i g = map.inBounds(goal) ? map.toIndex(goal) : Vec3i(-1, -1, -1);
+    for (int k = lo.z(); k <= hi.z(); ++k)
+      for (int j = lo.y(); j <= hi.y(); ++j)
+        for (int i = lo.x(); i <= hi.x(); ++i) {
+          const Vec3i c(i, j, k);
+          if (map.occupied(c)) continue;
+          if (c == g || (map.center(c) - goal).squaredNorm() <= tol * tol) {
+            hops_[padded(c)] = 0;
+            queue.push_back(padded(c));
+          }
+        }
+  }
+  const int64_t steps[6] = {1, -1, sy_, -sy_, sz_, -sz_};
+  for (size_t head = 0; head < queue.size(); ++head) {
+    if ((head & 65535) == 0 && stop.shouldStop()) return false;
+    const int64_t v = queue[head];
+    const int32_t h = hops_[v] + 1;
+    for (int64_t d : steps) {
+      const int64_t m = v + d;
+      if (hops_[m] != kUnseen) continue;
+      hops_[m] = h;
+      queue.push_back(m);
+    }
+  }
+  return true;
+}
+
+int64_t VoxelRoute::padded(const Vec3i& c) const {
+  return (c.z() + 1) * sz_ + (c.y() + 1) * sy_ + c.x() + 1;
+}
+
+int32_t VoxelRoute::hops(const Vec3& p) const {
+  if (!map_ || hops_.empty() || !map_->inBounds(p)) return -1;
+  const int32_t h = hops_[padded(map_->toIndex(p))];
+  return h >= 0 ? h : -1;
+}
+
+std::vector<int64_t> VoxelRoute::routeFrom(const Vec3& p) const {
+  std::vector<int64_t> out;
+  if (hops(p) < 0) return out;
+  Vec3i c = map_->toIndex(p);
+  int64_t v = padded(c);
+  out.push_back(map_->linear(c));
+  const int64_t steps[6] = {-1, 1, -sy_, sy_, -sz_, sz_};
+  const Vec3i unit[6] = {Vec3i(-1, 0, 0), Vec3i(1, 0, 0), Vec3i(0, -1, 0),
+                         Vec3i(0, 1, 0),  Vec3i(0, 0, -1), Vec3i(0, 0, 1)};
+  while (hops_[v] > 0) {
+    // Among the steps down the hop count, the one most towards the goal: a staircase around
+    // the straight line in open space rather than all of one axis first.
+    const Vec3 to_goal = goal_ - map_->center(c);
+    int best_step = -1;
+    double best = -INFINITY;
+    for (int s = 0; s < 6; ++s) {
+      if (hops_[v + steps[s]] != hops_[v] - 1) continue;
+      const double score = unit[s].cast<double>().dot(to_goal);
+      if (score > best) {
+        best = score;
+        best_step = s;
+      }
+    }
+    if (best_step < 0) break;  // cannot happen on a BFS field; guards the loop
+    v += steps[best_step];
+    c += unit[best_step];
+    out.push_back(map_->linear(c));
+  }
+  return out;
+}
+
+double routeLowerBound(const VoxelRoute& route, const Vec3& p, const VoxelGrid& map) {
+  const int32_t h = route.hops(p);
+  if (h < 0) return std::numeric_limits<double>::infinity();
+  // A path of length L crosses at most sqrt 3 L / res + 3 voxel faces; the end point within
+  // the tolerance may lie in a voxel next to the goal region (centres within it): slack of 4.
+  constexpr int kSlack = 4;
+  return std::max(0, h - kSlack) * map.resolution() / std::sqrt(3.0);
+}
+
 }  // namespace quadplan::detail

@@ -3,6 +3,11 @@
 // inflated map, motions checked exactly voxel by voxel (segmentCollidesConservative, i.e. finer
 // than any sampling resolution), path-length objective, goal = OMPL GoalState with threshold
 // (the goal tolerance). Anytime: it runs for the whole budget and reports the best path.
+// Sampling (sample_free_space): uniform over the free voxels, mixed with probability
+// guide_bias with samples near the exact voxel route start -> goal (a breadth-first search over
+// the free voxels, geodesic_guide.h VoxelRoute), which puts samples into passages one voxel
+// wide; the uniform share keeps a density bounded below on X_free (asymptotic optimality).
+// Stats also: "guide_time" [s] (wall) and "guide_route_voxels".
 //
 // Determinism: OMPL's global RNG::setSeed() works only before the first RNG is created in the
 // process, so instead every random decision of a run is taken from RNGs seeded locally from
@@ -33,7 +38,11 @@ struct RrtStarParams {
   // (20/20 mazes either way).
   double range = 2.0;
   double goal_bias = 0.05;     // probability of sampling the goal
-  double rewire_factor = 1.1;  // scales the RRT* rewiring radius / k
+  // Scales the RRT* rewiring radius / k. 1.3 with the route-guided mixture: the uniform share
+  // (1 - guide_bias = 1/2 of the samples) alone must satisfy RRT*'s radius condition, which
+  // needs gamma x 2^(1/3) = 1.26 gamma for half the samples (OMPL's gamma uses the box volume,
+  // a further margin). Same success as 1.1 on 50 + 50 maps (bench_sampling, 100 / 98 %).
+  double rewire_factor = 1.3;
   // Radius rewiring: ~4x cheaper iterations than k-nearest here (5.3k vs 1.3k vertices in
   // 0.2 s on mazes), 100 % vs 92 % of 50 generated mazes (docs/sampling_planners.md).
   bool k_nearest = false;      // k-nearest (true) or radius rewiring
@@ -42,14 +51,11 @@ struct RrtStarParams {
   bool simplify = true;         // drop collinear points + line-of-sight shortcut
   bool connect_goal = true;     // append the exact goal when visible from the path end
   bool sample_free_space = true;  // sample uniformly in the free voxels instead of the box
-  // With sample_free_space: probability of sampling within guide_spread of the coarse
-  // geodesic path start -> goal (geodesic_guide.h, cells of guide_cells voxels) instead.
-  // Off by default: it lowered success on 20 obstacle maps (0: 85 %, 0.3: 75 %, 0.6: 70 %;
-  // the optimistic coarse grid routes through gaps the fine map closes).
-  double guide_bias = 0.0;
-  double guide_spread = 0.5;  // [m]
-  int64_t guide_cells = 4;    // [voxels]
-
+  // With sample_free_space: probability of sampling near the exact voxel route start -> goal
+  // (breadth-first search over the free voxels of the planning map, geodesic_guide.h
+  // VoxelRoute) instead of uniformly; the uniform share keeps RRT* asymptotically optimal.
+  double guide_bias = 0.5;
+  double guide_spread = 0.2;  // [m] half-width of the box around a route voxel
   template <class V>
   void visit(V& v) {
     v("time_budget", time_budget, "s", "planning time budget (anytime: uses all of it)",
@@ -74,12 +80,10 @@ struct RrtStarParams {
     v("sample_free_space", sample_free_space, "",
       "sample uniformly in the free voxels of the map instead of the whole box");
     v("guide_bias", guide_bias, "",
-      "probability of sampling near the coarse geodesic path (0 = uniform only)",
+      "probability of sampling near the exact voxel route to the goal (0 = uniform only)",
       ParamRange::between(0, 0.99));
     v("guide_spread", guide_spread, "m", "half-width of the guided sampling box",
       ParamRange::atLeast(0));
-    v("guide_cells", guide_cells, "voxels", "cell size of the coarse geodesic guide",
-      ParamRange::between(1, 64));
   }
   std::string validate() const;
 };
