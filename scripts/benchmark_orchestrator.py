@@ -331,7 +331,8 @@ class Orchestrator:
         stats JSON): from the request (front-end) or the previous stage's answer (corridor,
         back-end: its input reaches that node on the same topic) to this stage's answer, and
         `node_overhead` = latency - the stage's own compute time (transport, serialisation and
-        map lookups of the node graph)."""
+        map lookups of the node graph). The back-end node also runs the validation and verify
+        stages before it answers: their times are compute, not overhead."""
         previous = t0
         for stage, kind in (("frontend", "path"), ("corridor", "corridor"),
                             ("backend", "trajectory")):
@@ -343,7 +344,11 @@ class Orchestrator:
             st = doc["stages"].get(stage)
             if st is not None:
                 st.setdefault("stats", {})["latency"] = latency
-                st["stats"]["node_overhead"] = latency - float(st.get("time") or 0.0)
+                own = float(st.get("time") or 0.0)
+                if stage == "backend":
+                    own += sum(float((doc["stages"].get(s) or {}).get("time") or 0.0)
+                               for s in ("validation", "verify"))
+                st["stats"]["node_overhead"] = latency - own
 
     def _episode(self, rid, combo, seed, start, goal):
         msg = PlanRequest()

@@ -29,3 +29,4 @@ budgets:
   episode_timeout_s: 120         # wall-time cap per episode subprocess (s)
   generate_timeout_s: 300        # wall-time cap per map generation (s)
   memory_mb: 4096                # address-space cap per subprocess (MB)
+  episodes_per_process: 12       # a map's episodes per plan-batch process (1: one process each)

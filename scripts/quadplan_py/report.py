@@ -515,8 +515,8 @@ def throughput_lines(tp):
     maps = " + ".join(f"{n} {mt}" for mt, n in tp["paper_maps"].items())
     lines = [
         f"Measured: {tp['episodes']} episodes, mean wall time {tp['mean_episode_s'] * 1000:.1f} ms"
-        f" per episode (subprocess, one at a time) = {tp['episodes_per_min_per_core']:.1f} "
-        "episodes/min/core.",
+        f" per episode (one at a time; a batch's process start shared by its episodes) = "
+        f"{tp['episodes_per_min_per_core']:.1f} episodes/min/core.",
     ]
     for mt, (ep, gen) in tp["per_type"].items():
         lines.append(f"  {mt}: {ep * 1000:.1f} ms/episode, {gen * 1000:.1f} ms/map generation")

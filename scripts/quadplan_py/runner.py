@@ -50,10 +50,12 @@ def _child_limits(memory_mb):
     return apply
 
 
-def _drain(stream, chunks):
+def _drain(stream, chunks, on_line=None):
     try:
-        for block in iter(lambda: stream.read(65536), b""):
+        for block in iter(lambda: stream.read1(65536) if on_line else stream.read(65536), b""):
             chunks.append(block)
+            if on_line and b"\n" in block:
+                on_line()
     except (OSError, ValueError):
         pass
 
@@ -65,8 +67,13 @@ def _kill_group(pid):
         pass
 
 
-def run_limited(cmd, timeout_s, memory_mb=None, env=None):
-    """Runs cmd with caps; returns a ProcResult (rc < 0: killed by signal -rc)."""
+def run_limited(cmd, timeout_s, memory_mb=None, env=None, line_timeout_s=None):
+    """Runs cmd with caps; returns a ProcResult (rc < 0: killed by signal -rc).
+
+    timeout_s caps the whole run; line_timeout_s, if given, also caps the time from the start
+    to the first stdout line and between two lines (a batch that prints one line per episode:
+    an episode that hangs is killed after line_timeout_s, not after the whole batch's cap).
+    """
     t0 = time.perf_counter()
     try:
         proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
@@ -75,18 +82,34 @@ def run_limited(cmd, timeout_s, memory_mb=None, env=None):
     except OSError as e:
         return ProcResult(127, b"", f"cannot start {cmd[0]}: {e}".encode(), 0.0, None, False)
     out, err = [], []
-    readers = [threading.Thread(target=_drain, args=(proc.stdout, out), daemon=True),
+    last_line = [time.perf_counter()]
+
+    def on_line():
+        last_line[0] = time.perf_counter()
+
+    readers = [threading.Thread(target=_drain, args=(proc.stdout, out,
+                                                     on_line if line_timeout_s else None),
+                                daemon=True),
                threading.Thread(target=_drain, args=(proc.stderr, err), daemon=True)]
     for t in readers:
         t.start()
     timed_out = threading.Event()
+    finished = threading.Event()
 
-    def on_timeout():
-        timed_out.set()
-        _kill_group(proc.pid)
+    def watchdog():
+        # Wakes at the earlier of the two deadlines; kills the group when one has passed.
+        while not finished.is_set():
+            now = time.perf_counter()
+            deadline = t0 + timeout_s
+            if line_timeout_s:
+                deadline = min(deadline, last_line[0] + line_timeout_s)
+            if now >= deadline:
+                timed_out.set()
+                _kill_group(proc.pid)
+                return
+            finished.wait(min(deadline - now, 0.5))
 
-    timer = threading.Timer(timeout_s, on_timeout)
-    timer.daemon = True
+    timer = threading.Thread(target=watchdog, daemon=True)
     timer.start()
     status, rusage = 0, None
     try:
@@ -98,7 +121,7 @@ def run_limited(cmd, timeout_s, memory_mb=None, env=None):
         proc.returncode = -signal.SIGKILL
         raise
     finally:
-        timer.cancel()
+        finished.set()
     proc.returncode = os.waitstatus_to_exitcode(status)
     if timed_out.is_set():
         _kill_group(proc.pid)  # stragglers of the group
@@ -474,21 +497,47 @@ def record_from_plan(doc):
     return rec
 
 
+def _prepare(task):
+    """(map file, config file or None) on this worker; raises OSError/RuntimeError."""
+    cache_dir = writable_cache(task["cache_dir"])
+    m = task["map"]
+    map_file = m["file"]
+    if not os.path.exists(map_file):
+        # A worker without the client's file system regenerates the map (deterministic).
+        doc, fail = ensure_map(task["cli"], m["request"], cache_dir, task["timeout_s"],
+                               task.get("memory_mb"))
+        if fail is not None:
+            raise _MapUnavailable(f"{fail[0]}: {fail[1]}")
+        map_file = doc["file"]
+    cfg = (_write_config(cache_dir, task["config_hash"], task["config_yaml"])
+           if task.get("config_yaml") else None)
+    return map_file, cfg
+
+
+class _MapUnavailable(RuntimeError):
+    pass
+
+
+def _run_record(task, doc):
+    """The run record of one `plan --json` document (process fields added by the caller)."""
+    rec = _base_record(task)
+    rec.update(record_from_plan(doc))
+    # Record what ran (plan --json "parameters": every section's effective values, the planners
+    # read back after configure()), not what the sweep asked for.
+    if isinstance(doc.get("parameters"), dict):
+        rec["params"] = doc["parameters"]
+    if task.get("store_trajectory"):
+        rec["_trajectory"] = {"path": doc.get("path"), "corridor": doc.get("corridor"),
+                              "trajectory": doc.get("trajectory")}
+    return rec
+
+
 def episode_task_run(task):
     """Worker entry point for one episode; always returns a run record."""
     try:
-        cache_dir = writable_cache(task["cache_dir"])
-        m = task["map"]
-        map_file = m["file"]
-        if not os.path.exists(map_file):
-            # A worker without the client's file system regenerates the map (deterministic).
-            doc, fail = ensure_map(task["cli"], m["request"], cache_dir, task["timeout_s"],
-                                   task.get("memory_mb"))
-            if fail is not None:
-                return error_record(task, "map_unavailable", f"{fail[0]}: {fail[1]}")
-            map_file = doc["file"]
-        cfg = (_write_config(cache_dir, task["config_hash"], task["config_yaml"])
-               if task.get("config_yaml") else None)
+        map_file, cfg = _prepare(task)
+    except _MapUnavailable as e:
+        return error_record(task, "map_unavailable", str(e))
     except (OSError, RuntimeError) as e:
         return error_record(task, "error:setup", str(e))
     res = run_limited(plan_command(task, map_file, cfg), task["timeout_s"], task.get("memory_mb"))
@@ -503,18 +552,110 @@ def episode_task_run(task):
             return error_record(task, "bad_input", _tail(res.stderr) or _tail(res.stdout), res)
         return error_record(task, "bad_output" if res.rc in (0, 1) else f"error:exit{res.rc}",
                             _tail(res.stdout, 300) + " | " + _tail(res.stderr, 300), res)
-    rec = _base_record(task)
-    rec.update(record_from_plan(doc))
-    # Record what ran (plan --json "parameters": every section's effective values, the planners
-    # read back after configure()), not what the sweep asked for.
-    if isinstance(doc.get("parameters"), dict):
-        rec["params"] = doc["parameters"]
+    rec = _run_record(task, doc)
     rec.update(exit_code=res.rc, wall_s=res.wall_s, peak_rss_kb=res.peak_rss_kb)
     expected = 0 if rec["status"] == "success" else (1, 2)
     if (res.rc != expected) if isinstance(expected, int) else (res.rc not in expected):
         note = f"exit code {res.rc} does not match status {rec['status']}"
         rec["message"] = f"{rec['message']}; {note}" if rec.get("message") else note
-    if task.get("store_trajectory"):
-        rec["_trajectory"] = {"path": doc.get("path"), "corridor": doc.get("corridor"),
-                              "trajectory": doc.get("trajectory")}
     return rec
+
+
+# --------------------------------------------------------------------------------------------
+# Batches: a map's episodes in one process (`plan-batch`).
+#
+# One process per episode pays the process start, the cloud's loading and the map preparation
+# (voxelise, distance field, collision grid, kd-tree: about 0.1-0.3 s here) every time. A
+# batch pays them once per map and prints one `plan --json` line per episode. Isolation is
+# kept: an episode that hangs is killed after its own timeout (the timeout between two
+# lines), and every episode a batch did not report (crash, timeout, out of memory, bad output)
+# is run again alone, so its record is exactly what the one-process-per-episode runner gives.
+
+
+def batch_key(task):
+    """Episodes with equal keys may share a process: same map file, flight flag and caps."""
+    m = task["map"]
+    return (task["cli"], m["id"], m["file"], json.dumps(m["origin"]), json.dumps(m["size"]),
+            json.dumps(m["start"]), json.dumps(m["goal"]), bool(task["fly"]), task["cache_dir"],
+            task["timeout_s"], task.get("memory_mb"))
+
+
+def make_batches(tasks, size):
+    """Lists of at most `size` episode tasks with equal batch_key, in the order of first
+    appearance."""
+    groups = {}
+    for t in tasks:
+        groups.setdefault(batch_key(t) if size > 1 else len(groups), []).append(t)
+    return [g[i:i + size] for g in groups.values() for i in range(0, len(g), max(1, size))]
+
+
+def batch_command(tasks, map_file, episodes_file):
+    m = tasks[0]["map"]
+    cmd = [tasks[0]["cli"], "plan-batch", "--map", map_file, "--origin", _vec(m["origin"]),
+           "--size", _vec(m["size"]), "--start", _vec(m["start"]), "--goal", _vec(m["goal"]),
+           "--episodes", episodes_file]
+    if tasks[0]["fly"]:
+        cmd.append("--fly")
+    return cmd
+
+
+def episode_batch_run(tasks):
+    """Worker entry point for a list of episodes of one map; returns one record per task, in
+    order. A single task runs as `plan`; several as one `plan-batch` process."""
+    if len(tasks) == 1:
+        return [episode_task_run(tasks[0])]
+    try:
+        map_file, _ = _prepare(tasks[0])
+        specs = []
+        for t in tasks:
+            spec = {"frontend": t["frontend"], "backend": t["backend"], "seed": int(t["seed"])}
+            cfg = _prepare(t)[1]
+            if cfg:
+                spec["config"] = cfg
+            specs.append(spec)
+        fd, episodes_file = tempfile.mkstemp(prefix="episodes_", suffix=".json",
+                                             dir=os.path.join(writable_cache(tasks[0]["cache_dir"]),
+                                                              "configs"))
+        with os.fdopen(fd, "w") as f:
+            json.dump(specs, f)
+    except (OSError, RuntimeError):
+        # Whatever went wrong, each episode alone records it the way it always has.
+        return [episode_task_run(t) for t in tasks]
+    try:
+        timeout = tasks[0]["timeout_s"]
+        res = run_limited(batch_command(tasks, map_file, episodes_file), timeout * len(tasks),
+                          tasks[0].get("memory_mb"), line_timeout_s=timeout)
+    finally:
+        try:
+            os.remove(episodes_file)
+        except OSError:
+            pass
+    docs = {}
+    for line in res.stdout.decode("utf-8", "replace").splitlines():
+        line = line.strip()
+        if not line.startswith("{"):
+            continue
+        try:
+            doc = json.loads(line)
+        except ValueError:
+            continue
+        i = doc.get("episode") if isinstance(doc, dict) else None
+        if (isinstance(i, int) and 0 <= i < len(tasks) and isinstance(doc.get("status"), str)
+                and isinstance(doc.get("episode_wall"), (int, float))):
+            docs[i] = doc
+    # The process start and the cloud's loading are shared: each reported episode's wall time is
+    # its own (map preparation included when it built the map) plus an equal share of the rest.
+    own = sum(d["episode_wall"] for d in docs.values())
+    share = max(0.0, res.wall_s - own) / len(docs) if docs else 0.0
+    records = []
+    for i, t in enumerate(tasks):
+        d = docs.get(i)
+        if d is None:
+            records.append(episode_task_run(t))
+            continue
+        rec = _run_record(t, d)
+        # exit_code and peak_rss_kb are the batch process's.
+        rec.update(exit_code=res.rc, wall_s=d["episode_wall"] + share,
+                   peak_rss_kb=res.peak_rss_kb)
+        records.append(rec)
+    return records

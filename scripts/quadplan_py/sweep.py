@@ -67,7 +67,10 @@ DEFAULTS = {
     "episodes_per_map": 1,
     "fly": True,
     "store_trajectories": False,
-    "budgets": {"episode_timeout_s": 120.0, "generate_timeout_s": 300.0, "memory_mb": 4096},
+    # episodes_per_process: a map's episodes run in one `plan-batch` process, up to this many
+    # (1: one process per episode); see runner.episode_batch_run.
+    "budgets": {"episode_timeout_s": 120.0, "generate_timeout_s": 300.0, "memory_mb": 4096,
+                "episodes_per_process": 12},
 }
 # Per map type defaults. Maze: wall-deletion probability spread evenly over [min, max]
 # (the paper does not give its range; 0 is a perfect maze, 0.5 removes half the walls).
@@ -193,6 +196,9 @@ def normalize(cfg):
     if b.get("memory_mb") is not None and not (isinstance(b["memory_mb"], int) and
                                                b["memory_mb"] > 0):
         raise ValueError("budgets.memory_mb must be a positive integer (MB) or null")
+    if not (isinstance(b.get("episodes_per_process"), int) and
+            not isinstance(b["episodes_per_process"], bool) and b["episodes_per_process"] >= 1):
+        raise ValueError("budgets.episodes_per_process must be a positive integer")
     return out
 
 
@@ -494,29 +500,37 @@ def run_sweep(sweep, db_path, executor, cli, cache_dir=None, progress=True, retr
         claimer = db.Claimer(conn, db_path, exp_id)
         elsewhere = [0]
 
-        def claimed(tasks):
-            for t in tasks:
-                if claimer.claim(t["map"]["id"], t["frontend"], t["backend"], t["seed"]):
-                    yield t
-                else:
-                    elsewhere[0] += 1  # stored or being run by another client
+        def claimed(batches):
+            # A batch's episodes are claimed when the batch is pulled; those stored or being run
+            # by another client are left out of it.
+            for batch in batches:
+                mine = []
+                for t in batch:
+                    if claimer.claim(t["map"]["id"], t["frontend"], t["backend"], t["seed"]):
+                        mine.append(t)
+                    else:
+                        elsewhere[0] += 1
+                if mine:
+                    yield mine
 
-        tasks = claimed(candidates)
+        batches = claimed(runner.make_batches(candidates, budgets["episodes_per_process"]))
         if not getattr(executor, "lazy", False):
-            tasks = list(tasks)
+            batches = list(batches)
         counts = {}
         n_run = 0
         bar = distributed.progress_bar(len(candidates), "episodes", progress)
         t_eps = time.perf_counter()
         try:
-            for task, rec, err in executor.map_unordered(runner.episode_task_run, tasks):
+            for batch, recs, err in executor.map_unordered(runner.episode_batch_run, batches):
                 if err is not None:
-                    rec = runner.error_record(task, f"error:{type(err).__name__}", str(err))
-                db.insert_run(conn, exp_id, task["map"]["id"], rec)
-                n_run += 1
-                key = rec["status"].split(":")[0] if rec["status"] != "success" else "success"
-                counts[key] = counts.get(key, 0) + 1
-                bar.update(1)
+                    recs = [runner.error_record(t, f"error:{type(err).__name__}", str(err))
+                            for t in batch]
+                for task, rec in zip(batch, recs):
+                    db.insert_run(conn, exp_id, task["map"]["id"], rec)
+                    n_run += 1
+                    key = rec["status"].split(":")[0] if rec["status"] != "success" else "success"
+                    counts[key] = counts.get(key, 0) + 1
+                    bar.update(1)
                 bar.set_postfix(counts, refresh=False)
         finally:
             bar.close()

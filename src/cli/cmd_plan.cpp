@@ -1,6 +1,7 @@
 // `plan`: one episode (front-end -> corridor -> back-end -> independent check [-> flight]) on a
 // point-cloud map, printed as JSON.
 #include <cstdio>
+#include <optional>
 #include <vector>
 
 #include "args.h"
@@ -94,69 +95,78 @@ Json knotsJson(const KnotSequence& k) {
   }
   return {{"dt", k.dt}, {"states", states}, {"rotor_thrusts", inputs}};
 }
-}  // namespace
 
-int cmdPlan(int argc, char** argv) {
-  Args args("plan",
-            "One episode: front-end -> corridor -> back-end -> independent check [-> flight] on a "
-            "point-cloud map. Parameters: config/pipeline.yaml with --config merged over it.");
+// Map-relevant parameters: episodes whose configs agree on these share one planning map.
+struct MapKey {
+  GridSpec grid;
+  double inflation;
+  double radius;
+  bool operator==(const MapKey& o) const {
+    return grid.origin == o.grid.origin && grid.size == o.grid.size &&
+           grid.resolution == o.grid.resolution && inflation == o.inflation && radius == o.radius;
+  }
+};
+MapKey mapKey(const PipelineConfig& cfg) {
+  return {cfg.pipeline.grid, cfg.pipeline.inflation, cfg.vehicle.radius};
+}
+
+// Options of the episode shared by `plan` and `plan-batch`.
+void addEpisodeOptions(Args& args) {
   args.option("map", "FILE", "point cloud (.pcd .ply .xyz .csv .bt)", true);
   args.option("start", "x,y,z", "start position [m]", true);
   args.option("goal", "x,y,z", "goal position [m]", true);
   args.option("start-vel", "vx,vy,vz", "start velocity [m/s] (default 0: at rest)");
   args.option("start-acc", "ax,ay,az", "start acceleration [m/s^2] (default 0)");
   args.option("goal-vel", "vx,vy,vz", "goal velocity [m/s] (default 0: stop at the goal)");
-  args.option("frontend", "NAME", "front-end (see quadplan list)", true);
-  args.option("backend", "NAME", "back-end or 'none' (the timed reference); default none");
   args.option("origin", "x,y,z", "map box lower corner [m] (overrides pipeline.grid.origin)");
   args.option("size", "sx,sy,sz", "map box extent [m] (overrides pipeline.grid.size)");
   args.option("resolution", "M", "voxel size [m] (overrides pipeline.grid.resolution)");
-  args.option("seed", "N", "episode seed (sampling-based planners)");
-  args.option("config", "YAML", "sections merged over config/pipeline.yaml");
   args.option("samples-dt", "S",
               "trajectory sample step in the JSON [s] (default 0.01, >= 1e-4; at most 1e6 samples)");
   args.flag("fly", "fly the trajectory on the simulator");
-  args.flag("json", "print the result as one JSON object");
-  if (int rc = args.parse(argc, argv); rc >= 0) return rc;
-  std::string err;
+}
 
-  PipelineConfig cfg;
-  if (!loadPipelineConfig(args.get("config").value_or(""), &cfg, &err)) return fail(err);
-  EpisodeRequest req;
-  double samples_dt = 0.01;
-  if (!args.getVec3("origin", &cfg.pipeline.grid.origin, &err) ||
-      !args.getVec3("size", &cfg.pipeline.grid.size, &err) ||
-      !args.getDouble("resolution", &cfg.pipeline.grid.resolution, &err) ||
-      !args.getVec3("start", &req.start.pos, &err) || !args.getVec3("goal", &req.goal.pos, &err) ||
-      !args.getVec3("start-vel", &req.start.vel, &err) ||
-      !args.getVec3("start-acc", &req.start.acc, &err) ||
-      !args.getVec3("goal-vel", &req.goal.vel, &err) ||
-      !args.getUint64("seed", &req.seed, &err) || !args.getDouble("samples-dt", &samples_dt, &err))
-    return fail(err);
-  if (!(samples_dt >= kMinSamplesDt))
-    return fail("--samples-dt must be >= 1e-4 s (got " + *args.get("samples-dt") + ")");
-  err = cfg.pipeline.validate();
-  if (!err.empty()) return fail("plan: " + err);
-  req.frontend = *args.get("frontend");
-  req.backend = args.get("backend").value_or("none");
-  req.fly = args.flag("fly");
+// Reads the options of addEpisodeOptions (config already loaded): grid overrides into cfg,
+// boundary states into req.
+bool readEpisodeOptions(const Args& args, PipelineConfig* cfg, EpisodeRequest* req,
+                        double* samples_dt, std::string* err) {
+  if (!args.getVec3("origin", &cfg->pipeline.grid.origin, err) ||
+      !args.getVec3("size", &cfg->pipeline.grid.size, err) ||
+      !args.getDouble("resolution", &cfg->pipeline.grid.resolution, err) ||
+      !args.getVec3("start", &req->start.pos, err) || !args.getVec3("goal", &req->goal.pos, err) ||
+      !args.getVec3("start-vel", &req->start.vel, err) ||
+      !args.getVec3("start-acc", &req->start.acc, err) ||
+      !args.getVec3("goal-vel", &req->goal.vel, err) ||
+      !args.getDouble("samples-dt", samples_dt, err))
+    return false;
+  if (!(*samples_dt >= kMinSamplesDt)) {
+    *err = "--samples-dt must be >= 1e-4 s (got " + *args.get("samples-dt") + ")";
+    return false;
+  }
+  const std::string v = cfg->pipeline.validate();
+  if (!v.empty()) {
+    *err = "plan: " + v;
+    return false;
+  }
+  req->fly = args.flag("fly");
+  return true;
+}
+
+std::string checkPlannerNames(const EpisodeRequest& req) {
   if (!frontEndRegistry().has(req.frontend))
-    return fail("plan: unknown front-end '" + req.frontend + "' (known: " +
-                frontEndRegistry().namesJoined() + ")");
+    return "plan: unknown front-end '" + req.frontend + "' (known: " +
+           frontEndRegistry().namesJoined() + ")";
   if (req.backend != "none" && !backEndRegistry().has(req.backend))
-    return fail("plan: unknown back-end '" + req.backend + "' (known: " +
-                backEndRegistry().namesJoined() + ", none)");
+    return "plan: unknown back-end '" + req.backend + "' (known: " +
+           backEndRegistry().namesJoined() + ", none)";
+  return "";
+}
 
-  Stopwatch load_watch;
-  auto cloud = loadCloud(*args.get("map"));
-  if (!cloud.ok()) return fail(cloud.message);
-  const double load_time = load_watch.seconds();
-  auto map = buildPlanningMap(cloud.value, cfg.pipeline, cfg.vehicle.radius);
-  if (!map.ok()) return fail("plan: " + map.message);
-
-  const EpisodeResult e = runEpisode(map.value, req, cfg);
-
-  Json j;
+// The `plan --json` document of one episode; false (err set) when the samples would be too many.
+bool episodeDocument(const EpisodeResult& e, const EpisodeRequest& req, const PipelineConfig& cfg,
+                     const PlanningMap& map, double load_time, double samples_dt, Json* out,
+                     std::string* err) {
+  Json& j = *out;
   j["status"] = e.status;
   j["failed_stage"] = e.failed_stage;
   j["frontend"] = req.frontend;
@@ -177,7 +187,7 @@ int cmdPlan(int argc, char** argv) {
     stages["flight"]["status"] = e.status.substr(std::string("flight:").size());
   j["stages"] = stages;
   // Before the stages: reading the cloud and building the planning grids [s].
-  const PlanningMap::PrepTimes& prep = map.value.prep_times;
+  const PlanningMap::PrepTimes& prep = map.prep_times;
   j["map_preparation"] = {{"load", load_time},
                           {"voxelise", prep.voxelise},
                           {"distance_field", prep.distance_field},
@@ -195,10 +205,13 @@ int cmdPlan(int argc, char** argv) {
   metrics["distance_to_goal"] = finiteOrNull(e.distance_to_goal);
   if (!e.trajectory.empty()) {
     const double n_samples = e.trajectory.duration() / samples_dt + 2.0;
-    if (!(n_samples <= kMaxSamples))
-      return fail("--samples-dt " + *args.get("samples-dt") + " gives " +
-                  std::to_string(static_cast<long long>(n_samples)) + " samples over the " +
-                  std::to_string(e.trajectory.duration()) + " s trajectory; the limit is 1e6 (raise --samples-dt)");
+    if (!(n_samples <= kMaxSamples)) {
+      *err = "--samples-dt " + std::to_string(samples_dt) + " gives " +
+             std::to_string(static_cast<long long>(n_samples)) + " samples over the " +
+             std::to_string(e.trajectory.duration()) +
+             " s trajectory; the limit is 1e6 (raise --samples-dt)";
+      return false;
+    }
     Json tj;
     tj["duration"] = e.trajectory.duration();
     tj["jerk_integral"] = e.trajectory.integralSquaredDerivative(3);
@@ -241,9 +254,49 @@ int cmdPlan(int argc, char** argv) {
     // The flight trace (config flight.log_rate > 0) for export-bag; one row per sample.
     if (!f.log.empty()) j["flight"]["log"] = flightLogJson(f.log);
   }
+  return true;
+}
+}  // namespace
+
+int cmdPlan(int argc, char** argv) {
+  Args args("plan",
+            "One episode: front-end -> corridor -> back-end -> independent check [-> flight] on a "
+            "point-cloud map. Parameters: config/pipeline.yaml with --config merged over it.");
+  addEpisodeOptions(args);
+  args.option("frontend", "NAME", "front-end (see quadplan list)", true);
+  args.option("backend", "NAME", "back-end or 'none' (the timed reference); default none");
+  args.option("seed", "N", "episode seed (sampling-based planners)");
+  args.option("config", "YAML", "sections merged over config/pipeline.yaml");
+  args.flag("json", "print the result as one JSON object");
+  if (int rc = args.parse(argc, argv); rc >= 0) return rc;
+  std::string err;
+
+  PipelineConfig cfg;
+  if (!loadPipelineConfig(args.get("config").value_or(""), &cfg, &err)) return fail(err);
+  EpisodeRequest req;
+  double samples_dt = 0.01;
+  if (!readEpisodeOptions(args, &cfg, &req, &samples_dt, &err) ||
+      !args.getUint64("seed", &req.seed, &err))
+    return fail(err);
+  req.frontend = *args.get("frontend");
+  req.backend = args.get("backend").value_or("none");
+  err = checkPlannerNames(req);
+  if (!err.empty()) return fail(err);
+
+  Stopwatch load_watch;
+  auto cloud = loadCloud(*args.get("map"));
+  if (!cloud.ok()) return fail(cloud.message);
+  const double load_time = load_watch.seconds();
+  auto map = buildPlanningMap(cloud.value, cfg.pipeline, cfg.vehicle.radius);
+  if (!map.ok()) return fail("plan: " + map.message);
+
+  const EpisodeResult e = runEpisode(map.value, req, cfg);
+  Json j;
+  if (!episodeDocument(e, req, cfg, map.value, load_time, samples_dt, &j, &err)) return fail(err);
   if (args.flag("json")) {
     std::printf("%s\n", j.dump().c_str());
   } else {
+    const PlanningMap::PrepTimes& prep = map.value.prep_times;
     std::printf("status: %s\n", e.status.c_str());
     std::printf("  %-10s %-18s %8.2f ms  (load %.2f, voxelise %.2f, distance field %.2f, "
                 "collision grid %.2f, point index %.2f)\n",
@@ -257,6 +310,109 @@ int cmdPlan(int argc, char** argv) {
                   e.trajectory.integralSquaredDerivative(3), e.trajectory.numPieces());
   }
   return e.success() ? kExitOk : kExitFailed;
+}
+
+// `plan-batch`: several episodes on one map in one process, so that a sweep pays the process
+// start, the cloud's loading and the map preparation once per map instead of once per episode.
+// Each episode is exactly `plan --json` with its own front-end, back-end, seed and config.
+int cmdPlanBatch(int argc, char** argv) {
+  Args args("plan-batch",
+            "Episodes on one map in one process: one `plan --json` document per line, in the "
+            "order of --episodes, each printed (and flushed) as soon as it is done.");
+  addEpisodeOptions(args);
+  args.option("episodes", "FILE",
+              "JSON array of {\"frontend\": NAME, \"backend\": NAME|none, \"seed\": N, "
+              "\"config\": YAML file merged over config/pipeline.yaml}",
+              true);
+  if (int rc = args.parse(argc, argv); rc >= 0) return rc;
+  std::string err;
+
+  const std::string episodes_file = *args.get("episodes");
+  Json spec;
+  {
+    std::FILE* f = std::fopen(episodes_file.c_str(), "rb");
+    if (!f) return fail("plan-batch: cannot read --episodes " + episodes_file);
+    std::string text;
+    char buf[65536];
+    for (size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, n);
+    std::fclose(f);
+    spec = Json::parse(text, nullptr, false);
+  }
+  if (!spec.is_array() || spec.empty())
+    return fail("plan-batch: --episodes must hold a non-empty JSON array");
+
+  struct Episode {
+    PipelineConfig cfg;
+    EpisodeRequest req;
+    double samples_dt = 0.01;
+  };
+  // Every episode is parsed and checked before any runs: bad input fails the whole batch.
+  std::vector<Episode> episodes;
+  for (size_t i = 0; i < spec.size(); ++i) {
+    const Json& s = spec[i];
+    const std::string where = "plan-batch: episode " + std::to_string(i) + ": ";
+    if (!s.is_object() || !s.contains("frontend") || !s["frontend"].is_string())
+      return fail(where + "needs a \"frontend\" name");
+    for (const auto& kv : s.items())
+      if (kv.key() != "frontend" && kv.key() != "backend" && kv.key() != "seed" &&
+          kv.key() != "config")
+        return fail(where + "unknown key \"" + kv.key() + "\"");
+    Episode ep;
+    ep.req.frontend = s["frontend"].get<std::string>();
+    if (s.contains("backend")) {
+      if (!s["backend"].is_string()) return fail(where + "\"backend\" must be a name");
+      ep.req.backend = s["backend"].get<std::string>();
+    } else {
+      ep.req.backend = "none";
+    }
+    if (s.contains("seed")) {
+      if (!s["seed"].is_number_unsigned()) return fail(where + "\"seed\" must be an integer >= 0");
+      ep.req.seed = s["seed"].get<uint64_t>();
+    }
+    std::string config;
+    if (s.contains("config")) {
+      if (!s["config"].is_string()) return fail(where + "\"config\" must be a file name");
+      config = s["config"].get<std::string>();
+    }
+    if (!loadPipelineConfig(config, &ep.cfg, &err)) return fail(where + err);
+    if (!readEpisodeOptions(args, &ep.cfg, &ep.req, &ep.samples_dt, &err)) return fail(where + err);
+    err = checkPlannerNames(ep.req);
+    if (!err.empty()) return fail(where + err);
+    episodes.push_back(std::move(ep));
+  }
+
+  Stopwatch load_watch;
+  auto cloud = loadCloud(*args.get("map"));
+  if (!cloud.ok()) return fail(cloud.message);
+  const double load_time = load_watch.seconds();
+  // The last planning map and its key: sweeps order a map's episodes by configuration, so one
+  // map is kept at a time (a planning map is tens of MB).
+  std::optional<MapKey> key;
+  std::optional<PlanningMap> map;
+  for (size_t i = 0; i < episodes.size(); ++i) {
+    const Episode& ep = episodes[i];
+    Stopwatch episode_watch;
+    const bool shared = key && *key == mapKey(ep.cfg);
+    if (!shared) {
+      map.reset();
+      auto built = buildPlanningMap(cloud.value, ep.cfg.pipeline, ep.cfg.vehicle.radius);
+      if (!built.ok()) return fail("plan-batch: episode " + std::to_string(i) + ": " + built.message);
+      map = std::move(built.value);
+      key = mapKey(ep.cfg);
+    }
+    const EpisodeResult e = runEpisode(*map, ep.req, ep.cfg);
+    Json j;
+    if (!episodeDocument(e, ep.req, ep.cfg, *map, load_time, ep.samples_dt, &j, &err))
+      return fail("plan-batch: episode " + std::to_string(i) + ": " + err);
+    j["episode"] = i;
+    // This episode's own wall time [s] (its map preparation included when it built the map);
+    // the process start and the cloud's loading are the batch's.
+    j["map_shared"] = shared;
+    j["episode_wall"] = episode_watch.seconds();
+    std::printf("%s\n", j.dump().c_str());
+    std::fflush(stdout);
+  }
+  return kExitOk;
 }
 
 }  // namespace cli

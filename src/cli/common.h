@@ -48,6 +48,7 @@ inline Json toJson(const Ecs& e, const EcsParams& p) {
 int cmdGenerate(int argc, char** argv);
 int cmdEcs(int argc, char** argv);
 int cmdPlan(int argc, char** argv);
+int cmdPlanBatch(int argc, char** argv);
 int cmdList(int argc, char** argv);
 int cmdConfig(int argc, char** argv);
 int cmdBench(int argc, char** argv);

@@ -14,6 +14,8 @@ const char* kUsage =
     "  plan --map FILE --start x,y,z --goal x,y,z --frontend NAME [--backend NAME|none]\n"
     "       [--origin x,y,z --size sx,sy,sz] [--seed N] [--config YAML] [--fly]\n"
     "       [--samples-dt 0.01] [--json]\n"
+    "  plan-batch --map FILE --start x,y,z --goal x,y,z --episodes FILE.json [--fly] ...\n"
+    "                         episodes on one map in one process, one plan --json line each\n"
     "  list [--json]          registered front-ends, back-ends, corridors, map types;\n"
     "                         --json adds the parameter schema of every section\n"
     "  config [--config YAML] [--defaults] [--json]   the effective pipeline parameters\n"
@@ -33,6 +35,7 @@ int main(int argc, char** argv) {
   if (cmd == "generate") return cmdGenerate(argc - 2, argv + 2);
   if (cmd == "ecs") return cmdEcs(argc - 2, argv + 2);
   if (cmd == "plan") return cmdPlan(argc - 2, argv + 2);
+  if (cmd == "plan-batch") return cmdPlanBatch(argc - 2, argv + 2);
   if (cmd == "list") return cmdList(argc - 2, argv + 2);
   if (cmd == "config") return cmdConfig(argc - 2, argv + 2);
   if (cmd == "dispersion-build") return cmdDispersionBuild(argc - 2, argv + 2);

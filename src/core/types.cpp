@@ -58,7 +58,11 @@ Polytope Polytope::fromBox(const Box& box) {
 }
 
 Trajectory::Trajectory(std::vector<double> durations, std::vector<Coeffs> coeffs)
-    : durations_(std::move(durations)), coeffs_(std::move(coeffs)) {}
+    : durations_(std::move(durations)), coeffs_(std::move(coeffs)) {
+  ends_.reserve(durations_.size());
+  double end = 0.0;
+  for (double d : durations_) ends_.push_back(end += d);
+}
 
 Trajectory::Coeffs hermiteQuintic(const Vec3& p0, const Vec3& v0, const Vec3& a0, const Vec3& p1,
                                   const Vec3& v1, const Vec3& a1, double T) {
@@ -107,32 +111,6 @@ Result<Trajectory> Trajectory::fromKnots(KnotSequence knots) {
   return Result<Trajectory>::success(t);
 }
 
-TrajectorySample Trajectory::sample(double t) const {
-  TrajectorySample s;
-  s.t = t;
-  s.pos = evaluate(t, 0);
-  s.vel = evaluate(t, 1);
-  s.acc = evaluate(t, 2);
-  s.jerk = evaluate(t, 3);
-  s.snap = evaluate(t, 4);
-  if (!knots_) return s;
-  const KnotSequence& k = *knots_;
-  const double u = std::clamp(t, 0.0, duration()) / k.dt;
-  const size_t i = std::min(static_cast<size_t>(u), k.size() - 2);
-  const double w = std::clamp(u - static_cast<double>(i), 0.0, 1.0);
-  if (!k.attitudes.empty()) s.attitude = k.attitudes[i].slerp(w, k.attitudes[i + 1]);
-  if (!k.body_rates.empty()) s.body_rate = (1.0 - w) * k.body_rates[i] + w * k.body_rates[i + 1];
-  if (!k.rotor_thrusts.empty())
-    s.rotor_thrusts = k.rotor_thrusts[std::min(static_cast<size_t>(u), k.rotor_thrusts.size() - 1)];
-  return s;
-}
-
-double Trajectory::duration() const {
-  double t = 0.0;
-  for (double d : durations_) t += d;
-  return t;
-}
-
 namespace {
 // d-th derivative of sum_k c_k tau^k.
 Vec3 evalPiece(const Trajectory::Coeffs& c, double tau, int d) {
@@ -149,16 +127,50 @@ Vec3 evalPiece(const Trajectory::Coeffs& c, double tau, int d) {
 }
 }  // namespace
 
+TrajectorySample Trajectory::sample(double t) const {
+  TrajectorySample s;
+  s.t = t;
+  if (durations_.empty()) {
+    s.pos = s.vel = s.acc = s.jerk = s.snap = Vec3::Zero();
+    return s;
+  }
+  double tau = 0.0;
+  const Coeffs& c = coeffs_[pieceAt(t, &tau)];
+  s.pos = evalPiece(c, tau, 0);
+  s.vel = evalPiece(c, tau, 1);
+  s.acc = evalPiece(c, tau, 2);
+  s.jerk = evalPiece(c, tau, 3);
+  s.snap = evalPiece(c, tau, 4);
+  if (!knots_) return s;
+  const KnotSequence& k = *knots_;
+  const double u = std::clamp(t, 0.0, duration()) / k.dt;
+  const size_t i = std::min(static_cast<size_t>(u), k.size() - 2);
+  const double w = std::clamp(u - static_cast<double>(i), 0.0, 1.0);
+  if (!k.attitudes.empty()) s.attitude = k.attitudes[i].slerp(w, k.attitudes[i + 1]);
+  if (!k.body_rates.empty()) s.body_rate = (1.0 - w) * k.body_rates[i] + w * k.body_rates[i + 1];
+  if (!k.rotor_thrusts.empty())
+    s.rotor_thrusts = k.rotor_thrusts[std::min(static_cast<size_t>(u), k.rotor_thrusts.size() - 1)];
+  return s;
+}
+
+double Trajectory::duration() const { return ends_.empty() ? 0.0 : ends_.back(); }
+
+size_t Trajectory::pieceAt(double t, double* tau) const {
+  t = std::max(0.0, t);
+  // A time on a boundary belongs to the earlier piece; past the end, the last piece's end.
+  size_t i = static_cast<size_t>(std::lower_bound(ends_.begin(), ends_.end(), t) - ends_.begin());
+  i = std::min(i, durations_.size() - 1);
+  const double start = i == 0 ? 0.0 : ends_[i - 1];
+  *tau = std::clamp(t - start, 0.0, durations_[i]);
+  return i;
+}
+
+
 Vec3 Trajectory::evaluate(double t, int derivative) const {
   if (durations_.empty()) return Vec3::Zero();
-  t = std::max(0.0, t);
-  for (size_t i = 0; i < durations_.size(); ++i) {
-    if (t <= durations_[i] || i + 1 == durations_.size()) {
-      return evalPiece(coeffs_[i], std::min(t, durations_[i]), derivative);
-    }
-    t -= durations_[i];
-  }
-  return Vec3::Zero();
+  double tau = 0.0;
+  const size_t i = pieceAt(t, &tau);
+  return evalPiece(coeffs_[i], tau, derivative);
 }
 
 State Trajectory::state(double t) const {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
 #include "quadplan/ros/conversions.h"
@@ -350,6 +351,7 @@ void FrontEndServer::onRequest(const PlanRequestConstPtr& req) {
   goal.vel = ros_conv::fromVector3(req->goal_velocity);
   Eigen::Isometry3d T;
   std::string frame_error;
+  std::optional<Path> shown;  // the path the markers draw (success only)
   auto fail = [&](Status s, const std::string& message) {
     out.result = ros_conv::toStageStatus("frontend", s);
     out.status = ros_conv::stageStatusString("frontend", s);
@@ -387,18 +389,22 @@ void FrontEndServer::onRequest(const PlanRequestConstPtr& req) {
       out.velocities = p.velocities;
       out.accelerations = p.accelerations;
       out.times = p.times;
-      markers_.publish(marker_set_.replace(
-          {out.planner, "start", "goal"},
-          ros_conv::pathMarkers(r.value, start.pos, goal.pos, map_.frame(), out.planner)));
-      path_viz_.publish(ros_conv::toNavPath(r.value, map_.frame(), out.header.stamp));
+      shown = r.value;
     }
+  }
+  // The answer first: the markers are for people, the next stage is waiting.
+  pub_.publish(out);
+  if (shown) {
+    markers_.publish(marker_set_.replace(
+        {out.planner, "start", "goal"},
+        ros_conv::pathMarkers(*shown, start.pos, goal.pos, map_.frame(), out.planner)));
+    path_viz_.publish(ros_conv::toNavPath(*shown, map_.frame(), out.header.stamp));
   }
   if (out.status != "success") {
     markers_.publish(marker_set_.replace({out.planner}, {}));  // no stale path of this planner
     ROS_WARN_STREAM("frontend: request " << req->request_id << ": " << out.status << " "
                                          << out.message);
   }
-  pub_.publish(out);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -461,9 +467,9 @@ void CorridorServer::onPath(const quadplan::PlannedPathConstPtr& path) {
       shown = r.value;
     }
   }
+  pub_.publish(out);  // before the markers: the back-end is waiting
   markers_.publish(marker_set_.replace(
       {path->planner}, ros_conv::corridorMarkers(shown, map_.frame(), path->planner)));
-  pub_.publish(out);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -558,10 +564,6 @@ void BackEndServer::onCorridor(const quadplan::SafeCorridorConstPtr& corridor) {
     }
   }
   if (!traj.empty()) out = ros_conv::toTrajectoryMsg(traj, frame, ros::Time::now());
-  markers_.publish(marker_set_.replace(
-      {trajectoryNamespace(*corridor)},
-      ros_conv::trajectoryMarkers(traj, frame, cfg.pipeline.limits.v_max,
-                                  trajectoryNamespace(*corridor))));
   out.header.frame_id = frame;
   out.header.stamp = ros::Time::now();
   out.request_id = corridor->request_id;
@@ -573,7 +575,11 @@ void BackEndServer::onCorridor(const quadplan::SafeCorridorConstPtr& corridor) {
   out.stats = ros_conv::statsToMsg(stats);
   out.params = params;
   out.config_hash = snap.config->hash;
-  pub_.publish(out);
+  pub_.publish(out);  // before the markers: the orchestrator and the tracker are waiting
+  markers_.publish(marker_set_.replace(
+      {trajectoryNamespace(*corridor)},
+      ros_conv::trajectoryMarkers(traj, frame, cfg.pipeline.limits.v_max,
+                                  trajectoryNamespace(*corridor))));
 }
 
 }  // namespace quadplan

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""A fast stand-in for quadplan_cli (list / generate / plan) for testing the Python runner.
+"""A fast stand-in for quadplan_cli (list / generate / plan / plan-batch) for testing the Python runner.
 
 It does not invent an interface: what it accepts comes from the real CLI. `list --json` is the
 real program's answer verbatim (planner names, map types and, when present, the parameter
@@ -31,7 +31,8 @@ the real CLI would reject such a section, so the fake does too):
     success_scale: 1.0    # multiplies every success probability (tuning tests)
     optimum: {gcopter.time_weight: 20.0}  # success peaks where this --config value is
 
-Environment: FAKE_QP_CALL_LOG=file appends one line per call ("<sub> <args>").
+Environment: FAKE_QP_CALL_LOG=file appends one line per call ("<sub> <args>") and, for
+plan-batch, one line per episode ("episode --map M --frontend F --backend B --seed S").
 """
 
 import hashlib
@@ -53,6 +54,8 @@ OPTIONS = {
     "generate": (("seed", "p", "cloud", "config", "out"), ("json",)),
     "plan": (("map", "origin", "size", "resolution", "start", "goal", "frontend", "backend",
               "seed", "config", "samples-dt", "start-vel", "start-acc", "goal-vel"), ("json", "fly")),
+    "plan-batch": (("map", "origin", "size", "resolution", "start", "goal", "samples-dt",
+                    "start-vel", "start-acc", "goal-vel", "episodes"), ("fly",)),
 }
 # Parameter groups of `plan --config` besides the registered planners (PipelineConfig).
 PLAN_SECTIONS = ("pipeline", "time_parametrization", "check", "limits", "vehicle", "tracker",
@@ -520,6 +523,53 @@ def cmd_plan(registry, pos, opts):
     return 0 if doc["status"] == "success" else 1
 
 
+def cmd_plan_batch(registry, pos, opts):
+    """The real plan-batch: every episode checked first, then one plan --json line each (with
+    episode, map_shared and episode_wall), flushed as it is done."""
+    import contextlib
+    import io
+
+    if "episodes" not in opts:
+        die("plan-batch: --episodes is required")
+    try:
+        with open(opts["episodes"]) as f:
+            spec = json.load(f)
+    except (OSError, ValueError):
+        die(f"plan-batch: cannot read --episodes {opts['episodes']}")
+    if not isinstance(spec, list) or not spec:
+        die("plan-batch: --episodes must hold a non-empty JSON array")
+    fes = registry.get("frontends", [])
+    bes = [b for b in registry.get("backends", []) if b != "none"]
+    for i, e in enumerate(spec):
+        where = f"plan-batch: episode {i}: "
+        if not isinstance(e, dict) or not isinstance(e.get("frontend"), str):
+            die(where + 'needs a "frontend" name')
+        if e["frontend"] not in fes:
+            die(where + f"plan: unknown front-end '{e['frontend']}'")
+        if e.get("backend", "none") != "none" and e["backend"] not in bes:
+            die(where + f"plan: unknown back-end '{e['backend']}'")
+    base = {k: v for k, v in opts.items() if k != "episodes"}
+    log = os.environ.get("FAKE_QP_CALL_LOG")
+    for i, e in enumerate(spec):
+        if log:  # one line per episode too: tests count episodes, whatever the process layout
+            with open(log, "a") as f:
+                f.write(f"episode --map {opts['map']} --frontend {e['frontend']} --backend "
+                        f"{e.get('backend', 'none')} --seed {e.get('seed', 0)}\n")
+        one = dict(base, frontend=e["frontend"], backend=e.get("backend", "none"),
+                   seed=str(e.get("seed", 0)), json=True)
+        if e.get("config"):
+            one["config"] = e["config"]
+        buf = io.StringIO()
+        with contextlib.redirect_stdout(buf):
+            cmd_plan(registry, pos, one)
+        doc = json.loads(buf.getvalue())
+        # No clocks in the fake: an episode's wall time is the sum of its stage times.
+        doc.update(episode=i, map_shared=i > 0,
+                   episode_wall=sum(st["time"] for st in doc["stages"].values()))
+        print(json.dumps(doc), flush=True)
+    return 0
+
+
 def main(argv):
     log = os.environ.get("FAKE_QP_CALL_LOG")
     if log:
@@ -534,6 +584,8 @@ def main(argv):
         return cmd_list(registry, opts)
     if sub == "generate":
         return cmd_generate(registry, pos, opts)
+    if sub == "plan-batch":
+        return cmd_plan_batch(registry, pos, opts)
     return cmd_plan(registry, pos, opts)
 
 

@@ -125,7 +125,8 @@ def test_atomic_write_never_leaves_a_partial_file(tmp_path):
 
 def _plan_keys(call_log):
     keys = []
-    for c in read_calls(call_log, "plan"):
+    # Episodes run alone (plan) or in a map's batch (the fake logs each as "episode").
+    for c in read_calls(call_log, "plan") + read_calls(call_log, "episode"):
         opt = {}
         for i, a in enumerate(c):
             if a.startswith("--") and i + 1 < len(c):

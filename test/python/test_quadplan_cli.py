@@ -160,7 +160,7 @@ def same_value(a, b):
     return a == b
 
 
-@pytest.mark.parametrize("sub", ["generate", "ecs", "plan", "list", "config"])
+@pytest.mark.parametrize("sub", ["generate", "ecs", "plan", "plan-batch", "list", "config"])
 def test_every_subcommand_has_help(sub):
     r = cli(sub, "--help")
     assert r.returncode == 0, r.stderr
@@ -433,3 +433,69 @@ def test_plan_altro_prints_knot_trajectory_samples(tmp_path):
     assert abs(len(t["samples"]) - n) <= 1
     assert all(len(row) == len(t["samples"][0]) for row in t["samples"])
     assert all(math.isfinite(x) for row in t["samples"] for x in row)
+
+
+# Keys of a plan document that are clocks or depend on the process layout.
+TIMING = ("time", "cpu_time", "load", "voxelise", "distance_field", "collision_grid",
+          "point_index", "total")
+
+
+def _untimed(node):
+    if isinstance(node, dict):
+        return {k: _untimed(v) for k, v in node.items()
+                if k not in TIMING and not k.endswith("_time")}
+    if isinstance(node, list):
+        return [_untimed(v) for v in node]
+    return node
+
+
+def test_plan_batch_prints_what_plan_prints(tmp_path):
+    """Episodes in one plan-batch process: each line is the plan --json document of that
+    episode alone (clocks aside), the map is prepared once unless the config changes it."""
+    m, start, goal = maze_map(tmp_path)
+    inflated = tmp_path / "inflated.yaml"
+    inflated.write_text("pipeline:\n  inflation: 0.15\n")
+    episodes = [{"frontend": "jps", "backend": "gcopter", "seed": 1},
+                {"frontend": "astar", "backend": "none", "seed": 2},
+                {"frontend": "jps", "backend": "none", "seed": 3, "config": str(inflated)}]
+    spec = tmp_path / "episodes.json"
+    spec.write_text(json.dumps(episodes))
+    common = ["--map", m, "--start", start, "--goal", goal]
+    r = subprocess.run([CLI, "plan-batch", *map(str, common), "--episodes", spec],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    lines = [json.loads(l) for l in r.stdout.splitlines()]
+    assert [l["episode"] for l in lines] == [0, 1, 2]
+    assert [l["map_shared"] for l in lines] == [False, True, False]
+    assert all(l["episode_wall"] > 0 for l in lines)
+    for e, got in zip(episodes, lines):
+        extra = ["--config", e["config"]] if "config" in e else []
+        one = subprocess.run([CLI, "plan", *map(str, common), "--frontend", e["frontend"],
+                              "--backend", e["backend"], "--seed", str(e["seed"]), "--json",
+                              *extra], capture_output=True, text=True, timeout=300)
+        want = json.loads(one.stdout)
+        for k in ("episode", "map_shared", "episode_wall"):
+            got.pop(k)
+        assert _untimed(got) == _untimed(want), e
+
+
+@pytest.mark.parametrize("content, needle", [
+    ("[]", "non-empty JSON array"),
+    ("{not json", "non-empty JSON array"),
+    ('[{"backend": "gcopter"}]', 'episode 0: needs a "frontend"'),
+    ('[{"frontend": "jps"}, {"frontend": "nope"}]', "episode 1: plan: unknown front-end 'nope'"),
+    ('[{"frontend": "jps", "seed": -1}]', "integer >= 0"),
+    ('[{"frontend": "jps", "colour": 1}]', 'unknown key "colour"'),
+    ('[{"frontend": "jps", "config": "/nonexistent.yaml"}]', "episode 0: "),
+])
+def test_plan_batch_bad_episodes_fail_before_anything_runs(tmp_path, content, needle):
+    m, start, goal = maze_map(tmp_path)
+    spec = tmp_path / "episodes.json"
+    spec.write_text(content)
+    r = cli("plan-batch", "--map", m, "--start", start, "--goal", goal, "--episodes", spec)
+    assert r.returncode == 2 and r.stdout == ""
+    assert r.stderr.startswith("quadplan: error: ") and needle in r.stderr, r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+    r = cli("plan-batch", "--map", m, "--start", start, "--goal", goal, "--episodes",
+            tmp_path / "missing.json")
+    assert r.returncode == 2 and "cannot read --episodes" in r.stderr

@@ -81,20 +81,23 @@ def test_resume_skips_completed_runs(tmp_path, fake_cli, call_log):
     reg = runner.list_registry(fake_cli)
     n = 4 * len(reg["frontends"]) * len([b for b in reg["backends"] if b != "none"])
     assert s["episodes_run"] == n and s["maps_generated"] == 4
-    assert len(read_calls(call_log, "plan")) == n
+    # A map's episodes (up to budgets.episodes_per_process, 12) share one plan-batch process.
+    assert read_calls(call_log, "plan") == []
+    assert len(read_calls(call_log, "plan-batch")) == 4 * -(-(n // 4) // 12)
     assert len(read_calls(call_log, "generate")) == 4
     before = statuses(db_path)
     call_log.unlink()
     s = run(cfg, db_path, fake_cli)
     assert s["episodes_run"] == 0 and s["episodes_skipped"] == n and s["maps_generated"] == 0
     assert read_calls(call_log, "plan") == [] and read_calls(call_log, "generate") == []
+    assert read_calls(call_log, "plan-batch") == []
     # An interrupted sweep: drop three runs, the re-run completes exactly those.
     conn = sqlite3.connect(str(db_path))
     conn.execute("DELETE FROM runs WHERE id IN (SELECT id FROM runs ORDER BY id DESC LIMIT 3)")
     conn.commit()
     conn.close()
     s = run(cfg, db_path, fake_cli)
-    assert s["episodes_run"] == 3 and len(read_calls(call_log, "plan")) == 3
+    assert s["episodes_run"] == 3 and len(read_calls(call_log, "plan-batch")) == 1
     after = statuses(db_path)
     assert sorted((r[0], r[1]) for r in after) == sorted((r[0], r[1]) for r in before)
 
@@ -201,3 +204,78 @@ def test_parse_json_output_tolerates_log_lines():
     assert runner.parse_json_output(b'[info] x\n{"status": "success"}\n') == {"status": "success"}
     assert runner.parse_json_output(b"garbage {") is None
     assert runner.parse_json_output(b"") is None
+
+
+def _comparable(db_path):
+    """Run rows without what depends on the process layout (wall time, exit code, RSS)."""
+    conn = sqlite3.connect(str(db_path))
+    conn.row_factory = sqlite3.Row
+    rows = [dict(r) for r in conn.execute("SELECT * FROM runs ORDER BY map_id, frontend, "
+                                          "backend, seed")]
+    conn.close()
+    for r in rows:
+        for k in ("id", "wall_s", "exit_code", "peak_rss_kb", "created", "worker"):
+            r.pop(k, None)
+    return rows
+
+
+def test_batches_record_what_one_process_per_episode_records(tmp_path, fake_cli, call_log,
+                                                             fake_behaviour):
+    """A map's episodes in one plan-batch process give the same records as one process each,
+    misbehaving episodes included: a batch that dies (crash) or prints garbage has the
+    episodes it did not report run again alone."""
+    maps = {"maze": {"count": 2}, "obstacles": {"count": 2}}
+    probe = sweep.Sweep(small_config(maps=maps))
+    seeds = [probe.episode_seeds(m)[0] for m in probe.maps]
+    fake_behaviour({"crash": [seeds[0]], "bad_output": [seeds[1]],
+                    "fail": {seeds[2]: "backend:validation_failed"}})
+    combos = ["jps+gcopter", "astar+gcopter", "rrt_star+gcopter"]
+    single = small_config(maps=maps, combos=combos,
+                          budgets={"episode_timeout_s": 20.0, "generate_timeout_s": 20.0,
+                                   "memory_mb": 1024, "episodes_per_process": 1})
+    batched = dict(single, budgets=dict(single["budgets"], episodes_per_process=12))
+    run(single, tmp_path / "single.db", fake_cli)
+    assert read_calls(call_log, "plan-batch") == []
+    call_log.unlink()
+    s = run(batched, tmp_path / "batched.db", fake_cli)
+    assert s["episodes_run"] == 12
+    # One batch per map; the crashed and the garbage batch's episodes again alone (3 + 3).
+    assert len(read_calls(call_log, "plan-batch")) == 4
+    assert len(read_calls(call_log, "plan")) == 6
+    a, b = _comparable(tmp_path / "single.db"), _comparable(tmp_path / "batched.db")
+    assert [r["status"] for r in a].count("crash:SIGSEGV") == 3
+    assert [r["status"] for r in a].count("bad_output") == 3
+    assert a == b
+    conn = sqlite3.connect(str(tmp_path / "batched.db"))
+    walls = [w for w, in conn.execute("SELECT wall_s FROM runs")]
+    conn.close()
+    assert all(w is not None and w > 0 for w in walls)
+
+
+def test_a_hanging_episode_in_a_batch_times_out_alone(tmp_path, fake_cli, call_log,
+                                                      fake_behaviour):
+    maps = {"maze": {"count": 1}}
+    probe = sweep.Sweep(small_config(maps=maps))
+    seed = probe.episode_seeds(probe.maps[0])[0]
+    fake_behaviour({"hang": [seed]})
+    cfg = small_config(maps=maps, combos=["jps+gcopter", "astar+gcopter"],
+                       budgets={"episode_timeout_s": 1.0, "generate_timeout_s": 20.0,
+                                "memory_mb": 1024})
+    t0 = time.perf_counter()
+    run(cfg, tmp_path / "r.db", fake_cli)
+    # Killed 1 s after its last line (the batch's cap would be 2 s), then each alone: 1 + 2 s.
+    assert time.perf_counter() - t0 < 10.0
+    got = statuses(tmp_path / "r.db")
+    assert [g[1] for g in got] == ["timeout", "timeout"]
+    assert all(1.0 <= g[2] < 5.0 for g in got)
+
+
+def test_batches_group_by_map_and_size():
+    def task(map_id, fe):
+        return {"cli": "q", "map": {"id": map_id, "file": f"m{map_id}.pcd", "origin": [0, 0, 0],
+                                    "size": [1, 1, 1], "start": [0, 0, 0], "goal": [1, 1, 1]},
+                "frontend": fe, "fly": True, "cache_dir": "c", "timeout_s": 5.0}
+    tasks = [task(1, "a"), task(2, "a"), task(1, "b"), task(1, "c"), task(2, "b")]
+    got = [[(t["map"]["id"], t["frontend"]) for t in b] for b in runner.make_batches(tasks, 2)]
+    assert got == [[(1, "a"), (1, "b")], [(1, "c")], [(2, "a"), (2, "b")]]
+    assert [len(b) for b in runner.make_batches(tasks, 1)] == [1] * 5

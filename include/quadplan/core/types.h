@@ -136,7 +136,11 @@ class Trajectory {
   double integralSquaredDerivative(int derivative) const;
 
  private:
+  // Piece holding global time t (clamped to the trajectory) and the local time in it.
+  size_t pieceAt(double t, double* tau) const;
+
   std::vector<double> durations_;
+  std::vector<double> ends_;  // ends_[i] = durations_[0] + ... + durations_[i]: lookup by bisection
   std::vector<Coeffs> coeffs_;
   std::shared_ptr<const KnotSequence> knots_;  // shared: trajectories are copied by value
 };
