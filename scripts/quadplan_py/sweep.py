@@ -588,6 +588,9 @@ def build_arg_parser():
     ex.add_argument("--scheduler", help="tcp://HOST:PORT of an existing Dask scheduler")
     ex.add_argument("--timeout", type=float, help="wall-time cap per episode (s)")
     ex.add_argument("--memory-mb", type=int, help="address-space cap per episode (MB)")
+    ex.add_argument("--episodes-per-process", type=int,
+                    help="a map's episodes per plan-batch process (default 12; 1: one process "
+                    "per episode)")
     ex.add_argument("--cache", help="map/config cache folder (default: next to the database)")
     ex.add_argument("--retry", help="re-run runs whose status starts with these prefixes, "
                     "e.g. crash,timeout,oom (also retries failed map generations)")
@@ -620,6 +623,8 @@ def _config_from_cli(a):
         budgets["episode_timeout_s"] = a.timeout
     if a.memory_mb is not None:
         budgets["memory_mb"] = a.memory_mb
+    if a.episodes_per_process is not None:
+        budgets["episodes_per_process"] = a.episodes_per_process
     if budgets:
         cfg["budgets"] = budgets
     return cfg

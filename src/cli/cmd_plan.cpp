@@ -1,6 +1,7 @@
 // `plan`: one episode (front-end -> corridor -> back-end -> independent check [-> flight]) on a
 // point-cloud map, printed as JSON.
 #include <cstdio>
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -348,6 +349,7 @@ int cmdPlanBatch(int argc, char** argv) {
   };
   // Every episode is parsed and checked before any runs: bad input fails the whole batch.
   std::vector<Episode> episodes;
+  std::map<std::string, PipelineConfig> configs;  // --config file -> its merged config
   for (size_t i = 0; i < spec.size(); ++i) {
     const Json& s = spec[i];
     const std::string where = "plan-batch: episode " + std::to_string(i) + ": ";
@@ -374,7 +376,14 @@ int cmdPlanBatch(int argc, char** argv) {
       if (!s["config"].is_string()) return fail(where + "\"config\" must be a file name");
       config = s["config"].get<std::string>();
     }
-    if (!loadPipelineConfig(config, &ep.cfg, &err)) return fail(where + err);
+    // Sweeps give a map's episodes a few distinct configs: each is read and merged once.
+    auto cached = configs.find(config);
+    if (cached == configs.end()) {
+      PipelineConfig cfg;
+      if (!loadPipelineConfig(config, &cfg, &err)) return fail(where + err);
+      cached = configs.emplace(config, std::move(cfg)).first;
+    }
+    ep.cfg = cached->second;
     if (!readEpisodeOptions(args, &ep.cfg, &ep.req, &ep.samples_dt, &err)) return fail(where + err);
     err = checkPlannerNames(ep.req);
     if (!err.empty()) return fail(where + err);

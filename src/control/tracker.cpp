@@ -215,21 +215,23 @@ TrackerOutput Tracker::update(double t, const VehicleState& s) {
     // lost the vehicle (too much latency, too little inner-loop bandwidth, ...). Said once.
     const double tilt =
         std::acos(std::clamp((s.att.normalized() * Vec3::UnitZ()).z(), -1.0, 1.0));
-    std::ostringstream os;
     const double err = (s.pos - ref.pos).norm();
     // The error bound holds while a reference moves; not after a plan that ends in motion
     // (the reference stops dead there and any vehicle overshoots).
     const bool following = kind_ == RefKind::kPlan && t >= plan_t0_ &&
                            t <= plan_t0_ + plan_.duration();
-    if (tp_.stability_tilt > 0.0 && tilt > tp_.stability_tilt) {
-      os << "unstable: tilt " << tilt * 180.0 / M_PI << " deg exceeds stability_tilt "
-         << tp_.stability_tilt * 180.0 / M_PI << " deg at t=" << t << " s";
-    } else if (tp_.stability_error > 0.0 && err > tp_.stability_error && following) {
-      os << "unstable: tracking error " << err << " m exceeds stability_error "
-         << tp_.stability_error << " m at t=" << t << " s";
+    const bool tilted = tp_.stability_tilt > 0.0 && tilt > tp_.stability_tilt;
+    if (tilted || (tp_.stability_error > 0.0 && err > tp_.stability_error && following)) {
+      std::ostringstream os;  // built only on failure: this runs at the control rate
+      if (tilted)
+        os << "unstable: tilt " << tilt * 180.0 / M_PI << " deg exceeds stability_tilt "
+           << tp_.stability_tilt * 180.0 / M_PI << " deg at t=" << t << " s";
+      else
+        os << "unstable: tracking error " << err << " m exceeds stability_error "
+           << tp_.stability_error << " m at t=" << t << " s";
+      report_.instability = os.str();
+      report_.message = report_.instability;
     }
-    report_.instability = os.str();
-    if (!report_.instability.empty()) report_.message = report_.instability;
   }
 
   const double err = (s.pos - ref.pos).norm();

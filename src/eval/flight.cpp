@@ -55,15 +55,25 @@ SphereCollisionChecker::SphereCollisionChecker(const VoxelGrid& grid, double rad
 
 bool SphereCollisionChecker::collides(const Vec3& p) const {
   const Vec3i c = grid_->toIndex(p);
+  // offsets_ holds every voxel a point anywhere in voxel c can reach: with all of them free,
+  // no point of c collides. A flight spends tens of steps per voxel, so this scans once per
+  // voxel entered in free space.
+  if (clear_voxel_valid_ && c == clear_voxel_) return false;
   const double r2 = radius_ * radius_;
   const double res = grid_->resolution();
+  bool any_occupied = false;
   for (const Vec3i& o : offsets_) {
     const Vec3i v = c + o;
     if (!grid_->inBounds(v) || !grid_->occupied(v)) continue;
+    any_occupied = true;
     // Distance from p to the voxel's cube: an inserted point may lie anywhere in it.
     const Vec3 lo = grid_->origin() + v.cast<double>() * res;
     const Vec3 d = (lo - p).cwiseMax(p - (lo + Vec3::Constant(res))).cwiseMax(0.0);
     if (d.squaredNorm() < r2 || (radius_ <= 0.0 && o == Vec3i::Zero())) return true;
+  }
+  if (!any_occupied) {
+    clear_voxel_ = c;
+    clear_voxel_valid_ = true;
   }
   return false;
 }

@@ -378,6 +378,21 @@ TEST(SphereCollisionChecker, MatchesBruteForce) {
     if (radius > 0.1) {
       EXPECT_GT(hits, 50);
     }
+    // Small steps, as a flight takes them (many queries per voxel, in and out of contact): the
+    // checker that remembers free voxels answers as a fresh one does for every query.
+    SphereCollisionChecker walking(grid.value, radius);
+    Vec3 p(-1.1, -1.1, 0.1);
+    int walk_hits = 0;
+    for (int i = 0; i < 6000; ++i) {
+      p += Vec3(0.0004 + 0.0006 * std::sin(0.01 * i), 0.0005, 0.00015 * std::cos(0.003 * i));
+      const bool fresh = SphereCollisionChecker(grid.value, radius).collides(p);
+      ASSERT_EQ(walking.collides(p), fresh) << "radius " << radius << " step " << i;
+      walk_hits += fresh;
+    }
+    if (radius > 0.1) {
+      EXPECT_GT(walk_hits, 20);
+      EXPECT_LT(walk_hits, 5900);
+    }
   }
 }
 

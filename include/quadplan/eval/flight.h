@@ -140,13 +140,17 @@ inline bool sphereTouchesFloor(const Vec3& p, double floor_z, double radius) {
 class SphereCollisionChecker {
  public:
   SphereCollisionChecker(const VoxelGrid& grid, double radius);
-  // True if some occupied voxel's cube is closer than `radius` to p.
+  // True if some occupied voxel's cube is closer than `radius` to p. Not thread-safe (it
+  // remembers the last free neighbourhood): one checker per flight.
   bool collides(const Vec3& p) const;
 
  private:
   const VoxelGrid* grid_;
   double radius_;
   std::vector<Vec3i> offsets_;
+  // The last voxel whose whole neighbourhood (offsets_) is free: no point in it collides.
+  mutable Vec3i clear_voxel_ = Vec3i::Zero();
+  mutable bool clear_voxel_valid_ = false;
 };
 
 }  // namespace quadplan
