@@ -1,146 +1,188 @@
-// Front-end benchmark: JPS, A* and RRT* on maze-like and obstacle-like maps (paper setup:
-// 20 x 10 x 5 m at 0.1 m, inflation 0.2 + 0.3 m, goal tolerance 1 m). Prints medians.
-//   bench_frontend [--maps N] [--repeats R] [--only NAME] [--config YAML]
-#include "bench_util.h"
-#include "quadplan/frontend/frontend.h"
+// Grid-search front-end benchmark on the product's maps: the maps `generate` makes (mazes
+// with the wall-deletion probability spread over [0, 0.5] and obstacle maps, seeds as
+// bench_stages), the pipeline's planning map (buildPlanningMap) and its front-end problem
+// (start, goal, tolerance, limits, budget of the config). Each plan runs on a fresh instance,
+// as runEpisode does ("cold": includes the per-map grid build), and again on the instance kept
+// ("warm"). Prints per planner and map type the median of per-map medians of the wall time,
+// the setup (grid build) share, expansions and jump steps, the JPS / A* time ratio (median of
+// per-map ratios, maps where both succeed) and checks that both return the same grid cost.
+//   bench_frontend [--maps 10] [--reps 3] [--seed 1] [--planners jps,astar] [--config FILE]
+#include <sys/utsname.h>
 
-#include <time.h>
-
-#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
-#include "bench_maps.h"
+#include "bench_util.h"
 #include "quadplan/core/log.h"
+#include "quadplan/core/stop_condition.h"
+#include "quadplan/eval/map_feasibility.h"
+#include "quadplan/eval/pipeline.h"
+#include "quadplan/frontend/frontend.h"
+#include "quadplan/mapgen/mapgen.h"
 
 using namespace quadplan;
-using bench::cpuSeconds;
 using bench::median;
 
 namespace {
 
+[[noreturn]] void usageError(const std::string& msg) {
+  std::fprintf(stderr, "quadplan: error: %s\n", msg.c_str());
+  std::exit(2);
+}
 
+double loadAverage1() {
+  double l[3] = {0, 0, 0};
+  return getloadavg(l, 3) > 0 ? l[0] : std::nan("");
+}
 
-struct Case {
-  std::string kind;
-  std::shared_ptr<const VoxelGrid> map;
-  Vec3 start, goal;
+struct PerMap {
+  bool ok = false;
+  double cold = 0, warm = 0, setup = 0, expansions = 0, jump_steps = 0, grid_cost = 0;
 };
 
-struct Summary {
-  std::vector<double> time, cpu, cold, cold_setup, expansions, cost, first, samples;
+struct Column {
+  std::vector<double> cold, warm, setup, expansions, jump_steps;
   int ok = 0, runs = 0;
 };
-
-constexpr double kInflation = 0.5;  // robot radius 0.2 m + margin 0.3 m (paper)
-
-std::vector<Case> makeCases(int maps) {
-  std::vector<Case> cases;
-  for (int i = 0; i < maps; ++i) {
-    benchmaps::MazeSpec ms;
-    ms.delete_p = 0.1;
-    auto m = std::make_shared<VoxelGrid>(benchmaps::buildMaze(ms, 1000 + i).inflated(kInflation));
-    cases.push_back({"maze", m, Vec3(-9, -4, 1), Vec3(9, 4, 1)});
-  }
-  for (int i = 0; i < maps; ++i) {
-    GridSpec spec;
-    auto m = std::make_shared<VoxelGrid>(
-        benchmaps::buildObstacles(spec, 0.08, 2000 + i).inflated(kInflation));
-    Rng rng(3000 + i);
-    Case c{"obstacles", m, Vec3::Zero(), Vec3::Zero()};
-    for (int tries = 0; tries < 1000; ++tries) {
-      const Vec3 s(rng.uniform(-9.5, -6.5), rng.uniform(-4.5, 4.5), rng.uniform(0.5, 4.5));
-      const Vec3 g(rng.uniform(6.5, 9.5), rng.uniform(-4.5, 4.5), rng.uniform(0.5, 4.5));
-      if (!m->pointCollides(s) && !m->pointCollides(g)) {
-        c.start = s;
-        c.goal = g;
-        break;
-      }
-    }
-    cases.push_back(c);
-  }
-  return cases;
-}
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  int maps = 10, repeats = 3;
-  std::string only, config;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--maps")) maps = std::atoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--repeats")) repeats = std::atoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--only")) only = argv[i + 1];
-    if (!std::strcmp(argv[i], "--config")) config = argv[i + 1];
-  }
-  setLogLevel(LogLevel::kWarn);
-  const std::vector<Case> cases = makeCases(maps);
-  const std::vector<std::string> planners = {"jps", "astar", "rrt_star"};
-  std::printf("%-10s %-9s %5s %9s %8s %9s %9s %11s %8s %9s %9s\n", "planner", "maps", "ok",
-              "wall[ms]", "cpu[ms]", "cold[ms]", "setup[ms]", "expansions", "cost[m]", "first[ms]",
-              "samples");
-  for (const char* kind : {"maze", "obstacles"}) {
-    for (const std::string& name : planners) {
-      if (!only.empty() && name != only) continue;
-      auto fe = frontEndRegistry().create(name);
-      if (!fe) continue;
-      if (!config.empty()) {
-        const std::string err = fe->configure(config);
-        if (!err.empty()) std::printf("%s: --config ignored: %s\n", name.c_str(), err.c_str());
-      }
-      Summary s;
-      for (const Case& c : cases) {
-        if (c.kind != std::string(kind)) continue;
-        Problem p;
-        p.map = c.map;
-        p.start.pos = c.start;
-        p.goal.pos = c.goal;
-        p.goal_tolerance = 1.0;
-        p.seed = 7;
-        // Deterministic planners: best of `repeats` (timer noise); RRT* runs its 0.2 s budget.
-        const int reps = name == "rrt_star" ? 1 : repeats;
-        Result<Path> best;
-        double best_time = 1e9, best_cpu = 1e9, cold_cpu = 0;
-        for (int r = 0; r < reps; ++r) {
-          const double c0 = cpuSeconds();
-          Result<Path> res = fe->plan(p, StopCondition::afterSeconds(1.0));
-          const double cpu = cpuSeconds() - c0;
-          if (r == 0) {
-            cold_cpu = cpu;
-            if (res.stats.count("setup_time"))
-              s.cold_setup.push_back(res.stats["setup_time"] * 1e3);
-          }
-          best_cpu = std::min(best_cpu, cpu);
-          if (res.stats["time"] < best_time) {
-            best_time = res.stats["time"];
-            best = res;
-          }
-        }
-        ++s.runs;
-        if (!best.ok()) continue;
-        ++s.ok;
-        s.time.push_back(best.stats["time"] * 1e3);
-        s.cpu.push_back(best_cpu * 1e3);
-        s.cold.push_back(cold_cpu * 1e3);
-        s.expansions.push_back(best.stats["expansions"]);
-        if (best.stats.count("jump_steps")) s.samples.push_back(best.stats["jump_steps"]);
-        s.cost.push_back(best.stats["cost"]);
-        if (best.stats.count("first_solution_time"))
-          s.first.push_back(best.stats["first_solution_time"] * 1e3);
-        if (best.stats.count("samples")) s.samples.push_back(best.stats["samples"]);
-      }
-      std::printf("%-10s %-9s %2d/%-2d %9.2f %8.2f %9.2f %9.2f %11.0f %8.2f %9.2f %9.0f\n",
-                  name.c_str(), kind, s.ok, s.runs, median(s.time), median(s.cpu), median(s.cold),
-                  median(s.cold_setup), median(s.expansions), median(s.cost), median(s.first),
-                  median(s.samples));
+  int maps = 10, reps = 3;
+  uint64_t seed = 1;
+  std::string config;
+  std::vector<std::string> planners = {"jps", "astar"};
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (i + 1 >= argc) usageError("option " + a + " needs a value");
+    const std::string v = argv[++i];
+    if (a == "--maps") {
+      maps = std::atoi(v.c_str());
+    } else if (a == "--reps") {
+      reps = std::atoi(v.c_str());
+    } else if (a == "--seed") {
+      seed = std::strtoull(v.c_str(), nullptr, 10);
+    } else if (a == "--config") {
+      config = v;
+    } else if (a == "--planners") {
+      planners.clear();
+      std::stringstream ss(v);
+      for (std::string p; std::getline(ss, p, ',');) planners.push_back(p);
+    } else {
+      usageError("unknown option " + a);
     }
   }
-  std::printf("targets: JPS median <= 6 ms on mazes, <= 5 ms on obstacle maps, <= 0.2x A* (issue #11);"
-              " the product figure is bench_stages' on generated maps\n");
+  if (maps < 1 || reps < 1) usageError("--maps and --reps must be >= 1");
+  for (const auto& p : planners)
+    if (!frontEndRegistry().has(p)) usageError("unknown front-end '" + p + "'");
+  setLogLevel(LogLevel::kWarn);
+  PipelineConfig cfg;
+  if (!config.empty()) {
+    auto c = PipelineConfig::fromFile(config);
+    if (!c.ok()) usageError(config + ": " + c.message);
+    cfg = c.value;
+  }
+  BudgetClock clock = BudgetClock::kThreadCpu;
+  parseBudgetClock(cfg.pipeline.budget_clock, &clock);
+  utsname un{};
+  uname(&un);
+  std::printf("bench_frontend: %d maps per type, %d reps, host %s, load %.2f before\n", maps,
+              reps, un.nodename, loadAverage1());
+
+  const MapGenParams gen;
+  int map_index = 0;
+  for (const std::string type : {"maze", "obstacles"}) {
+    std::map<std::string, Column> cols;
+    std::vector<double> ratios;
+    int cost_mismatch = 0, compared = 0;
+    for (int k = 0; k < maps; ++k, ++map_index) {
+      MapGenParams params = gen;
+      if (type == "maze") params.maze.p = maps > 1 ? 0.5 * k / (maps - 1) : 0.1;
+      const uint64_t s = seed * 1000003ULL + static_cast<uint64_t>(map_index);
+      auto m = generateMap(type, s, params, nullptr, productMapGenHooks(params));
+      if (!m.ok()) {
+        std::fprintf(stderr, "bench_frontend: %s seed %llu: %s (skipped)\n", type.c_str(),
+                     static_cast<unsigned long long>(s), m.message.c_str());
+        continue;
+      }
+      auto pm = buildPlanningMap(m.value.points, cfg.pipeline, cfg.vehicle.radius);
+      if (!pm.ok()) usageError("planning map: " + pm.message);
+      Problem prob;
+      prob.start = m.value.start;
+      prob.goal = m.value.goal;
+      prob.map = pm.value.inflated;
+      prob.limits = cfg.pipeline.limits;
+      prob.goal_tolerance = cfg.pipeline.goal_tolerance;
+      prob.seed = s;
+      std::map<std::string, PerMap> res;
+      for (const std::string& name : planners) {
+        std::vector<double> cold, warm, setup;
+        PerMap pmr;
+        pmr.ok = true;
+        std::unique_ptr<FrontEnd> kept;
+        for (int r = 0; r < reps; ++r) {
+          auto fe = frontEndRegistry().create(name);
+          const std::string err = fe->configure(cfg.plannerYaml(name));
+          if (!err.empty()) usageError(name + ": " + err);
+          const Stopwatch w;
+          Result<Path> out =
+              fe->plan(prob, StopCondition::afterSeconds(cfg.pipeline.frontend_timeout, clock));
+          cold.push_back(w.seconds());
+          setup.push_back(out.stats["setup_time"]);
+          pmr.ok = pmr.ok && out.ok();
+          pmr.expansions = out.stats["expansions"];
+          pmr.jump_steps = out.stats["jump_steps"];
+          pmr.grid_cost = out.stats["grid_cost"];
+          kept = std::move(fe);
+        }
+        for (int r = 0; r < reps; ++r) {
+          const Stopwatch w;
+          kept->plan(prob, StopCondition::afterSeconds(cfg.pipeline.frontend_timeout, clock));
+          warm.push_back(w.seconds());
+        }
+        pmr.cold = median(cold) * 1e3;
+        pmr.warm = median(warm) * 1e3;
+        pmr.setup = median(setup) * 1e3;
+        Column& c = cols[name];
+        ++c.runs;
+        if (pmr.ok) {
+          ++c.ok;
+          c.cold.push_back(pmr.cold);
+          c.warm.push_back(pmr.warm);
+          c.setup.push_back(pmr.setup);
+          c.expansions.push_back(pmr.expansions);
+          c.jump_steps.push_back(pmr.jump_steps);
+        }
+        res[name] = pmr;
+      }
+      if (res.count("jps") && res.count("astar") && res["jps"].ok && res["astar"].ok) {
+        ratios.push_back(res["jps"].cold / res["astar"].cold);
+        ++compared;
+        if (std::abs(res["jps"].grid_cost - res["astar"].grid_cost) > 1e-9) ++cost_mismatch;
+      }
+    }
+    std::printf("\n%-9s %-7s %6s %10s %10s %10s %12s %12s\n", type.c_str(), "planner", "ok",
+                "cold_ms", "warm_ms", "setup_ms", "expansions", "jump_steps");
+    for (const std::string& name : planners) {
+      const Column& c = cols[name];
+      std::printf("%-9s %-7s %3d/%-2d %10.2f %10.2f %10.2f %12.0f %12.0f\n", "", name.c_str(),
+                  c.ok, c.runs, median(c.cold), median(c.warm), median(c.setup),
+                  median(c.expansions), median(c.jump_steps));
+    }
+    if (compared > 0)
+      std::printf("%-9s jps/astar cold time: median ratio %.3f over %d maps; grid cost differs "
+                  "on %d\n",
+                  "", median(ratios), compared, cost_mismatch);
+  }
+  std::printf("\nload %.2f after. Targets (issue #11, bench_stages' figure is the product's): "
+              "JPS <= 6 ms on mazes, <= 5 ms on obstacle maps, <= 0.2x A* on obstacle maps\n",
+              loadAverage1());
   return 0;
 }
