@@ -24,19 +24,38 @@ Ecs computeEcs(const VoxelGrid& grid, double robot_radius) {
   const auto& occ = grid.data();
   const int64_t nx = d.x(), ny = d.y(), nz = d.z(), plane = nx * ny;
 
-  // Structure: count occupied voxels and those with an in-box free face neighbour.
+  // Structure: count occupied voxels and those with an in-box free face neighbour. Row by row
+  // with branch-free byte arithmetic (vectorised): out-of-box neighbours read a row of ones
+  // (never free), so the border needs no test per voxel.
   int64_t surface = 0;
+  const std::vector<uint8_t> ones(static_cast<size_t>(nx), 1);
+  std::vector<uint8_t> nb(static_cast<size_t>(nx));  // 1 where a y/z neighbour is free
   for (int64_t k = 0; k < nz; ++k)
-    for (int64_t j = 0; j < ny; ++j)
+    for (int64_t j = 0; j < ny; ++j) {
+      const int64_t row = k * plane + j * nx;
+      const uint8_t* o = &occ[row];
+      const uint8_t* ym = j > 0 ? o - nx : ones.data();
+      const uint8_t* yp = j + 1 < ny ? o + nx : ones.data();
+      const uint8_t* zm = k > 0 ? o - plane : ones.data();
+      const uint8_t* zp = k + 1 < nz ? o + plane : ones.data();
+      // occupancy bytes are 0 or 1 (VoxelGrid's invariant)
+      uint32_t occupied = 0, surf = 0;
       for (int64_t i = 0; i < nx; ++i) {
-        const int64_t idx = k * plane + j * nx + i;
-        if (!occ[idx]) continue;
-        ++e.occupied;
-        const bool free_nb = (i > 0 && !occ[idx - 1]) || (i + 1 < nx && !occ[idx + 1]) ||
-                             (j > 0 && !occ[idx - nx]) || (j + 1 < ny && !occ[idx + nx]) ||
-                             (k > 0 && !occ[idx - plane]) || (k + 1 < nz && !occ[idx + plane]);
-        if (free_nb) ++surface;
+        nb[i] = static_cast<uint8_t>((ym[i] & yp[i] & zm[i] & zp[i]) ^ 1);
+        occupied += o[i];
       }
+      // x neighbours: i - 1 and i + 1 inside the row.
+      if (nx == 1) {
+        surf += o[0] & nb[0];
+      } else {
+        surf += o[0] & (nb[0] | (o[1] ^ 1));
+        for (int64_t i = 1; i + 1 < nx; ++i)
+          surf += o[i] & (nb[i] | ((o[i - 1] & o[i + 1]) ^ 1));
+        surf += o[nx - 1] & (nb[nx - 1] | (o[nx - 2] ^ 1));
+      }
+      e.occupied += occupied;
+      surface += surf;
+    }
   const double h = grid.resolution();
   const Vec3& s = grid.spec().size;
   e.density = static_cast<double>(e.occupied) * h * h * h / (s.x() * s.y() * s.z());

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -12,6 +13,45 @@ namespace {
 // Voxels; keeps squared values (+ offsets) below 2^15: int16 has a SIMD min in plain SSE2.
 constexpr int kMaxCap = 100;
 
+// x pass: squared distance to the nearest occupied voxel of the row, C voxels at most (`big`
+// beyond). Occupied voxels are found 8 bytes at a time; each gap between two of them is filled
+// by one branch-free (vectorised) loop.
+void rowPass(const VoxelGrid& grid, int C, int16_t big, int16_t* out_all) {
+  const Vec3i& n = grid.dims();
+  const int nx = n.x();
+  const int64_t total = static_cast<int64_t>(nx) * n.y() * n.z();
+  const std::vector<uint8_t>& occ = grid.data();
+  constexpr int kNone = 1 << 20;  // sentinel distance to a missing occupied voxel
+  const int cap = C + 1;
+  auto fill = [cap, C, big](int16_t* out, int from, int to, int left, int right) {
+    for (int i = from; i < to; ++i) {
+      int d = std::min(i - left, right - i);
+      d = std::min(d, cap);
+      out[i] = d <= C ? static_cast<int16_t>(d * d) : big;
+    }
+  };
+  for (int64_t row = 0; row < total; row += nx) {
+    const uint8_t* o = &occ[row];
+    int16_t* out = out_all + row;
+    int prev = -kNone;  // last occupied index
+    int u = 0;
+    while (true) {
+      while (u + 8 <= nx) {
+        uint64_t w;
+        std::memcpy(&w, o + u, sizeof w);
+        if (w) break;
+        u += 8;
+      }
+      while (u < nx && !o[u]) ++u;
+      if (u >= nx) break;
+      fill(out, std::max(prev + 1, 0), u, prev, u);
+      out[u] = 0;
+      prev = u++;
+    }
+    fill(out, std::max(prev + 1, 0), nx, prev, nx - 1 + kNone);
+  }
+}
+
 // Squared distance in voxel units to the nearest occupied voxel, exact up to Csq (offsets up to
 // C voxels per axis), `big` beyond.
 std::vector<int16_t> truncatedSquaredVoxels(const VoxelGrid& grid, int C, int Csq, int16_t big) {
@@ -19,27 +59,7 @@ std::vector<int16_t> truncatedSquaredVoxels(const VoxelGrid& grid, int C, int Cs
   const int nx = n.x(), ny = n.y(), nz = n.z();
   const int64_t plane = static_cast<int64_t>(nx) * ny, total = plane * nz;
   std::vector<int16_t> a(static_cast<size_t>(total)), b(static_cast<size_t>(total));
-  const std::vector<uint8_t>& occ = grid.data();
-  // x: squared distance to the nearest occupied voxel in the row (two sweeps), capped.
-  for (int64_t row = 0; row < plane * nz; row += nx) {
-    const uint8_t* o = &occ[row];
-    int16_t* out = &a[row];
-    int last = -(kMaxCap + 2);  // index of the last occupied voxel seen
-    for (int i = 0; i < nx; ++i) {
-      if (o[i]) last = i;
-      const int d = i - last;
-      out[i] = d <= C ? static_cast<int16_t>(d * d) : big;
-    }
-    last = nx + kMaxCap + 2;
-    for (int i = nx - 1; i >= 0; --i) {
-      if (o[i]) last = i;
-      const int d = last - i;
-      if (d <= C && d * d < out[i]) out[i] = static_cast<int16_t>(d * d);
-    }
-  }
-  // y and z: out(c) = min over |d| <= C of in(c + d e) + d^2, computed for whole rows / planes
-  // at once, then capped. A true value <= Csq has all partial sums <= Csq and every offset
-  // component <= C, so capping is exact.
+  rowPass(grid, C, big, a.data());
   auto pass = [&](const std::vector<int16_t>& in, std::vector<int16_t>& out, int count,
                   int64_t stride, int64_t len, int64_t outer, int64_t outer_stride) {
     for (int64_t o = 0; o < outer; ++o) {
@@ -67,6 +87,92 @@ std::vector<int16_t> truncatedSquaredVoxels(const VoxelGrid& grid, int C, int Cs
   pass(a, b, ny, nx, nx, nz, plane);  // y: rows of one plane
   pass(b, a, nz, plane, plane, 1, 0);  // z: whole planes
   return a;
+}
+
+// max(best, D2 at voxel idx (plane k)) where D2 = min_dz g2(idx + dz plane) + dz^2; stops as soon
+// as the running minimum is <= best (D2 cannot raise the maximum) or dz^2 reaches it.
+inline int evaluateColumn(const int16_t* g2, int64_t idx, int k, int nz, int64_t plane, int best) {
+  int m = g2[idx];
+  for (int dz = 1; dz * dz < m; ++dz) {
+    const int dd = dz * dz;
+    if (k - dz >= 0) m = std::min(m, g2[idx - dz * plane] + dd);
+    if (k + dz < nz) m = std::min(m, g2[idx + dz * plane] + dd);
+    if (m <= best) return best;
+  }
+  return std::max(best, m);
+}
+
+// max over voxels of the squared distance (voxel units) to the nearest occupied voxel, exact
+// when it is <= Csq (the caller's cap proves it is). Only the maximum is needed, so after the
+// x pass (rows) and the y pass (2-D distances per z plane, G2) the z pass is a branch and bound:
+// D2(v) = min_dz G2(v + dz e_z) + dz^2 <= G2(v), so only voxels with G2 above the best value so
+// far are evaluated, each stopping as soon as its running minimum falls to the best value or
+// dz^2 reaches it. On generated maps that is a few thousand voxels instead of a full pass (on
+// mazes, whose walls are vertical, G2 is nearly the 3-D distance already). The y pass stops per
+// row once d^2 reaches the row's largest value (no farther offset can lower any voxel), which
+// on cluttered maps is well below C.
+int maxTruncatedSquared(const VoxelGrid& grid, int C, int16_t big) {
+  const Vec3i& n = grid.dims();
+  const int nx = n.x(), ny = n.y(), nz = n.z();
+  const int64_t plane = static_cast<int64_t>(nx) * ny, total = plane * nz;
+  std::vector<int16_t> g1(static_cast<size_t>(total)), g2(static_cast<size_t>(total));
+  rowPass(grid, C, big, g1.data());
+  // y pass, row by row inside each plane.
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j) {
+      const int64_t base = k * plane + static_cast<int64_t>(j) * nx;
+      const int16_t* src = &g1[base];
+      int16_t* dst = &g2[base];
+      int16_t row_max = 0;
+      for (int i = 0; i < nx; ++i) {
+        dst[i] = src[i];
+        row_max = std::max(row_max, src[i]);
+      }
+      for (int d = 1; d <= C && d * d < row_max; ++d) {
+        const int16_t dd = static_cast<int16_t>(d * d);
+        const int16_t* lo = j - d >= 0 ? src - static_cast<int64_t>(d) * nx : nullptr;
+        const int16_t* hi = j + d < ny ? src + static_cast<int64_t>(d) * nx : nullptr;
+        int16_t m = 0;
+        if (lo && hi) {
+          for (int i = 0; i < nx; ++i) {
+            const int16_t a = static_cast<int16_t>(lo[i] + dd), b = static_cast<int16_t>(hi[i] + dd);
+            int16_t v = a < b ? a : b;
+            v = v < dst[i] ? v : dst[i];
+            dst[i] = v;
+            m = v > m ? v : m;
+          }
+        } else if (lo || hi) {
+          const int16_t* o = lo ? lo : hi;
+          for (int i = 0; i < nx; ++i) {
+            const int16_t a = static_cast<int16_t>(o[i] + dd);
+            const int16_t v = a < dst[i] ? a : dst[i];
+            dst[i] = v;
+            m = v > m ? v : m;
+          }
+        } else {
+          break;  // no row left on either side
+        }
+        row_max = m;
+      }
+    }
+  // z pass, branch and bound on the maximum (g2 <= big everywhere: the x pass caps at big and
+  // the y pass only lowers values). Start from the largest G2 value: usually at or next to the
+  // maximum, so the bound is tight from the first voxel on.
+  int best = 0;
+  int16_t top = 0;
+  for (int16_t v : g2) top = v > top ? v : top;  // vectorised; max_element is not
+  const int64_t first = std::find(g2.begin(), g2.end(), top) - g2.begin();
+  best = evaluateColumn(g2.data(), first, static_cast<int>(first / plane), nz, plane, best);
+  constexpr int64_t kChunk = 64;  // the chunk maximum is a vectorised reduction
+  for (int64_t c0 = 0; c0 < total; c0 += kChunk) {
+    const int64_t c1 = std::min(total, c0 + kChunk);
+    int16_t m = 0;
+    for (int64_t i = c0; i < c1; ++i) m = g2[i] > m ? g2[i] : m;
+    if (m <= best) continue;
+    for (int64_t i = c0; i < c1; ++i)
+      if (g2[i] > best) best = evaluateColumn(g2.data(), i, static_cast<int>(i / plane), nz, plane, best);
+  }
+  return best;
 }
 }  // namespace
 
@@ -108,13 +214,26 @@ double maxFreeDistance(const VoxelGrid& grid) {
     const float m = d.empty() ? 0.0f : *std::max_element(d.begin(), d.end());
     return std::sqrt(static_cast<double>(m)) * grid.resolution();
   }
+  // Coarse occupancy: OR of each fine row into its coarse row, then one setOccupied per cell.
   bool any = false;
-  for (int k = 0; k < n.z(); ++k)
-    for (int j = 0; j < n.y(); ++j) {
-      const uint8_t* row = &occ[(static_cast<int64_t>(k) * n.y() + j) * n.x()];
-      for (int i = 0; i < n.x(); ++i)
-        if (row[i]) {
-          coarse.value.setOccupied(Vec3i(i / kFactor, j / kFactor, k / kFactor));
+  std::vector<uint8_t> crow(static_cast<size_t>(cn.x()));
+  for (int k = 0; k < n.z(); k += kFactor)
+    for (int j = 0; j < n.y(); j += kFactor) {
+      std::fill(crow.begin(), crow.end(), 0);
+      for (int kk = k; kk < std::min(k + kFactor, n.z()); ++kk)
+        for (int jj = j; jj < std::min(j + kFactor, n.y()); ++jj) {
+          const uint8_t* row = &occ[(static_cast<int64_t>(kk) * n.y() + jj) * n.x()];
+          int i = 0;
+          for (; i + kFactor <= n.x(); i += kFactor) {  // one coarse cell = 4 bytes
+            uint32_t w;
+            std::memcpy(&w, row + i, sizeof w);
+            crow[i / kFactor] |= w != 0;
+          }
+          for (; i < n.x(); ++i) crow[i / kFactor] |= row[i];
+        }
+      for (int c = 0; c < cn.x(); ++c)
+        if (crow[c]) {
+          coarse.value.setOccupied(Vec3i(c, j / kFactor, k / kFactor));
           any = true;
         }
     }
@@ -126,9 +245,7 @@ double maxFreeDistance(const VoxelGrid& grid) {
   if (bound < kMaxCap - 1) {
     const int C = static_cast<int>(std::ceil(bound));
     const int Csq = C * C;
-    const std::vector<int16_t> a =
-        truncatedSquaredVoxels(grid, C, Csq, static_cast<int16_t>(Csq + 1));
-    best_sq = static_cast<float>(*std::max_element(a.begin(), a.end()));
+    best_sq = static_cast<float>(maxTruncatedSquared(grid, C, static_cast<int16_t>(Csq + 1)));
   } else {
     const std::vector<float> d = grid.squaredDistanceField();
     best_sq = *std::max_element(d.begin(), d.end());

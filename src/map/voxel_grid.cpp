@@ -90,17 +90,23 @@ int64_t VoxelGrid::countOccupied() const {
 
 InsertStats VoxelGrid::insertPoints(const std::vector<Vec3>& points) {
   InsertStats s;
+  // toIndex() and inBounds() spelled out: the exported member calls are not inlined in a
+  // shared library, and this loop runs over every point of a cloud. floor(q) is in [0, n) iff
+  // q is (n an integer), so the bounds test runs before the integer conversion.
+  const double nx = dims_.x(), ny = dims_.y(), nz = dims_.z();
   for (const Vec3& p : points) {
     if (!p.allFinite()) {
       ++s.non_finite;
       continue;
     }
-    const Vec3i ijk = toIndex(p);
-    if (!inBounds(ijk)) {
+    const Vec3 q = (p - spec_.origin) / spec_.resolution;
+    if (!(q.x() >= 0 && q.y() >= 0 && q.z() >= 0 && q.x() < nx && q.y() < ny && q.z() < nz)) {
       ++s.outside;
       continue;
     }
-    occ_[linear(ijk)] = 1;
+    const int64_t i = static_cast<int64_t>(q.x()), j = static_cast<int64_t>(q.y()),
+                  k = static_cast<int64_t>(q.z());  // truncation = floor for q >= 0
+    occ_[static_cast<size_t>((k * dims_.y() + j) * dims_.x() + i)] = 1;
     ++s.inserted;
   }
   return s;

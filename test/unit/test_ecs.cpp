@@ -5,6 +5,8 @@
 
 #include "quadplan/core/rng.h"
 #include "quadplan/ecs/ecs.h"
+#include "quadplan/eval/map_feasibility.h"
+#include "quadplan/mapgen/mapgen.h"
 
 using namespace quadplan;
 
@@ -113,6 +115,83 @@ TEST(Ecs, MaxFreeDistanceEqualsTheFullTransform) {
   VoxelGrid full = grid(Vec3(0.4, 0.4, 0.4));
   for (int64_t i = 0; i < full.numVoxels(); ++i) full.setOccupied(full.unlinear(i));
   EXPECT_EQ(maxFreeDistance(full), 0.0);
+}
+
+// Issue 11: the ECS fast paths (branch-free structure count, pruned last pass of the truncated
+// transform, inlined voxelisation) give the values of the straightforward definitions on the
+// product's generated maps and on random dense grids: structure by a per-voxel neighbour test,
+// clutter from the maximum of the full exact transform, voxels by toIndex().
+TEST(Ecs, FastPathsEqualTheDefinitionsOnGeneratedMaps) {
+  auto reference = [](const VoxelGrid& g, int64_t* occupied, int64_t* surface) {
+    *occupied = *surface = 0;
+    const Vec3i& d = g.dims();
+    for (int k = 0; k < d.z(); ++k)
+      for (int j = 0; j < d.y(); ++j)
+        for (int i = 0; i < d.x(); ++i) {
+          if (!g.occupied(Vec3i(i, j, k))) continue;
+          ++*occupied;
+          bool free_nb = false;
+          for (int a = 0; a < 3; ++a)
+            for (int s : {-1, 1}) {
+              Vec3i q(i, j, k);
+              q(a) += s;
+              free_nb = free_nb || (g.inBounds(q) && !g.occupied(q));
+            }
+          *surface += free_nb;
+        }
+    const std::vector<float> f = g.distanceField();
+    return static_cast<double>(*std::max_element(f.begin(), f.end()));
+  };
+  const MapGenParams mp;
+  for (const char* type : {"maze", "obstacles"}) {
+    auto m = generateMap(type, 5, mp, nullptr, productMapGenHooks(mp));
+    ASSERT_TRUE(m.ok()) << m.message;
+    VoxelGrid g = VoxelGrid::create(m.value.box).value;
+    VoxelGrid slow = g;
+    g.insertPoints(m.value.points);
+    for (const Vec3& p : m.value.points)
+      if (slow.inBounds(slow.toIndex(p))) slow.setOccupied(slow.toIndex(p));
+    ASSERT_EQ(g.data(), slow.data()) << type;
+    int64_t occupied = 0, surface = 0;
+    const double max_free = reference(g, &occupied, &surface);
+    const Ecs e = computeEcs(g, 0.2);
+    EXPECT_EQ(e.occupied, occupied) << type;
+    EXPECT_DOUBLE_EQ(e.structure, static_cast<double>(surface) / occupied) << type;
+    EXPECT_NEAR(e.max_free_distance, max_free, 1e-5) << type;
+  }
+  // Box faces: the lower ones inside, the upper ones outside, as toIndex() + inBounds().
+  VoxelGrid edge = grid(Vec3(1, 0.5, 0.3));
+  const std::vector<Vec3> pts = {Vec3(0, 0, 0),       Vec3(1, 0.5, 0.3),   Vec3(0.9999, 0.4999, 0.2999),
+                                 Vec3(-1e-12, 0.2, 0.1), Vec3(0.5, 0.5, 0.1), Vec3(0.5, 0.2, 0.3),
+                                 Vec3(0.3, -0.0, 0.0), Vec3(1e300, 0, 0),   Vec3(NAN, 0, 0)};
+  const InsertStats st = edge.insertPoints(pts);
+  int64_t inside = 0;
+  for (const Vec3& p : pts)
+    if (p.allFinite() && edge.inBounds(edge.toIndex(p))) {
+      ++inside;
+      EXPECT_TRUE(edge.occupied(edge.toIndex(p))) << p.transpose();
+    }
+  EXPECT_EQ(st.inserted, inside);
+  EXPECT_EQ(inside, 4);
+  EXPECT_EQ(edge.countOccupied(), 4);
+  EXPECT_EQ(st.outside, 4);
+  EXPECT_EQ(st.non_finite, 1);
+  Rng rng(11);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Vec3 size(0.1 * rng.integer(1, 60), 0.1 * rng.integer(1, 40), 0.1 * rng.integer(1, 20));
+    VoxelGrid r = grid(size);
+    const double fill = rng.uniform(0.0, 0.6);
+    for (int64_t i = 0; i < r.numVoxels(); ++i)
+      if (rng.uniform(0.0, 1.0) < fill * fill * fill) r.setOccupied(r.unlinear(i));
+    int64_t occupied = 0, surface = 0;
+    const double max_free = reference(r, &occupied, &surface);
+    const Ecs e = computeEcs(r, 0.2);
+    EXPECT_EQ(e.occupied, occupied) << trial;
+    if (occupied > 0 && occupied < r.numVoxels()) {
+      EXPECT_DOUBLE_EQ(e.structure, static_cast<double>(surface) / occupied) << trial;
+      EXPECT_NEAR(e.max_free_distance, max_free, 1e-5) << trial;
+    }
+  }
 }
 
 // Issue 10 item 5: a box that is not a whole number of voxels is rounded up to whole voxels,
