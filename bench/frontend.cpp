@@ -3,7 +3,8 @@
 // bench_stages), the pipeline's planning map (buildPlanningMap) and its front-end problem
 // (start, goal, tolerance, limits, budget of the config). Each plan runs on a fresh instance,
 // as runEpisode does ("cold": includes the per-map grid build), and again on the instance kept
-// ("warm"). Prints per planner and map type the median of per-map medians of the wall time,
+// ("warm"). Prints per planner and map type the median of per-map medians of the wall time
+// (and thread CPU time of the cold plan),
 // the setup (grid build) share, expansions and jump steps, the JPS / A* time ratio (median of
 // per-map ratios, maps where both succeed) and checks that both return the same grid cost.
 //   bench_frontend [--maps 10] [--reps 3] [--seed 1] [--planners jps,astar] [--config FILE]
@@ -44,11 +45,11 @@ double loadAverage1() {
 
 struct PerMap {
   bool ok = false;
-  double cold = 0, warm = 0, setup = 0, expansions = 0, jump_steps = 0, grid_cost = 0;
+  double cold = 0, cold_cpu = 0, warm = 0, setup = 0, expansions = 0, jump_steps = 0, grid_cost = 0;
 };
 
 struct Column {
-  std::vector<double> cold, warm, setup, expansions, jump_steps;
+  std::vector<double> cold, cold_cpu, warm, setup, expansions, jump_steps;
   int ok = 0, runs = 0;
 };
 
@@ -123,7 +124,7 @@ int main(int argc, char** argv) {
       prob.seed = s;
       std::map<std::string, PerMap> res;
       for (const std::string& name : planners) {
-        std::vector<double> cold, warm, setup;
+        std::vector<double> cold, cold_cpu, warm, setup;
         PerMap pmr;
         pmr.ok = true;
         std::unique_ptr<FrontEnd> kept;
@@ -132,8 +133,10 @@ int main(int argc, char** argv) {
           const std::string err = fe->configure(cfg.plannerYaml(name));
           if (!err.empty()) usageError(name + ": " + err);
           const Stopwatch w;
+          const double c0 = bench::cpuSeconds();
           Result<Path> out =
               fe->plan(prob, StopCondition::afterSeconds(cfg.pipeline.frontend_timeout, clock));
+          cold_cpu.push_back(bench::cpuSeconds() - c0);
           cold.push_back(w.seconds());
           setup.push_back(out.stats["setup_time"]);
           pmr.ok = pmr.ok && out.ok();
@@ -148,6 +151,7 @@ int main(int argc, char** argv) {
           warm.push_back(w.seconds());
         }
         pmr.cold = median(cold) * 1e3;
+        pmr.cold_cpu = median(cold_cpu) * 1e3;
         pmr.warm = median(warm) * 1e3;
         pmr.setup = median(setup) * 1e3;
         Column& c = cols[name];
@@ -155,6 +159,7 @@ int main(int argc, char** argv) {
         if (pmr.ok) {
           ++c.ok;
           c.cold.push_back(pmr.cold);
+          c.cold_cpu.push_back(pmr.cold_cpu);
           c.warm.push_back(pmr.warm);
           c.setup.push_back(pmr.setup);
           c.expansions.push_back(pmr.expansions);
@@ -168,12 +173,13 @@ int main(int argc, char** argv) {
         if (std::abs(res["jps"].grid_cost - res["astar"].grid_cost) > 1e-9) ++cost_mismatch;
       }
     }
-    std::printf("\n%-9s %-7s %6s %10s %10s %10s %12s %12s\n", type.c_str(), "planner", "ok",
-                "cold_ms", "warm_ms", "setup_ms", "expansions", "jump_steps");
+    std::printf("\n%-9s %-7s %6s %10s %10s %10s %10s %12s %12s\n", type.c_str(), "planner",
+                "ok", "cold_ms", "cold_cpu", "warm_ms", "setup_ms", "expansions", "jump_steps");
     for (const std::string& name : planners) {
       const Column& c = cols[name];
-      std::printf("%-9s %-7s %3d/%-2d %10.2f %10.2f %10.2f %12.0f %12.0f\n", "", name.c_str(),
-                  c.ok, c.runs, median(c.cold), median(c.warm), median(c.setup),
+      std::printf("%-9s %-7s %3d/%-2d %10.2f %10.2f %10.2f %10.2f %12.0f %12.0f\n", "",
+                  name.c_str(), c.ok, c.runs, median(c.cold), median(c.cold_cpu), median(c.warm),
+                  median(c.setup),
                   median(c.expansions), median(c.jump_steps));
     }
     if (compared > 0)

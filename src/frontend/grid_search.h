@@ -10,7 +10,9 @@
 
 namespace quadplan::detail {
 
-class GridSearch {
+// Hidden: internal to the front-end library, so its calls bind locally (no PLT) and the small
+// hot members (jumps, relax, heuristic) can be inlined; -fPIC alone forbids both.
+class __attribute__((visibility("hidden"))) GridSearch {
  public:
   explicit GridSearch(bool use_jps);
   Result<Path> plan(const Problem& problem, const StopCondition& stop,
@@ -38,7 +40,7 @@ class GridSearch {
   uint32_t gatherMaskBits(const Vec3i& c) const {
     const int w = (c.x() - 1) >> 6, o = (c.x() - 1) & 63;
     const uint64_t* centre =
-        &bits_[0][(static_cast<int64_t>(c.z()) * pdims_.y() + c.y()) * row_stride_[0] + w];
+        &blocked_x_[(static_cast<int64_t>(c.z()) * pdims_.y() + c.y()) * words_[0] + w];
     uint32_t m = 0;
     if (o <= 61) {
       for (int r = 0; r < 9; ++r)
@@ -88,22 +90,21 @@ class GridSearch {
   // A*: one byte per padded voxel (1 = blocked).
   std::vector<uint8_t> blocked_;
   // JPS: per axis a, rows along a indexed by the two other padded coordinates (lower axis
-  // fastest); each row holds 3 x words_[a] words (one cache line or two): the blocked bits (bit
-  // t = voxel at coordinate t), then per direction (+, -) the candidate bits: bit t set where
-  // one of the 8 rows around is blocked one step back (t - s) and free at t, i.e. where the ring
-  // filter of jps.h fails. Axis jumps test 64 voxels at once. Candidates are computed lazily
-  // per row (cand_ready_ bit per direction): most rows are never jumped along.
-  std::vector<uint64_t> bits_[3];
-  std::vector<uint8_t> cand_ready_[3];
-  const uint64_t* candRow(int a, int sgn, int64_t row) {
-    if (cand_ready_[a][row] & (1 << sgn))
-      return &bits_[a][row * row_stride_[a] + words_[a] * (1 + sgn)];
-    return computeCandRow(a, sgn, row);
-  }
-  const uint64_t* computeCandRow(int a, int sgn, int64_t row);
+  // fastest), words_[a] 64-bit words per row (bit t = voxel at coordinate t along a).
+  // blocked_x_: the x-rows' blocked bits, compact (the 3x3x3 gathers read 9 rows of it).
+  // stops_[a]: per row and word w three consecutive words (one cache access per word a jump
+  // scans): the blocked bits, then per direction (+, -) the stop bits = blocked | candidates,
+  // a candidate where one of the 8 rows around is blocked one step back (t - s) and free at t,
+  // i.e. where the ring filter of jps.h fails. Built with the map from per-row edge words
+  // (vectorised ORs); axis jumps test 64 voxels at once.
+  void buildStops(int a, const std::vector<uint64_t>& blocked);
+  std::vector<uint64_t> blocked_x_;
+  std::vector<uint64_t> stops_[3];
   int words_[3] = {0, 0, 0};
-  int row_stride_[3] = {0, 0, 0};
-  int64_t gather_row_off_[9] = {};  // x-row offsets (words) of the 9 rows of a 3x3x3 block
+  int64_t gather_row_off_[9] = {};  // x-row offsets (words of blocked_x_) of a 3x3x3 block
+  // True only if the axis jump from c along d_bit surely fails: the row holds no goal voxel and
+  // the first stop in the current word is blocked. Lets diagonal jumps skip most sub-jumps.
+  bool straightFailsFast(const Vec3i& c, int d_bit) const;
   struct AxisMove {
     int axis = 0, sign = 0, p1 = 0, p2 = 0;
   };
@@ -123,50 +124,50 @@ class GridSearch {
    public:
     void clear() {
       if (++gen_ == 0) {  // wrapped: forget everything
-        std::fill(gens_.begin(), gens_.end(), 0u);
+        for (Slot& e : slots_) e.gen = 0;
         gen_ = 1;
       }
       size_ = 0;
-      if (keys_.empty()) rehash(1u << 12);
+      if (slots_.empty()) rehash(1u << 12);
     }
     Node& get(uint32_t key) {
       for (size_t i = slot(key);; i = (i + 1) & mask_) {
-        if (gens_[i] != gen_) {
-          if (2 * (size_ + 1) > keys_.size()) {
-            rehash(2 * keys_.size());
+        Slot& e = slots_[i];
+        if (e.gen != gen_) {
+          if (2 * (size_ + 1) > slots_.size()) {
+            rehash(2 * slots_.size());
             return get(key);
           }
-          gens_[i] = gen_;
-          keys_[i] = key;
-          vals_[i] = Node{0.0, 0, 0};
+          e.gen = gen_;
+          e.key = key;
+          e.node = Node{0.0, 0, 0};
           ++size_;
-          return vals_[i];
+          return e.node;
         }
-        if (keys_[i] == key) return vals_[i];
+        if (e.key == key) return e.node;
       }
     }
 
    private:
+    // Generation, key and value in one 24-byte slot: a probe touches one cache line.
+    struct Slot {
+      uint32_t gen = 0, key = 0;
+      Node node{0.0, 0, 0};
+    };
     size_t slot(uint32_t key) const { return (key * 2654435761u) & mask_; }
     void rehash(size_t capacity) {
-      std::vector<uint32_t> keys(capacity), gens(capacity, 0u);
-      std::vector<Node> vals(capacity);
+      std::vector<Slot> slots(capacity);
       const size_t mask = capacity - 1;
-      for (size_t i = 0; i < keys_.size(); ++i) {
-        if (gens_[i] != gen_) continue;
-        size_t j = (keys_[i] * 2654435761u) & mask;
-        while (gens[j] == gen_) j = (j + 1) & mask;
-        gens[j] = gen_;
-        keys[j] = keys_[i];
-        vals[j] = vals_[i];
+      for (const Slot& e : slots_) {
+        if (e.gen != gen_) continue;
+        size_t j = (e.key * 2654435761u) & mask;
+        while (slots[j].gen == gen_) j = (j + 1) & mask;
+        slots[j] = e;
       }
-      keys_.swap(keys);
-      gens_.swap(gens);
-      vals_.swap(vals);
+      slots_.swap(slots);
       mask_ = mask;
     }
-    std::vector<uint32_t> keys_, gens_;
-    std::vector<Node> vals_;
+    std::vector<Slot> slots_;
     uint32_t gen_ = 0;
     size_t size_ = 0, mask_ = 0;
   };
