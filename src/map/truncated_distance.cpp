@@ -102,27 +102,19 @@ inline int evaluateColumn(const int16_t* g2, int64_t idx, int k, int nz, int64_t
   return std::max(best, m);
 }
 
-// max over voxels of the squared distance (voxel units) to the nearest occupied voxel, exact
-// when it is <= Csq (the caller's cap proves it is). Only the maximum is needed, so after the
-// x pass (rows) and the y pass (2-D distances per z plane, G2) the z pass is a branch and bound:
-// D2(v) = min_dz G2(v + dz e_z) + dz^2 <= G2(v), so only voxels with G2 above the best value so
-// far are evaluated, each stopping as soon as its running minimum falls to the best value or
-// dz^2 reaches it. On generated maps that is a few thousand voxels instead of a full pass (on
-// mazes, whose walls are vertical, G2 is nearly the 3-D distance already). The y pass stops per
-// row once d^2 reaches the row's largest value (no farther offset can lower any voxel), which
-// on cluttered maps is well below C.
-int maxTruncatedSquared(const VoxelGrid& grid, int C, int16_t big) {
-  const Vec3i& n = grid.dims();
-  const int nx = n.x(), ny = n.y(), nz = n.z();
-  const int64_t plane = static_cast<int64_t>(nx) * ny, total = plane * nz;
-  std::vector<int16_t> g1(static_cast<size_t>(total)), g2(static_cast<size_t>(total));
-  rowPass(grid, C, big, g1.data());
-  // y pass, row by row inside each plane.
+// y pass of maxTruncatedSquared, row by row inside each plane: g2 = min over |d| <= C of
+// g1(row j + d) + d^2, stopping once d^2 reaches the row's largest value (no farther offset can
+// lower any voxel of it). The bulk of the ECS time: cloned for AVX2 (16 int16 lanes instead
+// of SSE2's 8; integer arithmetic, so every clone gives the same values), picked at load time.
+__attribute__((target_clones("avx2", "default"))) void yPassEarlyExit(const int16_t* g1,
+                                                                     int16_t* g2, int nx, int ny,
+                                                                     int nz, int C) {
+  const int64_t plane = static_cast<int64_t>(nx) * ny;
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j) {
       const int64_t base = k * plane + static_cast<int64_t>(j) * nx;
-      const int16_t* src = &g1[base];
-      int16_t* dst = &g2[base];
+      const int16_t* src = g1 + base;
+      int16_t* dst = g2 + base;
       int16_t row_max = 0;
       for (int i = 0; i < nx; ++i) {
         dst[i] = src[i];
@@ -155,6 +147,24 @@ int maxTruncatedSquared(const VoxelGrid& grid, int C, int16_t big) {
         row_max = m;
       }
     }
+}
+
+// max over voxels of the squared distance (voxel units) to the nearest occupied voxel, exact
+// when it is <= Csq (the caller's cap proves it is). Only the maximum is needed, so after the
+// x pass (rows) and the y pass (2-D distances per z plane, G2) the z pass is a branch and bound:
+// D2(v) = min_dz G2(v + dz e_z) + dz^2 <= G2(v), so only voxels with G2 above the best value so
+// far are evaluated, each stopping as soon as its running minimum falls to the best value or
+// dz^2 reaches it. On generated maps that is a few thousand voxels instead of a full pass (on
+// mazes, whose walls are vertical, G2 is nearly the 3-D distance already). The y pass stops per
+// row once d^2 reaches the row's largest value (no farther offset can lower any voxel), which
+// on cluttered maps is well below C.
+int maxTruncatedSquared(const VoxelGrid& grid, int C, int16_t big) {
+  const Vec3i& n = grid.dims();
+  const int nx = n.x(), ny = n.y(), nz = n.z();
+  const int64_t plane = static_cast<int64_t>(nx) * ny, total = plane * nz;
+  std::vector<int16_t> g1(static_cast<size_t>(total)), g2(static_cast<size_t>(total));
+  rowPass(grid, C, big, g1.data());
+  yPassEarlyExit(g1.data(), g2.data(), nx, ny, nz, C);
   // z pass, branch and bound on the maximum (g2 <= big everywhere: the x pass caps at big and
   // the y pass only lowers values). Start from the largest G2 value: usually at or next to the
   // maximum, so the bound is tight from the first voxel on.
