@@ -34,7 +34,29 @@ bool heapWorse(const std::pair<double, double>& a, const std::pair<double, doubl
 }
 }  // namespace
 
+namespace {
+// The pipeline makes a new front-end per episode; a fresh 1.5 MB of JPS bit rows per instance
+// costs more in page faults than filling them. Destroyed instances leave their bit rows to the
+// next one on the same thread (at most two instances' worth kept).
+constexpr size_t kMaxPooledRows = 6;
+std::vector<std::vector<uint64_t>>& bitRowPool() {
+  thread_local std::vector<std::vector<uint64_t>> pool;
+  return pool;
+}
+}  // namespace
+
+GridSearch::~GridSearch() {
+  auto& pool = bitRowPool();
+  for (auto& b : bits_)
+    if (b.capacity() > 0 && pool.size() < kMaxPooledRows) pool.push_back(std::move(b));
+}
+
 GridSearch::GridSearch(bool use_jps) : use_jps_(use_jps), tables_(jpsTables()) {
+  auto& pool = bitRowPool();
+  for (int a = 0; a < 3 && use_jps_ && !pool.empty(); ++a) {
+    bits_[a] = std::move(pool.back());
+    pool.pop_back();
+  }
   for (int b = 0; b < kNumBlockBits; ++b) {
     const Vec3i e = jps::bitOffset(b);
     offset_[b] = e;
@@ -62,7 +84,7 @@ Vec3i GridSearch::padCoords(int64_t idx) const {
 }
 
 uint64_t GridSearch::fingerprint(const VoxelGrid& map) {
-  // FNV-1a style over 8-byte words of the occupancy plus the geometry; ~0.1 ms per 1e6 voxels.
+  // FNV-1a style over 8-byte words of the occupancy plus the geometry.
   uint64_t h = 1469598103934665603ull;
   auto mix = [&h](uint64_t w) { h = (h ^ w) * 1099511628211ull; };
   const Vec3i& d = map.dims();
@@ -73,14 +95,18 @@ uint64_t GridSearch::fingerprint(const VoxelGrid& map) {
     std::memcpy(&w, &v, sizeof w);
     mix(w);
   }
+  // Four independent lanes over 32-byte blocks (a single multiply chain is latency-bound).
   const std::vector<uint8_t>& occ = map.data();
   const size_t n = occ.size();
+  uint64_t lane[4] = {h, h ^ 1, h ^ 2, h ^ 3};
   size_t i = 0;
-  for (; i + 8 <= n; i += 8) {
-    uint64_t w;
-    std::memcpy(&w, &occ[i], sizeof w);
-    mix(w);
-  }
+  for (; i + 32 <= n; i += 32)
+    for (int l = 0; l < 4; ++l) {
+      uint64_t w;
+      std::memcpy(&w, &occ[i + 8 * l], sizeof w);
+      lane[l] = (lane[l] ^ w) * 1099511628211ull;
+    }
+  for (uint64_t l : lane) mix(l);
   for (; i < n; ++i) mix(occ[i]);
   return h;
 }
@@ -141,12 +167,18 @@ void transpose64(uint64_t a[64]) {
 
 void GridSearch::buildBits(const VoxelGrid& map) {
   const int px = pdims_.x(), py = pdims_.y(), pz = pdims_.z();
-  for (int a = 0; a < 3; ++a) words_[a] = (pdims_(a) + 63) / 64;
+  for (int a = 0; a < 3; ++a) {
+    words_[a] = (pdims_(a) + 63) / 64;
+    row_stride_[a] = 3 * words_[a];
+    const int64_t rows = static_cast<int64_t>(px) * py * pz / pdims_(a);
+    bits_[a].assign(static_cast<size_t>(rows * row_stride_[a]), 0ull);
+    cand_ready_[a].assign(static_cast<size_t>(rows), 0);
+  }
   const int wx = words_[0], wy = words_[1], wz = words_[2];
+  const int sx = row_stride_[0], sy = row_stride_[1], sz = row_stride_[2];
   for (int dz = -1, r = 0; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy, ++r) gather_row_off_[r] = (dz * py + dy) * wx;
-  blocked_x_.assign(static_cast<size_t>(py) * pz * wx, 0ull);
-  uint64_t* bx = blocked_x_.data();
+    for (int dy = -1; dy <= 1; ++dy, ++r) gather_row_off_[r] = (dz * py + dy) * sx;
+  uint64_t* bx = bits_[0].data();
   // x-rows: pack the occupancy bytes (0/1 by VoxelGrid's invariant) 8 at a time, shifted by
   // one voxel for the padding; border rows and the two end voxels blocked.
   const std::vector<uint8_t>& occ = map.data();
@@ -154,7 +186,7 @@ void GridSearch::buildBits(const VoxelGrid& map) {
   std::vector<uint64_t> tmp(static_cast<size_t>(wx), 0ull);
   for (int k = 0; k < pz; ++k)
     for (int j = 0; j < py; ++j) {
-      uint64_t* row = bx + (static_cast<int64_t>(k) * py + j) * wx;
+      uint64_t* row = bx + (static_cast<int64_t>(k) * py + j) * sx;
       if (k == 0 || j == 0 || k == pz - 1 || j == py - 1) {
         for (int i = 0; i < px; ++i) row[i >> 6] |= 1ull << (i & 63);
         continue;
@@ -174,74 +206,54 @@ void GridSearch::buildBits(const VoxelGrid& map) {
     }
   // y- and z-rows: 64x64 transposes of x-row blocks.
   uint64_t blk[64];
-  std::vector<uint64_t> by(static_cast<size_t>(px) * pz * wy, 0ull);
+  uint64_t* by = bits_[1].data();
   for (int k = 0; k < pz; ++k)
     for (int jb = 0; jb < wy; ++jb)
       for (int ib = 0; ib < wx; ++ib) {
         for (int r = 0; r < 64; ++r) {
           const int j = 64 * jb + r;
-          blk[r] = j < py ? bx[(static_cast<int64_t>(k) * py + j) * wx + ib] : 0ull;
+          blk[r] = j < py ? bx[(static_cast<int64_t>(k) * py + j) * sx + ib] : 0ull;
         }
         transpose64(blk);
         for (int c = 0; c < 64 && 64 * ib + c < px; ++c)
-          by[(static_cast<int64_t>(k) * px + 64 * ib + c) * wy + jb] = blk[c];
+          by[(static_cast<int64_t>(k) * px + 64 * ib + c) * sy + jb] = blk[c];
       }
-  std::vector<uint64_t> bz(static_cast<size_t>(px) * py * wz, 0ull);
+  uint64_t* bz = bits_[2].data();
   for (int j = 0; j < py; ++j)
     for (int kb = 0; kb < wz; ++kb)
       for (int ib = 0; ib < wx; ++ib) {
         for (int r = 0; r < 64; ++r) {
           const int k = 64 * kb + r;
-          blk[r] = k < pz ? bx[(static_cast<int64_t>(k) * py + j) * wx + ib] : 0ull;
+          blk[r] = k < pz ? bx[(static_cast<int64_t>(k) * py + j) * sx + ib] : 0ull;
         }
         transpose64(blk);
         for (int c = 0; c < 64 && 64 * ib + c < px; ++c)
-          bz[(static_cast<int64_t>(j) * px + 64 * ib + c) * wz + kb] = blk[c];
+          bz[(static_cast<int64_t>(j) * px + 64 * ib + c) * sz + kb] = blk[c];
       }
-  buildStops(0, blocked_x_);
-  buildStops(1, by);
-  buildStops(2, bz);
 }
 
-void GridSearch::buildStops(int a, const std::vector<uint64_t>& blocked) {
-  const int64_t W = words_[a];
-  const int p1 = a == 0 ? 1 : 0, p2 = a == 2 ? 1 : 2;
-  const int64_t n1 = pdims_(p1), n2 = pdims_(p2), n = n1 * n2 * W;
-  const uint64_t* B = blocked.data();
-  // Edge words of each row: bit t where the row is blocked at t - 1 (+) / t + 1 (-) and free at t.
-  std::vector<uint64_t> ep(static_cast<size_t>(n)), em(static_cast<size_t>(n));
-  for (int64_t r = 0; r < n1 * n2; ++r)
-    for (int64_t w = 0; w < W; ++w) {
-      const int64_t i = r * W + w;
-      const uint64_t b = B[i];
-      const uint64_t lo = w > 0 ? B[i - 1] >> 63 : 0ull, hi = w + 1 < W ? B[i + 1] << 63 : 0ull;
-      ep[i] = ((b << 1) | lo) & ~b;
-      em[i] = ((b >> 1) | hi) & ~b;
+const uint64_t* GridSearch::computeCandRow(int a, int sgn, int64_t row) {
+  const int W = words_[a], S = row_stride_[a];
+  uint64_t* out = &bits_[a][row * S + W * (1 + sgn)];
+  cand_ready_[a][row] |= static_cast<uint8_t>(1 << sgn);
+  const int p1 = a == 0 ? 1 : 0;
+  const int64_t n1 = pdims_(p1);
+  const uint64_t* base = bits_[a].data();
+  for (int w = 0; w < W; ++w) out[w] = 0;
+  for (int dv = -1; dv <= 1; ++dv)
+    for (int du = -1; du <= 1; ++du) {
+      if (du == 0 && dv == 0) continue;
+      const uint64_t* r = base + (row + dv * n1 + du) * S;
+      for (int w = 0; w < W; ++w) {
+        const uint64_t back = sgn == 0 ? (r[w] << 1) | (w > 0 ? r[w - 1] >> 63 : 0)
+                                       : (r[w] >> 1) | (w + 1 < W ? r[w + 1] << 63 : 0);
+        out[w] |= back & ~r[w];
+      }
     }
-  stops_[a].assign(static_cast<size_t>(3 * n), 0ull);
-  uint64_t* out = stops_[a].data();
-  for (int64_t i = 0; i < n; ++i) out[3 * i] = out[3 * i + 1] = out[3 * i + 2] = B[i];
-  // Interior rows (the border rows are blocked: never jumped along): candidates = OR of the
-  // edge words of the 8 rows around, over one contiguous run of rows per p2 line.
-  const int64_t u = W, v = n1 * W;
-  std::vector<uint64_t> cp(static_cast<size_t>((n1 - 2) * W)), cm(cp.size());
-  for (int64_t q = 1; q + 1 < n2; ++q) {
-    const int64_t i0 = (q * n1 + 1) * W, len = (n1 - 2) * W;
-    for (int64_t t = 0; t < len; ++t) {
-      const int64_t i = i0 + t;
-      cp[t] = ep[i - v - u] | ep[i - v] | ep[i - v + u] | ep[i - u] | ep[i + u] | ep[i + v - u] |
-              ep[i + v] | ep[i + v + u];
-      cm[t] = em[i - v - u] | em[i - v] | em[i - v + u] | em[i - u] | em[i + u] | em[i + v - u] |
-              em[i + v] | em[i + v + u];
-    }
-    for (int64_t t = 0; t < len; ++t) {
-      out[3 * (i0 + t) + 1] |= cp[t];
-      out[3 * (i0 + t) + 2] |= cm[t];
-    }
-  }
+  return out;
 }
 
-bool GridSearch::straightFailsFast(const Vec3i& c, int d_bit) const {
+bool GridSearch::straightFailsFast(const Vec3i& c, int d_bit) {
   const AxisMove& am = axis_move_[d_bit];
   const int a = am.axis, p1 = am.p1, p2 = am.p2, s = am.sign;
   if (heuristic_ == HeuristicKind::kBall) {
@@ -251,13 +263,14 @@ bool GridSearch::straightFailsFast(const Vec3i& c, int d_bit) const {
     return false;
   }
   const int64_t row = static_cast<int64_t>(c(p2)) * pdims_(p1) + c(p1);
+  const uint64_t* axis = &bits_[a][row * row_stride_[a]];
+  const uint64_t* cand = candRow(a, s > 0 ? 0 : 1, row);
   const int first = c(a) + s, w = first >> 6, o = first & 63;
-  const uint64_t* word = &stops_[a][(row * words_[a] + w) * 3];
-  uint64_t bits = word[s > 0 ? 1 : 2];
+  uint64_t bits = axis[w] | cand[w];
   bits &= s > 0 ? (~0ull << o) : (o == 63 ? ~0ull : ((1ull << (o + 1)) - 1));
   if (!bits) return false;
   const int t = s > 0 ? __builtin_ctzll(bits) : 63 - __builtin_clzll(bits);
-  return (word[0] >> t) & 1u;
+  return (axis[w] >> t) & 1u;
 }
 
 double GridSearch::heuristic(const Vec3i& c) const {
@@ -334,19 +347,19 @@ int GridSearch::jumpStraight(const Vec3i& c, int d_bit) {
     goal_lo = goal_hi = goal_pad_(a);
   }
   const int64_t row = static_cast<int64_t>(c(p2)) * pdims_(p1) + c(p1);
-  const uint64_t* words = &stops_[a][row * words_[a] * 3];
-  const int sidx = s > 0 ? 1 : 2;
+  const uint64_t* axis = &bits_[a][row * row_stride_[a]];
+  const uint64_t* cand = candRow(a, s > 0 ? 0 : 1, row);
   const int start = c(a);
   const int first = start + s;
   for (int w = first >> 6;; w += s) {
-    const uint64_t blocked = words[3 * w];
+    const uint64_t blocked = axis[w];
     uint64_t goal_bits = 0;
     const int lo = std::max(goal_lo, w << 6), hi = std::min(goal_hi, (w << 6) + 63);
     if (lo <= hi) {
       const int n = hi - lo + 1;
       goal_bits = (n == 64 ? ~0ull : ((1ull << n) - 1)) << (lo - (w << 6));
     }
-    uint64_t bits = words[3 * w + sidx] | goal_bits;
+    uint64_t bits = blocked | cand[w] | goal_bits;
     if (w == (first >> 6)) {
       const int o = first & 63;
       bits &= s > 0 ? (~0ull << o) : (o == 63 ? ~0ull : ((1ull << (o + 1)) - 1));

@@ -15,6 +15,9 @@ namespace quadplan::detail {
 class __attribute__((visibility("hidden"))) GridSearch {
  public:
   explicit GridSearch(bool use_jps);
+  ~GridSearch();
+  GridSearch(const GridSearch&) = delete;
+  GridSearch& operator=(const GridSearch&) = delete;
   Result<Path> plan(const Problem& problem, const StopCondition& stop,
                     const GridSearchParams& params);
 
@@ -40,7 +43,7 @@ class __attribute__((visibility("hidden"))) GridSearch {
   uint32_t gatherMaskBits(const Vec3i& c) const {
     const int w = (c.x() - 1) >> 6, o = (c.x() - 1) & 63;
     const uint64_t* centre =
-        &blocked_x_[(static_cast<int64_t>(c.z()) * pdims_.y() + c.y()) * words_[0] + w];
+        &bits_[0][(static_cast<int64_t>(c.z()) * pdims_.y() + c.y()) * row_stride_[0] + w];
     uint32_t m = 0;
     if (o <= 61) {
       for (int r = 0; r < 9; ++r)
@@ -90,21 +93,25 @@ class __attribute__((visibility("hidden"))) GridSearch {
   // A*: one byte per padded voxel (1 = blocked).
   std::vector<uint8_t> blocked_;
   // JPS: per axis a, rows along a indexed by the two other padded coordinates (lower axis
-  // fastest), words_[a] 64-bit words per row (bit t = voxel at coordinate t along a).
-  // blocked_x_: the x-rows' blocked bits, compact (the 3x3x3 gathers read 9 rows of it).
-  // stops_[a]: per row and word w three consecutive words (one cache access per word a jump
-  // scans): the blocked bits, then per direction (+, -) the stop bits = blocked | candidates,
-  // a candidate where one of the 8 rows around is blocked one step back (t - s) and free at t,
-  // i.e. where the ring filter of jps.h fails. Built with the map from per-row edge words
-  // (vectorised ORs); axis jumps test 64 voxels at once.
-  void buildStops(int a, const std::vector<uint64_t>& blocked);
-  std::vector<uint64_t> blocked_x_;
-  std::vector<uint64_t> stops_[3];
-  int words_[3] = {0, 0, 0};
-  int64_t gather_row_off_[9] = {};  // x-row offsets (words of blocked_x_) of a 3x3x3 block
+  // fastest); each row holds 3 x words_[a] words (one cache line or two): the blocked bits (bit
+  // t = voxel at coordinate t), then per direction (+, -) the candidate bits: bit t set where
+  // one of the 8 rows around is blocked one step back (t - s) and free at t, i.e. where the ring
+  // filter of jps.h fails. Axis jumps test 64 voxels at once. Candidates are computed lazily
+  // per row (cand_ready_ bit per direction): most rows are never jumped along.
+  std::vector<uint64_t> bits_[3];
+  std::vector<uint8_t> cand_ready_[3];
+  const uint64_t* candRow(int a, int sgn, int64_t row) {
+    if (cand_ready_[a][row] & (1 << sgn))
+      return &bits_[a][row * row_stride_[a] + words_[a] * (1 + sgn)];
+    return computeCandRow(a, sgn, row);
+  }
+  const uint64_t* computeCandRow(int a, int sgn, int64_t row);
   // True only if the axis jump from c along d_bit surely fails: the row holds no goal voxel and
   // the first stop in the current word is blocked. Lets diagonal jumps skip most sub-jumps.
-  bool straightFailsFast(const Vec3i& c, int d_bit) const;
+  bool straightFailsFast(const Vec3i& c, int d_bit);
+  int words_[3] = {0, 0, 0};
+  int row_stride_[3] = {0, 0, 0};
+  int64_t gather_row_off_[9] = {};  // x-row offsets (words) of the 9 rows of a 3x3x3 block
   struct AxisMove {
     int axis = 0, sign = 0, p1 = 0, p2 = 0;
   };

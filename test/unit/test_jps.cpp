@@ -8,9 +8,12 @@
 
 #include "../../bench/bench_maps.h"
 #include "quadplan/core/rng.h"
+#include "quadplan/eval/map_feasibility.h"
+#include "quadplan/eval/pipeline.h"
 #include "quadplan/frontend/astar.h"
 #include "quadplan/frontend/jps.h"
 #include "quadplan/map/path_utils.h"
+#include "quadplan/mapgen/mapgen.h"
 #include "test_util.h"
 
 using namespace quadplan;
@@ -450,4 +453,36 @@ TEST(Jps, CacheNoticesMapChanges) {
   EXPECT_EQ(firstCollidingSegmentDense(r2.value, *g, 0.01), -1);
   for (int k = 0; k < 10; ++k) g->setOccupied(Vec3i(20, 19, k));  // closed
   EXPECT_EQ(jps.plan(p, StopCondition()).status, Status::kNoSolution);
+}
+
+// Issue 11: the product's maps as the pipeline plans them (a fresh front-end per episode: JPS
+// instances take over the bit rows of destroyed ones, which must not leak a previous map), with
+// instances alive at the same time and destroyed out of order; JPS's grid cost equals A*'s.
+TEST(Jps, FreshInstancesOnGeneratedMapsMatchAStar) {
+  const MapGenParams mp;
+  const PipelineConfig cfg;
+  std::vector<std::unique_ptr<JpsFrontEnd>> alive;
+  for (const char* type : {"maze", "obstacles", "maze"}) {
+    for (uint64_t seed : {3u, 4u}) {
+      auto m = generateMap(type, seed, mp, nullptr, productMapGenHooks(mp));
+      ASSERT_TRUE(m.ok()) << m.message;
+      auto pm = buildPlanningMap(m.value.points, cfg.pipeline, cfg.vehicle.radius);
+      ASSERT_TRUE(pm.ok()) << pm.message;
+      Problem p;
+      p.map = pm.value.inflated;
+      p.start = m.value.start;
+      p.goal = m.value.goal;
+      p.goal_tolerance = cfg.pipeline.goal_tolerance;
+      alive.push_back(std::make_unique<JpsFrontEnd>());
+      auto rj = alive.back()->plan(p, StopCondition());
+      AStarFrontEnd astar;
+      auto ra = astar.plan(p, StopCondition());
+      ASSERT_EQ(rj.status, ra.status) << type << " " << seed;
+      if (ra.ok()) {
+        EXPECT_NEAR(rj.stats["grid_cost"], ra.stats["grid_cost"], 1e-9 * ra.stats["grid_cost"])
+            << type << " " << seed;
+      }
+      if (seed == 4u) alive.erase(alive.begin());  // out of creation order
+    }
+  }
 }
