@@ -45,8 +45,8 @@ void rowPass(const VoxelGrid& grid, int C, int16_t big, int16_t* out_all) {
       while (u < nx && !o[u]) ++u;
       if (u >= nx) break;
       fill(out, std::max(prev + 1, 0), u, prev, u);
-      out[u] = 0;
-      prev = u++;
+      while (u < nx && o[u]) out[u++] = 0;  // the run of occupied voxels
+      prev = u - 1;
     }
     fill(out, std::max(prev + 1, 0), nx, prev, nx - 1 + kNone);
   }
@@ -248,8 +248,17 @@ double maxFreeDistance(const VoxelGrid& grid) {
         }
     }
   if (!any) return std::numeric_limits<double>::infinity();
-  const std::vector<float> dc = coarse.value.squaredDistanceField();
-  const double dc_max = std::sqrt(static_cast<double>(*std::max_element(dc.begin(), dc.end())));
+  // Largest coarse distance: the same pruned transform, capped at the coarse grid's diagonal
+  // (no distance exceeds it, so the cap is exact); the full transform for very long grids.
+  const int c_cap = static_cast<int>(std::ceil(cn.cast<double>().norm()));
+  double dc_max;
+  if (c_cap < kMaxCap - 1) {
+    dc_max = std::sqrt(static_cast<double>(
+        maxTruncatedSquared(coarse.value, c_cap, static_cast<int16_t>(c_cap * c_cap + 1))));
+  } else {
+    const std::vector<float> dc = coarse.value.squaredDistanceField();
+    dc_max = std::sqrt(static_cast<double>(*std::max_element(dc.begin(), dc.end())));
+  }
   const double bound = kFactor * dc_max + std::sqrt(3.0) * (kFactor - 1);
   float best_sq = 0.0f;
   if (bound < kMaxCap - 1) {

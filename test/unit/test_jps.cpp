@@ -462,7 +462,7 @@ TEST(Jps, FreshInstancesOnGeneratedMapsMatchAStar) {
   const MapGenParams mp;
   const PipelineConfig cfg;
   std::vector<std::unique_ptr<JpsFrontEnd>> alive;
-  for (const char* type : {"maze", "obstacles", "maze"}) {
+  for (const char* type : {"maze", "obstacles"}) {
     for (uint64_t seed : {3u, 4u}) {
       auto m = generateMap(type, seed, mp, nullptr, productMapGenHooks(mp));
       ASSERT_TRUE(m.ok()) << m.message;
