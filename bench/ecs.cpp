@@ -1,6 +1,8 @@
-// ECS of a 20 x 10 x 5 m map at 0.1 m (1e6 voxels) on one core: median wall time of the
-// voxelisation + density/structure pass + exact distance transform, over maze and obstacle
-// maps. Target: median <= 8 ms (issue #11; the paper authors' kd-tree version takes seconds).
+// ECS of a 20 x 10 x 5 m map at 0.1 m (1e6 voxels) on one core: median wall time of
+// computeEcs from the points (voxelisation + density/structure pass + the exact maximum free
+// distance: coarse bound, then the truncated transform with its pruned last pass), on a maze
+// and an obstacle map; edt_ms is the full exact transform alone, for comparison. Target:
+// median <= 8 ms (issue #11; the paper authors' kd-tree version takes seconds).
 //   build/devel/lib/quadplan/bench_ecs [repetitions=15]
 #include <cstdio>
 #include <cstdlib>
