@@ -127,7 +127,8 @@ __attribute__((target_clones("avx2", "default"))) void yPassEarlyExit(const int1
         int16_t m = 0;
         if (lo && hi) {
           for (int i = 0; i < nx; ++i) {
-            const int16_t a = static_cast<int16_t>(lo[i] + dd), b = static_cast<int16_t>(hi[i] + dd);
+            const int16_t a = static_cast<int16_t>(lo[i] + dd);
+            const int16_t b = static_cast<int16_t>(hi[i] + dd);
             int16_t v = a < b ? a : b;
             v = v < dst[i] ? v : dst[i];
             dst[i] = v;
@@ -180,7 +181,8 @@ int maxTruncatedSquared(const VoxelGrid& grid, int C, int16_t big) {
     for (int64_t i = c0; i < c1; ++i) m = g2[i] > m ? g2[i] : m;
     if (m <= best) continue;
     for (int64_t i = c0; i < c1; ++i)
-      if (g2[i] > best) best = evaluateColumn(g2.data(), i, static_cast<int>(i / plane), nz, plane, best);
+      if (g2[i] > best)
+        best = evaluateColumn(g2.data(), i, static_cast<int>(i / plane), nz, plane, best);
   }
   return best;
 }

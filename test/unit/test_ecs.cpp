@@ -159,11 +159,13 @@ TEST(Ecs, FastPathsEqualTheDefinitionsOnGeneratedMaps) {
     EXPECT_DOUBLE_EQ(e.structure, static_cast<double>(surface) / occupied) << type;
     EXPECT_NEAR(e.max_free_distance, max_free, 1e-5) << type;
   }
-  // Box faces: the lower ones inside, the upper ones outside, as toIndex() + inBounds().
+  // Points on and next to the box faces: inside exactly when toIndex() + inBounds() say so
+  // (with the rounding of (p - origin) / resolution: 0.3 / 0.1 < 3).
   VoxelGrid edge = grid(Vec3(1, 0.5, 0.3));
-  const std::vector<Vec3> pts = {Vec3(0, 0, 0),       Vec3(1, 0.5, 0.3),   Vec3(0.9999, 0.4999, 0.2999),
-                                 Vec3(-1e-12, 0.2, 0.1), Vec3(0.5, 0.5, 0.1), Vec3(0.5, 0.2, 0.3),
-                                 Vec3(0.3, -0.0, 0.0), Vec3(1e300, 0, 0),   Vec3(NAN, 0, 0)};
+  const std::vector<Vec3> pts = {
+      Vec3(0, 0, 0),        Vec3(1, 0.5, 0.3),    Vec3(0.9999, 0.4999, 0.2999),
+      Vec3(-1e-12, 0.2, 0.1), Vec3(0.5, 0.5, 0.1), Vec3(0.5, 0.2, 0.3),
+      Vec3(0.3, -0.0, 0.0), Vec3(1e300, 0, 0),    Vec3(NAN, 0, 0)};
   const InsertStats st = edge.insertPoints(pts);
   int64_t inside = 0;
   for (const Vec3& p : pts)
