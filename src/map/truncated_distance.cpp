@@ -10,6 +10,11 @@
 namespace quadplan {
 
 namespace {
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define QP_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define QP_AVX2_CLONES
+#endif
 // Voxels; keeps squared values (+ offsets) below 2^15: int16 has a SIMD min in plain SSE2.
 constexpr int kMaxCap = 100;
 
@@ -106,9 +111,8 @@ inline int evaluateColumn(const int16_t* g2, int64_t idx, int k, int nz, int64_t
 // g1(row j + d) + d^2, stopping once d^2 reaches the row's largest value (no farther offset can
 // lower any voxel of it). The bulk of the ECS time: cloned for AVX2 (16 int16 lanes instead
 // of SSE2's 8; integer arithmetic, so every clone gives the same values), picked at load time.
-__attribute__((target_clones("avx2", "default"))) void yPassEarlyExit(const int16_t* g1,
-                                                                     int16_t* g2, int nx, int ny,
-                                                                     int nz, int C) {
+QP_AVX2_CLONES void yPassEarlyExit(const int16_t* g1, int16_t* g2, int nx, int ny, int nz,
+                                   int C) {
   const int64_t plane = static_cast<int64_t>(nx) * ny;
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j) {
