@@ -34,7 +34,29 @@ bool heapWorse(const std::pair<double, double>& a, const std::pair<double, doubl
 }
 }  // namespace
 
+namespace {
+// The pipeline makes a new front-end per episode; a fresh 1.5 MB of JPS bit rows per instance
+// costs more in page faults than filling them. Destroyed instances leave their bit rows to the
+// next one on the same thread (at most two instances' worth kept).
+constexpr size_t kMaxPooledRows = 6;
+std::vector<std::vector<uint64_t>>& bitRowPool() {
+  thread_local std::vector<std::vector<uint64_t>> pool;
+  return pool;
+}
+}  // namespace
+
+GridSearch::~GridSearch() {
+  auto& pool = bitRowPool();
+  for (auto& b : bits_)
+    if (b.capacity() > 0 && pool.size() < kMaxPooledRows) pool.push_back(std::move(b));
+}
+
 GridSearch::GridSearch(bool use_jps) : use_jps_(use_jps), tables_(jpsTables()) {
+  auto& pool = bitRowPool();
+  for (int a = 0; a < 3 && use_jps_ && !pool.empty(); ++a) {
+    bits_[a] = std::move(pool.back());
+    pool.pop_back();
+  }
   for (int b = 0; b < kNumBlockBits; ++b) {
     const Vec3i e = jps::bitOffset(b);
     offset_[b] = e;
@@ -62,7 +84,7 @@ Vec3i GridSearch::padCoords(int64_t idx) const {
 }
 
 uint64_t GridSearch::fingerprint(const VoxelGrid& map) {
-  // FNV-1a style over 8-byte words of the occupancy plus the geometry; ~0.1 ms per 1e6 voxels.
+  // FNV-1a style over 8-byte words of the occupancy plus the geometry.
   uint64_t h = 1469598103934665603ull;
   auto mix = [&h](uint64_t w) { h = (h ^ w) * 1099511628211ull; };
   const Vec3i& d = map.dims();
@@ -73,14 +95,18 @@ uint64_t GridSearch::fingerprint(const VoxelGrid& map) {
     std::memcpy(&w, &v, sizeof w);
     mix(w);
   }
+  // Four independent lanes over 32-byte blocks (a single multiply chain is latency-bound).
   const std::vector<uint8_t>& occ = map.data();
   const size_t n = occ.size();
+  uint64_t lane[4] = {h, h ^ 1, h ^ 2, h ^ 3};
   size_t i = 0;
-  for (; i + 8 <= n; i += 8) {
-    uint64_t w;
-    std::memcpy(&w, &occ[i], sizeof w);
-    mix(w);
-  }
+  for (; i + 32 <= n; i += 32)
+    for (int l = 0; l < 4; ++l) {
+      uint64_t w;
+      std::memcpy(&w, &occ[i + 8 * l], sizeof w);
+      lane[l] = (lane[l] ^ w) * 1099511628211ull;
+    }
+  for (uint64_t l : lane) mix(l);
   for (; i < n; ++i) mix(occ[i]);
   return h;
 }
@@ -227,6 +253,26 @@ const uint64_t* GridSearch::computeCandRow(int a, int sgn, int64_t row) {
   return out;
 }
 
+bool GridSearch::straightFailsFast(const Vec3i& c, int d_bit) {
+  const AxisMove& am = axis_move_[d_bit];
+  const int a = am.axis, p1 = am.p1, p2 = am.p2, s = am.sign;
+  if (heuristic_ == HeuristicKind::kBall) {
+    const double du = c(p1) - target_(p1), dv = c(p2) - target_(p2);
+    if (du * du + dv * dv <= tol_vox_ * tol_vox_ + 1e-9) return false;  // row may cross the ball
+  } else if (goal_pad_(p1) == c(p1) && goal_pad_(p2) == c(p2)) {
+    return false;
+  }
+  const int64_t row = static_cast<int64_t>(c(p2)) * pdims_(p1) + c(p1);
+  const uint64_t* axis = &bits_[a][row * row_stride_[a]];
+  const uint64_t* cand = candRow(a, s > 0 ? 0 : 1, row);
+  const int first = c(a) + s, w = first >> 6, o = first & 63;
+  uint64_t bits = axis[w] | cand[w];
+  bits &= s > 0 ? (~0ull << o) : (o == 63 ? ~0ull : ((1ull << (o + 1)) - 1));
+  if (!bits) return false;
+  const int t = s > 0 ? __builtin_ctzll(bits) : 63 - __builtin_clzll(bits);
+  return (axis[w] >> t) & 1u;
+}
+
 double GridSearch::heuristic(const Vec3i& c) const {
   const Vec3 d = c.cast<double>() - target_;
   switch (heuristic_) {
@@ -353,7 +399,11 @@ int GridSearch::jumpDiagonal(int64_t x, const Vec3i& c0, int d_bit) {
     if (!tables_.quickNoForced(d_bit, m) && tables_.forced(d_bit, m)) return k;
     for (int sd : t.sub_dirs) {
       if (m & tables_.move_req[sd]) continue;
-      if (tables_.dir[sd].rank == 1 ? jumpStraight(c, sd) : jumpDiagonal(x, c, sd)) return k;
+      if (tables_.dir[sd].rank == 1) {
+        if (!straightFailsFast(c, sd) && jumpStraight(c, sd)) return k;
+      } else if (jumpDiagonal(x, c, sd)) {
+        return k;
+      }
     }
   }
 }

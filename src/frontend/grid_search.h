@@ -10,9 +10,14 @@
 
 namespace quadplan::detail {
 
-class GridSearch {
+// Hidden: internal to the front-end library, so its calls bind locally (no PLT) and the small
+// hot members (jumps, relax, heuristic) can be inlined; -fPIC alone forbids both.
+class __attribute__((visibility("hidden"))) GridSearch {
  public:
   explicit GridSearch(bool use_jps);
+  ~GridSearch();
+  GridSearch(const GridSearch&) = delete;
+  GridSearch& operator=(const GridSearch&) = delete;
   Result<Path> plan(const Problem& problem, const StopCondition& stop,
                     const GridSearchParams& params);
 
@@ -101,6 +106,9 @@ class GridSearch {
     return computeCandRow(a, sgn, row);
   }
   const uint64_t* computeCandRow(int a, int sgn, int64_t row);
+  // True only if the axis jump from c along d_bit surely fails: the row holds no goal voxel and
+  // the first stop in the current word is blocked. Lets diagonal jumps skip most sub-jumps.
+  bool straightFailsFast(const Vec3i& c, int d_bit);
   int words_[3] = {0, 0, 0};
   int row_stride_[3] = {0, 0, 0};
   int64_t gather_row_off_[9] = {};  // x-row offsets (words) of the 9 rows of a 3x3x3 block
@@ -123,50 +131,50 @@ class GridSearch {
    public:
     void clear() {
       if (++gen_ == 0) {  // wrapped: forget everything
-        std::fill(gens_.begin(), gens_.end(), 0u);
+        for (Slot& e : slots_) e.gen = 0;
         gen_ = 1;
       }
       size_ = 0;
-      if (keys_.empty()) rehash(1u << 12);
+      if (slots_.empty()) rehash(1u << 12);
     }
     Node& get(uint32_t key) {
       for (size_t i = slot(key);; i = (i + 1) & mask_) {
-        if (gens_[i] != gen_) {
-          if (2 * (size_ + 1) > keys_.size()) {
-            rehash(2 * keys_.size());
+        Slot& e = slots_[i];
+        if (e.gen != gen_) {
+          if (2 * (size_ + 1) > slots_.size()) {
+            rehash(2 * slots_.size());
             return get(key);
           }
-          gens_[i] = gen_;
-          keys_[i] = key;
-          vals_[i] = Node{0.0, 0, 0};
+          e.gen = gen_;
+          e.key = key;
+          e.node = Node{0.0, 0, 0};
           ++size_;
-          return vals_[i];
+          return e.node;
         }
-        if (keys_[i] == key) return vals_[i];
+        if (e.key == key) return e.node;
       }
     }
 
    private:
+    // Generation, key and value in one 24-byte slot: a probe touches one cache line.
+    struct Slot {
+      uint32_t gen = 0, key = 0;
+      Node node{0.0, 0, 0};
+    };
     size_t slot(uint32_t key) const { return (key * 2654435761u) & mask_; }
     void rehash(size_t capacity) {
-      std::vector<uint32_t> keys(capacity), gens(capacity, 0u);
-      std::vector<Node> vals(capacity);
+      std::vector<Slot> slots(capacity);
       const size_t mask = capacity - 1;
-      for (size_t i = 0; i < keys_.size(); ++i) {
-        if (gens_[i] != gen_) continue;
-        size_t j = (keys_[i] * 2654435761u) & mask;
-        while (gens[j] == gen_) j = (j + 1) & mask;
-        gens[j] = gen_;
-        keys[j] = keys_[i];
-        vals[j] = vals_[i];
+      for (const Slot& e : slots_) {
+        if (e.gen != gen_) continue;
+        size_t j = (e.key * 2654435761u) & mask;
+        while (slots[j].gen == gen_) j = (j + 1) & mask;
+        slots[j] = e;
       }
-      keys_.swap(keys);
-      gens_.swap(gens);
-      vals_.swap(vals);
+      slots_.swap(slots);
       mask_ = mask;
     }
-    std::vector<uint32_t> keys_, gens_;
-    std::vector<Node> vals_;
+    std::vector<Slot> slots_;
     uint32_t gen_ = 0;
     size_t size_ = 0, mask_ = 0;
   };
