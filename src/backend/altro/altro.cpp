@@ -90,12 +90,15 @@ Result<Trajectory> AltroBackEnd::optimize(const BackEndInput& input, const StopC
   phase = Stopwatch();
   AlIlqrSolver solver(prob);
   const SolveReport rep =
-      solver.solve(std::vector<InputVec>(prob.N(), prob.hoverInput()), stop);
+      solver.solve(params_.tracking_guess ? trackingInitialGuess(prob)
+                                          : std::vector<InputVec>(prob.N(), prob.hoverInput()),
+                   stop);
   stats["solve_time"] = phase.seconds();
   stats["iterations"] = rep.iterations;
   stats["outer_iterations"] = rep.outer_iterations;
   stats["cost"] = rep.cost;
   stats["violation"] = rep.violation;
+  stats["polish_iterations"] = rep.polish_iterations;
   if (rep.stopped) return fail(stopStatus(stop), "altro: stopped during optimisation");
   if (rep.numerical_failure) return fail(Status::kNumericalFailure, "altro: " + rep.message);
   if (!rep.converged) return fail(Status::kInfeasible, "altro: " + rep.message);
@@ -108,6 +111,7 @@ Result<Trajectory> AltroBackEnd::optimize(const BackEndInput& input, const StopC
   CheckTarget target;
   target.start = input.start;
   target.goal = input.goal;
+  target.goal.vel.setZero();  // the solver ends at rest (terminal rows), whatever the reference
   target.corridor = &input.corridor;
   target.map = input.map.get();
   target.vehicle = input.vehicle;

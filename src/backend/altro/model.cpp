@@ -193,23 +193,33 @@ StateVec QuadModel::step(const StateVec& x, const InputVec& u, double h, MatXX* 
   const double qn = y.segment<4>(kQ).norm();
   const Eigen::Vector4d qhat = y.segment<4>(kQ) / qn;
   if (jac) {
-    // Chain rule through the stages: dk_i = A_i (dx + c_i h dk_{i-1}) + B_i du, with
-    // D_i = dx_i/dx the stage-state sensitivities.
-    const MatXX I = MatXX::Identity();
-    const MatXX K1x = J1.apply<kNx>(I);
-    const MatXX K2x = J2.apply<kNx>(I + (0.5 * h) * K1x);
-    const MatXX K3x = J3.apply<kNx>(I + (0.5 * h) * K2x);
-    const MatXX K4x = J4.apply<kNx>(I + h * K3x);
+    // Chain rule through the stages: dk_i = A_i (dx + c_i h dk_{i-1}) + B_i du. Only the q and
+    // w columns of dx need it: q' and w' (and so every stage's q, w) do not depend on p or v,
+    // so those columns are exact without products: d(x+)/dp = [I 0 0 0]^T, d(x+)/dv =
+    // [h I, 0, I, 0]^T (RK4 of p' = v with v' independent of p and v).
+    using Cols = Eigen::Matrix<double, kNx, 7>;  // the q (4) and w (3) columns
+    Cols E = Cols::Zero();
+    E.block<4, 4>(kQ, 0).setIdentity();
+    E.block<3, 3>(kW, 4).setIdentity();
+    const Cols K1x = J1.apply<7>(E);
+    const Cols K2x = J2.apply<7>(E + (0.5 * h) * K1x);
+    const Cols K3x = J3.apply<7>(E + (0.5 * h) * K2x);
+    const Cols K4x = J4.apply<7>(E + h * K3x);
     const MatXU K1u = J1.inputMatrix();
     const MatXU K2u = J2.apply<kNu>((0.5 * h) * K1u) + J2.inputMatrix();
     const MatXU K3u = J3.apply<kNu>((0.5 * h) * K2u) + J3.inputMatrix();
     const MatXU K4u = J4.apply<kNu>(h * K3u) + J4.inputMatrix();
-    MatXX Yx = I + (h / 6.0) * (K1x + 2.0 * K2x + 2.0 * K3x + K4x);
+    const Cols Yqw = E + (h / 6.0) * (K1x + 2.0 * K2x + 2.0 * K3x + K4x);
     MatXU Yu = (h / 6.0) * (K1u + 2.0 * K2u + 2.0 * K3u + K4u);
     const Eigen::Matrix4d P = (Eigen::Matrix4d::Identity() - qhat * qhat.transpose()) / qn;
     if (A) {
-      *A = Yx;
-      A->middleRows<4>(kQ) = P * Yx.middleRows<4>(kQ);
+      A->setZero();
+      A->block<3, 3>(kP, kP).setIdentity();
+      A->block<3, 3>(kP, kV).setIdentity() *= h;
+      A->block<3, 3>(kV, kV).setIdentity();
+      A->middleCols<4>(kQ) = Yqw.leftCols<4>();
+      A->middleCols<3>(kW) = Yqw.rightCols<3>();
+      A->middleRows<4>(kQ) = (P * A->middleRows<4>(kQ)).eval();
     }
     if (B) {
       *B = Yu;

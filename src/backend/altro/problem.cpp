@@ -84,7 +84,13 @@ std::string AltroProblem::setup(const BackEndInput& input, const AltroParams& pa
   if (!ref.timed() || ref.size() < 2) return "the reference must be timed with >= 2 points";
   const double T = ref.times.back() - ref.times.front();
   if (!(T > 0.0) || !std::isfinite(T)) return "the reference has no positive duration";
-  const int N = std::max(2, static_cast<int>(std::ceil(T / params.dt - 1e-9)));
+  // A reference that ends moving (SST) gets knots appended so the vehicle can come to rest
+  // at the goal: twice the time to brake from the end speed at half a_max, plus 1 s, with the
+  // reference held at the goal (at rest) over them.
+  const double v_end = ref.velocities.empty() ? 0.0 : ref.velocities.back().norm();
+  const double t_rest =
+      v_end > 0.05 ? 2.0 * v_end / (0.5 * std::max(input.limits.a_max, 0.1)) + 1.0 : 0.0;
+  const int N = std::max(2, static_cast<int>(std::ceil((T + t_rest) / params.dt - 1e-9)));
   std::vector<StateVec> xr(N + 1);
   const QuadModel model(input.vehicle);
   for (int k = 0; k <= N; ++k) {
@@ -226,6 +232,81 @@ void AltroProblem::constraints(int k, const StateVec& x, const InputVec& u, Eige
     }
     stateRows(false);
   }
+}
+
+double AltroProblem::addAlExpansion(int k, const StateVec& x, const InputVec& u,
+                                    const Eigen::VectorXd& lambda, const Eigen::VectorXd& mu,
+                                    Eigen::VectorXd* cp, StateVec* gx, InputVec* gu, MatXX* Hxx,
+                                    MatUU* Huu) const {
+  constraints(k, x, u, cp);
+  const Eigen::VectorXd& c = *cp;
+  const int ne = numEqualities(k);
+  double al = 0.0;
+  // Multiplier estimate y and curvature h of row r (PHR for inequalities).
+  auto term = [&](int r, double* y, double* h) {
+    const double lam = lambda(r), m = mu(r), yb = lam + m * c(r);
+    if (r < ne) {
+      al += lam * c(r) + 0.5 * m * c(r) * c(r);
+      *y = yb;
+      *h = m;
+    } else if (yb > 0.0) {
+      al += (yb * yb - lam * lam) / (2.0 * m);
+      *y = yb;
+      *h = m;
+    } else {
+      al -= lam * lam / (2.0 * m);
+      *y = 0.0;
+      *h = 0.0;
+    }
+  };
+  double y, h;
+  int r = 0;
+  // A row with gradient a on the n-block of x starting at index i0.
+  auto blockRow = [&](int i0, int n, const double* a) {
+    term(r++, &y, &h);
+    if (y == 0.0 && h == 0.0) return;
+    for (int i = 0; i < n; ++i) {
+      (*gx)(i0 + i) += y * a[i];
+      for (int j = 0; j < n; ++j) (*Hxx)(i0 + i, i0 + j) += h * a[i] * a[j];
+    }
+  };
+  auto stateRows = [&](bool rate_and_speed) {
+    const Polytope& P = polys_[k];
+    for (int i = 0; i < P.numFaces(); ++i) {
+      const double a[3] = {P.A(i, 0), P.A(i, 1), P.A(i, 2)};
+      blockRow(kP, 3, a);
+    }
+    if (rate_and_speed) {
+      if (params_.speed_bound) {
+        const double a[3] = {2 * x(kV), 2 * x(kV + 1), 2 * x(kV + 2)};
+        blockRow(kV, 3, a);
+      }
+      const double a[3] = {2 * x(kW), 2 * x(kW + 1), 2 * x(kW + 2)};
+      blockRow(kW, 3, a);
+    }
+    const double a[2] = {4 * x(kQ + 1), 4 * x(kQ + 2)};
+    blockRow(kQ + 1, 2, a);
+  };
+  if (k < n_) {
+    for (int i = 0; i < 4; ++i) {
+      for (const double sign : {-1.0, 1.0}) {
+        term(r++, &y, &h);
+        (*gu)(i) += y * sign;
+        (*Huu)(i, i) += h;
+      }
+    }
+    if (k >= 1) stateRows(true);
+  } else {
+    const double one = 1.0, minus = -1.0;
+    for (int i = 0; i < 3; ++i) blockRow(kV + i, 1, &one);
+    for (int i = 0; i < 3; ++i) blockRow(kW + i, 1, &one);
+    for (int i = 0; i < 3; ++i) {
+      blockRow(kP + i, 1, &one);
+      blockRow(kP + i, 1, &minus);
+    }
+    stateRows(false);
+  }
+  return al;
 }
 
 double AltroProblem::maxViolation(const std::vector<StateVec>& X,

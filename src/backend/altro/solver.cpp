@@ -5,6 +5,10 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Geometry>
+
+#include "quadplan/core/log.h"
+
 namespace quadplan {
 namespace altro {
 
@@ -28,7 +32,83 @@ Eigen::Matrix<double, R, kNe> projectCols(const Eigen::Matrix<double, R, kNx>& M
   T.template rightCols<6>() = M.template rightCols<6>();
   return T;
 }
+// Solves (L L^T) Y = B in place for a 4 x C block B, L the lower Cholesky factor (4 x 4):
+// fixed-size substitution (Eigen's LLT::solve on a matrix right-hand side goes through its
+// general blocked triangular solver, slower for these sizes).
+template <int C>
+void choleskySolve4(const MatUU& L, Eigen::Matrix<double, kNu, C>* B) {
+  for (int i = 0; i < kNu; ++i) {
+    for (int j = 0; j < i; ++j) B->row(i) -= L(i, j) * B->row(j);
+    B->row(i) /= L(i, i);
+  }
+  for (int i = kNu - 1; i >= 0; --i) {
+    for (int j = i + 1; j < kNu; ++j) B->row(i) -= L(j, i) * B->row(j);
+    B->row(i) /= L(i, i);
+  }
+}
+// Lower Cholesky factor of a 4 x 4 symmetric matrix; false if not positive definite.
+bool cholesky4(const MatUU& A, MatUU* L) {
+  L->setZero();
+  for (int j = 0; j < kNu; ++j) {
+    double d = A(j, j);
+    for (int k = 0; k < j; ++k) d -= (*L)(j, k) * (*L)(j, k);
+    if (!(d > 0.0)) return false;
+    (*L)(j, j) = std::sqrt(d);
+    for (int i = j + 1; i < kNu; ++i) {
+      double s = A(i, j);
+      for (int k = 0; k < j; ++k) s -= (*L)(i, k) * (*L)(j, k);
+      (*L)(i, j) = s / (*L)(j, j);
+    }
+  }
+  return true;
+}
 }  // namespace
+
+std::vector<InputVec> trackingInitialGuess(const AltroProblem& problem) {
+  // Gains of the cascade, chosen for the 10 Hz zero-order hold of the solver's dt = 0.1 s:
+  // body-rate pole 1 - k_rate dt = 0.4, attitude loop about 2.5x slower, position loop
+  // (natural frequency 1 rad/s, damping 0.9) slower again, so each loop sees the inner one
+  // as fast. The inner loops are rescaled for other dt so k dt stays the same.
+  const double dt = problem.dt();
+  const double s = std::min(1.0, 0.1 / dt);
+  const double k_rate = 6.0 * s, k_att = 2.5 * s;  // [1/s]
+  const double k_pos = 1.0, k_vel = 1.8;           // [1/s^2], [1/s]
+  const QuadModel& model = problem.model();
+  const VehicleModel& veh = model.vehicle();
+  const Eigen::Matrix4d alloc_inv = rotorGeometry(veh).allocation_inverse;
+  const Eigen::Matrix3d J = veh.inertiaMatrix();
+  const double f_min = veh.minRotorThrust(), f_max = veh.maxRotorThrust();
+  const double tilt_max = (1.0 - problem.params().limit_margin) * problem.params().max_tilt;
+  const int N = problem.N();
+  const auto& ref = problem.reference();
+  std::vector<InputVec> U(N, model.hoverInput());
+  StateVec x = problem.start();
+  for (int k = 0; k < N; ++k) {
+    const Vec3 p = x.segment<3>(kP), v = x.segment<3>(kV), w = x.segment<3>(kW);
+    const Vec3 pr = ref[k].segment<3>(kP), vr = ref[k].segment<3>(kV);
+    const Vec3 ar = (ref[std::min(k + 1, N)].segment<3>(kV) - ref[std::max(k - 1, 0)].segment<3>(kV)) /
+                    ((std::min(k + 1, N) - std::max(k - 1, 0)) * dt);
+    Vec3 f = ar + k_pos * (pr - p) + k_vel * (vr - v) + Vec3(0, 0, veh.gravity);
+    // Tilt limit: shrink the horizontal part of the thrust direction.
+    f.z() = std::max(f.z(), 0.2 * veh.gravity);
+    const double horiz = f.head<2>().norm(), horiz_max = f.z() * std::tan(tilt_max);
+    if (horiz > horiz_max) f.head<2>() *= horiz_max / horiz;
+    const Eigen::Quaterniond q = quatOf(x).normalized();
+    const Vec3 zb = q * Vec3::UnitZ();
+    const double F = veh.mass * f.dot(zb);
+    const Eigen::Quaterniond qd = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), f);
+    Eigen::Quaterniond qe = q.conjugate() * qd;  // body-frame attitude error
+    if (qe.w() < 0) qe.coeffs() *= -1.0;
+    const Vec3 w_des = k_att * 2.0 * qe.vec();
+    const Vec3 M = J * (k_rate * (w_des - w)) + w.cross(J * w);
+    Eigen::Vector4d wrench;
+    wrench << F, M;
+    U[k] = (alloc_inv * wrench).cwiseMax(f_min).cwiseMin(f_max);
+    x = model.step(x, U[k], dt);
+    if (!x.allFinite()) return std::vector<InputVec>(N, model.hoverInput());
+  }
+  return U;
+}
 
 AlIlqrSolver::AlIlqrSolver(const AltroProblem& problem) : prob_(problem), N_(problem.N()) {
   X_.assign(N_ + 1, StateVec::Zero());
@@ -44,7 +124,6 @@ AlIlqrSolver::AlIlqrSolver(const AltroProblem& problem) : prob_(problem), N_(pro
   lu_.assign(N_ + 1, InputVec::Zero());
   lxx_.assign(N_ + 1, MatEE::Zero());
   luu_.assign(N_ + 1, MatUU::Zero());
-  lux_.assign(N_ + 1, MatUE::Zero());
   for (int k = 0; k <= N_; ++k) {
     const int m = prob_.numConstraints(k);
     c_.emplace_back(Eigen::VectorXd::Zero(m));
@@ -95,20 +174,26 @@ double AlIlqrSolver::rollout(double alpha) {
   return alCost(Xn_, Un_);
 }
 
-void AlIlqrSolver::linearize() {
+void AlIlqrSolver::linearizeDynamics() {
   const double dt = prob_.dt();
   MatXX A;
   MatXU B;
   Mat43 G = attitudeJacobian(X_[0].segment<4>(kQ));
+  for (int k = 0; k < N_; ++k) {
+    const Mat43 Gnext = attitudeJacobian(X_[k + 1].segment<4>(kQ));
+    prob_.model().step(X_[k], U_[k], dt, &A, &B);
+    Ae_[k] = projectCols<kNe>(projectRows<kNx>(Gnext, A), G);
+    Be_[k] = projectRows<kNu>(Gnext, B);
+    Be_t_[k] = Be_[k].transpose();
+    G = Gnext;
+  }
+}
+
+void AlIlqrSolver::linearize() {
+  linearizeDynamics();
   const InputVec none = InputVec::Zero();
   for (int k = 0; k <= N_; ++k) {
-    const Mat43 Gnext = k < N_ ? attitudeJacobian(X_[k + 1].segment<4>(kQ)) : Mat43::Zero().eval();
-    if (k < N_) {
-      prob_.model().step(X_[k], U_[k], dt, &A, &B);
-      Ae_[k] = projectCols<kNe>(projectRows<kNx>(Gnext, A), G);
-      Be_[k] = projectRows<kNu>(Gnext, B);
-      Be_t_[k] = Be_[k].transpose();
-    }
+    const Mat43 G = attitudeJacobian(X_[k].segment<4>(kQ));
     const InputVec& u = k < N_ ? U_[k] : none;
     StateVec gx;
     InputVec gu;
@@ -116,34 +201,16 @@ void AlIlqrSolver::linearize() {
     MatXX Hxx = prob_.stateWeights(k).asDiagonal();
     MatUU Huu = MatUU::Zero();
     if (k < N_) Huu = prob_.inputWeights().asDiagonal();
-    Eigen::Matrix<double, kNu, kNx> Hux = Eigen::Matrix<double, kNu, kNx>::Zero();
-    prob_.constraints(k, X_[k], u, &c_[k], &cx_[k], &cu_[k]);
-    const int ne = prob_.numEqualities(k);
-    for (int i = 0; i < c_[k].size(); ++i) {
-      const double lam = lambda_[k](i), mu = mu_[k](i), ci = c_[k](i);
-      double y, h;
-      if (i < ne) {
-        y = lam + mu * ci;
-        h = mu;
-      } else {
-        y = std::max(0.0, lam + mu * ci);
-        h = lam + mu * ci > 0.0 ? mu : 0.0;
-      }
-      if (y == 0.0 && h == 0.0) continue;
-      const Eigen::Matrix<double, 1, kNx> a = cx_[k].row(i);
-      const Eigen::Matrix<double, 1, kNu> b = cu_[k].row(i);
-      gx += y * a.transpose();
-      gu += y * b.transpose();
-      Hxx.noalias() += h * a.transpose() * a;
-      Huu.noalias() += h * b.transpose() * b;
-      Hux.noalias() += h * b.transpose() * a;
-    }
+    prob_.addAlExpansion(k, X_[k], u, lambda_[k], mu_[k], &c_[k], &gx, &gu, &Hxx, &Huu);
+    // Hxx is block diagonal in (p, q, v w) (problem.h): project the quaternion block only.
     lx_[k] = projectRows<1>(G, gx);
-    lxx_[k] = projectCols<kNe>(projectRows<kNx>(G, Hxx), G);
+    MatEE& L = lxx_[k];
+    L.setZero();
+    L.block<3, 3>(0, 0) = Hxx.block<3, 3>(kP, kP);
+    L.block<3, 3>(3, 3).noalias() = G.transpose() * Hxx.block<4, 4>(kQ, kQ) * G;
+    L.block<6, 6>(6, 6) = Hxx.block<6, 6>(kV, kV);
     lu_[k] = gu;
     luu_[k] = Huu;
-    lux_[k] = projectCols<kNu>(Hux, G);
-    G = Gnext;
   }
 }
 
@@ -152,22 +219,42 @@ bool AlIlqrSolver::backwardPass(double rho, double* dv1, double* dv2) {
   ErrVec p = lx_[N_];
   *dv1 = 0.0;
   *dv2 = 0.0;
+  Eigen::Matrix<double, kNu, kNe + 1> KD;  // [K d] solved together
+  MatUU L;
+  const double h = prob_.dt();
   for (int k = N_ - 1; k >= 0; --k) {
     const MatEE& A = Ae_[k];
     const MatEU& B = Be_[k];
     const ErrVec Qx = lx_[k] + A.transpose() * p;
-    const InputVec Qu = lu_[k] + B.transpose() * p;
-    const MatEE PA = P.lazyProduct(A);
+    const InputVec Qu = lu_[k] + Be_t_[k] * p;
+    // A's position and velocity columns are [I 0 0 0]^T and [h I, 0, I, 0]^T (model.cpp):
+    // only its attitude and rate columns (3-5, 9-11) take products, which halves P A and
+    // A^T (P A).
+    Eigen::Matrix<double, kNe, 6> Aqw;
+    Aqw.leftCols<3>() = A.middleCols<3>(3);
+    Aqw.rightCols<3>() = A.middleCols<3>(9);
+    const Eigen::Matrix<double, kNe, 6> PAqw = P.lazyProduct(Aqw);
+    MatEE PA;
+    PA.middleCols<3>(0) = P.middleCols<3>(0);
+    PA.middleCols<3>(6) = h * P.middleCols<3>(0) + P.middleCols<3>(6);
+    PA.middleCols<3>(3) = PAqw.leftCols<3>();
+    PA.middleCols<3>(9) = PAqw.rightCols<3>();
+    const Eigen::Matrix<double, 6, kNe> AqwtPA = Aqw.transpose().lazyProduct(PA);
+    MatEE Qxx = lxx_[k];
+    Qxx.middleRows<3>(0) += PA.middleRows<3>(0);
+    Qxx.middleRows<3>(6) += h * PA.middleRows<3>(0) + PA.middleRows<3>(6);
+    Qxx.middleRows<3>(3) += AqwtPA.topRows<3>();
+    Qxx.middleRows<3>(9) += AqwtPA.bottomRows<3>();
     const MatEU PB = P.lazyProduct(B);
-    const MatEE Qxx = lxx_[k] + A.transpose().lazyProduct(PA);
     const MatUU Quu = luu_[k] + Be_t_[k].lazyProduct(PB);
-    const MatUE Qux = lux_[k] + Be_t_[k].lazyProduct(PA);
-    const MatUU Quu_reg = Quu + rho * MatUU::Identity();
-    const Eigen::LLT<MatUU> llt(Quu_reg);
-    if (llt.info() != Eigen::Success) return false;
-    K_[k] = -llt.solve(Qux);
-    d_[k] = -llt.solve(Qu);
-    if (!K_[k].allFinite() || !d_[k].allFinite()) return false;
+    const MatUE Qux = Be_t_[k].lazyProduct(PA);  // no state-input cross term in the cost
+    if (!cholesky4(Quu + rho * MatUU::Identity(), &L)) return false;
+    KD.leftCols<kNe>() = -Qux;
+    KD.col(kNe) = -Qu;
+    choleskySolve4<kNe + 1>(L, &KD);
+    if (!KD.allFinite()) return false;
+    K_[k] = KD.leftCols<kNe>();
+    d_[k] = KD.col(kNe);
     *dv1 += d_[k].dot(Qu);
     *dv2 += 0.5 * d_[k].dot(Quu * d_[k]);
     const Eigen::Matrix<double, kNe, kNu> KtQuu = K_[k].transpose() * Quu;
@@ -177,6 +264,107 @@ bool AlIlqrSolver::backwardPass(double rho, double* dv1, double* dv2) {
     P = 0.5 * (P + P.transpose()).eval();
   }
   return true;
+}
+
+bool AlIlqrSolver::polish(double tol, SolveReport* rep) {
+  const AltroParams& prm = prob_.params();
+  const double dt = prob_.dt();
+  const InputVec none = InputVec::Zero();
+  double viol = prob_.maxViolation(X_, U_);
+  struct Row {
+    int k;
+    double c;
+    int lo;  // earliest input block with a nonzero sensitivity
+  };
+  std::vector<Row> rows;
+  std::vector<MatEE> Acl(N_);
+  std::vector<InputVec> dv(N_);
+  for (int it = 0; it < prm.polish_iterations && viol > tol; ++it) {
+    linearizeDynamics();
+    for (int k = 0; k < N_; ++k) Acl[k] = Ae_[k] + Be_[k] * K_[k];
+    rows.clear();
+    for (int k = 0; k <= N_; ++k) {
+      prob_.constraints(k, X_[k], k < N_ ? U_[k] : none, &c_[k], &cx_[k], &cu_[k]);
+      const int ne = prob_.numEqualities(k);
+      for (int i = 0; i < c_[k].size(); ++i)
+        if (i < ne || c_[k](i) > -prm.polish_active_margin) rows.push_back({k, c_[k](i), 0});
+    }
+    const int m = static_cast<int>(rows.size());
+    if (m == 0 || m > prm.polish_max_rows) return false;
+    // J: sensitivities of the active rows to dv (closed-loop adjoint, row by row).
+    Eigen::MatrixXd Jm = Eigen::MatrixXd::Zero(m, kNu * N_);
+    {
+      int r = 0;
+      for (int k = 0; k <= N_; ++k) {
+        const Mat43 G = attitudeJacobian(X_[k].segment<4>(kQ));
+        const int ne = prob_.numEqualities(k);
+        for (int i = 0; i < c_[k].size(); ++i) {
+          if (!(i < ne || c_[k](i) > -prm.polish_active_margin)) continue;
+          const Eigen::Matrix<double, 1, kNx> a = cx_[k].row(i);
+          ErrVec g = projectCols<1>(a, G).transpose();
+          if (k < N_) {
+            const InputVec b = cu_[k].row(i).transpose();
+            Jm.block<1, kNu>(r, kNu * k) = b.transpose();
+            g += K_[k].transpose() * b;
+          }
+          const double scale = std::max(1e-300, g.norm() + cu_[k].row(i).norm());
+          int j = k - 1;
+          for (; j >= 0; --j) {
+            if (g.norm() < 1e-12 * scale) break;  // the closed loop has damped it out
+            Jm.block<1, kNu>(r, kNu * j) = (Be_t_[j] * g).transpose();
+            g = Acl[j].transpose() * g;
+          }
+          rows[r].lo = std::max(0, j + 1);
+          ++r;
+        }
+      }
+    }
+    // Normal equations on the overlapping supports.
+    Eigen::MatrixXd S(m, m);
+    Eigen::VectorXd rhs(m);
+    for (int r = 0; r < m; ++r) {
+      rhs(r) = -rows[r].c;
+      const int hr = std::min(rows[r].k, N_ - 1);
+      for (int q = 0; q <= r; ++q) {
+        const int lo = std::max(rows[r].lo, rows[q].lo);
+        const int hi = std::min(hr, std::min(rows[q].k, N_ - 1));
+        double v = 0.0;
+        if (hi >= lo)
+          v = Jm.row(r).segment(kNu * lo, kNu * (hi - lo + 1))
+                  .dot(Jm.row(q).segment(kNu * lo, kNu * (hi - lo + 1)));
+        S(r, q) = S(q, r) = v;
+      }
+    }
+    S.diagonal().array() += 1e-12 * (1.0 + S.diagonal().maxCoeff());
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
+    if (ldlt.info() != Eigen::Success) return false;
+    const Eigen::VectorXd nu = ldlt.solve(rhs);
+    if (!nu.allFinite()) return false;
+    const Eigen::VectorXd step = Jm.transpose() * nu;
+    for (int k = 0; k < N_; ++k) dv[k] = step.segment<kNu>(kNu * k);
+    // Closed-loop rollout with the step; halve it if the violation does not drop.
+    bool accepted = false;
+    for (double alpha = 1.0; alpha > 0.1 && !accepted; alpha *= 0.5) {
+      Xn_[0] = prob_.start();
+      bool finite = true;
+      for (int k = 0; k < N_ && finite; ++k) {
+        Un_[k] = U_[k] + alpha * dv[k] + K_[k] * difference(Xn_[k], X_[k]);
+        Xn_[k + 1] = prob_.model().step(Xn_[k], Un_[k], dt);
+        finite = Xn_[k + 1].allFinite();
+      }
+      if (!finite) continue;
+      const double v = prob_.maxViolation(Xn_, Un_);
+      if (v < viol) {
+        std::swap(X_, Xn_);
+        std::swap(U_, Un_);
+        viol = v;
+        accepted = true;
+        ++rep->polish_iterations;
+      }
+    }
+    if (!accepted) return false;
+  }
+  return viol <= tol;
 }
 
 SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondition& stop) {
@@ -199,6 +387,8 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
   double rho = prm.reg_initial;
   int total = 0;
   bool budget = false;
+  std::vector<StateVec> X_keep;
+  std::vector<InputVec> U_keep;
   for (int outer = 0; outer < prm.max_outer_iterations && !budget; ++outer) {
     rep.outer_iterations = outer + 1;
     for (int inner = 0; inner < prm.max_inner_iterations; ++inner) {
@@ -245,9 +435,24 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
       }
     }
     rep.violation = prob_.maxViolation(X_, U_);
+    logDebug("altro: outer ", outer, " iterations ", total, " violation ", rep.violation);
     if (rep.violation <= prm.constraint_tol) {
       rep.converged = true;
       break;
+    }
+    if (prm.polish && rep.violation <= prm.polish_start_tol) {
+      X_keep = X_;
+      U_keep = U_;
+      const int before = rep.polish_iterations;
+      const bool ok = polish(prm.constraint_tol, &rep);
+      logDebug("altro: polish ", ok ? "converged" : "failed", " after ",
+               rep.polish_iterations - before, " steps, violation ", prob_.maxViolation(X_, U_));
+      if (ok) {
+        rep.converged = rep.polished = true;
+        break;
+      }
+      X_ = X_keep;
+      U_ = U_keep;
     }
     // Multiplier and penalty update.
     const InputVec none = InputVec::Zero();

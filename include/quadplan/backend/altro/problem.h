@@ -46,11 +46,19 @@ struct AltroParams {
   double corridor_margin = 0.02;  // [m] half-spaces shrunk by this
   double goal_tolerance = 0.02;   // [m] terminal position box half-size
   // --- augmented Lagrangian ---------------------------------------------------------------
-  double constraint_tol = 1e-4;   // max violation (constraint units) to stop
-  double penalty_initial = 1.0;   // mu_0
+  double constraint_tol = 1e-6;   // max violation (constraint units) of a converged solve
+  double penalty_initial = 10.0;  // mu_0
   double penalty_scaling = 10.0;  // mu <- phi mu after each outer iteration
   double penalty_max = 1e8;
   int max_outer_iterations = 12;
+  // --- projected-Newton polish (solver.h) ----------------------------------------------------
+  bool polish = true;                // project onto the active constraints at the end
+  double polish_start_tol = 1e-3;    // AL violation at which the polish is tried
+  double polish_active_margin = 1e-3;  // inequalities above -margin count as active
+  int polish_iterations = 6;         // Gauss-Newton projection steps per try
+  int polish_max_rows = 1500;        // more active rows than this: no polish (dense J J^T)
+  // --- initial guess -----------------------------------------------------------------------
+  bool tracking_guess = true;        // closed-loop tracking rollout (false: hover inputs)
   // --- iLQR --------------------------------------------------------------------------------
   int max_inner_iterations = 60;    // per outer iteration
   int max_total_iterations = 400;   // iLQR iterations over all outer iterations
@@ -99,6 +107,17 @@ struct AltroParams {
     v("penalty_max", penalty_max, "-", "AL penalty cap", ParamRange::greaterThan(0));
     v("max_outer_iterations", max_outer_iterations, "-", "AL outer iterations",
       ParamRange::between(1, 1000));
+    v("polish", polish, "-", "projected-Newton polish onto the active constraints");
+    v("polish_start_tol", polish_start_tol, "-", "AL violation at which the polish is tried",
+      ParamRange::greaterThan(0));
+    v("polish_active_margin", polish_active_margin, "-",
+      "inequalities above -margin are active in the polish", ParamRange::atLeast(0));
+    v("polish_iterations", polish_iterations, "-", "Gauss-Newton steps per polish",
+      ParamRange::between(1, 100));
+    v("polish_max_rows", polish_max_rows, "-", "largest active set the polish takes on",
+      ParamRange::between(1, 100000));
+    v("tracking_guess", tracking_guess, "-",
+      "initial guess by a closed-loop tracking rollout (false: hover inputs)");
     v("max_inner_iterations", max_inner_iterations, "-", "iLQR iterations per outer iteration",
       ParamRange::between(1, 10000));
     v("max_total_iterations", max_total_iterations, "-", "iLQR iterations in total",
@@ -154,6 +173,17 @@ class AltroProblem {
   // the caller to numConstraints(k) x 13 / x 4; no allocation here).
   void constraints(int k, const StateVec& x, const InputVec& u, Eigen::VectorXd* c,
                    Eigen::MatrixXd* cx = nullptr, Eigen::MatrixXd* cu = nullptr) const;
+  // The augmented-Lagrangian terms of knot k (solver.h) with multipliers lambda and penalties
+  // mu: writes the row values to c and adds the AL gradient (y a, y = multiplier estimate) and
+  // the Gauss-Newton Hessian (h a a^T, h = mu on active rows) to gx / gu / Hxx / Huu, in the
+  // full coordinates. Uses the row structure instead of dense Jacobians: every row depends on
+  // one block (thrust row: one rotor; face: position; speed: velocity; rate: body rate; tilt:
+  // qx, qy; terminal: one coordinate), so Hxx stays block diagonal (p, q, v, w blocks) and there
+  // is no state-input cross term. Returns the knot's AL value. No allocation.
+  double addAlExpansion(int k, const StateVec& x, const InputVec& u,
+                        const Eigen::VectorXd& lambda, const Eigen::VectorXd& mu,
+                        Eigen::VectorXd* c, StateVec* gx, InputVec* gu, MatXX* Hxx,
+                        MatUU* Huu) const;
   // max(|equality|, max(inequality, 0)) over all knots of a trajectory; optionally where.
   double maxViolation(const std::vector<StateVec>& X, const std::vector<InputVec>& U,
                       int* knot = nullptr, int* row = nullptr) const;

@@ -15,8 +15,15 @@
 // with alpha halved until the AL cost decrease reaches line_search_c1 of the expected one.
 // All per-knot buffers are allocated in the constructor; the iterations do not allocate.
 //
-// No projected-Newton polish (the ALTRO paper's final stage): the AL result meets
-// constraint_tol (default 1e-4), not 1e-6.
+// Polish (the ALTRO paper's projected-Newton stage): once the AL violation is at most
+// polish_start_tol, the trajectory is projected onto the active constraints by Gauss-Newton
+// steps that keep the dynamics exact: inputs u_k = ubar_k + dv_k + K_k (x_k (-) xbar_k) with
+// the last backward pass's gains (a stable closed loop, so the sensitivities stay bounded
+// over hundreds of knots), the minimum-norm dv that zeroes the linearised active rows
+// (equalities, and inequalities above -polish_active_margin) from the dense normal equations
+// J J^T nu = -c (J: active rows x 4N, built row by row by the closed-loop adjoint), then a
+// rollout. Repeated until the violation is at most constraint_tol; if it fails, the AL loop
+// continues from the unpolished trajectory.
 #pragma once
 
 #include <string>
@@ -37,8 +44,18 @@ struct SolveReport {
   double cost = 0.0;       // problem cost (without AL terms)
   double violation = 0.0;  // max constraint violation
   double regularization = 0.0;
+  int polish_iterations = 0;  // Gauss-Newton projection steps that were accepted
+  bool polished = false;      // the polish reached constraint_tol
   std::string message;
 };
+
+// Initial inputs from a closed-loop rollout of a cascaded tracking controller around the
+// reference (position PD with the reference's acceleration as feedforward -> thrust direction
+// -> attitude P -> body-rate P -> rotor thrusts by the inverse allocation, clamped to the
+// rotor limits), at the solver's dt. The guess is hover inputs; this one starts the
+// iLQR on a trajectory that already follows the reference, which saves most of the first AL
+// outer iteration's iLQR iterations. Not finite (e.g. a diverging rollout): hover inputs.
+std::vector<InputVec> trackingInitialGuess(const AltroProblem& problem);
 
 class AlIlqrSolver {
  public:
@@ -51,9 +68,12 @@ class AlIlqrSolver {
  private:
   double rollout(double alpha);  // into Xn_, Un_; returns the AL cost (inf if not finite)
   double alCost(const std::vector<StateVec>& X, const std::vector<InputVec>& U);
+  void linearizeDynamics();      // Ae_, Be_ at X_, U_
   void linearize();              // Jacobians and expansions at X_, U_
   bool backwardPass(double rho, double* dv1, double* dv2);
   double knotAl(int k, const Eigen::VectorXd& c) const;
+  // Projection onto the active constraints (see above); true if the violation reached tol.
+  bool polish(double tol, SolveReport* rep);
 
   const AltroProblem& prob_;
   int N_;
@@ -69,7 +89,6 @@ class AlIlqrSolver {
   std::vector<InputVec> lu_;
   std::vector<MatEE> lxx_;
   std::vector<MatUU> luu_;
-  std::vector<MatUE> lux_;
   std::vector<Eigen::VectorXd> c_, lambda_, mu_;
   std::vector<Eigen::MatrixXd> cx_, cu_;
 };
