@@ -243,6 +243,135 @@ TEST(AltroSolver, InfeasibleProblemFailsWithoutNaN) {
   for (const auto& x : s.states()) EXPECT_TRUE(x.allFinite());
 }
 
+TEST(AltroProblem, StructuredAlExpansionMatchesDenseJacobians) {
+  AltroParams params;
+  const Box box{Vec3(-1, -1, 0), Vec3(4, 1, 2)};
+  const AltroProblem p = straightProblem(params, Vec3(0, 0, 1), Vec3(3, 0, 1), 2.0, box);
+  Rng rng(9);
+  for (int k : {0, 1, p.N() / 2, p.N()}) {
+    StateVec x = randomState(rng);
+    x.segment<3>(kP) *= 3.0;  // some faces violated, some not
+    const InputVec u = randomInput(rng);
+    const int m = p.numConstraints(k);
+    Eigen::VectorXd lambda(m), mu(m), c(m), c2(m);
+    for (int i = 0; i < m; ++i) {
+      lambda(i) = rng.uniform(0.0, 2.0) * (i % 3 == 0);
+      mu(i) = rng.uniform(1.0, 10.0);
+    }
+    StateVec gx = StateVec::Zero();
+    InputVec gu = InputVec::Zero();
+    MatXX Hxx = MatXX::Zero();
+    MatUU Huu = MatUU::Zero();
+    p.addAlExpansion(k, x, u, lambda, mu, &c, &gx, &gu, &Hxx, &Huu);
+    Eigen::MatrixXd Jx(m, kNx), Ju(m, kNu);
+    p.constraints(k, x, u, &c2, &Jx, &Ju);
+    EXPECT_LT((c - c2).cwiseAbs().maxCoeff(), 1e-15);
+    Eigen::VectorXd y(m), h(m);
+    for (int i = 0; i < m; ++i) {
+      const double yb = lambda(i) + mu(i) * c(i);
+      const bool eq = i < p.numEqualities(k);
+      y(i) = eq ? yb : std::max(0.0, yb);
+      h(i) = eq || yb > 0.0 ? mu(i) : 0.0;
+    }
+    EXPECT_LT((gx - Jx.transpose() * y).cwiseAbs().maxCoeff(), 1e-9) << k;
+    EXPECT_LT((gu - Ju.transpose() * y).cwiseAbs().maxCoeff(), 1e-9) << k;
+    EXPECT_LT((Hxx - Jx.transpose() * h.asDiagonal() * Jx).cwiseAbs().maxCoeff(), 1e-9) << k;
+    EXPECT_LT((Huu - Ju.transpose() * h.asDiagonal() * Ju).cwiseAbs().maxCoeff(), 1e-9) << k;
+    EXPECT_LT((Ju.transpose() * h.asDiagonal() * Jx).cwiseAbs().maxCoeff(), 1e-15)
+        << "no state-input cross term";
+  }
+}
+
+TEST(AltroSolver, PolishReachesOneMicroWithFewerOuterIterations) {
+  // The sideways bulge against a corridor face (active rows): with the polish the solve ends
+  // at violation <= 1e-6 after projection steps; without it the AL loop alone needs more
+  // outer iterations for the same tolerance.
+  AltroParams params;
+  ASSERT_TRUE(params.polish);
+  ASSERT_LE(params.constraint_tol, 1e-6);
+  const Box narrow{Vec3(-1, -0.3, 0), Vec3(4, 0.3, 2)};
+  const AltroProblem p = straightProblem(params, Vec3(0, 0, 1), Vec3(3, 0, 1.5), 2.5, narrow,
+                                         VehicleModel(), Vec3(0, 0.8, 0));
+  AlIlqrSolver s(p);
+  const SolveReport r = solve(p, &s);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_TRUE(r.polished);
+  EXPECT_GE(r.polish_iterations, 1);
+  EXPECT_LE(p.maxViolation(s.states(), s.inputs()), 1e-6);
+  double y_max = -INFINITY;
+  for (const auto& x : s.states()) y_max = std::max(y_max, x(kP + 1));
+  EXPECT_GT(y_max, 0.3 - params.corridor_margin - 1e-3) << "corridor face not active";
+  for (int k = 0; k < p.N(); ++k)
+    EXPECT_LT((p.model().step(s.states()[k], s.inputs()[k], p.dt()) - s.states()[k + 1])
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-12);
+  AltroParams plain = params;
+  plain.polish = false;
+  plain.max_outer_iterations = 30;
+  const AltroProblem q = straightProblem(plain, Vec3(0, 0, 1), Vec3(3, 0, 1.5), 2.5, narrow,
+                                         VehicleModel(), Vec3(0, 0.8, 0));
+  AlIlqrSolver s2(q);
+  const SolveReport r2 = solve(q, &s2);
+  EXPECT_FALSE(r2.polished);
+  if (r2.converged) EXPECT_GT(r2.outer_iterations, r.outer_iterations);
+  // Both solve the same problem: the polished cost is within 1 % of the AL-only one.
+  if (r2.converged) EXPECT_LE(std::abs(r.cost - r2.cost), 0.01 * r2.cost);
+}
+
+TEST(AltroSolver, TrackingInitialGuessFollowsTheReference) {
+  AltroParams params;
+  // A long, slow reference like the front-ends' (15 m in 15 s, 150 knots).
+  const Box box{Vec3(-1, -1, 0), Vec3(16, 1, 2)};
+  const AltroProblem p = straightProblem(params, Vec3(0, 0, 1), Vec3(15, 0, 1), 15.0, box);
+  const std::vector<InputVec> U = trackingInitialGuess(p);
+  ASSERT_EQ(U.size(), static_cast<size_t>(p.N()));
+  StateVec x = p.start();
+  double err = 0.0;
+  for (int k = 0; k < p.N(); ++k) {
+    ASSERT_TRUE(U[k].allFinite());
+    EXPECT_GE(U[k].minCoeff(), p.model().vehicle().minRotorThrust() - 1e-12);
+    EXPECT_LE(U[k].maxCoeff(), p.model().vehicle().maxRotorThrust() + 1e-12);
+    x = p.model().step(x, U[k], p.dt());
+    err = std::max(err, (x.segment<3>(kP) - p.reference()[k + 1].segment<3>(kP)).norm());
+  }
+  EXPECT_LT(err, 0.5) << "the closed-loop rollout should follow the reference";
+  // No more iLQR iterations than from hover inputs here (on the generated maps' bending
+  // references it saves most of them: bench_altro with tracking_guess false / true).
+  AlIlqrSolver a(p), b(p);
+  const SolveReport ra = a.solve(U, StopCondition());
+  const SolveReport rb = solve(p, &b);
+  ASSERT_TRUE(ra.converged && rb.converged);
+  EXPECT_LE(ra.iterations, rb.iterations);
+  EXPECT_LE(std::abs(ra.cost - rb.cost), 0.01 * rb.cost);
+}
+
+TEST(AltroBackEnd, ReferenceEndingMovingIsBroughtToRestInTheGoalRegion) {
+  // A timed reference that arrives at the goal at 1.5 m/s (like SST's): the back-end appends
+  // knots, stops at the goal and its post-check accepts the at-rest end.
+  AltroBackEnd be;
+  BackEndInput in;
+  in.start.pos = Vec3(0, 0, 1);
+  in.goal.pos = Vec3(4, 0, 1);
+  in.goal.vel = Vec3(1.5, 0, 0);
+  in.corridor.polytopes.push_back(Polytope::fromBox({Vec3(-1, -1, 0), Vec3(6, 1, 2)}));
+  in.corridor.time_windows.emplace_back(0.0, 4.0);
+  for (int i = 0; i <= 8; ++i) {
+    const double t = 0.5 * i, s = t / 4.0;
+    in.reference.times.push_back(t);
+    in.reference.positions.push_back(Vec3(0, 0, 1) + Vec3(4 * s * s, 0, 0));
+    in.reference.velocities.push_back(Vec3(2 * s, 0, 0) * 0.75 / 1.0);
+  }
+  in.reference.velocities.back() = in.goal.vel;
+  const auto r = be.optimize(in, StopCondition());
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_GT(r.value.duration(), 4.0 + 1.0);
+  EXPECT_LT(r.value.evaluate(r.value.duration(), 1).norm(), 1e-3);
+  EXPECT_LT((r.value.evaluate(r.value.duration()) - in.goal.pos).cwiseAbs().maxCoeff(),
+            be.params().goal_tolerance + 1e-6);
+  EXPECT_LE(r.stats.at("violation"), be.params().constraint_tol);
+}
+
 TEST(AltroBackEnd, StatusesOfBadInput) {
   AltroBackEnd be;
   BackEndInput in;
@@ -288,7 +417,7 @@ TEST(AltroIpopt, SmallProblemsCostWithinOnePercentOfIpopt) {
     EXPECT_LE(ip.violation, 1e-6);
     EXPECT_LE(std::abs(r.cost - ip.cost), 0.01 * ip.cost)
         << "altro " << r.cost << " ipopt " << ip.cost;
-    // AL-iLQR without a polish stops at constraint_tol; Ipopt converges further.
+    // The polish takes the AL-iLQR result to constraint_tol (1e-6); Ipopt to its own tol.
     EXPECT_LE(r.violation, std::max(ip.violation, params.constraint_tol));
   }
 }
