@@ -251,6 +251,7 @@ altro:
   corridor_margin: 0.02                   # [m] corridor half-spaces shrunk by this (>= 0)
   goal_tolerance: 0.02                    # [m] terminal position box half-size (> 0)
   constraint_tol: 1.0e-06                 # max constraint violation at convergence (> 0)
+  acceptable_tol: 0.0001                  # max violation still accepted when constraint_tol is not reached (> 0)
   penalty_initial: 10.0                   # initial AL penalty (> 0)
   penalty_scaling: 10.0                   # AL penalty growth per outer iteration (> 1)
   penalty_max: 100000000.0                # AL penalty cap (> 0)

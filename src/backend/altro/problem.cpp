@@ -11,6 +11,7 @@ std::string AltroParams::validate() const {
   if (!e.empty()) return "altro: " + e;
   if (reg_min > reg_max) return "altro: reg_min must be <= reg_max";
   if (penalty_initial > penalty_max) return "altro: penalty_initial must be <= penalty_max";
+  if (acceptable_tol < constraint_tol) return "altro: acceptable_tol must be >= constraint_tol";
   e = check.validate();
   if (!e.empty()) return "altro: " + e;
   return "";

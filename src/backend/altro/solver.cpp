@@ -479,6 +479,8 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
     rep.numerical_failure = true;
     rep.converged = false;
     rep.message = "non-finite trajectory";
+  } else if (!rep.converged && rep.violation <= prm.acceptable_tol) {
+    rep.converged = rep.acceptable = true;
   } else if (!rep.converged) {
     rep.message = "constraint violation " + std::to_string(rep.violation) + " > tolerance after " +
                   std::to_string(rep.outer_iterations) + " outer iterations (knot " +

@@ -47,6 +47,8 @@ struct AltroParams {
   double goal_tolerance = 0.02;   // [m] terminal position box half-size
   // --- augmented Lagrangian ---------------------------------------------------------------
   double constraint_tol = 1e-6;   // max violation (constraint units) of a converged solve
+  double acceptable_tol = 1e-4;   // a solve that ends above constraint_tol but below this is
+                                  // still a success (stat "acceptable"), like Ipopt's level
   double penalty_initial = 10.0;  // mu_0
   double penalty_scaling = 10.0;  // mu <- phi mu after each outer iteration
   double penalty_max = 1e8;
@@ -100,6 +102,9 @@ struct AltroParams {
     v("goal_tolerance", goal_tolerance, "m", "terminal position box half-size",
       ParamRange::greaterThan(0));
     v("constraint_tol", constraint_tol, "-", "max constraint violation at convergence",
+      ParamRange::greaterThan(0));
+    v("acceptable_tol", acceptable_tol, "-",
+      "max violation still accepted when constraint_tol is not reached",
       ParamRange::greaterThan(0));
     v("penalty_initial", penalty_initial, "-", "initial AL penalty", ParamRange::greaterThan(0));
     v("penalty_scaling", penalty_scaling, "-", "AL penalty growth per outer iteration",

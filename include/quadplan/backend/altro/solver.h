@@ -36,7 +36,7 @@ namespace quadplan {
 namespace altro {
 
 struct SolveReport {
-  bool converged = false;  // max violation <= constraint_tol
+  bool converged = false;  // max violation <= constraint_tol (or acceptable_tol: `acceptable`)
   bool stopped = false;    // StopCondition fired
   bool numerical_failure = false;
   int iterations = 0;      // iLQR iterations in total
@@ -46,6 +46,7 @@ struct SolveReport {
   double regularization = 0.0;
   int polish_iterations = 0;  // Gauss-Newton projection steps that were accepted
   bool polished = false;      // the polish reached constraint_tol
+  bool acceptable = false;    // converged at acceptable_tol only (constraint_tol not reached)
   std::string message;
 };
 
