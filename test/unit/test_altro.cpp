@@ -370,6 +370,15 @@ TEST(AltroBackEnd, ReferenceEndingMovingIsBroughtToRestInTheGoalRegion) {
   EXPECT_LT((r.value.evaluate(r.value.duration()) - in.goal.pos).cwiseAbs().maxCoeff(),
             be.params().goal_tolerance + 1e-6);
   EXPECT_LE(r.stats.at("violation"), be.params().constraint_tol);
+  // The pipeline's validation compares with the reference's moving end state: an at-rest end
+  // is accepted there too (shared checkTrajectory).
+  CheckTarget target;
+  target.start = in.start;
+  target.goal = in.goal;  // moving at 1.5 m/s
+  target.corridor = &in.corridor;
+  EXPECT_TRUE(checkTrajectory(r.value, target, be.checkLimits(in), be.params().check).ok);
+  target.goal.vel = Vec3(0, 0, 0);
+  EXPECT_TRUE(checkTrajectory(r.value, target, be.checkLimits(in), be.params().check).ok);
 }
 
 TEST(AltroBackEnd, StatusesOfBadInput) {
