@@ -12,6 +12,7 @@
 // Part 2: Ipopt optimality gap on N small rest-to-rest problems (box corridor, 2-3 s):
 // (J_altro - J_ipopt) / J_ipopt, both violations, and the Ipopt/altro time ratio.
 // --config: a YAML mapping of AltroParams keys applied first.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -42,10 +43,15 @@ struct Paper {
   double backend_ms;  // Table II ALTRO minus front-end [ms]
 };
 // The paper's figures (GUIDE §5); the obstacle set's time is not broken down per map type.
+// A* is not in the paper (NaN: printed as nan, never "MET").
 Paper paperFigures(const std::string& type, const std::string& fe) {
-  const bool jps = fe == "jps";
-  if (type == "maze") return {jps ? 75.2 : 81.2, jps ? 38.0 : 26.0};
-  return {jps ? 89.5 : 96.0, jps ? 38.0 : 26.0};
+  const bool maze = type == "maze";
+  if (fe == "jps") return {maze ? 75.2 : 89.5, 38.0};
+  if (fe == "rrt_star") return {maze ? 81.2 : 96.0, 26.0};
+  if (fe == "mpl") return {maze ? 18.7 : 74.8, 32.0};
+  if (fe == "sst") return {maze ? 16.9 : 47.2, 65.0};
+  if (fe == "dispersion") return {maze ? 50.4 : 55.1, 59.0};
+  return {NAN, NAN};
 }
 
 struct SetResult {
