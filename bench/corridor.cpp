@@ -24,16 +24,10 @@
 
 using namespace quadplan;
 using bench::median;
+using bench::quantile;
 
 namespace {
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const size_t lo = static_cast<size_t>(pos), hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
 
 // "" if the corridor keeps its guarantees, else what is wrong.
 std::string recheck(const Corridor& c, const Path& path, const VoxelGrid& map, double min_overlap) {

@@ -42,6 +42,7 @@
 using namespace quadplan;
 using bench::cpuSeconds;
 using bench::median;
+using bench::quantile;
 using namespace quadplan::gcopter;
 
 namespace {
@@ -128,13 +129,6 @@ void print(const char* set, const char* config, const SetResult& r, double targe
     std::printf("%12s failure x%d: %s\n", "", kv.second, kv.first.c_str());
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const size_t lo = static_cast<size_t>(pos), hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
 
 int productMain(int maps, int repeats, const std::string& types, const std::string& realmaps,
                 const std::string& frontend, const std::string& config_yaml, bool verbose) {

@@ -75,6 +75,17 @@ std::string checkPath(const Path& p, const Problem& prob) {
 // conservative segment check, the widest route start -> goal (max over 6-connected voxel paths
 // of the minimum free clearance, i.e. the narrowest passage the map forces) with its location,
 // the start / goal clearance, and an x-y slice around the bottleneck.
+// f(linear index) for each of the 6 face neighbours of c that is inside the map and free.
+template <class F>
+void forFreeFaceNeighbours(const VoxelGrid& map, const Vec3i& c, F&& f) {
+  for (int a = 0; a < 3; ++a)
+    for (int d = -1; d <= 1; d += 2) {
+      Vec3i m = c;
+      m(a) += d;
+      if (map.inBounds(m) && !map.occupied(m)) f(map.linear(m));
+    }
+}
+
 void diagnose(const Problem& prob, const std::string& tag) {
   const VoxelGrid& map = *prob.map;
   const double res = map.resolution();
@@ -113,19 +124,14 @@ void diagnose(const Problem& prob, const std::string& tag) {
       reached = v;
       break;
     }
-    for (int a = 0; a < 3; ++a)
-      for (int d = -1; d <= 1; d += 2) {
-        Vec3i m = c;
-        m(a) += d;
-        if (!map.inBounds(m) || map.occupied(m)) continue;
-        const int64_t mi = map.linear(m);
-        const float wm = std::min(w, dist[mi]);
-        if (wm > width[mi]) {
-          width[mi] = wm;
-          parent[mi] = v;
-          open.push({wm, mi});
-        }
+    forFreeFaceNeighbours(map, c, [&](int64_t mi) {
+      const float wm = std::min(w, dist[mi]);
+      if (wm > width[mi]) {
+        width[mi] = wm;
+        parent[mi] = v;
+        open.push({wm, mi});
       }
+    });
   }
   const double cs = dist[s0], cg = dist[map.linear(map.toIndex(prob.goal.pos))];
   std::fprintf(stderr, "  [%s] 6-connected reachable: %s; %s; start clearance %.2f m, goal %.2f m\n",
@@ -148,19 +154,14 @@ void diagnose(const Problem& prob, const std::string& tag) {
       if (end_v < 0 || cnt[v] < cnt[end_v]) end_v = v;
       continue;
     }
-    for (int a = 0; a < 3; ++a)
-      for (int d = -1; d <= 1; d += 2) {
-        Vec3i m = c;
-        m(a) += d;
-        if (!map.inBounds(m) || map.occupied(m)) continue;
-        const int64_t mi = map.linear(m);
-        const int w = dist[mi] <= cstar + 1e-6f;
-        if (cnt[v] + w < cnt[mi]) {
-          cnt[mi] = cnt[v] + w;
-          parent[mi] = v;
-          w ? dq.push_back(mi) : dq.push_front(mi);
-        }
+    forFreeFaceNeighbours(map, c, [&](int64_t mi) {
+      const int w = dist[mi] <= cstar + 1e-6f;
+      if (cnt[v] + w < cnt[mi]) {
+        cnt[mi] = cnt[v] + w;
+        parent[mi] = v;
+        w ? dq.push_back(mi) : dq.push_front(mi);
       }
+    });
   }
   std::vector<int64_t> narrow;
   double route = 0.0;

@@ -35,6 +35,7 @@
 
 namespace qp = quadplan;
 using Json = nlohmann::json;
+using qp::bench::quantile;
 
 namespace {
 
@@ -115,14 +116,6 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(pos));
-  const size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
 
 Json machine() {
   Json m;
