@@ -281,8 +281,11 @@ Polytope EllipsoidDecomposition::decomposeSegment(const Vec3& a, const Vec3& b,
             xhi = -std::numeric_limits<double>::infinity();
         }
         if (!(xlo <= xhi)) continue;
-        const double ilo = std::max(std::floor((xlo - c0.x()) / res) - 1.0, double(lo.x()));
-        const double ihi = std::min(std::ceil((xhi - c0.x()) / res) + 1.0, double(hi.x()));
+        // Clamped in double before the cast: a near-zero n.x() gives bounds far outside int.
+        const double ilo = std::clamp(std::floor((xlo - c0.x()) / res) - 1.0, double(lo.x()),
+                                      double(hi.x()) + 1.0);
+        const double ihi = std::clamp(std::ceil((xhi - c0.x()) / res) + 1.0,
+                                      double(lo.x()) - 1.0, double(hi.x()));
         for (int i = static_cast<int>(ilo); i <= static_cast<int>(ihi); ++i) {
           if (f[i - lo.x()] != 2) continue;
           const Vec3 q(c0.x() + i * res, y, z);

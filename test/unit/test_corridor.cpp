@@ -263,6 +263,33 @@ TEST(Corridor, SegmentPolytopeContainsSeedAndNoObstacle) {
   EXPECT_GE(tested, 20);
 }
 
+// Seeds almost parallel to the y-z plane (x differs by ~1e-12): plane normals with a tiny x
+// component give a row's admitted x-interval bounds far outside int. The guarantees must
+// hold. (The crash this guards against, found on MPL paths, is reproduced by
+// `bench_stages --frontends mpl` on the generated maps, not by this synthetic case.)
+TEST(Corridor, SegmentsAlmostNormalToXKeepTheGuarantees) {
+  Rng rng(11);
+  VoxelGrid map = emptyMap(Vec3(6, 6, 3));
+  for (int64_t i = 0; i < map.numVoxels(); ++i)
+    if (rng.bernoulli(0.01)) map.setOccupied(map.unlinear(i));
+  const VoxelGrid infl = map.inflated(0.2);
+  EllipsoidDecomposition gen;
+  int tested = 0;
+  for (int it = 0; it < 4000 && tested < 200; ++it) {
+    const Vec3 a(rng.uniform(0.5, 5.5), rng.uniform(0.5, 5.5), rng.uniform(0.5, 2.5));
+    const Vec3 b = a + Vec3(rng.uniform(-1e-12, 1e-12), rng.uniform(-1.5, 1.5),
+                            rng.uniform(-0.5, 0.5));
+    if (!infl.inBounds(b) || infl.pointCollides(a) || infl.segmentCollides(a, b)) continue;
+    ++tested;
+    Corridor c;
+    c.polytopes.push_back(gen.decomposeSegment(a, b, infl));
+    EXPECT_TRUE(c.polytopes[0].contains(a, 1e-9));
+    EXPECT_TRUE(c.polytopes[0].contains(b, 1e-9));
+    EXPECT_EQ(occupiedCentresInside(c, infl), 0);
+  }
+  EXPECT_GE(tested, 100);
+}
+
 TEST(Corridor, GuaranteesOnMazeMaps) {
   EllipsoidDecomposition gen;
   for (uint64_t seed : {1u, 2u, 3u}) {
