@@ -241,17 +241,23 @@ TEST(Corridor, RejectsBadPaths) {
   EXPECT_EQ(gen.generate(nan, map, StopCondition()).status, Status::kInvalidInput);
 }
 
-TEST(Corridor, SegmentPolytopeContainsSeedAndNoObstacle) {
-  Rng rng(4);
+// Random free seed segments a -> a + d (d uniform in [-spread, spread] per axis) on a 6 x 6 x 3 m
+// map with occupancy `density`: each polytope contains its seed and no occupied voxel centre.
+// Returns how many seeds were tested (at most `wanted` of `attempts`).
+static int checkRandomSeeds(uint64_t seed, double density, const Vec3& spread, int attempts,
+                            int wanted) {
+  Rng rng(seed);
   VoxelGrid map = emptyMap(Vec3(6, 6, 3));
   for (int64_t i = 0; i < map.numVoxels(); ++i)
-    if (rng.bernoulli(0.002)) map.setOccupied(map.unlinear(i));
+    if (rng.bernoulli(density)) map.setOccupied(map.unlinear(i));
   const VoxelGrid infl = map.inflated(0.2);
   EllipsoidDecomposition gen;
   int tested = 0;
-  for (int it = 0; it < 200 && tested < 30; ++it) {
+  for (int it = 0; it < attempts && tested < wanted; ++it) {
     const Vec3 a(rng.uniform(0.5, 5.5), rng.uniform(0.5, 5.5), rng.uniform(0.5, 2.5));
-    const Vec3 b = a + Vec3(rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5), rng.uniform(-.5, .5));
+    const Vec3 b = a + Vec3(rng.uniform(-spread.x(), spread.x()),
+                            rng.uniform(-spread.y(), spread.y()),
+                            rng.uniform(-spread.z(), spread.z()));
     if (!infl.inBounds(b) || infl.pointCollides(a) || infl.segmentCollides(a, b)) continue;
     ++tested;
     Corridor c;
@@ -260,7 +266,11 @@ TEST(Corridor, SegmentPolytopeContainsSeedAndNoObstacle) {
     EXPECT_TRUE(c.polytopes[0].contains(b, 1e-9));
     EXPECT_EQ(occupiedCentresInside(c, infl), 0);
   }
-  EXPECT_GE(tested, 20);
+  return tested;
+}
+
+TEST(Corridor, SegmentPolytopeContainsSeedAndNoObstacle) {
+  EXPECT_GE(checkRandomSeeds(4, 0.002, Vec3(1.5, 1.5, 0.5), 200, 30), 20);
 }
 
 // Seeds almost parallel to the y-z plane (x differs by ~1e-12): plane normals with a tiny x
@@ -268,26 +278,7 @@ TEST(Corridor, SegmentPolytopeContainsSeedAndNoObstacle) {
 // hold. (The crash this guards against, found on MPL paths, is reproduced by
 // `bench_stages --frontends mpl` on the generated maps, not by this synthetic case.)
 TEST(Corridor, SegmentsAlmostNormalToXKeepTheGuarantees) {
-  Rng rng(11);
-  VoxelGrid map = emptyMap(Vec3(6, 6, 3));
-  for (int64_t i = 0; i < map.numVoxels(); ++i)
-    if (rng.bernoulli(0.01)) map.setOccupied(map.unlinear(i));
-  const VoxelGrid infl = map.inflated(0.2);
-  EllipsoidDecomposition gen;
-  int tested = 0;
-  for (int it = 0; it < 4000 && tested < 200; ++it) {
-    const Vec3 a(rng.uniform(0.5, 5.5), rng.uniform(0.5, 5.5), rng.uniform(0.5, 2.5));
-    const Vec3 b = a + Vec3(rng.uniform(-1e-12, 1e-12), rng.uniform(-1.5, 1.5),
-                            rng.uniform(-0.5, 0.5));
-    if (!infl.inBounds(b) || infl.pointCollides(a) || infl.segmentCollides(a, b)) continue;
-    ++tested;
-    Corridor c;
-    c.polytopes.push_back(gen.decomposeSegment(a, b, infl));
-    EXPECT_TRUE(c.polytopes[0].contains(a, 1e-9));
-    EXPECT_TRUE(c.polytopes[0].contains(b, 1e-9));
-    EXPECT_EQ(occupiedCentresInside(c, infl), 0);
-  }
-  EXPECT_GE(tested, 100);
+  EXPECT_GE(checkRandomSeeds(11, 0.01, Vec3(1e-12, 1.5, 0.5), 4000, 200), 100);
 }
 
 TEST(Corridor, GuaranteesOnMazeMaps) {
