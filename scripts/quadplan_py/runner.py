@@ -573,10 +573,9 @@ def episode_task_run(task):
 
 
 def batch_key(task):
-    """Episodes with equal keys may share a process: same map file, flight flag and caps."""
-    m = task["map"]
-    return (task["cli"], m["id"], m["file"], json.dumps(m["origin"]), json.dumps(m["size"]),
-            json.dumps(m["start"]), json.dumps(m["goal"]), bool(task["fly"]), task["cache_dir"],
+    """Episodes with equal keys may share a process: same map (its row fixes the file, box,
+    start and goal), flight flag and caps."""
+    return (task["cli"], task["map"]["id"], bool(task["fly"]), task["cache_dir"],
             task["timeout_s"], task.get("memory_mb"))
 
 
@@ -605,11 +604,10 @@ def episode_batch_run(tasks):
     if len(tasks) == 1:
         return [episode_task_run(tasks[0])]
     try:
-        map_file, _ = _prepare(tasks[0])
         specs = []
         for t in tasks:
+            map_file, cfg = _prepare(t)  # the same map file for every task of the batch
             spec = {"frontend": t["frontend"], "backend": t["backend"], "seed": int(t["seed"])}
-            cfg = _prepare(t)[1]
             if cfg:
                 spec["config"] = cfg
             specs.append(spec)
