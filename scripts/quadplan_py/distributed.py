@@ -115,6 +115,26 @@ def _package_zip():
     return path
 
 
+# Dask's defaults suit interactive analysis: each worker samples its own stack every 10 ms
+# and polls memory every 100 ms. Idle, a 2-worker LocalCluster then used 2.8 s of CPU per
+# 20 s (14 % of a core taken from the planners on a 2-core machine); with these 0.5 s.
+# Workers of a LocalCluster inherit the settings; set them on remote workers with
+# DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False etc. (docs/benchmark.md).
+QUIET_DASK_CONFIG = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.admin.system-monitor.interval": "2s",
+    "distributed.admin.tick.interval": "500ms",
+    "distributed.scheduler.work-stealing-interval": "500ms",
+}
+
+
+def quiet_dask_config():
+    import dask
+
+    dask.config.set(QUIET_DASK_CONFIG)
+
+
 class DaskExecutor:
     """Tasks on a Dask cluster: an existing scheduler (tcp://host:port) or a LocalCluster.
 
@@ -129,6 +149,7 @@ class DaskExecutor:
         from distributed import Client, LocalCluster
 
         logging.getLogger("distributed").setLevel(logging.WARNING)
+        quiet_dask_config()
         self._cluster = None
         if scheduler:
             self._client = Client(scheduler, timeout=connect_timeout_s)
@@ -180,8 +201,10 @@ class DaskExecutor:
 def make_executor(jobs=1, scheduler=None, local_cluster=False):
     if scheduler:
         return DaskExecutor(scheduler=scheduler)
+    # A one-worker LocalCluster on request, so that a scale-out comparison runs the same
+    # executor on both sides.
+    if local_cluster:
+        return DaskExecutor(jobs=max(1, jobs))
     if jobs <= 1:
         return SerialExecutor()
-    if local_cluster:
-        return DaskExecutor(jobs=jobs)
     return PoolExecutor(jobs)

@@ -584,7 +584,8 @@ def build_arg_parser():
                     help="local worker processes, each running one episode at a time "
                     "(default 1: no CPU contention in the measured times)")
     ex.add_argument("--local-cluster", action="store_true",
-                    help="with --jobs N: use a Dask LocalCluster instead of a process pool")
+                    help="use a Dask LocalCluster of --jobs workers (also for --jobs 1) instead "
+                    "of a process pool or this process")
     ex.add_argument("--scheduler", help="tcp://HOST:PORT of an existing Dask scheduler")
     ex.add_argument("--timeout", type=float, help="wall-time cap per episode (s)")
     ex.add_argument("--memory-mb", type=int, help="address-space cap per episode (MB)")
@@ -724,7 +725,8 @@ def main(argv=None):
           f"({counts or 'none'}), skipped {summary['episodes_skipped']} already done"
           + (f", {summary['episodes_elsewhere']} run by another process"
              if summary["episodes_elsewhere"] else "")
-          + f"; {summary['runs_in_db']} runs in the database; {summary['wall_s']:.1f} s")
+          + f"; {summary['runs_in_db']} runs in the database; {summary['wall_s']:.1f} s"
+          + f" ({summary['episodes_wall_s']:.1f} s running episodes)")
     if a.projection:
         print_projection(a.out, workers)
     if summary["map_failures"]:

@@ -139,3 +139,19 @@ def test_dask_cluster_matches_single_machine_with_the_real_cli(tmp_path, real_cl
         assert {s: sorted(v) for s, v in sa.items()} == {s: sorted(v) for s, v in sb.items()}
         assert a[k] == b[k], k
     assert sum(v["status"] == "success" for v in b.values()) >= 6
+
+
+def test_local_cluster_of_one_worker_runs_quiet_workers():
+    # `--jobs 1 --local-cluster` is a one-worker Dask cluster (the scale-out baseline runs the
+    # same executor as the N-worker side), and its workers do not sample their own stacks.
+    ex = distributed.make_executor(1, local_cluster=True)
+    try:
+        assert isinstance(ex, distributed.DaskExecutor)
+        assert ex.n_workers() == 1
+        seen = ex._client.run(lambda: __import__("dask").config.get(
+            "distributed.worker.profile.enabled"))
+        assert list(seen.values()) == [False]
+        assert [r for _, r, _ in ex.map_unordered(abs, [-3])] == [3]
+    finally:
+        ex.close()
+    assert isinstance(distributed.make_executor(1), distributed.SerialExecutor)
