@@ -272,6 +272,48 @@ def flight_spread_table(runs):
                  "Successful flown runs; the paper's Table II gives means only (1.3-3.6 cm).")
 
 
+NODE_STAGES = ("frontend", "corridor", "backend")
+
+
+def _stats_of(r):
+    st = r.get("stats")
+    if isinstance(st, str):
+        try:
+            st = json.loads(st)
+        except ValueError:
+            return {}
+    return st if isinstance(st, dict) else {}
+
+
+def node_graph_table(runs):
+    """Per stage of the runs that went through the ROS node graph (roslaunch sweeps): the
+    stage's own compute time, its request-to-answer latency and the difference, the node
+    graph's overhead (transport, serialisation, map lookups). None without such runs."""
+    rows = []
+    for stage in NODE_STAGES:
+        lat, over, own = [], [], []
+        for r in runs:
+            st = _stats_of(r).get(stage)
+            if not isinstance(st, dict) or st.get("latency") is None:
+                continue
+            lat.append(1e3 * float(st["latency"]))
+            if st.get("node_overhead") is not None:
+                over.append(1e3 * float(st["node_overhead"]))
+            own.append(r.get(f"{stage}_ms"))
+        if lat:
+            rows.append([stage, len(lat), fmt_num(median([v for v in own if v is not None]), 1),
+                         fmt_num(median(lat), 1), fmt_num(median(over), 1),
+                         fmt_num(_decile(over, 9), 1)])
+    if not rows:
+        return None
+    return Table(["stage", "runs", "compute median (ms)", "latency median (ms)",
+                  "node overhead median (ms)", "overhead p90 (ms)"], rows,
+                 "Node graph: request-to-answer latency per stage",
+                 "Latency from the request (front-end) or the previous stage's answer to this "
+                 "stage's answer, as the orchestrator hears it; overhead = latency - compute "
+                 "(the back-end's validation and verify count as compute).")
+
+
 def verdict_line(runs):
     """The check (validation) against the independent verify: how often they disagree."""
     both = [r for r in runs if r.get("verdicts_disagree") is not None]
@@ -1011,6 +1053,9 @@ def build_report(db_path, out_dir, experiments=None, nbins=5, seed=GMM_SEED,
         section("Run outcomes")
         table(status_table(runs))
         text(verdict_line(runs))
+        nodes = node_graph_table(runs)
+        if nodes is not None:
+            table(nodes)
 
     section("Fig. 4: ECS of all maps")
     success = per_map_success(runs)

@@ -1,5 +1,6 @@
 """Report tables on a hand-made database, CSV and OMPL exports, GMM determinism."""
 import csv
+import json
 import os
 
 import numpy as np
@@ -267,3 +268,20 @@ def test_verdict_line_counts_check_verify_disagreements():
     assert "2 disagreement(s) in 4 run(s)" in line
     assert "1 passed by the check only, 1 by verify only" in line
     assert "missed the goal: 1" in line
+
+
+def test_node_graph_table_medians_and_absence():
+    def run(fe_ms, fe_lat, be_ms, be_lat):
+        return {"frontend_ms": fe_ms, "backend_ms": be_ms, "stats": json.dumps({
+            "frontend": {"latency": fe_lat, "node_overhead": fe_lat - fe_ms / 1e3},
+            "backend": {"latency": be_lat, "node_overhead": be_lat - be_ms / 1e3}})}
+
+    runs = [run(10.0, 0.012, 5.0, 0.006), run(20.0, 0.023, 7.0, 0.010),
+            run(30.0, 0.031, 9.0, 0.012), {"frontend_ms": 3.0, "stats": "{}"}]
+    t = report.node_graph_table(runs)
+    rows = {r[0]: r for r in t.rows}
+    assert set(rows) == {"frontend", "backend"}  # no corridor latency recorded
+    assert rows["frontend"][1] == 3
+    assert rows["frontend"][2:5] == ["20.0", "23.0", "2.0"]  # compute, latency, overhead
+    assert rows["backend"][2:5] == ["7.0", "10.0", "3.0"]
+    assert report.node_graph_table([{"frontend_ms": 3.0, "stats": None}]) is None
