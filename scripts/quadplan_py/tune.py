@@ -110,17 +110,20 @@ def objective_value(successes, n, success_total_s, timeout_s):
 def evaluate(cli, maps, seeds_of, frontend, backend, params, fly, cache_dir, budgets):
     """Runs every episode of the map set for one parameter set; returns (k, n, [total_s])."""
     combo = sweep_mod.Combo(frontend, backend, params)
+    tasks = [runner.episode_task(cli, m, spec.request(), combo, seed, fly, cache_dir,
+                                 budgets["episode_timeout_s"], budgets.get("memory_mb"))
+             for m, spec in maps for seed in seeds_of(spec)]
+    # A map's episodes share one plan-batch process, as in sweeps (same records).
+    size = budgets.get("episodes_per_process", 1)
+    recs = [rec for batch in runner.make_batches(tasks, size)
+            for rec in runner.episode_batch_run(batch)]
     k, n, times = 0, 0, []
-    for m, spec in maps:
-        for seed in seeds_of(spec):
-            task = runner.episode_task(cli, m, spec.request(), combo, seed, fly, cache_dir,
-                                       budgets["episode_timeout_s"], budgets.get("memory_mb"))
-            rec = runner.episode_task_run(task)
-            n += 1
-            if rec["status"] == "success":
-                k += 1
-                if rec.get("total_ms") is not None:
-                    times.append(rec["total_ms"] / 1000.0)
+    for rec in recs:
+        n += 1
+        if rec["status"] == "success":
+            k += 1
+            if rec.get("total_ms") is not None:
+                times.append(rec["total_ms"] / 1000.0)
     return k, n, times
 
 
@@ -136,7 +139,7 @@ def prepare_maps(sw, cli, cache_dir, progress=False):
         rec = runner.generate_task(task)
         bar.update(1)
         if rec["status"] == "ok":
-            rec["id"] = None
+            rec["id"] = len(out)  # no database row; it keys the map's plan-batch batches
             out.append((rec, spec))
         else:
             print(f"warning: map {spec.type}_{spec.seed}: {rec['status']}: {rec['message']}",

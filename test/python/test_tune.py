@@ -30,11 +30,14 @@ def test_objective_is_lexicographic():
     assert tune.objective_value(0, 0, [], 1.0) == 0.0
 
 
-def test_tune_three_trials_writes_a_config(tmp_path, fake_cli, fake_behaviour):
+def test_tune_three_trials_writes_a_config(tmp_path, fake_cli, fake_behaviour, monkeypatch):
     fake_behaviour({"optimum": {"gcopter.time_weight": 20.0}})
+    calls = tmp_path / "calls.log"
+    monkeypatch.setenv("FAKE_QP_CALL_LOG", str(calls))
     sweep_cfg = tmp_path / "sweep.yaml"
     sweep_cfg.write_text(yaml.safe_dump({
         "maps": {"maze": {"count": 2}, "obstacles": {"count": 2}}, "fly": False,
+        "episodes_per_map": 2,
         "planner_config": {"gcopter": {"smoothing": 0.01}},
         "budgets": {"episode_timeout_s": 20.0, "generate_timeout_s": 20.0, "memory_mb": 1024}}))
     out = tmp_path / "best.yaml"
@@ -51,7 +54,12 @@ def test_tune_three_trials_writes_a_config(tmp_path, fake_cli, fake_behaviour):
     storage = f"sqlite:///{tmp_path / 'tune.db'}"
     study = optuna.load_study(study_name="s", storage=storage)
     assert len(study.trials) == 3
-    assert all(t.user_attrs["episodes"] == 4 for t in study.trials)
+    assert all(t.user_attrs["episodes"] == 8 for t in study.trials)
+    # A map's two episodes of a trial share one plan-batch process, as in sweeps.
+    lines = calls.read_text().splitlines()
+    assert sum(ln.startswith("plan-batch ") for ln in lines) == 3 * 4
+    assert sum(ln.startswith("episode ") for ln in lines) == 3 * 8
+    assert not any(ln.startswith("plan ") for ln in lines)
     # The best trial is the one written out, and a second process joins the same study.
     assert math.isclose(best["gcopter"]["time_weight"],
                         study.best_trial.params["gcopter.time_weight"])
