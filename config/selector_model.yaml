@@ -12,7 +12,7 @@ combos: [astar+altro, astar+gcopter, dispersion+altro, dispersion+gcopter, jps+a
 registered:
   frontends: [astar, dispersion, jps, mpl, rrt_star, sst]
   backends: [altro, gcopter]
-knn: {k: 15}
+knn: {k: 15, prior_maps: 1.0}
 stats:
   astar+altro: {maps: 40, success_rate: 0.875, median_compute_ms: 378.720671, median_traj_duration_s: 17.899999999999984}
   astar+gcopter: {maps: 40, success_rate: 0.9, median_compute_ms: 311.23645350000004, median_traj_duration_s: 9.720819646534217}

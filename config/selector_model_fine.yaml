@@ -11,7 +11,7 @@ combos: [dispersion+gcopter, jps+gcopter, mpl+gcopter, rrt_star+gcopter]
 registered:
   frontends: [dispersion, jps, mpl, rrt_star]
   backends: [gcopter]
-knn: {k: 9}
+knn: {k: 9, prior_maps: 1.0}
 ecs_resolution: 0.05
 stats:
   dispersion+gcopter: {maps: 48, success_rate: 0.5833333333333334, median_compute_ms: 446.23724000000004,

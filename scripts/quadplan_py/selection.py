@@ -10,7 +10,7 @@ only the YAML and numpy, so the ROS selector node does not import sklearn.
 Model file (version 1):
   version, method (knn | logistic), features [density, clutter, structure],
   scaling {mean, scale}, combos [names], registered {frontends, backends} (what the database's
-  planners were), knn {k} or logistic {combo: {coef, intercept}},
+  planners were), knn {k, prior_maps} or logistic {combo: {coef, intercept}},
   stats {combo: {runs, success_rate, median_compute_ms, median_traj_duration_s}},
   training_maps [{type, seed, index, ecs, success: {combo: rate}}],
   held_out [{type, seed}], source {database, experiments, maps, runs};
@@ -34,6 +34,12 @@ FEATURES = ("density", "clutter", "structure")
 METHODS = ("knn", "logistic")
 # Predicted successes closer than this are a tie (then compute time, then trajectory time).
 TIE_EPS = 1e-9
+# kNN: the neighbours' mean success is shrunk toward the combination's success rate over all
+# training maps, with this weight in maps (a Beta prior). Where the k neighbours tie (all
+# succeeded with several combinations) the one that fails less elsewhere wins, not the
+# fastest one; plain neighbour means made the selector lose maps to a slower, more reliable
+# fixed combination (README "Choosing a planner from the ECS"). Models without the key: 0.
+PRIOR_MAPS = 1.0
 # Logistic regressions of a combination whose training labels are all one class: the rate is
 # clipped into [eps, 1 - eps] and stored as an intercept with zero coefficients.
 CONST_EPS = 1e-3
@@ -225,7 +231,8 @@ def _knn_loo_k(Z, Y, ks):
     return best
 
 
-def train(table, method="knn", k=None, registered=None, source=None, held_out=()):
+def train(table, method="knn", k=None, registered=None, source=None, held_out=(),
+          prior_maps=PRIOR_MAPS):
     """The model dict (see the module docstring) from a table of training maps."""
     from sklearn.preprocessing import StandardScaler
 
@@ -253,7 +260,9 @@ def train(table, method="knn", k=None, registered=None, source=None, held_out=()
             k = _knn_loo_k(Z, Y, list(range(1, 16, 2))) if len(maps) > 2 else 1
         if k < 1:
             raise SelectionError("k must be >= 1")
-        model["knn"] = {"k": int(min(k, len(maps)))}
+        if not (prior_maps >= 0 and math.isfinite(prior_maps)):
+            raise SelectionError("prior_maps must be a finite number >= 0")
+        model["knn"] = {"k": int(min(k, len(maps))), "prior_maps": float(prior_maps)}
     else:
         from sklearn.linear_model import LogisticRegression
 
@@ -345,6 +354,12 @@ def check_model(m, what="model"):
     if m["method"] == "knn":
         if not m.get("training_maps") or int((m.get("knn") or {}).get("k", 0)) < 1:
             raise SelectionError(f"{what}: knn needs training_maps and knn.k >= 1")
+        a = (m.get("knn") or {}).get("prior_maps", 0.0)
+        if not (isinstance(a, (int, float)) and math.isfinite(a) and a >= 0):
+            raise SelectionError(f"{what}: knn.prior_maps must be a number >= 0")
+        if a > 0 and not all("success_rate" in (m.get("stats") or {}).get(c, {})
+                             for c in combos):
+            raise SelectionError(f"{what}: knn.prior_maps needs stats.<combo>.success_rate")
     elif set((m.get("logistic") or {})) != set(combos):
         raise SelectionError(f"{what}: logistic coefficients must name every combination")
     r = m.get("ecs_resolution")
@@ -405,7 +420,11 @@ class Predictor:
         z = self._z(x)
         if self.m["method"] == "knn":
             idx, _ = self.neighbours(x, int(self.m["knn"]["k"]))
-            p = self.Y[idx].mean(axis=0)
+            a = float(self.m["knn"].get("prior_maps", 0.0))
+            p = self.Y[idx].sum(axis=0)
+            if a > 0:
+                p = p + a * np.array([self.m["stats"][c]["success_rate"] for c in self.combos])
+            p = p / (len(idx) + a)
             return {c: float(p[j]) for j, c in enumerate(self.combos)}
         out = {}
         for c in self.combos:
@@ -560,7 +579,7 @@ def table_median_ms(table, combo):
     return _median(v) if v else math.inf
 
 
-def cross_validate(table, method="knn", k=None, folds=5):
+def cross_validate(table, method="knn", k=None, folds=5, prior_maps=PRIOR_MAPS):
     """Every map held out once (deterministic folds by map hash): the pooled evaluation. In
     each fold the baseline is the best fixed combination of that fold's training maps."""
     maps = table["maps"]
@@ -575,7 +594,8 @@ def cross_validate(table, method="knn", k=None, folds=5):
         te = [m for m, g in zip(maps, fold_of) if g == f]
         if not tr or not te:
             continue
-        ev = evaluate(train({"maps": tr, "combos": table["combos"]}, method, k), te)
+        ev = evaluate(train({"maps": tr, "combos": table["combos"]}, method, k,
+                            prior_maps=prior_maps), te)
         sel += ev["selected"] * ev["maps"]
         orc += ev["oracle"] * ev["maps"]
         base += ev["best_fixed_rate"] * ev["maps"]
@@ -744,6 +764,9 @@ def build_arg_parser():
     tr.add_argument("--out", help="model YAML to write (with --train)")
     tr.add_argument("--method", default="knn", choices=METHODS)
     tr.add_argument("--k", type=int, help="neighbours (knn; default: leave-one-out choice)")
+    tr.add_argument("--prior-maps", type=float, default=PRIOR_MAPS,
+                    help="knn: weight in maps of each combination's overall training success "
+                    f"rate in its prediction (default {PRIOR_MAPS:g}; 0: plain neighbour mean)")
     tr.add_argument("--holdout", type=float, default=0.3,
                     help="share of maps held out from training, by map hash (default 0.3)")
     tr.add_argument("--experiment", action="append", help="experiment id or name (repeatable)")
@@ -802,7 +825,7 @@ def cmd_train(a):
               "maps": len(table["maps"]), "training_maps": len(tr["maps"]),
               "holdout": a.holdout}
     model = train(tr, a.method, a.k, {"frontends": fes, "backends": bes}, source,
-                  [(m["type"], m["seed"]) for m in te["maps"]])
+                  [(m["type"], m["seed"]) for m in te["maps"]], a.prior_maps)
     save_model(model, a.out)
     msg = (f"trained {a.method} on {len(tr['maps'])} maps x {len(table['combos'])} "
            f"combinations ({len(te['maps'])} held out) -> {a.out}")
@@ -829,7 +852,8 @@ def cmd_evaluate(a):
     ev = evaluate(model, test)
     # k is chosen inside each fold (leave-one-out on that fold's training maps) unless --k is
     # given: the model's own k was chosen on maps that are test maps of some fold.
-    cv = cross_validate(select_combos(table, model["combos"]), model["method"], a.k)
+    cv = cross_validate(select_combos(table, model["combos"]), model["method"], a.k,
+                        prior_maps=a.prior_maps)
     if a.json:
         print(json.dumps({"held_out": ev, "cross_validation": cv}, indent=2))
     else:

@@ -11,7 +11,7 @@ combos: [jps+gcopter, rrt_star+gcopter]
 registered:
   frontends: [jps, rrt_star]
   backends: [gcopter]
-knn: {k: 3}
+knn: {k: 3, prior_maps: 1.0}
 stats:
   jps+gcopter: {maps: 40, success_rate: 0.575, median_compute_ms: 5.0, median_traj_duration_s: 10.0}
   rrt_star+gcopter: {maps: 40, success_rate: 0.425, median_compute_ms: 200.0, median_traj_duration_s: 10.0}

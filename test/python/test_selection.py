@@ -79,7 +79,9 @@ def one_error_line(p):
 def test_training_recovers_the_rule(tmp_path, method):
     table = selection.load_table(synthetic_db(tmp_path / "r.db", n=300))
     assert table["combos"] == sorted(c for c, _, _ in RULE)
-    model = selection.train(table, method)
+    # prior_maps 0: plain neighbour means, so that the specialists' ties with the always
+    # successful astar+gcopter go to compute time (the shrinkage is tested on its own below).
+    model = selection.train(table, method, prior_maps=0.0)
     pr = selection.Predictor(selection.check_model(model))
     rng = np.random.default_rng(7)
     checked = specialist = wrong = 0
@@ -117,6 +119,36 @@ def test_ties_break_on_compute_then_trajectory_time():
                             "success": {"a+x": 1.0, "b+x": 1.0, "c+x": 1.0}}]}
     rec = selection.Predictor(selection.check_model(m)).recommend([0.1, 0.1, 0.1])
     assert [r["combo"] for r in rec["ranking"]] == ["c+x", "b+x", "a+x"]
+
+
+def test_knn_shrinkage_prefers_the_reliable_combination_where_neighbours_tie():
+    # fast+x succeeded on the two maps near the query and failed on the two far ones; safe+x
+    # succeeded everywhere but is slower. Plain neighbour means tie at 1.0 and the faster one
+    # wins; shrunk toward each combination's training rate, safe+x wins.
+    def model(prior_maps):
+        maps = [([0.0, 0, 0], 1.0), ([0.1, 0, 0], 1.0), ([5.0, 0, 0], 0.0), ([5.1, 0, 0], 0.0)]
+        return {"version": 1, "method": "knn", "features": list(selection.FEATURES),
+                "scaling": {"mean": [0, 0, 0], "scale": [1, 1, 1]},
+                "knn": {"k": 2, "prior_maps": prior_maps}, "combos": ["fast+x", "safe+x"],
+                "stats": {"fast+x": {"success_rate": 0.5, "median_compute_ms": 10.0},
+                          "safe+x": {"success_rate": 1.0, "median_compute_ms": 50.0}},
+                "training_maps": [{"type": "t", "seed": i, "ecs": e,
+                                   "success": {"fast+x": ok, "safe+x": 1.0}}
+                                  for i, (e, ok) in enumerate(maps)]}
+
+    q = [0.05, 0.0, 0.0]
+    plain = selection.Predictor(selection.check_model(model(0.0)))
+    assert plain.success(q) == {"fast+x": 1.0, "safe+x": 1.0}
+    assert plain.recommend(q)["combo"] == "fast+x"
+    shrunk = selection.Predictor(selection.check_model(model(1.0)))
+    p = shrunk.success(q)
+    assert p["fast+x"] == pytest.approx((2 + 0.5) / 3) and p["safe+x"] == 1.0
+    assert shrunk.recommend(q)["combo"] == "safe+x"
+    legacy = model(0.0)
+    del legacy["knn"]["prior_maps"]  # models written before the key: plain means
+    assert selection.Predictor(selection.check_model(legacy)).success(q) == plain.success(q)
+    with pytest.raises(selection.SelectionError, match="prior_maps"):
+        selection.check_model(model(-1.0))
 
 
 def test_evaluation_counts_selected_fixed_and_oracle(tmp_path):
@@ -269,11 +301,15 @@ def test_hysteresis_needs_the_margin_and_consecutive_agreements(tmp_path):
 def test_recommend_from_the_ecs_and_a_generated_map(tmp_path):
     cli = require_real_cli()
     model = tmp_path / "m.yaml"
-    selection.save_model(two_regime_model(tmp_path), str(model))
+    m = two_regime_model(tmp_path)
+    selection.save_model(m, str(model))
     p = run("--model", str(model), "--cli", cli, "--ecs", "0.0,0.0,0.0", "--json")
     assert p.returncode == 0, p.stderr
     rec = json.loads(p.stdout)
-    assert rec["combo"] == "jps+gcopter" and rec["predicted_success"] == 1.0
+    # Its 3 neighbours succeeded, shrunk toward its training rate by one map.
+    rate = m["stats"]["jps+gcopter"]["success_rate"]
+    assert rec["combo"] == "jps+gcopter"
+    assert rec["predicted_success"] == pytest.approx((3 + rate) / 4)
     assert len(rec["evidence"]) == 5 and rec["evidence"][0]["succeeded"] == ["jps+gcopter"]
     p = run("--model", str(model), "--cli", cli, "--type", "maze", "--seed", "3")
     assert p.returncode == 0, p.stderr
