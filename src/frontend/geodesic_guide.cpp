@@ -188,7 +188,7 @@ int32_t VoxelRoute::hops(const Vec3& p) const {
   return h >= 0 ? h : -1;
 }
 
-std::vector<int64_t> VoxelRoute::routeFrom(const Vec3& p) const {
+std::vector<int64_t> VoxelRoute::routeFrom(const Vec3& p, size_t max_len) const {
   std::vector<int64_t> out;
   if (hops(p) < 0) return out;
   Vec3i c = map_->toIndex(p);
@@ -197,7 +197,7 @@ std::vector<int64_t> VoxelRoute::routeFrom(const Vec3& p) const {
   const int64_t steps[6] = {-1, 1, -sy_, sy_, -sz_, sz_};
   const Vec3i unit[6] = {Vec3i(-1, 0, 0), Vec3i(1, 0, 0), Vec3i(0, -1, 0),
                          Vec3i(0, 1, 0),  Vec3i(0, 0, -1), Vec3i(0, 0, 1)};
-  while (hops_[v] > 0) {
+  while (hops_[v] > 0 && out.size() < max_len) {
     // Among the steps down the hop count, the one most towards the goal: a staircase around
     // the straight line in open space rather than all of one axis first.
     const Vec3 to_goal = goal_ - map_->center(c);

@@ -57,8 +57,8 @@ class VoxelRoute {
   // Face steps from p's voxel to the goal region; -1 if unreachable or p outside the map.
   int32_t hops(const Vec3& p) const;
   // Linear voxel indices from p's voxel down the hop count to the goal region (empty if
-  // unreachable): a 6-connected chain of free voxels.
-  std::vector<int64_t> routeFrom(const Vec3& p) const;
+  // unreachable): a 6-connected chain of free voxels; at most max_len voxels (p's first).
+  std::vector<int64_t> routeFrom(const Vec3& p, size_t max_len = SIZE_MAX) const;
 
  private:
   static constexpr int32_t kBlocked = -2, kUnseen = -1;

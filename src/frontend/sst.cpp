@@ -33,6 +33,8 @@ std::string SstParams::validate() const {
   const std::string e = checkRanges(*this);
   if (!e.empty()) return e;
   if (min_steps > max_steps) return "min_steps must be <= max_steps";
+  if (steer_prob > 0.0 && steer_tau < step)
+    return "steer_tau must be >= step (the steering law must not overshoot within a step)";
   return "";
 }
 
@@ -58,9 +60,76 @@ void setState(ob::State* s, const Vec3& p, const Vec3& v, double t) {
   }
   x[kTime] = t;
 }
+// Control layout: acceleration (x, y, z), mode (>= 0.5: steer), steering speed [m/s].
+constexpr int kControlDims = 5, kMode = 3, kSpeed = 4;
 Vec3 accel(const oc::Control* c) {
   const double* u = c->as<oc::RealVectorControlSpace::ControlType>()->values;
   return Vec3(u[0], u[1], u[2]);
+}
+bool steers(const oc::Control* c) {
+  return c->as<oc::RealVectorControlSpace::ControlType>()->values[kMode] >= 0.5;
+}
+double steerSpeed(const oc::Control* c) {
+  return c->as<oc::RealVectorControlSpace::ControlType>()->values[kSpeed];
+}
+
+// The steering mode of a control (see sst.h): a velocity-tracking law towards the farthest of
+// the next `lookahead` voxels of the exact voxel route that the straight segment from the
+// current position reaches without collision (so the target lies in the same thin passage).
+// Evaluated once per propagation step at the step's start state: the acceleration is constant
+// within a step, so the motion stays an exact double integrator, and it is a function of
+// (state, control) only, so re-propagating the solution reproduces it bit for bit. Scaling a
+// uniformly onto the box and the a_max ball keeps v + a dt a convex combination of v and the
+// desired velocity (dt <= tau), hence within v_max when both are.
+class SteerLaw {
+ public:
+  SteerLaw(const VoxelGrid& map, const detail::VoxelRoute* route, const Vec3& goal,
+           int lookahead, double tau, const Vec3& box, double a_max)
+      : map_(map), route_(route), goal_(goal), lookahead_(lookahead), tau_(tau), box_(box),
+        a_max_(a_max) {}
+  bool enabled() const { return route_ != nullptr && route_->built(); }
+
+  Vec3 accel(const Vec3& p, const Vec3& v, double speed, std::atomic<int64_t>* checks) const {
+    Vec3 target = goal_;
+    const std::vector<int64_t> ahead = route_->routeFrom(p, static_cast<size_t>(lookahead_) + 1);
+    if (ahead.size() > 1) {
+      target = map_.center(map_.unlinear(ahead[1]));
+      for (size_t k = ahead.size() - 1; k >= 1; --k) {
+        const Vec3 q = map_.center(map_.unlinear(ahead[k]));
+        ++*checks;
+        if (!segmentCollidesConservative(map_, p, q)) {
+          target = q;
+          break;
+        }
+      }
+    }
+    const Vec3 d = target - p;
+    const double dist = d.norm();
+    const Vec3 v_des = dist > 1e-9 ? Vec3(d * (speed / dist)) : Vec3::Zero();
+    Vec3 a = (v_des - v) / tau_;
+    double scale = 1.0;
+    const double n = a.norm();
+    if (n > a_max_) scale = a_max_ / n;
+    for (int i = 0; i < 3; ++i)
+      if (std::abs(a(i)) * scale > box_(i)) scale = box_(i) / std::abs(a(i));
+    return a * scale;
+  }
+
+ private:
+  const VoxelGrid& map_;
+  const detail::VoxelRoute* route_;
+  Vec3 goal_;
+  int lookahead_;
+  double tau_;
+  Vec3 box_;
+  double a_max_;
+};
+
+// The acceleration a control applies during a step that starts at (p, v).
+Vec3 appliedAccel(const SteerLaw& law, const Vec3& p, const Vec3& v, const oc::Control* c,
+                  std::atomic<int64_t>* checks) {
+  if (steers(c) && law.enabled()) return law.accel(p, v, steerSpeed(c), checks);
+  return accel(c);
 }
 
 // (p, v, t) with the distance sqrt(|dp|^2 + w^2 |dv|^2): a metric on the 6-D part (GNAT
@@ -154,13 +223,23 @@ class DoubleIntegratorSampler : public ob::StateSampler {
 class BoundedAccelSampler : public oc::ControlSampler {
  public:
   BoundedAccelSampler(const oc::ControlSpace* space, uint32_t seed, const Vec3& box, double a_max,
+                      double steer_prob, double steer_min_speed, double v_max,
                       std::atomic<int64_t>* count)
-      : oc::ControlSampler(space), box_(box), a_max_(a_max), count_(count) {
+      : oc::ControlSampler(space), box_(box), a_max_(a_max), steer_prob_(steer_prob),
+        steer_min_speed_(std::min(steer_min_speed, v_max)), v_max_(v_max), count_(count) {
     rng_.setLocalSeed(seed);
   }
   void sample(oc::Control* c) override {
     ++*count_;
     double* u = c->as<oc::RealVectorControlSpace::ControlType>()->values;
+    u[kMode] = 0.0;
+    u[kSpeed] = 0.0;
+    if (steer_prob_ > 0.0 && rng_.uniform01() < steer_prob_) {
+      for (int i = 0; i < 3; ++i) u[i] = 0.0;
+      u[kMode] = 1.0;
+      u[kSpeed] = rng_.uniformReal(steer_min_speed_, v_max_);
+      return;
+    }
     Vec3 a;
     do {
       for (int i = 0; i < 3; ++i) a(i) = rng_.uniformReal(-box_(i), box_(i));
@@ -170,7 +249,7 @@ class BoundedAccelSampler : public oc::ControlSampler {
 
  private:
   Vec3 box_;
-  double a_max_;
+  double a_max_, steer_prob_, steer_min_speed_, v_max_;
   std::atomic<int64_t>* count_;
 };
 
@@ -187,12 +266,12 @@ void forEachStepSample(const Vec3& v0, const Vec3& a, double dt, double spacing,
 class DoubleIntegratorPropagator : public oc::StatePropagator {
  public:
   DoubleIntegratorPropagator(const oc::SpaceInformationPtr& si, const VoxelGrid& map,
-                             double spacing, std::atomic<int64_t>* checks)
-      : oc::StatePropagator(si), map_(map), spacing_(spacing), checks_(checks) {}
+                             double spacing, const SteerLaw& law, std::atomic<int64_t>* checks)
+      : oc::StatePropagator(si), map_(map), spacing_(spacing), law_(law), checks_(checks) {}
 
   void propagate(const ob::State* s, const oc::Control* c, double dt,
                  ob::State* out) const override {
-    const Vec3 p0 = pos(s), v0 = vel(s), a = accel(c);
+    const Vec3 p0 = pos(s), v0 = vel(s), a = appliedAccel(law_, p0, v0, c, checks_);
     bool collides = false;
     Vec3 prev = p0;
     forEachStepSample(v0, a, dt, spacing_, [&](int, int, double tau) {
@@ -212,6 +291,7 @@ class DoubleIntegratorPropagator : public oc::StatePropagator {
  private:
   const VoxelGrid& map_;
   double spacing_;
+  const SteerLaw& law_;
   std::atomic<int64_t>* checks_;
 };
 
@@ -317,9 +397,12 @@ Result<Path> SstFrontEnd::plan(const Problem& problem, const StopCondition& stop
   const uint32_t control_seed = detail::ompl32(rng.next());
   const uint32_t planner_seed = detail::ompl32(rng.next());
   std::vector<Vec3> guide_path;
+  detail::VoxelRoute route;
+  const bool need_route = p.steer_prob > 0.0 || (p.guide_bias > 0.0 && p.guide_route);
+  if (need_route && !route.build(map, problem.goal.pos, problem.goal_tolerance, stop))
+    route = detail::VoxelRoute();  // stopped: no route, no steering
   if (p.guide_bias > 0.0 && p.guide_route) {
-    detail::VoxelRoute route;
-    if (route.build(map, problem.goal.pos, problem.goal_tolerance, stop))
+    if (route.built())
       for (int64_t v : route.routeFrom(problem.start.pos))
         guide_path.push_back(map.center(map.unlinear(v)));
   } else if (p.guide_bias > 0.0 && p.guide_cells > 0) {
@@ -339,23 +422,31 @@ Result<Path> SstFrontEnd::plan(const Problem& problem, const StopCondition& stop
                                                      spread);
   });
 
-  auto cspace = std::make_shared<oc::RealVectorControlSpace>(space, 3);
+  auto cspace = std::make_shared<oc::RealVectorControlSpace>(space, kControlDims);
   const Vec3 abox(std::min(p.accel_xy, a_max), std::min(p.accel_xy, a_max),
                   std::min(p.accel_z, a_max));
-  ob::RealVectorBounds cb(3);
+  ob::RealVectorBounds cb(kControlDims);
   for (int a = 0; a < 3; ++a) {
     cb.setLow(a, -abox(a));
     cb.setHigh(a, abox(a));
   }
+  cb.setLow(kMode, 0.0);
+  cb.setHigh(kMode, 1.0);
+  cb.setLow(kSpeed, 0.0);
+  cb.setHigh(kSpeed, v_max);
   cspace->setBounds(cb);
   std::atomic<int64_t> iterations{0}, checks{0};
-  cspace->setControlSamplerAllocator([&, control_seed](const oc::ControlSpace* cs) {
-    return std::make_shared<BoundedAccelSampler>(cs, control_seed, abox, a_max, &iterations);
+  const SteerLaw law(map, route.built() ? &route : nullptr, problem.goal.pos,
+                     static_cast<int>(p.steer_lookahead), p.steer_tau, abox, a_max);
+  const double steer_prob = law.enabled() ? p.steer_prob : 0.0;
+  cspace->setControlSamplerAllocator([&, control_seed, steer_prob](const oc::ControlSpace* cs) {
+    return std::make_shared<BoundedAccelSampler>(cs, control_seed, abox, a_max, steer_prob,
+                                                 p.steer_min_speed, v_max, &iterations);
   });
 
   auto si = std::make_shared<oc::SpaceInformation>(space, cspace);
   si->setStateValidityChecker(std::make_shared<DoubleIntegratorValidity>(si, map, v_max));
-  si->setStatePropagator(std::make_shared<DoubleIntegratorPropagator>(si, map, spacing, &checks));
+  si->setStatePropagator(std::make_shared<DoubleIntegratorPropagator>(si, map, spacing, law, &checks));
   si->setPropagationStepSize(p.step);
   si->setMinMaxControlDuration(p.min_steps, p.max_steps);
   si->setup();
@@ -426,10 +517,13 @@ Result<Path> SstFrontEnd::plan(const Problem& problem, const StopCondition& stop
     path.accelerations.push_back(a);
     path.times.push_back(time);
   };
+  int steer_controls = 0;
   for (size_t i = 0; i < sol->getControlCount(); ++i) {
-    const Vec3 a = accel(sol->getControl(i));
+    const oc::Control* control = sol->getControl(i);
+    if (steers(control) && law.enabled()) ++steer_controls;
     const int steps = static_cast<int>(std::lround(sol->getControlDuration(i) / p.step));
     for (int s = 0; s < steps; ++s) {
+      const Vec3 a = appliedAccel(law, pk, vk, control, &checks);
       if (path.positions.empty()) push(pk, vk, a, t);
       else path.accelerations.back() = a;  // the knot starts this step
       const Vec3 p0 = pk, v0 = vk;
@@ -453,6 +547,7 @@ Result<Path> SstFrontEnd::plan(const Problem& problem, const StopCondition& stop
                              "SST: re-propagated trajectory does not reach the planner's end state"));
   stats["duration"] = t;
   stats["controls"] = static_cast<double>(sol->getControlCount());
+  stats["steer_controls"] = steer_controls;
   stats["planner_cost"] = timeOf(end);  // [s] sum of the objective's edge costs from t = 0
   stats["cost"] = path.length();
   return finish(R::success(std::move(path)));

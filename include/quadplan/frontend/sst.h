@@ -75,6 +75,18 @@ struct SstParams {
   // of the planning map, geodesic_guide.h VoxelRoute; guide_cells unused): it follows the real
   // passages, where the coarse guide may route through gaps that the fine map closes.
   bool guide_route = false;
+  // Steering controls: with probability steer_prob a sampled control is "steer at speed s"
+  // (s uniform in [steer_min_speed, v_max]) instead of a random acceleration: at the start of
+  // each propagation step the acceleration tracks the velocity s towards the farthest of the
+  // next steer_lookahead voxels of the exact voxel route (VoxelRoute) visible from the
+  // position, with time constant steer_tau, scaled onto the acceleration bounds. Random
+  // accelerations held 0.1-1.5 s almost never stay in the 0.1-0.3 m free shells of obstacle
+  // maps; OMPL 1.5's SST samples controls without the source state, so the steering is part of
+  // the control's meaning, evaluated by the propagator (exact double integrator per step).
+  double steer_prob = 0.5;
+  int64_t steer_lookahead = 8;   // [voxels] of the route ahead
+  double steer_tau = 0.3;        // [s] velocity-tracking time constant (>= step)
+  double steer_min_speed = 0.3;  // [m/s]
 
   template <class V>
   void visit(V& v) {
@@ -113,6 +125,15 @@ struct SstParams {
       ParamRange::atLeast(0));
     v("guide_route", guide_route, "",
       "guide along the exact voxel route (BFS on the planning map) instead of the coarse one");
+    v("steer_prob", steer_prob, "",
+      "probability that a control steers along the exact voxel route (0 = random only)",
+      ParamRange::between(0, 1));
+    v("steer_lookahead", steer_lookahead, "voxels",
+      "route voxels ahead considered as the steering target", ParamRange::between(1, 1000));
+    v("steer_tau", steer_tau, "s", "velocity-tracking time constant of the steering law",
+      ParamRange::between(1e-3, 100));
+    v("steer_min_speed", steer_min_speed, "m/s", "lowest sampled steering speed",
+      ParamRange::between(0, 100));
     v("guide_cells", guide_cells, "voxels", "cell size of the coarse geodesic guide",
       ParamRange::between(1, 64));
   }
