@@ -13,6 +13,7 @@
 
 #include "configure_yaml.h"
 #include "geodesic_guide.h"
+#include "quadplan/map/path_utils.h"
 
 namespace quadplan {
 
@@ -112,8 +113,10 @@ struct KeyHash {
   }
 };
 
+constexpr int kRouteVertex = -2;  // Node::vertex of a route node (rest at a route voxel)
+
 struct Node {
-  int vertex = -1;  // -1: the start
+  int vertex = -1;  // -1: the start; kRouteVertex: a route node (tile = its voxel)
   Vec3i tile = Vec3i::Zero();
   State s;  // world state
   double g = INFINITY;  // cost when closed; before, the best g queued
@@ -185,7 +188,8 @@ Result<Path> DispersionFrontEnd::plan(const Problem& problem, const StopConditio
   auto heuristic = [&](const State& s) {
     double t = minTimeToGoal(s, goal, tol, h_v, h_a, lim.v_max);
     if (guide.built()) t = std::max(t, (guide.lowerBound(s.pos) - tol) / lim.v_max);
-    if (route.built()) t = std::max(t, detail::routeLowerBound(route, s.pos, map) / lim.v_max);
+    if (P.route_heuristic && route.built())
+      t = std::max(t, detail::routeLowerBound(route, s.pos, map) / lim.v_max);
     return P.heuristic_weight * G.build.rho * t;
   };
   if (!std::isfinite(heuristic(start)))
@@ -194,13 +198,15 @@ Result<Path> DispersionFrontEnd::plan(const Problem& problem, const StopConditio
   std::vector<PolySegment> edge_seg(G.edges.size());
   for (size_t i = 0; i < G.edges.size(); ++i) edge_seg[i] = G.edgeSegment(G.edges[i]);
 
+  // One A* over the graph, with route nodes or without (see route_hops).
+  auto search = [&](bool route_nodes) -> R {
   std::vector<Node> nodes;
   std::unordered_map<Key, int, KeyHash> index;
   std::vector<PolySegment> start_segs;
   std::vector<std::pair<int, PolySegment>> goals;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
   int64_t expansions = 0, edges_checked = 0, chord_checks = 0, end_collisions = 0,
-          edges_rejected = 0;
+          edges_rejected = 0, route_connections = 0;
 
   auto stats = [&]() {
     std::map<std::string, double> st;
@@ -214,6 +220,7 @@ Result<Path> DispersionFrontEnd::plan(const Problem& problem, const StopConditio
     st["start_connections"] = static_cast<double>(start_segs.size());
     st["graph_edges"] = static_cast<double>(G.edges.size());
     st["graph_load_time"] = graph_load_time_;
+    st["route_connections"] = static_cast<double>(route_connections);
     return st;
   };
   auto failWith = [&](Status s, const std::string& msg) {
@@ -237,8 +244,13 @@ Result<Path> DispersionFrontEnd::plan(const Problem& problem, const StopConditio
       index.emplace(key, id);
       nodes[id].vertex = vertex;
       nodes[id].tile = k;
-      nodes[id].s = G.vertices[vertex].s;
-      nodes[id].s.pos += tileOrigin(k);
+      if (vertex == kRouteVertex) {
+        nodes[id].s = State();
+        nodes[id].s.pos = map.center(k);
+      } else {
+        nodes[id].s = G.vertices[vertex].s;
+        nodes[id].s.pos += tileOrigin(k);
+      }
     } else {
       id = it->second;
     }
@@ -248,7 +260,7 @@ Result<Path> DispersionFrontEnd::plan(const Problem& problem, const StopConditio
     if (std::isfinite(h)) open.push({g2 + h, g2, id, parent, edge, sseg});
   };
   // Entries worse than the best queued one are kept (its lazy check may fail), within a margin.
-  auto better = [&](int vertex, const Vec3i& k, double g2) {
+  auto better = [&](int vertex, const Vec3i& k, double g2) {  // vertex: kRouteVertex too
     auto it = index.find(Key{vertex, k.x(), k.y(), k.z()});
     if (it == index.end()) return true;
     const Node& n = nodes[it->second];
@@ -261,10 +273,13 @@ Result<Path> DispersionFrontEnd::plan(const Problem& problem, const StopConditio
   root.s = start;
   root.s.t = 0.0;
   nodes.push_back(root);
-  {
-    Vec3i k0 = ((start.pos - anchor) / L).array().floor().cast<int>();
+  // Connections from node `from` (the start or a route node) to the `count` cheapest
+  // collision-free vertex copies within r tiles of its own (checked here, not lazily).
+  auto connectToGraph = [&](int from, int r, int64_t count) {
+    const State fs = nodes[from].s;
+    const double g0 = nodes[from].g;
+    Vec3i k0 = ((fs.pos - anchor) / L).array().floor().cast<int>();
     if (dim == 2) k0.z() = 0;
-    const int r = static_cast<int>(G.build.edge_tiles);
     struct Cand {
       double cost, T;
       int vertex;
@@ -278,28 +293,56 @@ Result<Path> DispersionFrontEnd::plan(const Problem& problem, const StopConditio
             const Vec3i k = k0 + Vec3i(dx, dy, dz);
             State to = G.vertices[v].s;
             to.pos += tileOrigin(k);
-            if (!map.inBounds(to.pos)) continue;
+            if (!map.inBounds(to.pos) || map.pointCollides(to.pos)) continue;
             double T = 0.0;
-            const double c = dispersionCost(start, to, G.build, &T);
+            const double c = dispersionCost(fs, to, G.build, &T);
             if (std::isfinite(c)) cands.push_back({c, T, static_cast<int>(v), k});
           }
     std::stable_sort(cands.begin(), cands.end(),
                      [](const Cand& a, const Cand& b) { return a.cost < b.cost; });
     int64_t taken = 0;
     for (const Cand& c : cands) {
-      if (taken >= P.start_edges) break;
-      if (stop.shouldStop()) return stopped();
+      if (taken >= count) break;
+      if (stop.shouldStop()) return false;
       State to = G.vertices[c.vertex].s;
       to.pos += tileOrigin(c.tile);
-      const PolySegment seg = quinticConnection(start, to, c.T);
+      const PolySegment seg = quinticConnection(fs, to, c.T);
       ++edges_checked;
       if (checkSegment(seg, map, lim, spacing, &chord_checks) != SegmentCheck::kFree) continue;
       ++taken;
       start_segs.push_back(seg);
-      if (better(c.vertex, c.tile, c.cost))
-        relax(0, c.vertex, c.tile, c.cost, -1, static_cast<int>(start_segs.size()) - 1);
+      if (better(c.vertex, c.tile, g0 + c.cost))
+        relax(from, c.vertex, c.tile, g0 + c.cost, -1, static_cast<int>(start_segs.size()) - 1);
     }
-  }
+    return true;
+  };
+  // A quintic from node `from` to rest at the farthest of the next route_hops route voxels
+  // that the straight segment reaches (two tries: a moving state's quintic may bulge out).
+  auto connectAlongRoute = [&](int from) {
+    const State fs = nodes[from].s;
+    const double g0 = nodes[from].g;
+    const std::vector<int64_t> ahead = route.routeFrom(fs.pos, static_cast<size_t>(P.route_hops) + 1);
+    int tries = 0;
+    for (size_t k = ahead.size(); k-- > 1 && tries < 2;) {
+      const Vec3i c = map.unlinear(ahead[k]);
+      State to;
+      to.pos = map.center(c);
+      if (segmentCollidesConservative(map, fs.pos, to.pos)) continue;
+      ++tries;
+      double T = 0.0;
+      const double cost = dispersionCost(fs, to, G.build, &T);
+      if (!std::isfinite(cost)) continue;
+      const PolySegment seg = quinticConnection(fs, to, T);
+      ++edges_checked;
+      if (checkSegment(seg, map, lim, spacing, &chord_checks) != SegmentCheck::kFree) continue;
+      ++route_connections;
+      start_segs.push_back(seg);
+      if (better(kRouteVertex, c, g0 + cost))
+        relax(from, kRouteVertex, c, g0 + cost, -1, static_cast<int>(start_segs.size()) - 1);
+      return;
+    }
+  };
+  if (!connectToGraph(0, static_cast<int>(G.build.edge_tiles), P.start_edges)) return stopped();
   open.push({heuristic(root.s), 0.0, 0});
 
   while (!open.empty()) {
@@ -363,7 +406,11 @@ Result<Path> DispersionFrontEnd::plan(const Problem& problem, const StopConditio
         open.push({gg, gg, -static_cast<int>(goals.size())});
       }
     }
-    if (vertex < 0) continue;  // the start's connections were pushed up front
+    if (route_nodes) connectAlongRoute(e.id);
+    if (vertex == kRouteVertex && route_nodes && P.route_graph_edges > 0 &&
+        !connectToGraph(e.id, 0, P.route_graph_edges))
+      return stopped();
+    if (vertex < 0) continue;  // the start's graph connections were pushed up front
     for (int ei : G.out[vertex]) {
       const DispersionEdge& ed = G.edges[ei];
       const Vec3i k = tile + ed.tile;
@@ -379,6 +426,22 @@ Result<Path> DispersionFrontEnd::plan(const Problem& problem, const StopConditio
     }
   }
   return failWith(Status::kNoSolution, "graph exhausted without reaching the goal");
+  };  // search
+
+  // The graph alone first (it is faster where it reaches); route nodes only when it is
+  // exhausted (the thin free shells of obstacle maps). Route nodes move in z: 3-D graphs only
+  // (a 2-D graph plans at the start height).
+  R first = search(false);
+  if (first.ok() || first.status != Status::kNoSolution || P.route_hops <= 0 || dim != 3)
+    return first;
+  if (!route.built() && !route.build(map, goal, tol, stop))
+    return stop.cancelled() ? R::failure(Status::kCancelled, "dispersion: cancelled")
+                            : R::failure(Status::kTimeout, "dispersion: deadline reached");
+  R second = search(true);
+  second.stats["route_fallback"] = 1.0;
+  second.stats["graph_only_expansions"] = first.stats["expansions"];
+  second.stats["time"] = watch.seconds();
+  return second;
 }
 
 QP_REGISTER(frontEndRegistry(), "dispersion", DispersionFrontEnd);

@@ -162,6 +162,15 @@ struct DispersionParams {
   std::vector<double> stop_durations = {0.5, 1.0, 1.5, 2.0, 3.0, 4.0};  // [s]
   int64_t guide_cells = 4;  // voxels per coarse geodesic-heuristic cell (as mpl), 0 = off
   bool route_heuristic = false;  // also bound the heuristic by the exact voxel route (as mpl)
+  // Route nodes: the 1 m tiled graph has almost no vertex copies in the 0.1-0.3 m free shells
+  // of obstacle maps. Rest states at voxels of the exact voxel route (geodesic_guide.h) join
+  // the search: from the start, from every expanded graph node and from every route node, a
+  // quintic to rest at the farthest of the next route_hops route voxels visible in a straight
+  // line (rest to rest: a straight motion, so the passage's own voxels carry it); a route node
+  // connects back to the route_graph_edges cheapest free vertex copies of its tile. Same
+  // metric (jerk + rho T), same exact checks; A* prefers the graph where it reaches.
+  int64_t route_hops = 20;         // [voxels] 0 = off
+  int64_t route_graph_edges = 4;   // graph connections tried from a route node
 
   template <class V>
   void visit(V& v) {
@@ -188,6 +197,11 @@ struct DispersionParams {
       ParamRange::between(0, 64));
     v("route_heuristic", route_heuristic, "",
       "also bound the heuristic by the exact voxel route to the goal (drops cut-off states)");
+    v("route_hops", route_hops, "voxels",
+      "route nodes: rest states up to this many route voxels ahead (0 = graph only)",
+      ParamRange::between(0, 1000));
+    v("route_graph_edges", route_graph_edges, "",
+      "graph connections tried from a route node", ParamRange::between(0, 10000));
   }
   std::string validate() const;
 };

@@ -69,12 +69,12 @@ struct SstParams {
   // uniform (bench_kinodynamic --maps 50 --real 6; 20 + 20 maps showed no difference, so the
   // gain is small). 0.8 failed iteration-capped plans past a wall that uniform sampling solved.
   double guide_bias = 0.5;
-  double guide_spread = 0.5;  // [m]
+  double guide_spread = 0.2;  // [m]
   int64_t guide_cells = 4;    // [voxels]
   // true: the guide is the exact voxel route instead (breadth-first search over the free voxels
   // of the planning map, geodesic_guide.h VoxelRoute; guide_cells unused): it follows the real
   // passages, where the coarse guide may route through gaps that the fine map closes.
-  bool guide_route = false;
+  bool guide_route = true;
   // Steering controls: with probability steer_prob a sampled control is "steer at speed s"
   // (s uniform in [steer_min_speed, v_max]) instead of a random acceleration: at the start of
   // each propagation step the acceleration tracks the velocity s towards the farthest of the
@@ -83,9 +83,9 @@ struct SstParams {
   // accelerations held 0.1-1.5 s almost never stay in the 0.1-0.3 m free shells of obstacle
   // maps; OMPL 1.5's SST samples controls without the source state, so the steering is part of
   // the control's meaning, evaluated by the propagator (exact double integrator per step).
-  double steer_prob = 0.5;
+  double steer_prob = 0.7;
   int64_t steer_lookahead = 8;   // [voxels] of the route ahead
-  double steer_tau = 0.3;        // [s] velocity-tracking time constant (>= step)
+  double steer_tau = 0.1;        // [s] velocity-tracking time constant (>= step)
   double steer_min_speed = 0.3;  // [m/s]
 
   template <class V>
