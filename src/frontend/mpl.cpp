@@ -226,6 +226,9 @@ Result<Path> MplFrontEnd::plan(const Problem& problem, const StopCondition& stop
       if (++expansions > P.max_expansions)
         return failWith(Status::kNoSolution,
                         "expansion limit " + std::to_string(P.max_expansions) + " reached");
+      if (T != durations.back() && P.primary_expansions > 0 &&
+          expansions > P.primary_expansions)
+        break;  // on to the fallback lattice
       const State s = cur.s;
       const double g = e.g;
       const double dist = (s.pos - goal).norm();

@@ -160,4 +160,87 @@ TEST(KinoRegressionNarrow, MplRouteBoundDropsCutOffStarts) {
   EXPECT_GT(coarse.stats.at("expansions"), 0.0) << coarse.message;
 }
 
+// sst on obstacle maps (issue #12): timeouts with 60-1500 tree vertices after 8-30 k
+// iterations, since random accelerations held 0.1-1.5 s almost never stay in the 0.1-0.3 m
+// free shells the routes pass (often the one-voxel slab under the box top). In miniature: a
+// block filling the box up to one voxel below the top, so the only way over it is a 2 m long
+// one-voxel slab. Same iteration cap: random controls only (steer_prob 0) fail, the default
+// (steering controls along the exact voxel route) passes; the path is an exact double
+// integrator within the limits and collision-free at resolution / 10.
+// A 6 x 3 x 2 m box whose middle third (x in [2, 4)) is filled up to one voxel below the top.
+std::shared_ptr<VoxelGrid> slabMap() {
+  auto m = kino_test::emptyMap(Vec3(6, 3, 2));
+  for (int i = 20; i < 40; ++i)
+    for (int j = 0; j < m->dims().y(); ++j)
+      for (int k = 0; k + 1 < m->dims().z(); ++k) m->setOccupied(Vec3i(i, j, k));
+  return m;
+}
+
+TEST(KinoRegressionNarrow, SstSteersThroughAOneVoxelSlab) {
+  auto m = slabMap();
+  Problem p;
+  p.map = m;
+  p.start.pos = Vec3(1.0, 1.5, 1.0);
+  p.goal.pos = Vec3(5.0, 1.5, 1.0);
+  p.goal_tolerance = 0.5;
+  p.seed = 3;
+  auto plan = [&](const std::string& yaml) {
+    auto fe = frontEndRegistry().create("sst");
+    EXPECT_EQ(fe->configure(yaml), "");
+    return fe->plan(p, StopCondition());
+  };
+  const std::string cap = "max_iterations: 20000, time_budget: 60";
+  const auto random_only = plan("{" + cap + ", steer_prob: 0}");
+  EXPECT_FALSE(random_only.ok()) << "the slab should be out of reach of random controls";
+  const auto steered = plan("{" + cap + "}");
+  ASSERT_TRUE(steered.ok()) << steered.message;
+  EXPECT_GT(steered.stats.at("steer_controls"), 0.0);
+  const Path& path = steered.value;
+  EXPECT_EQ(path.positions.front(), p.start.pos);
+  EXPECT_LE((path.positions.back() - p.goal.pos).norm(), p.goal_tolerance + 1e-9);
+  bool over = false;
+  for (size_t k = 0; k < path.size(); ++k) {
+    EXPECT_LE(path.velocities[k].norm(), p.limits.v_max + 1e-9) << k;
+    EXPECT_LE(path.accelerations[k].norm(), p.limits.a_max + 1e-9) << k;
+    over = over || (path.positions[k].x() > 2.5 && path.positions[k].x() < 3.5);
+    if (k == 0) continue;
+    // Constant acceleration between knots: exact closed form.
+    const double dt = path.times[k] - path.times[k - 1];
+    const Vec3 a = path.accelerations[k - 1];
+    EXPECT_LT((path.positions[k - 1] + path.velocities[k - 1] * dt + 0.5 * dt * dt * a -
+               path.positions[k]).norm(), 1e-9) << k;
+    EXPECT_LT((path.velocities[k - 1] + a * dt - path.velocities[k]).norm(), 1e-9) << k;
+  }
+  EXPECT_TRUE(over);
+  EXPECT_EQ(firstCollidingSegmentDense(path, *p.map, p.map->resolution() / 10), -1);
+}
+
+// dispersion on obstacle maps (issue #12): "graph exhausted" after 1-30 expansions, the 1 m
+// tiled graph's vertex copies almost never lying in the 0.1-0.3 m free shells the routes pass.
+// On the slab map the graph alone is exhausted (route_hops 0); the default falls back to route
+// nodes and passes through the slab, ending at rest, feasible and collision-free.
+TEST(KinoRegressionNarrow, DispersionRouteNodesPassAOneVoxelSlab) {
+  Problem p;
+  p.map = slabMap();
+  p.start.pos = Vec3(1.0, 1.5, 1.0);
+  p.goal.pos = Vec3(5.0, 1.5, 1.0);
+  p.goal_tolerance = 0.5;
+  auto plan = [&](const std::string& yaml) {
+    auto fe = frontEndRegistry().create("dispersion");
+    EXPECT_EQ(fe->configure(yaml), "");
+    return fe->plan(p, StopCondition());
+  };
+  const auto graph_only = plan("{route_hops: 0}");
+  ASSERT_FALSE(graph_only.ok());
+  EXPECT_EQ(graph_only.status, Status::kNoSolution) << graph_only.message;
+  const auto routed = plan("{}");
+  ASSERT_TRUE(routed.ok()) << routed.message;
+  EXPECT_EQ(routed.stats.at("route_fallback"), 1.0);
+  EXPECT_GT(routed.stats.at("route_connections"), 0.0);
+  kino_test::expectFeasible(p, routed.value);
+  bool over = false;
+  for (const Vec3& q : routed.value.positions) over = over || (q.x() > 2.5 && q.x() < 3.5);
+  EXPECT_TRUE(over);
+}
+
 }  // namespace

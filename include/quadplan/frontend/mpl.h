@@ -50,6 +50,9 @@ struct MplParams {
   // obstacle maps in 0.2 s vs 2/10 and 3/10 at 2 (bench_kinodynamic, before the fallback).
   double heuristic_weight = 5.0;
   int64_t max_expansions = 20000;         // lattice states expanded before giving up
+  // Expansions of the primary lattice before the fallback lattice is searched (0 = only when
+  // exhausted): on obstacle maps the primary lattice used the whole budget in thin free shells.
+  int64_t primary_expansions = 3000;
   double v_max_z = 0.0;                   // [m/s] extra vertical speed bound, 0 = none
   double a_max_z = 0.0;                   // [m/s^2] extra vertical acceleration bound, 0 = none
   double check_spacing = 1.0;             // [voxels] sample spacing along primitives (chords exact)
@@ -79,6 +82,9 @@ struct MplParams {
     v("fallback_duration", fallback_duration, "s",
       "primitive duration of a second search when the first lattice is exhausted (0 = none)",
       ParamRange::between(0, 10));
+    v("primary_expansions", primary_expansions, "",
+      "expansions of the primary lattice before the fallback one is searched (0 = when exhausted)",
+      ParamRange::between(0, 1e9));
     v("rho", rho, "1/s", "time weight: cost = integral |u|^2 + rho T", ParamRange::atLeast(0));
     v("heuristic_weight", heuristic_weight, "", "heuristic inflation (1 = admissible A*)",
       ParamRange::between(1, 100));
