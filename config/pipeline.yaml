@@ -167,6 +167,8 @@ dispersion:
   stop_durations: [0.5, 1.0, 1.5, 2.0, 3.0, 4.0]  # [s] terminal manoeuvre durations, tried in order (> 0)
   guide_cells: 4                          # [voxels] cell size of the coarse geodesic heuristic (0 = Euclidean minimum time only) ([0, 64])
   route_heuristic: false                  # also bound the heuristic by the exact voxel route to the goal (drops cut-off states)
+  route_hops: 20                          # [voxels] route nodes: rest states up to this many route voxels ahead (0 = graph only) ([0, 1000])
+  route_graph_edges: 4                    # graph connections tried from a route node ([0, 10000])
 
 jps:
   heuristic: "octile"                     # euclidean | octile (octile is exact in free space)
@@ -182,6 +184,7 @@ mpl:
   input_levels: 1                         # n: inputs per axis are {-u..u} in 2n+1 levels ([1, 4])
   primitive_duration: 1.0                 # [s] duration of every primitive ((0, 10])
   fallback_duration: 0.5                  # [s] primitive duration of a second search when the first lattice is exhausted (0 = none) ([0, 10])
+  primary_expansions: 3000                # expansions of the primary lattice before the fallback one is searched (0 = when exhausted) ([0, 1000000000])
   rho: 300.0                              # [1/s] time weight: cost = integral |u|^2 + rho T (>= 0)
   heuristic_weight: 5.0                   # heuristic inflation (1 = admissible A*) ([1, 100])
   max_expansions: 20000                   # expansion limit ([1, 1000000000])
@@ -225,8 +228,12 @@ sst:
   goal_max_speed: 0.0                     # [m/s] goal region also requires speed <= this (0 = position only) ([0, 100])
   check_spacing: 0.5                      # [voxel] sample spacing of the collision check (and of the returned path) ([0.01, 1])
   guide_bias: 0.5                         # probability of sampling near the coarse geodesic path (0 = uniform in the box) ([0, 1])
-  guide_spread: 0.5                       # [m] half-width of the guided sampling box (>= 0)
-  guide_route: false                      # guide along the exact voxel route (BFS on the planning map) instead of the coarse one
+  guide_spread: 0.2                       # [m] half-width of the guided sampling box (>= 0)
+  guide_route: true                       # guide along the exact voxel route (BFS on the planning map) instead of the coarse one
+  steer_prob: 0.7                         # probability that a control steers along the exact voxel route (0 = random only) ([0, 1])
+  steer_lookahead: 8                      # [voxels] route voxels ahead considered as the steering target ([1, 1000])
+  steer_tau: 0.1                          # [s] velocity-tracking time constant of the steering law ([0.001, 100])
+  steer_min_speed: 0.3                    # [m/s] lowest sampled steering speed ([0, 100])
   guide_cells: 4                          # [voxels] cell size of the coarse geodesic guide ([1, 64])
 
 ellipsoid:

@@ -6,8 +6,11 @@
 // Velocity bounds: |v_i| <= v_max per axis in the state space and |v| <= v_max in the validity
 // check (v_max = Problem::limits). Control: a constant acceleration (x, y, z) held for 1..15
 // propagation steps of 0.1 s, both sampled at random by SST: "input and input duration in
-// 4-D" as in the paper. States are sampled uniformly, or with probability guide_bias near the
-// coarse geodesic path to the goal (a sampling bias, SST unchanged). Accelerations are drawn uniformly from the box
+// 4-D" as in the paper; or, with probability steer_prob, a steering control (see
+// SstParams::steer_prob) whose acceleration the propagator computes per step from the step's
+// start state. States are sampled uniformly, or with probability guide_bias near the exact
+// voxel route to the goal (guide_route; else the coarse geodesic path): a sampling bias, SST
+// unchanged. Random accelerations are drawn uniformly from the box
 // [-accel_xy, accel_xy]^2 x [-accel_z, accel_z] (GUIDE §5: 3, 3, 2 m/s^2) intersected with the
 // ball |a| <= a_max of Problem::limits (2 m/s^2), so the per-axis bounds stay parameters and
 // every returned acceleration is within the limit.
@@ -63,11 +66,11 @@ struct SstParams {
   double goal_max_speed = 0.0;    // [m/s] goal also needs |v| <= this; 0 = position only
   double check_spacing = 0.5;     // [voxels] sample spacing of the collision check and path
   // Guided sampling: with probability guide_bias a sampled position lies within guide_spread
-  // of the coarse geodesic path start -> goal (geodesic_guide.h, cells of guide_cells voxels)
-  // instead of anywhere in the box; SST itself is unchanged.
-  // 0.5: 24 / 32 / 100 % (maze / obstacles / real) on 50 + 50 + 6 maps vs 16 / 28 / 83 %
-  // uniform (bench_kinodynamic --maps 50 --real 6; 20 + 20 maps showed no difference, so the
-  // gain is small). 0.8 failed iteration-capped plans past a wall that uniform sampling solved.
+  // of the guide path start -> goal (the exact voxel route, or with guide_route false the coarse
+  // geodesic path of guide_cells-voxel cells, geodesic_guide.h) instead of anywhere in the box;
+  // SST itself is unchanged. 0.8 failed iteration-capped plans past a wall that uniform
+  // sampling solved. With the steering controls, the route guide at spread 0.2 m gave 74 % vs
+  // 62 % (coarse guide, 0.5 m) on 50 obstacle maps (docs/kinodynamic.md).
   double guide_bias = 0.5;
   double guide_spread = 0.2;  // [m]
   int64_t guide_cells = 4;    // [voxels]
