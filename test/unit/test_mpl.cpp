@@ -123,3 +123,21 @@ TEST(Mpl, ParametersValidated) {
   EXPECT_EQ(fe.configure("{input_levels: 2, u_z: 0.5, rho: 100}"), "");
   EXPECT_EQ(fe.params().input_levels, 2);
 }
+
+// Obstacle maps (issue #12): MPL timed out inside the primary 1 s lattice, so the shorter
+// fallback lattice was never searched. After primary_expansions expansions the fallback lattice
+// takes over (stat primitive_duration), and its path is as feasible as the primary one's.
+TEST(Mpl, FallbackLatticeAfterPrimaryExpansions) {
+  const Problem p = wallProblem();
+  MplFrontEnd fe;
+  ASSERT_EQ(fe.configure("{primary_expansions: 0}"), "");
+  const auto primary = fe.plan(p, StopCondition());
+  ASSERT_TRUE(primary.ok()) << primary.message;
+  EXPECT_EQ(primary.stats.at("primitive_duration"), fe.params().primitive_duration);
+  ASSERT_GT(primary.stats.at("expansions"), 3);
+  ASSERT_EQ(fe.configure("{primary_expansions: 2}"), "");
+  const auto capped = fe.plan(p, StopCondition());
+  ASSERT_TRUE(capped.ok()) << capped.message;
+  EXPECT_EQ(capped.stats.at("primitive_duration"), fe.params().fallback_duration);
+  expectFeasible(p, capped.value);
+}

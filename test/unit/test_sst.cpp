@@ -221,6 +221,10 @@ TEST(Sst, ValidatesParameters) {
   EXPECT_NE(fe.configure("{accel_xy: 0}"), "");
   EXPECT_NE(fe.configure("{goal_bias: 2}"), "");
   EXPECT_NE(fe.configure("{check_spacing: 1.5}"), "");
+  // The steering law must not overshoot within a step; without steering tau is unused.
+  EXPECT_NE(fe.configure("{steer_tau: 0.05}"), "");
+  EXPECT_NE(fe.configure("{steer_prob: 1.5}"), "");
+  EXPECT_EQ(fe.configure("{steer_tau: 0.05, steer_prob: 0}"), "");
   EXPECT_EQ(fe.configure("{selection_radius: 1.5, pruning_radius: 0.4}"), "");
   EXPECT_EQ(fe.params().selection_radius, 1.5);
 }
