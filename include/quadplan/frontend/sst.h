@@ -6,8 +6,11 @@
 // Velocity bounds: |v_i| <= v_max per axis in the state space and |v| <= v_max in the validity
 // check (v_max = Problem::limits). Control: a constant acceleration (x, y, z) held for 1..15
 // propagation steps of 0.1 s, both sampled at random by SST: "input and input duration in
-// 4-D" as in the paper. States are sampled uniformly, or with probability guide_bias near the
-// coarse geodesic path to the goal (a sampling bias, SST unchanged). Accelerations are drawn uniformly from the box
+// 4-D" as in the paper; or, with probability steer_prob, a steering control (see
+// SstParams::steer_prob) whose acceleration the propagator computes per step from the step's
+// start state. States are sampled uniformly, or with probability guide_bias near the exact
+// voxel route to the goal (guide_route; else the coarse geodesic path): a sampling bias, SST
+// unchanged. Random accelerations are drawn uniformly from the box
 // [-accel_xy, accel_xy]^2 x [-accel_z, accel_z] (GUIDE §5: 3, 3, 2 m/s^2) intersected with the
 // ball |a| <= a_max of Problem::limits (2 m/s^2), so the per-axis bounds stay parameters and
 // every returned acceleration is within the limit.
@@ -63,18 +66,30 @@ struct SstParams {
   double goal_max_speed = 0.0;    // [m/s] goal also needs |v| <= this; 0 = position only
   double check_spacing = 0.5;     // [voxels] sample spacing of the collision check and path
   // Guided sampling: with probability guide_bias a sampled position lies within guide_spread
-  // of the coarse geodesic path start -> goal (geodesic_guide.h, cells of guide_cells voxels)
-  // instead of anywhere in the box; SST itself is unchanged.
-  // 0.5: 24 / 32 / 100 % (maze / obstacles / real) on 50 + 50 + 6 maps vs 16 / 28 / 83 %
-  // uniform (bench_kinodynamic --maps 50 --real 6; 20 + 20 maps showed no difference, so the
-  // gain is small). 0.8 failed iteration-capped plans past a wall that uniform sampling solved.
+  // of the guide path start -> goal (the exact voxel route, or with guide_route false the coarse
+  // geodesic path of guide_cells-voxel cells, geodesic_guide.h) instead of anywhere in the box;
+  // SST itself is unchanged. 0.8 failed iteration-capped plans past a wall that uniform
+  // sampling solved. With the steering controls, the route guide at spread 0.2 m gave 74 % vs
+  // 62 % (coarse guide, 0.5 m) on 50 obstacle maps (docs/kinodynamic.md).
   double guide_bias = 0.5;
-  double guide_spread = 0.5;  // [m]
+  double guide_spread = 0.2;  // [m]
   int64_t guide_cells = 4;    // [voxels]
   // true: the guide is the exact voxel route instead (breadth-first search over the free voxels
   // of the planning map, geodesic_guide.h VoxelRoute; guide_cells unused): it follows the real
   // passages, where the coarse guide may route through gaps that the fine map closes.
-  bool guide_route = false;
+  bool guide_route = true;
+  // Steering controls: with probability steer_prob a sampled control is "steer at speed s"
+  // (s uniform in [steer_min_speed, v_max]) instead of a random acceleration: at the start of
+  // each propagation step the acceleration tracks the velocity s towards the farthest of the
+  // next steer_lookahead voxels of the exact voxel route (VoxelRoute) visible from the
+  // position, with time constant steer_tau, scaled onto the acceleration bounds. Random
+  // accelerations held 0.1-1.5 s almost never stay in the 0.1-0.3 m free shells of obstacle
+  // maps; OMPL 1.5's SST samples controls without the source state, so the steering is part of
+  // the control's meaning, evaluated by the propagator (exact double integrator per step).
+  double steer_prob = 0.7;
+  int64_t steer_lookahead = 8;   // [voxels] of the route ahead
+  double steer_tau = 0.1;        // [s] velocity-tracking time constant (>= step)
+  double steer_min_speed = 0.3;  // [m/s]
 
   template <class V>
   void visit(V& v) {
@@ -113,6 +128,15 @@ struct SstParams {
       ParamRange::atLeast(0));
     v("guide_route", guide_route, "",
       "guide along the exact voxel route (BFS on the planning map) instead of the coarse one");
+    v("steer_prob", steer_prob, "",
+      "probability that a control steers along the exact voxel route (0 = random only)",
+      ParamRange::between(0, 1));
+    v("steer_lookahead", steer_lookahead, "voxels",
+      "route voxels ahead considered as the steering target", ParamRange::between(1, 1000));
+    v("steer_tau", steer_tau, "s", "velocity-tracking time constant of the steering law",
+      ParamRange::between(1e-3, 100));
+    v("steer_min_speed", steer_min_speed, "m/s", "lowest sampled steering speed",
+      ParamRange::between(0, 100));
     v("guide_cells", guide_cells, "voxels", "cell size of the coarse geodesic guide",
       ParamRange::between(1, 64));
   }
