@@ -167,6 +167,7 @@ dispersion:
   stop_durations: [0.5, 1.0, 1.5, 2.0, 3.0, 4.0]  # [s] terminal manoeuvre durations, tried in order (> 0)
   guide_cells: 4                          # [voxels] cell size of the coarse geodesic heuristic (0 = Euclidean minimum time only) ([0, 64])
   route_heuristic: false                  # also bound the heuristic by the exact voxel route to the goal (drops cut-off states)
+  route_budget_share: 0.25                # share of the remaining front-end budget the exact voxel route search may take; if it does not finish (fine grids), the planner goes on without the route ([0, 1])
   route_hops: 20                          # [voxels] route nodes: rest states up to this many route voxels ahead (0 = graph only) ([0, 1000])
   route_graph_edges: 4                    # graph connections tried from a route node ([0, 10000])
 
@@ -197,6 +198,7 @@ mpl:
   state_resolution: 1.0e-06               # lattice state merge resolution (> 0)
   guide_cells: 4                          # [voxels] cell size of the coarse geodesic heuristic (0 = Euclidean minimum time only) ([0, 64])
   route_heuristic: true                   # also bound the heuristic by the exact voxel route to the goal (drops cut-off states)
+  route_budget_share: 0.25                # share of the remaining front-end budget the exact voxel route search may take; if it does not finish (fine grids), the planner goes on without the route ([0, 1])
 
 rrt_star:
   time_budget: 0.2                        # [s] planning time budget (anytime: uses all of it) ((0, 3600])
@@ -212,6 +214,7 @@ rrt_star:
   sample_free_space: true                 # sample uniformly in the free voxels of the map instead of the whole box
   guide_bias: 0.5                         # probability of sampling near the exact voxel route to the goal (0 = uniform only) ([0, 0.99])
   guide_spread: 0.2                       # [m] half-width of the guided sampling box (>= 0)
+  route_budget_share: 0.25                # share of the remaining front-end budget the exact voxel route search may take; if it does not finish (fine grids), the planner goes on without the route ([0, 1])
 
 sst:
   time_budget: 0.2                        # [s] planning time budget (anytime: uses all of it) ((0, 3600])
@@ -230,6 +233,7 @@ sst:
   guide_bias: 0.5                         # probability of sampling near the coarse geodesic path (0 = uniform in the box) ([0, 1])
   guide_spread: 0.2                       # [m] half-width of the guided sampling box (>= 0)
   guide_route: true                       # guide along the exact voxel route (BFS on the planning map) instead of the coarse one
+  route_budget_share: 0.25                # share of the remaining front-end budget the exact voxel route search may take; if it does not finish (fine grids), the planner goes on without the route ([0, 1])
   steer_prob: 0.7                         # probability that a control steers along the exact voxel route (0 = random only) ([0, 1])
   steer_lookahead: 8                      # [voxels] route voxels ahead considered as the steering target ([1, 1000])
   steer_tau: 0.1                          # [s] velocity-tracking time constant of the steering law ([0.001, 100])

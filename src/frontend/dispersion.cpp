@@ -182,7 +182,9 @@ Result<Path> DispersionFrontEnd::plan(const Problem& problem, const StopConditio
     return stop.cancelled() ? R::failure(Status::kCancelled, "dispersion: cancelled")
                             : R::failure(Status::kTimeout, "dispersion: deadline reached");
   detail::VoxelRoute route;
-  if (P.route_heuristic && !route.build(map, goal, tol, stop))
+  if (P.route_heuristic &&
+      !route.build(map, goal, tol, stop, P.route_budget_share * stop.remaining()) &&
+      stop.shouldStop())  // past the route's share only: search without its bound
     return stop.cancelled() ? R::failure(Status::kCancelled, "dispersion: cancelled")
                             : R::failure(Status::kTimeout, "dispersion: deadline reached");
   auto heuristic = [&](const State& s) {
@@ -434,9 +436,12 @@ Result<Path> DispersionFrontEnd::plan(const Problem& problem, const StopConditio
   R first = search(false);
   if (first.ok() || first.status != Status::kNoSolution || P.route_hops <= 0 || dim != 3)
     return first;
-  if (!route.built() && !route.build(map, goal, tol, stop))
+  if (!route.built() &&
+      !route.build(map, goal, tol, stop, P.route_budget_share * stop.remaining())) {
+    if (!stop.shouldStop()) return first;  // past the route's share: the graph's answer
     return stop.cancelled() ? R::failure(Status::kCancelled, "dispersion: cancelled")
                             : R::failure(Status::kTimeout, "dispersion: deadline reached");
+  }
   R second = search(true);
   second.stats["route_fallback"] = 1.0;
   second.stats["graph_only_expansions"] = first.stats["expansions"];

@@ -125,7 +125,8 @@ std::vector<Vec3> GeodesicGuide::pathFrom(const Vec3& p) const {
 }
 
 bool VoxelRoute::build(const VoxelGrid& map, const Vec3& goal, double tolerance,
-                       const StopCondition& stop) {
+                       const StopCondition& stop, double max_seconds) {
+  const StopCondition cap = StopCondition::afterSeconds(max_seconds, stop.clock());
   map_ = &map;
   goal_ = goal;
   const Vec3i n = map.dims();
@@ -165,7 +166,10 @@ bool VoxelRoute::build(const VoxelGrid& map, const Vec3& goal, double tolerance,
   }
   const int64_t steps[6] = {1, -1, sy_, -sy_, sz_, -sz_};
   for (size_t head = 0; head < queue.size(); ++head) {
-    if ((head & 65535) == 0 && stop.shouldStop()) return false;
+    if ((head & 65535) == 0 && (stop.shouldStop() || cap.expired())) {
+      hops_.clear();  // not built()
+      return false;
+    }
     const int64_t v = queue[head];
     const int32_t h = hops_[v] + 1;
     for (int64_t d : steps) {

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "quadplan/core/stop_condition.h"
@@ -51,8 +52,11 @@ class GeodesicGuide {
 // a few ms), no distances beyond hop counts. Hand-written for the same reason as above.
 class VoxelRoute {
  public:
-  // False if stopped (or the goal region is empty: then every hop count is unreachable).
-  bool build(const VoxelGrid& map, const Vec3& goal, double tolerance, const StopCondition& stop);
+  // False if stopped, or after max_seconds on stop's clock (the search is one pass over the
+  // map: ~15 ms at 10^6 voxels, ~10x that at 5 cm voxels, where it would take a planner's whole
+  // budget), or if the goal region is empty (then every hop count is unreachable).
+  bool build(const VoxelGrid& map, const Vec3& goal, double tolerance, const StopCondition& stop,
+             double max_seconds = std::numeric_limits<double>::infinity());
   bool built() const { return !hops_.empty(); }
   // Face steps from p's voxel to the goal region; -1 if unreachable or p outside the map.
   int32_t hops(const Vec3& p) const;

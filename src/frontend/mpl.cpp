@@ -95,7 +95,9 @@ Result<Path> MplFrontEnd::plan(const Problem& problem, const StopCondition& stop
     return stop.cancelled() ? R::failure(Status::kCancelled, "mpl: cancelled")
                             : R::failure(Status::kTimeout, "mpl: deadline reached");
   detail::VoxelRoute route;
-  if (P.route_heuristic && !route.build(map, goal, tol, stop))
+  if (P.route_heuristic &&
+      !route.build(map, goal, tol, stop, P.route_budget_share * stop.remaining()) &&
+      stop.shouldStop())  // past the route's share only: search without its bound
     return stop.cancelled() ? R::failure(Status::kCancelled, "mpl: cancelled")
                             : R::failure(Status::kTimeout, "mpl: deadline reached");
   // +inf: the goal cannot be reached from s (the state is not worth keeping).

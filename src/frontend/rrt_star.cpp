@@ -215,7 +215,8 @@ Result<Path> RrtStarFrontEnd::plan(const Problem& problem, const StopCondition& 
     if (p.guide_bias > 0.0) {
       Stopwatch guide_watch;
       detail::VoxelRoute guide;
-      if (guide.build(map, problem.goal.pos, problem.goal_tolerance, stop))
+      if (guide.build(map, problem.goal.pos, problem.goal_tolerance, stop,
+                      p.route_budget_share * stop.remaining()))
         route = std::make_shared<const std::vector<int64_t>>(guide.routeFrom(problem.start.pos));
       stats["guide_time"] = guide_watch.seconds();
       stats["guide_route_voxels"] = route ? static_cast<double>(route->size()) : 0.0;

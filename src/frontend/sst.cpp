@@ -399,7 +399,8 @@ Result<Path> SstFrontEnd::plan(const Problem& problem, const StopCondition& stop
   std::vector<Vec3> guide_path;
   detail::VoxelRoute route;
   const bool need_route = p.steer_prob > 0.0 || (p.guide_bias > 0.0 && p.guide_route);
-  if (need_route && !route.build(map, problem.goal.pos, problem.goal_tolerance, stop))
+  if (need_route && !route.build(map, problem.goal.pos, problem.goal_tolerance, stop,
+                                 p.route_budget_share * stop.remaining()))
     route = detail::VoxelRoute();  // stopped: no route, no steering
   if (p.guide_bias > 0.0 && p.guide_route) {
     if (route.built())

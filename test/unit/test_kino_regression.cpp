@@ -160,6 +160,39 @@ TEST(KinoRegressionNarrow, MplRouteBoundDropsCutOffStarts) {
   EXPECT_GT(coarse.stats.at("expansions"), 0.0) << coarse.message;
 }
 
+// The exact voxel route is one pass over the map: at 5 cm voxels (8x the voxels) it took the
+// whole 0.2 s budget, and RRT* and MPL timed out before sampling or expanding anything. Under a
+// deadline the route gets route_budget_share of the remaining time; past it the planners go on
+// without it (uniform sampling; no route bound) instead of failing.
+TEST(KinoRegressionNarrow, RouteSearchPastItsBudgetShareIsSkippedNotFatal) {
+  Problem p;
+  p.map = tunnelMap();
+  p.start.pos = Vec3(1.0, 2.0, 0.6);
+  p.goal.pos = Vec3(5.0, 2.2, 1.5);
+  p.goal_tolerance = 0.5;
+  p.seed = 5;
+  const StopCondition deadline = StopCondition::afterSeconds(600.0);
+  auto plan = [&](const std::string& name, const std::string& yaml) {
+    auto fe = frontEndRegistry().create(name);
+    EXPECT_EQ(fe->configure(yaml), "");
+    return fe->plan(p, deadline);
+  };
+  const std::string cap = "max_iterations: 3000, time_budget: 600";
+  const auto shared = plan("rrt_star", "{" + cap + "}");
+  ASSERT_TRUE(shared.ok()) << shared.message;
+  EXPECT_GT(shared.stats.at("guide_route_voxels"), 0.0);
+  // Share 0: the route search stops at once; RRT* samples uniformly (and, as uniform sampling,
+  // misses the tunnel within the cap) rather than timing out before its first sample.
+  const auto skipped = plan("rrt_star", "{" + cap + ", route_budget_share: 0}");
+  EXPECT_EQ(skipped.stats.at("guide_route_voxels"), 0.0);
+  EXPECT_GT(skipped.stats.at("samples"), 0.0) << skipped.message;
+  EXPECT_NE(skipped.status, Status::kTimeout) << skipped.message;
+  // MPL without its route bound still searches (and finds the tunnel here).
+  const auto mpl = plan("mpl", "{route_budget_share: 0, max_expansions: 2000}");
+  EXPECT_GT(mpl.stats.at("expansions"), 0.0) << mpl.message;
+  EXPECT_NE(mpl.status, Status::kTimeout) << mpl.message;
+}
+
 // sst on obstacle maps (issue #12): timeouts with 60-1500 tree vertices after 8-30 k
 // iterations, since random accelerations held 0.1-1.5 s almost never stay in the 0.1-0.3 m
 // free shells the routes pass (often the one-voxel slab under the box top). In miniature: a

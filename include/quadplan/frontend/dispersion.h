@@ -162,6 +162,9 @@ struct DispersionParams {
   std::vector<double> stop_durations = {0.5, 1.0, 1.5, 2.0, 3.0, 4.0};  // [s]
   int64_t guide_cells = 4;  // voxels per coarse geodesic-heuristic cell (as mpl), 0 = off
   bool route_heuristic = false;  // also bound the heuristic by the exact voxel route (as mpl)
+  // [1] the exact voxel route's search may take this share of the remaining budget (it is one
+  // pass over the map; at 5 cm voxels it took the whole 0.2 s); past it, no route.
+  double route_budget_share = 0.25;
   // Route nodes: the 1 m tiled graph has almost no vertex copies in the 0.1-0.3 m free shells
   // of obstacle maps. Rest states at voxels of the exact voxel route (geodesic_guide.h) join
   // the search: from the start, from every expanded graph node and from every route node, a
@@ -197,6 +200,10 @@ struct DispersionParams {
       ParamRange::between(0, 64));
     v("route_heuristic", route_heuristic, "",
       "also bound the heuristic by the exact voxel route to the goal (drops cut-off states)");
+    v("route_budget_share", route_budget_share, "",
+      "share of the remaining front-end budget the exact voxel route search may take; if it "
+      "does not finish (fine grids), the planner goes on without the route",
+      ParamRange::between(0, 1));
     v("route_hops", route_hops, "voxels",
       "route nodes: rest states up to this many route voxels ahead (0 = graph only)",
       ParamRange::between(0, 1000));

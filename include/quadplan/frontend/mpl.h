@@ -69,6 +69,9 @@ struct MplParams {
   // the coarse guide opens a gap that the fine map closes the detour counts. On 50 + 50 maps:
   // obstacles 70 % vs 64-66 % without, mazes 88 % either way, median 46 / 53 ms vs 20 / 49 ms.
   bool route_heuristic = true;
+  // [1] the exact voxel route's search may take this share of the remaining budget (it is one
+  // pass over the map; at 5 cm voxels it took the whole 0.2 s); past it, no route.
+  double route_budget_share = 0.25;
 
   template <class V>
   void visit(V& v) {
@@ -109,6 +112,10 @@ struct MplParams {
       ParamRange::between(0, 64));
     v("route_heuristic", route_heuristic, "",
       "also bound the heuristic by the exact voxel route to the goal (drops cut-off states)");
+    v("route_budget_share", route_budget_share, "",
+      "share of the remaining front-end budget the exact voxel route search may take; if it "
+      "does not finish (fine grids), the planner goes on without the route",
+      ParamRange::between(0, 1));
   }
   std::string validate() const;
 };

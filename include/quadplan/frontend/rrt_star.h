@@ -56,6 +56,9 @@ struct RrtStarParams {
   // VoxelRoute) instead of uniformly; the uniform share keeps RRT* asymptotically optimal.
   double guide_bias = 0.5;
   double guide_spread = 0.2;  // [m] half-width of the box around a route voxel
+  // [1] the exact voxel route's search may take this share of the remaining budget (it is one
+  // pass over the map; at 5 cm voxels it took the whole 0.2 s); past it, no route.
+  double route_budget_share = 0.25;
   template <class V>
   void visit(V& v) {
     v("time_budget", time_budget, "s", "planning time budget (anytime: uses all of it)",
@@ -84,6 +87,10 @@ struct RrtStarParams {
       ParamRange::between(0, 0.99));
     v("guide_spread", guide_spread, "m", "half-width of the guided sampling box",
       ParamRange::atLeast(0));
+    v("route_budget_share", route_budget_share, "",
+      "share of the remaining front-end budget the exact voxel route search may take; if it "
+      "does not finish (fine grids), the planner goes on without the route",
+      ParamRange::between(0, 1));
   }
   std::string validate() const;
 };

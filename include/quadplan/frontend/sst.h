@@ -78,6 +78,9 @@ struct SstParams {
   // of the planning map, geodesic_guide.h VoxelRoute; guide_cells unused): it follows the real
   // passages, where the coarse guide may route through gaps that the fine map closes.
   bool guide_route = true;
+  // [1] the exact voxel route's search may take this share of the remaining budget (it is one
+  // pass over the map; at 5 cm voxels it took the whole 0.2 s); past it, no route.
+  double route_budget_share = 0.25;
   // Steering controls: with probability steer_prob a sampled control is "steer at speed s"
   // (s uniform in [steer_min_speed, v_max]) instead of a random acceleration: at the start of
   // each propagation step the acceleration tracks the velocity s towards the farthest of the
@@ -128,6 +131,10 @@ struct SstParams {
       ParamRange::atLeast(0));
     v("guide_route", guide_route, "",
       "guide along the exact voxel route (BFS on the planning map) instead of the coarse one");
+    v("route_budget_share", route_budget_share, "",
+      "share of the remaining front-end budget the exact voxel route search may take; if it "
+      "does not finish (fine grids), the planner goes on without the route",
+      ParamRange::between(0, 1));
     v("steer_prob", steer_prob, "",
       "probability that a control steers along the exact voxel route (0 = random only)",
       ParamRange::between(0, 1));
