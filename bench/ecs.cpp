@@ -1,57 +1,212 @@
-// ECS of a 20 x 10 x 5 m map at 0.1 m (1e6 voxels) on one core: median wall time of
-// computeEcs from the points (voxelisation + density/structure pass + the exact maximum free
-// distance: coarse bound, then the truncated transform with its pruned last pass), on a maze
-// and an obstacle map; edt_ms is the full exact transform alone, for comparison. Target:
-// median <= 8 ms (issue #11; the paper authors' kd-tree version takes seconds).
-//   build/devel/lib/quadplan/bench_ecs [repetitions=15]
+// ECS on the product's maps, one core: computeEcs from the map's points as `ecs` and the
+// pipeline run it (voxelisation + density/structure pass + the exact maximum free distance:
+// coarse bound, then the truncated transform with its pruned last pass). Maps as bench_stages
+// makes them (same generators, seeds and maze p spread; real windows from --realmaps). Per map
+// type: median of per-map medians of wall and thread CPU time, ms per 10^6 voxels, and the
+// split voxelise / max free distance (the rest is the density/structure pass). --dump prints
+// every map's ECS values to 17 digits (A/B equality across commits); --edt adds the full exact
+// transform alone for comparison. Target: <= 8 ms per 10^6-voxel map (issue #11).
+//   bench_ecs [--maps maze:10,obstacles:10,real:6] [--reps 5] [--seed 1] [--realmaps DIR]
+//             [--dump] [--edt]
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "bench_util.h"
-#include "quadplan/eval/map_feasibility.h"
 #include "quadplan/core/stop_condition.h"
 #include "quadplan/ecs/ecs.h"
+#include "quadplan/eval/map_feasibility.h"
+#include "quadplan/map/cloud_io.h"
 #include "quadplan/mapgen/mapgen.h"
 
 using namespace quadplan;
 
-int main(int argc, char** argv) {
-  const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 15;
-  const double target_ms = 8.0;  // per 10^6-voxel map (issue #11)
-  const MapGenParams params;
-  bool met = true;
-  std::printf("%-10s %6s %12s %12s %12s %10s\n", "map", "reps", "median_ms", "edt_ms",
-              "voxels", "target_ms");
-  for (const std::string type : {"maze", "obstacles"}) {
-    auto map = generateMap(type, 1, params, nullptr, productMapGenHooks(params));
-    if (!map.ok()) {
-      std::fprintf(stderr, "bench_ecs: %s\n", map.message.c_str());
-      return 1;
+namespace {
+
+[[noreturn]] void usageError(const std::string& msg) {
+  std::fprintf(stderr, "quadplan: error: bench_ecs: %s\n", msg.c_str());
+  std::exit(2);
+}
+
+struct Options {
+  std::vector<std::pair<std::string, int>> maps = {{"maze", 10}, {"obstacles", 10}};
+  int reps = 5;
+  uint64_t seed = 1;
+  std::string realmaps;
+  bool dump = false, edt = false;
+};
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usageError(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--maps") {
+      o.maps.clear();
+      std::stringstream ss(value());
+      for (std::string item; std::getline(ss, item, ',');) {
+        const size_t colon = item.find(':');
+        char* end = nullptr;
+        const long n = colon == std::string::npos
+                           ? -1
+                           : std::strtol(item.c_str() + colon + 1, &end, 10);
+        if (n < 0 || *end != '\0') usageError("--maps wants TYPE:COUNT, got '" + item + "'");
+        const std::string type = item.substr(0, colon);
+        const auto types = mapTypes();
+        if (std::find(types.begin(), types.end(), type) == types.end())
+          usageError("unknown map type '" + type + "'");
+        o.maps.emplace_back(type, static_cast<int>(n));
+      }
+    } else if (a == "--reps") {
+      o.reps = std::atoi(value().c_str());
+      if (o.reps < 1) usageError("--reps must be >= 1");
+    } else if (a == "--seed") {
+      o.seed = std::strtoull(value().c_str(), nullptr, 10);
+    } else if (a == "--realmaps") {
+      o.realmaps = value();
+    } else if (a == "--dump") {
+      o.dump = true;
+    } else if (a == "--edt") {
+      o.edt = true;
+    } else if (a == "-h" || a == "--help") {
+      std::printf(
+          "usage: bench_ecs [--maps maze:10,obstacles:10,real:6] [--reps 5] [--seed 1]\n"
+          "  [--realmaps DIR] [--dump] [--edt]\n");
+      std::exit(0);
+    } else {
+      usageError("unknown argument '" + a + "'");
     }
-    EcsParams ep;
-    ep.grid = map.value.box;
-    std::vector<double> total, edt;
-    int64_t voxels = 0;
-    for (int r = 0; r < reps; ++r) {
-      const Stopwatch w;
-      auto e = computeEcs(map.value.points, ep);
-      total.push_back(1e3 * w.seconds());
-      voxels = e.value.voxels;
-      // The distance transform alone, on the same grid.
-      auto g = VoxelGrid::create(ep.grid);
-      g.value.insertPoints(map.value.points);
-      const Stopwatch w2;
-      volatile float sink = g.value.distanceField()[0];
-      (void)sink;
-      edt.push_back(1e3 * w2.seconds());
-    }
-    const double med = bench::median(total);
-    met = met && med <= target_ms;
-    std::printf("%-10s %6d %12.1f %12.1f %12lld %10.0f\n", type.c_str(), reps, med,
-                bench::median(edt), static_cast<long long>(voxels), target_ms);
   }
-  std::printf("target (median <= %.0f ms): %s\n", target_ms, met ? "met" : "NOT met");
+  return o;
+}
+
+std::vector<std::vector<Vec3>> loadRealClouds(const std::string& dir) {
+  if (dir.empty()) usageError("real maps need --realmaps DIR");
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() > 4 && name.compare(name.size() - 4, 4, ".pcd") == 0 &&
+        name.find(".compressed.") == std::string::npos)
+      files.push_back(name);
+  }
+  if (ec) usageError("--realmaps " + dir + ": " + ec.message());
+  if (files.empty()) usageError("--realmaps " + dir + ": no .pcd cloud there");
+  std::sort(files.begin(), files.end());  // as bench_stages: one cloud per scene, sorted
+  std::vector<std::vector<Vec3>> clouds;
+  for (const std::string& name : files) {
+    auto c = loadCloud(dir + "/" + name);
+    if (!c.ok()) usageError(c.message);
+    clouds.push_back(std::move(c.value));
+  }
+  return clouds;
+}
+
+struct TypeSamples {
+  std::vector<double> wall, cpu, per_mvox, voxelise, mfd, edt, voxels;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options opt = parse(argc, argv);
+  const double target_ms = 8.0;  // per 10^6-voxel map (issue #11)
+  std::vector<std::vector<Vec3>> real_clouds;
+  for (const auto& [type, count] : opt.maps)
+    if (type == "real" && count > 0 && real_clouds.empty())
+      real_clouds = loadRealClouds(opt.realmaps);
+  double load[3] = {0, 0, 0};
+  getloadavg(load, 3);
+  const VehicleModel vehicle;
+  std::map<std::string, TypeSamples> by_type;
+  std::vector<std::string> order;
+  int map_index = 0;
+  for (const auto& [type, count] : opt.maps) {
+    order.push_back(type);
+    for (int k = 0; k < count; ++k, ++map_index) {
+      MapGenParams params;
+      if (type == "maze") params.maze.p = count > 1 ? 0.5 * k / (count - 1) : 0.1;
+      const uint64_t seed = opt.seed * 1000003ULL + static_cast<uint64_t>(map_index);
+      const std::vector<Vec3>* cloud =
+          type == "real" ? &real_clouds[static_cast<size_t>(k) % real_clouds.size()] : nullptr;
+      auto map = generateMap(type, seed, params, cloud, productMapGenHooks(params));
+      if (!map.ok()) {
+        std::fprintf(stderr, "bench_ecs: %s seed %llu: %s (skipped)\n", type.c_str(),
+                     static_cast<unsigned long long>(seed), map.message.c_str());
+        continue;
+      }
+      EcsParams ep;
+      ep.grid = map.value.box;
+      ep.robot_radius = vehicle.radius;
+      std::vector<double> wall, cpu, vox, mfd, edt;
+      Ecs e;
+      for (int r = 0; r < opt.reps; ++r) {
+        const Stopwatch w;
+        const double c0 = bench::cpuSeconds();
+        auto res = computeEcs(map.value.points, ep);
+        cpu.push_back(bench::cpuSeconds() - c0);
+        wall.push_back(w.seconds());
+        if (!res.ok()) usageError(res.message);
+        e = res.value;
+        // The phases separately, on a grid of their own.
+        double t0 = bench::cpuSeconds();
+        auto g = VoxelGrid::create(ep.grid);
+        g.value.insertPoints(map.value.points);
+        double t1 = bench::cpuSeconds();
+        vox.push_back(t1 - t0);
+        volatile double sink = maxFreeDistance(g.value);
+        (void)sink;
+        mfd.push_back(bench::cpuSeconds() - t1);
+        if (opt.edt) {
+          t0 = bench::cpuSeconds();
+          volatile float s2 = g.value.distanceField()[0];
+          (void)s2;
+          edt.push_back(bench::cpuSeconds() - t0);
+        }
+      }
+      TypeSamples& s = by_type[type];
+      s.wall.push_back(1e3 * bench::median(wall));
+      s.cpu.push_back(1e3 * bench::median(cpu));
+      s.per_mvox.push_back(1e3 * bench::median(cpu) * 1e6 / static_cast<double>(e.voxels));
+      s.voxelise.push_back(1e3 * bench::median(vox));
+      s.mfd.push_back(1e3 * bench::median(mfd));
+      if (opt.edt) s.edt.push_back(1e3 * bench::median(edt));
+      s.voxels.push_back(static_cast<double>(e.voxels));
+      if (opt.dump)
+        std::printf("dump %s %llu density %.17g clutter %.17g structure %.17g occupied %lld "
+                    "voxels %lld max_free_distance %.17g cpu_ms %.2f\n",
+                    type.c_str(), static_cast<unsigned long long>(seed), e.density, e.clutter,
+                    e.structure, static_cast<long long>(e.occupied),
+                    static_cast<long long>(e.voxels), e.max_free_distance,
+                    1e3 * bench::median(cpu));
+    }
+  }
+  std::printf("load average before: %.2f %.2f %.2f; %d reps per map; medians of per-map medians\n",
+              load[0], load[1], load[2], opt.reps);
+  std::printf("%-10s %5s %10s %9s %9s %11s %12s %9s %9s\n", "map", "maps", "voxels", "wall_ms",
+              "cpu_ms", "cpu_ms/Mvox", "voxelise_ms", "mfd_ms", "edt_ms");
+  bool met = true;
+  for (const std::string& type : order) {
+    const TypeSamples& s = by_type[type];
+    if (s.cpu.empty()) continue;
+    const double per = bench::median(s.per_mvox);
+    met = met && per <= target_ms;
+    std::printf("%-10s %5zu %10.0f %9.2f %9.2f %11.2f %12.2f %9.2f %9.2f\n", type.c_str(),
+                s.cpu.size(), bench::median(s.voxels), bench::median(s.wall),
+                bench::median(s.cpu), per, bench::median(s.voxelise), bench::median(s.mfd),
+                bench::median(s.edt));
+  }
+  getloadavg(load, 3);
+  std::printf("load average after: %.2f %.2f %.2f\n", load[0], load[1], load[2]);
+  std::printf("target (thread CPU <= %.0f ms per 10^6 voxels, every type): %s\n", target_ms,
+              met ? "met" : "NOT met");
   return 0;
 }
