@@ -94,29 +94,27 @@ std::vector<int16_t> truncatedSquaredVoxels(const VoxelGrid& grid, int C, int Cs
   return a;
 }
 
-// max(best, D2 at voxel idx (plane k)) where D2 = min_dz g2(idx + dz plane) + dz^2; stops as soon
-// as the running minimum is <= best (D2 cannot raise the maximum) or dz^2 reaches it.
-inline int evaluateColumn(const int16_t* g2, int64_t idx, int k, int nz, int64_t plane, int best) {
-  int m = g2[idx];
-  for (int dz = 1; dz * dz < m; ++dz) {
-    const int dd = dz * dz;
-    if (k - dz >= 0) m = std::min(m, g2[idx - dz * plane] + dd);
-    if (k + dz < nz) m = std::min(m, g2[idx + dz * plane] + dd);
-    if (m <= best) return best;
-  }
-  return std::max(best, m);
-}
-
 // y pass of maxTruncatedSquared, row by row inside each plane: g2 = min over |d| <= C of
 // g1(row j + d) + d^2, stopping once d^2 reaches the row's largest value (no farther offset can
-// lower any voxel of it). The bulk of the ECS time: cloned for AVX2 (16 int16 lanes instead
-// of SSE2's 8; integer arithmetic, so every clone gives the same values), picked at load time.
+// lower any voxel of it), and skipping an offset row whose smallest value + d^2 reaches it (it
+// lowers no voxel either: open space, e.g. the sky of real windows, is skipped row by row
+// instead of voxel by voxel). The bulk of the ECS time on dense maps: cloned for AVX2 (16 int16
+// lanes instead of SSE2's 8; integer arithmetic, so every clone gives the same values), picked
+// at load time.
 QP_AVX2_CLONES void yPassEarlyExit(const int16_t* g1, int16_t* g2, int nx, int ny, int nz,
                                    int C) {
   const int64_t plane = static_cast<int64_t>(nx) * ny;
+  std::vector<int16_t> row_min(static_cast<size_t>(ny) * nz);
+  for (int64_t r = 0; r < static_cast<int64_t>(ny) * nz; ++r) {
+    const int16_t* src = g1 + r * nx;
+    int16_t m = src[0];
+    for (int i = 1; i < nx; ++i) m = src[i] < m ? src[i] : m;
+    row_min[r] = m;
+  }
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j) {
       const int64_t base = k * plane + static_cast<int64_t>(j) * nx;
+      const int16_t* mins = &row_min[static_cast<size_t>(k) * ny];
       const int16_t* src = g1 + base;
       int16_t* dst = g2 + base;
       int16_t row_max = 0;
@@ -125,9 +123,12 @@ QP_AVX2_CLONES void yPassEarlyExit(const int16_t* g1, int16_t* g2, int nx, int n
         row_max = std::max(row_max, src[i]);
       }
       for (int d = 1; d <= C && d * d < row_max; ++d) {
+        if (j - d < 0 && j + d >= ny) break;  // no row left on either side
         const int16_t dd = static_cast<int16_t>(d * d);
-        const int16_t* lo = j - d >= 0 ? src - static_cast<int64_t>(d) * nx : nullptr;
-        const int16_t* hi = j + d < ny ? src + static_cast<int64_t>(d) * nx : nullptr;
+        const int16_t* lo =
+            j - d >= 0 && mins[j - d] + dd < row_max ? src - static_cast<int64_t>(d) * nx : nullptr;
+        const int16_t* hi =
+            j + d < ny && mins[j + d] + dd < row_max ? src + static_cast<int64_t>(d) * nx : nullptr;
         int16_t m = 0;
         if (lo && hi) {
           for (int i = 0; i < nx; ++i) {
@@ -147,11 +148,49 @@ QP_AVX2_CLONES void yPassEarlyExit(const int16_t* g1, int16_t* g2, int nx, int n
             m = v > m ? v : m;
           }
         } else {
-          break;  // no row left on either side
+          continue;  // neither offset row lowers any voxel of this row
         }
         row_max = m;
       }
     }
+}
+
+// max(best, max over the n voxels idx.. of plane k of D2 = min_dz g2(. + dz plane) + dz^2):
+// the column minima of a run of voxels along x at once (vectorised, contiguous loads: one
+// voxel's column alone costs a cache miss per dz), stopping as soon as no minimum is above
+// best (D2 cannot raise the maximum) or dz^2 reaches the largest one (no farther plane lowers
+// any). Same integers as one column at a time, so the same maximum.
+constexpr int kRun = 64;
+QP_AVX2_CLONES int evaluateRun(const int16_t* g2, int64_t idx, int n, int k, int nz,
+                               int64_t plane, int best) {
+  int16_t m[kRun];
+  int16_t top = 0;
+  for (int i = 0; i < n; ++i) {
+    m[i] = g2[idx + i];
+    top = m[i] > top ? m[i] : top;
+  }
+  for (int dz = 1; dz * dz < top; ++dz) {
+    if (k - dz < 0 && k + dz >= nz) break;
+    const int16_t dd = static_cast<int16_t>(dz * dz);
+    if (k - dz >= 0) {
+      const int16_t* o = g2 + idx - dz * plane;
+      for (int i = 0; i < n; ++i) {
+        const int16_t a = static_cast<int16_t>(o[i] + dd);
+        m[i] = a < m[i] ? a : m[i];
+      }
+    }
+    if (k + dz < nz) {
+      const int16_t* o = g2 + idx + dz * plane;
+      for (int i = 0; i < n; ++i) {
+        const int16_t a = static_cast<int16_t>(o[i] + dd);
+        m[i] = a < m[i] ? a : m[i];
+      }
+    }
+    top = 0;
+    for (int i = 0; i < n; ++i) top = m[i] > top ? m[i] : top;
+    if (top <= best) return best;
+  }
+  return std::max<int>(best, top);
 }
 
 // max over voxels of the squared distance (voxel units) to the nearest occupied voxel, exact
@@ -167,7 +206,14 @@ int maxTruncatedSquared(const VoxelGrid& grid, int C, int16_t big) {
   const Vec3i& n = grid.dims();
   const int nx = n.x(), ny = n.y(), nz = n.z();
   const int64_t plane = static_cast<int64_t>(nx) * ny, total = plane * nz;
-  std::vector<int16_t> g1(static_cast<size_t>(total)), g2(static_cast<size_t>(total));
+  // Scratch kept per thread (4 MB for a 10^6-voxel map): fresh vectors cost a memset and a
+  // page fault per 4 kB on every call, about a tenth of the ECS. Every element is written by
+  // the x and y passes before it is read.
+  thread_local std::vector<int16_t> g1, g2;
+  if (g1.size() < static_cast<size_t>(total)) {
+    g1.resize(static_cast<size_t>(total));
+    g2.resize(static_cast<size_t>(total));
+  }
   rowPass(grid, C, big, g1.data());
   yPassEarlyExit(g1.data(), g2.data(), nx, ny, nz, C);
   // z pass, branch and bound on the maximum (g2 <= big everywhere: the x pass caps at big and
@@ -175,19 +221,19 @@ int maxTruncatedSquared(const VoxelGrid& grid, int C, int16_t big) {
   // maximum, so the bound is tight from the first voxel on.
   int best = 0;
   int16_t top = 0;
-  for (int16_t v : g2) top = v > top ? v : top;  // vectorised; max_element is not
-  const int64_t first = std::find(g2.begin(), g2.end(), top) - g2.begin();
-  best = evaluateColumn(g2.data(), first, static_cast<int>(first / plane), nz, plane, best);
-  constexpr int64_t kChunk = 64;  // the chunk maximum is a vectorised reduction
-  for (int64_t c0 = 0; c0 < total; c0 += kChunk) {
-    const int64_t c1 = std::min(total, c0 + kChunk);
-    int16_t m = 0;
-    for (int64_t i = c0; i < c1; ++i) m = g2[i] > m ? g2[i] : m;
-    if (m <= best) continue;
-    for (int64_t i = c0; i < c1; ++i)
-      if (g2[i] > best)
-        best = evaluateColumn(g2.data(), i, static_cast<int>(i / plane), nz, plane, best);
-  }
+  for (int64_t i = 0; i < total; ++i) top = g2[i] > top ? g2[i] : top;  // vectorised
+  const int64_t first = std::find(g2.begin(), g2.begin() + total, top) - g2.begin();
+  const int first_k = static_cast<int>(first / plane);
+  best = evaluateRun(g2.data(), first, 1, first_k, nz, plane, best);
+  // Runs of kRun voxels inside each plane (a run never crosses planes: one k for all lanes);
+  // a run whose largest G2 is not above best is skipped (D2 <= G2).
+  for (int k = 0; k < nz; ++k)
+    for (int64_t c0 = k * plane; c0 < (k + 1) * plane; c0 += kRun) {
+      const int n = static_cast<int>(std::min<int64_t>(kRun, (k + 1) * plane - c0));
+      int16_t m = 0;
+      for (int i = 0; i < n; ++i) m = g2[c0 + i] > m ? g2[c0 + i] : m;
+      if (m > best) best = evaluateRun(g2.data(), c0, n, k, nz, plane, best);
+    }
   return best;
 }
 }  // namespace
