@@ -7,7 +7,10 @@
 // (and thread CPU time of the cold plan),
 // the setup (grid build) share, expansions and jump steps, the JPS / A* time ratio (median of
 // per-map ratios, maps where both succeed) and checks that both return the same grid cost.
+// --dump 1 prints every plan's status, grid cost, path cost, expansions, pushes, jump steps and
+// a digest of the path points to 17 digits (A/B equality across commits).
 //   bench_frontend [--maps 10] [--reps 3] [--seed 1] [--planners jps,astar] [--config FILE]
+//                  [--dump 1]
 #include <sys/utsname.h>
 
 #include <cmath>
@@ -59,6 +62,7 @@ int main(int argc, char** argv) {
   int maps = 10, reps = 3;
   uint64_t seed = 1;
   std::string config;
+  bool dump = false;
   std::vector<std::string> planners = {"jps", "astar"};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -72,6 +76,8 @@ int main(int argc, char** argv) {
       seed = std::strtoull(v.c_str(), nullptr, 10);
     } else if (a == "--config") {
       config = v;
+    } else if (a == "--dump") {
+      dump = v != "0";
     } else if (a == "--planners") {
       planners.clear();
       std::stringstream ss(v);
@@ -143,6 +149,17 @@ int main(int argc, char** argv) {
           pmr.expansions = out.stats["expansions"];
           pmr.jump_steps = out.stats["jump_steps"];
           pmr.grid_cost = out.stats["grid_cost"];
+          if (dump && r == 0) {
+            double digest = 0.0;  // position-weighted sum: any moved or reordered point shows
+            for (size_t i = 0; i < out.value.positions.size(); ++i)
+              digest += static_cast<double>(i + 1) * out.value.positions[i].dot(Vec3(1, 3, 7));
+            std::printf("dump %s %llu %s %s grid_cost %.17g cost %.17g expansions %.0f pushes "
+                        "%.0f jump_steps %.0f points %zu digest %.17g\n",
+                        type.c_str(), static_cast<unsigned long long>(s), name.c_str(),
+                        toString(out.status), out.stats["grid_cost"],
+                        out.stats["cost"], out.stats["expansions"], out.stats["pushes"],
+                        out.stats["jump_steps"], out.value.positions.size(), digest);
+          }
           kept = std::move(fe);
         }
         for (int r = 0; r < reps; ++r) {
