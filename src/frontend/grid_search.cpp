@@ -171,7 +171,9 @@ void GridSearch::buildBits(const VoxelGrid& map) {
     words_[a] = (pdims_(a) + 63) / 64;
     row_stride_[a] = 3 * words_[a];
     const int64_t rows = static_cast<int64_t>(px) * py * pz / pdims_(a);
-    bits_[a].assign(static_cast<size_t>(rows * row_stride_[a]), 0ull);
+    // No fill: every blocked word is written below, candidate words when first computed
+    // (a 1.5 MB memset per episode otherwise).
+    bits_[a].resize(static_cast<size_t>(rows * row_stride_[a]));
     cand_ready_[a].assign(static_cast<size_t>(rows), 0);
   }
   const int wx = words_[0], wy = words_[1], wz = words_[2];
@@ -188,6 +190,7 @@ void GridSearch::buildBits(const VoxelGrid& map) {
     for (int j = 0; j < py; ++j) {
       uint64_t* row = bx + (static_cast<int64_t>(k) * py + j) * sx;
       if (k == 0 || j == 0 || k == pz - 1 || j == py - 1) {
+        for (int w = 0; w < wx; ++w) row[w] = 0;
         for (int i = 0; i < px; ++i) row[i >> 6] |= 1ull << (i & 63);
         continue;
       }
@@ -232,7 +235,7 @@ void GridSearch::buildBits(const VoxelGrid& map) {
       }
 }
 
-const uint64_t* GridSearch::computeCandRow(int a, int sgn, int64_t row) {
+uint64_t* GridSearch::computeCandRow(int a, int sgn, int64_t row) {
   const int W = words_[a], S = row_stride_[a];
   uint64_t* out = &bits_[a][row * S + W * (1 + sgn)];
   cand_ready_[a][row] |= static_cast<uint8_t>(1 << sgn);
@@ -253,7 +256,7 @@ const uint64_t* GridSearch::computeCandRow(int a, int sgn, int64_t row) {
   return out;
 }
 
-bool GridSearch::straightFailsFast(const Vec3i& c, int d_bit) {
+inline bool GridSearch::straightFailsFast(const Vec3i& c, int d_bit) {
   const AxisMove& am = axis_move_[d_bit];
   const int a = am.axis, p1 = am.p1, p2 = am.p2, s = am.sign;
   if (heuristic_ == HeuristicKind::kBall) {
@@ -313,8 +316,8 @@ void GridSearch::expandAStar(int64_t v, const Vec3i& c) {
   }
 }
 
-int GridSearch::jump(int64_t x, const Vec3i& c, int d_bit) {
-  return tables_.dir[d_bit].rank == 1 ? jumpStraight(c, d_bit) : jumpDiagonal(x, c, d_bit);
+int GridSearch::jump(int64_t x, const Vec3i& c, int d_bit, uint32_t m) {
+  return tables_.dir[d_bit].rank == 1 ? jumpStraight(c, d_bit) : jumpDiagonal(x, c, d_bit, m);
 }
 
 // Axis jump, 64 voxels per word. Along the row, the stop candidates are the first blocked
@@ -348,7 +351,7 @@ int GridSearch::jumpStraight(const Vec3i& c, int d_bit) {
   }
   const int64_t row = static_cast<int64_t>(c(p2)) * pdims_(p1) + c(p1);
   const uint64_t* axis = &bits_[a][row * row_stride_[a]];
-  const uint64_t* cand = candRow(a, s > 0 ? 0 : 1, row);
+  uint64_t* cand = candRow(a, s > 0 ? 0 : 1, row);
   const int start = c(a);
   const int first = start + s;
   for (int w = first >> 6;; w += s) {
@@ -379,16 +382,16 @@ int GridSearch::jumpStraight(const Vec3i& c, int d_bit) {
         jump_steps_ += steps;
         return steps;
       }
+      cand[w] &= ~bit;  // not forced (a goal voxel is kept: goal_bits marks it per search)
     }
   }
 }
 
-int GridSearch::jumpDiagonal(int64_t x, const Vec3i& c0, int d_bit) {
+int GridSearch::jumpDiagonal(int64_t x, const Vec3i& c0, int d_bit, uint32_t m) {
   const JpsDirTable& t = tables_.dir[d_bit];
   const int64_t step = off_[d_bit];
   const Vec3i d = offset_[d_bit];
   Vec3i c = c0;
-  uint32_t m = gatherMaskBits(c);
   for (int k = 1;; ++k) {
     if (m & tables_.move_req[d_bit]) return 0;
     x += step;
@@ -401,7 +404,7 @@ int GridSearch::jumpDiagonal(int64_t x, const Vec3i& c0, int d_bit) {
       if (m & tables_.move_req[sd]) continue;
       if (tables_.dir[sd].rank == 1) {
         if (!straightFailsFast(c, sd) && jumpStraight(c, sd)) return k;
-      } else if (jumpDiagonal(x, c, sd)) {
+      } else if (jumpDiagonal(x, c, sd, m)) {
         return k;
       }
     }
@@ -421,7 +424,7 @@ void GridSearch::expandJps(int64_t v, const Vec3i& c) {
   const double g = node(v).g;
   for (int b = 0; b < kNumBlockBits; ++b) {
     if (!(succ & (1u << b)) || (m & tables_.move_req[b])) continue;
-    const int steps = jump(v, c, b);
+    const int steps = jump(v, c, b, m);
     if (steps == 0) continue;
     relax(v, v + steps * off_[b], g + steps * step_len_[b], b, c + steps * offset_[b]);
   }

@@ -40,7 +40,7 @@ class __attribute__((visibility("hidden"))) GridSearch {
       m |= static_cast<uint32_t>(blocked_[idx + off_[b]]) << b;
     return m & ~(1u << kCentreBit);
   }
-  uint32_t gatherMaskBits(const Vec3i& c) const {
+  __attribute__((always_inline)) uint32_t gatherMaskBits(const Vec3i& c) const {
     const int w = (c.x() - 1) >> 6, o = (c.x() - 1) & 63;
     const uint64_t* centre =
         &bits_[0][(static_cast<int64_t>(c.z()) * pdims_.y() + c.y()) * row_stride_[0] + w];
@@ -74,9 +74,10 @@ class __attribute__((visibility("hidden"))) GridSearch {
   void relax(int64_t from, int64_t to, double g, int dir_bit, const Vec3i& to_coords);
   // Jumps from voxel x (padded coordinates c) along d; returns the number of steps to the jump
   // point, 0 if there is none.
-  int jump(int64_t x, const Vec3i& c, int d_bit);
+  // m: the blocked mask at c (the caller has it already).
+  int jump(int64_t x, const Vec3i& c, int d_bit, uint32_t m);
   int jumpStraight(const Vec3i& c, int d_bit);
-  int jumpDiagonal(int64_t x, const Vec3i& c, int d_bit);
+  int jumpDiagonal(int64_t x, const Vec3i& c, int d_bit, uint32_t m);
 
   const bool use_jps_;
   const JpsTables& tables_;
@@ -100,15 +101,18 @@ class __attribute__((visibility("hidden"))) GridSearch {
   // per row (cand_ready_ bit per direction): most rows are never jumped along.
   std::vector<uint64_t> bits_[3];
   std::vector<uint8_t> cand_ready_[3];
-  const uint64_t* candRow(int a, int sgn, int64_t row) {
+  // A candidate proven not forced is cleared from its row (the forced test depends on the
+  // voxel and the direction only, and the map does not change while the rows live): later
+  // jumps along the row skip it, and straightFailsFast decides more often.
+  uint64_t* candRow(int a, int sgn, int64_t row) {
     if (cand_ready_[a][row] & (1 << sgn))
       return &bits_[a][row * row_stride_[a] + words_[a] * (1 + sgn)];
     return computeCandRow(a, sgn, row);
   }
-  const uint64_t* computeCandRow(int a, int sgn, int64_t row);
+  uint64_t* computeCandRow(int a, int sgn, int64_t row);
   // True only if the axis jump from c along d_bit surely fails: the row holds no goal voxel and
   // the first stop in the current word is blocked. Lets diagonal jumps skip most sub-jumps.
-  bool straightFailsFast(const Vec3i& c, int d_bit);
+  __attribute__((always_inline)) inline bool straightFailsFast(const Vec3i& c, int d_bit);
   int words_[3] = {0, 0, 0};
   int row_stride_[3] = {0, 0, 0};
   int64_t gather_row_off_[9] = {};  // x-row offsets (words) of the 9 rows of a 3x3x3 block
