@@ -6,6 +6,9 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "quadplan/frontend/jps.h"
 #include "quadplan/map/path_utils.h"
@@ -35,7 +38,7 @@ bool heapWorse(const std::pair<double, double>& a, const std::pair<double, doubl
 }  // namespace
 
 namespace {
-// The pipeline makes a new front-end per episode; a fresh 1.5 MB of JPS bit rows per instance
+// The pipeline makes a new front-end per episode; a fresh 2.5 MB of JPS bit rows per instance
 // costs more in page faults than filling them. Destroyed instances leave their bit rows to the
 // next one on the same thread (at most two instances' worth kept).
 constexpr size_t kMaxPooledRows = 6;
@@ -152,14 +155,23 @@ inline uint64_t pack8(uint64_t w) {
 }
 
 // In-place 64x64 bit-matrix transpose (bit c of a[r] <-> bit r of a[c]) by recursive block
-// swaps (Hacker's Delight, 7-3, least-significant-bit-first convention).
+// swaps (Hacker's Delight, 7-3, least-significant-bit-first convention). Each round is written
+// as contiguous runs of j words so that the wide rounds vectorise (AVX2 clone: 4 words per
+// operation); the map's y and z rows are built with ~800 of these per episode.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 void transpose64(uint64_t a[64]) {
   uint64_t m = 0x00000000FFFFFFFFull;
   for (int j = 32; j != 0; j >>= 1, m ^= m << j) {
-    for (int k = 0; k < 64; k = ((k | j) + 1) & ~j) {
-      const uint64_t t = ((a[k] >> j) ^ a[k | j]) & m;
-      a[k | j] ^= t;
-      a[k] ^= t << j;
+    for (int base = 0; base < 64; base += 2 * j) {
+      uint64_t* lo = a + base;
+      uint64_t* hi = a + base + j;
+      for (int k = 0; k < j; ++k) {
+        const uint64_t t = ((lo[k] >> j) ^ hi[k]) & m;
+        hi[k] ^= t;
+        lo[k] ^= t << j;
+      }
     }
   }
 }
@@ -169,10 +181,10 @@ void GridSearch::buildBits(const VoxelGrid& map) {
   const int px = pdims_.x(), py = pdims_.y(), pz = pdims_.z();
   for (int a = 0; a < 3; ++a) {
     words_[a] = (pdims_(a) + 63) / 64;
-    row_stride_[a] = 3 * words_[a];
+    row_stride_[a] = 5 * words_[a];
     const int64_t rows = static_cast<int64_t>(px) * py * pz / pdims_(a);
     // No fill: every blocked word is written below, candidate words when first computed
-    // (a 1.5 MB memset per episode otherwise).
+    // (a 2.5 MB memset per episode otherwise).
     bits_[a].resize(static_cast<size_t>(rows * row_stride_[a]));
     cand_ready_[a].assign(static_cast<size_t>(rows), 0);
   }
@@ -197,6 +209,15 @@ void GridSearch::buildBits(const VoxelGrid& map) {
       const uint8_t* src = &occ[(static_cast<int64_t>(k - 1) * dims_.y() + (j - 1)) * nx];
       std::fill(tmp.begin(), tmp.end(), 0ull);
       int i = 0;
+#ifdef __SSE2__
+      // 16 voxels per compare + movemask (SSE2 is baseline on x86-64).
+      for (; i + 16 <= nx; i += 16) {
+        const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + i));
+        const uint32_t free16 =
+            static_cast<uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, _mm_setzero_si128())));
+        tmp[i >> 6] |= static_cast<uint64_t>(~free16 & 0xFFFFu) << (i & 63);
+      }
+#endif
       for (; i + 8 <= nx; i += 8) {
         uint64_t w;
         std::memcpy(&w, src + i, sizeof w);
@@ -242,7 +263,8 @@ uint64_t* GridSearch::computeCandRow(int a, int sgn, int64_t row) {
   const int p1 = a == 0 ? 1 : 0;
   const int64_t n1 = pdims_(p1);
   const uint64_t* base = bits_[a].data();
-  for (int w = 0; w < W; ++w) out[w] = 0;
+  uint64_t* known = out + 2 * W;  // the verified-forced words of this direction
+  for (int w = 0; w < W; ++w) out[w] = known[w] = 0;
   for (int dv = -1; dv <= 1; ++dv)
     for (int du = -1; du <= 1; ++du) {
       if (du == 0 && dv == 0) continue;
@@ -256,14 +278,14 @@ uint64_t* GridSearch::computeCandRow(int a, int sgn, int64_t row) {
   return out;
 }
 
-inline bool GridSearch::straightFailsFast(const Vec3i& c, int d_bit) {
+inline int GridSearch::straightQuick(const Vec3i& c, int d_bit) {
   const AxisMove& am = axis_move_[d_bit];
   const int a = am.axis, p1 = am.p1, p2 = am.p2, s = am.sign;
   if (heuristic_ == HeuristicKind::kBall) {
     const double du = c(p1) - target_(p1), dv = c(p2) - target_(p2);
-    if (du * du + dv * dv <= tol_vox_ * tol_vox_ + 1e-9) return false;  // row may cross the ball
+    if (du * du + dv * dv <= tol_vox_ * tol_vox_ + 1e-9) return -1;  // row may cross the ball
   } else if (goal_pad_(p1) == c(p1) && goal_pad_(p2) == c(p2)) {
-    return false;
+    return -1;
   }
   const int64_t row = static_cast<int64_t>(c(p2)) * pdims_(p1) + c(p1);
   const uint64_t* axis = &bits_[a][row * row_stride_[a]];
@@ -271,9 +293,10 @@ inline bool GridSearch::straightFailsFast(const Vec3i& c, int d_bit) {
   const int first = c(a) + s, w = first >> 6, o = first & 63;
   uint64_t bits = axis[w] | cand[w];
   bits &= s > 0 ? (~0ull << o) : (o == 63 ? ~0ull : ((1ull << (o + 1)) - 1));
-  if (!bits) return false;
+  if (!bits) return -1;
   const int t = s > 0 ? __builtin_ctzll(bits) : 63 - __builtin_clzll(bits);
-  return (axis[w] >> t) & 1u;
+  if ((axis[w] >> t) & 1u) return 0;
+  return (cand[2 * words_[a] + w] >> t) & 1u ? 1 : -1;  // verified forced: the jump succeeds
 }
 
 double GridSearch::heuristic(const Vec3i& c) const {
@@ -378,11 +401,17 @@ int GridSearch::jumpStraight(const Vec3i& c, int d_bit) {
       }
       Vec3i ct = c;
       ct(a) += steps * s;
-      if ((goal_bits & bit) || tables_.forced(d_bit, gatherMaskBits(ct))) {
+      uint64_t& known = cand[2 * words_[a] + w];
+      if ((goal_bits & bit) || (known & bit)) {
         jump_steps_ += steps;
         return steps;
       }
-      cand[w] &= ~bit;  // not forced (a goal voxel is kept: goal_bits marks it per search)
+      if (tables_.forced(d_bit, gatherMaskBits(ct))) {
+        known |= bit;
+        jump_steps_ += steps;
+        return steps;
+      }
+      cand[w] &= ~bit;  // not forced
     }
   }
 }
@@ -403,7 +432,8 @@ int GridSearch::jumpDiagonal(int64_t x, const Vec3i& c0, int d_bit, uint32_t m) 
     for (int sd : t.sub_dirs) {
       if (m & tables_.move_req[sd]) continue;
       if (tables_.dir[sd].rank == 1) {
-        if (!straightFailsFast(c, sd) && jumpStraight(c, sd)) return k;
+        const int q = straightQuick(c, sd);
+        if (q > 0 || (q < 0 && jumpStraight(c, sd))) return k;
       } else if (jumpDiagonal(x, c, sd, m)) {
         return k;
       }

@@ -94,25 +94,27 @@ class __attribute__((visibility("hidden"))) GridSearch {
   // A*: one byte per padded voxel (1 = blocked).
   std::vector<uint8_t> blocked_;
   // JPS: per axis a, rows along a indexed by the two other padded coordinates (lower axis
-  // fastest); each row holds 3 x words_[a] words (one cache line or two): the blocked bits (bit
-  // t = voxel at coordinate t), then per direction (+, -) the candidate bits: bit t set where
-  // one of the 8 rows around is blocked one step back (t - s) and free at t, i.e. where the ring
-  // filter of jps.h fails. Axis jumps test 64 voxels at once. Candidates are computed lazily
-  // per row (cand_ready_ bit per direction): most rows are never jumped along.
+  // fastest); each row holds 5 x words_[a] words: the blocked bits (bit t = voxel at coordinate
+  // t), then per direction (+, -) the candidate bits: bit t set where one of the 8 rows around
+  // is blocked one step back (t - s) and free at t, i.e. where the ring filter of jps.h fails;
+  // then per direction the candidates verified forced. Axis jumps test 64 voxels at once.
+  // Candidates are computed lazily per row (cand_ready_ bit per direction): most rows are never
+  // jumped along. The forced test depends on the voxel and the direction only and the map does
+  // not change while the rows live, so each candidate is tested once: cleared when not forced,
+  // marked when forced.
   std::vector<uint64_t> bits_[3];
   std::vector<uint8_t> cand_ready_[3];
-  // A candidate proven not forced is cleared from its row (the forced test depends on the
-  // voxel and the direction only, and the map does not change while the rows live): later
-  // jumps along the row skip it, and straightFailsFast decides more often.
   uint64_t* candRow(int a, int sgn, int64_t row) {
     if (cand_ready_[a][row] & (1 << sgn))
       return &bits_[a][row * row_stride_[a] + words_[a] * (1 + sgn)];
     return computeCandRow(a, sgn, row);
   }
   uint64_t* computeCandRow(int a, int sgn, int64_t row);
-  // True only if the axis jump from c along d_bit surely fails: the row holds no goal voxel and
-  // the first stop in the current word is blocked. Lets diagonal jumps skip most sub-jumps.
-  __attribute__((always_inline)) inline bool straightFailsFast(const Vec3i& c, int d_bit);
+  // Whether the axis jump from c along d_bit succeeds, decided from the current word when the
+  // row holds no goal voxel: 0 if its first stop is blocked, 1 if it is a candidate verified
+  // forced, -1 (undecided: run jumpStraight) otherwise. Lets diagonal jumps skip most
+  // sub-jumps.
+  __attribute__((always_inline)) inline int straightQuick(const Vec3i& c, int d_bit);
   int words_[3] = {0, 0, 0};
   int row_stride_[3] = {0, 0, 0};
   int64_t gather_row_off_[9] = {};  // x-row offsets (words) of the 9 rows of a 3x3x3 block
