@@ -35,22 +35,48 @@ void rowPass(const VoxelGrid& grid, int C, int16_t big, int16_t* out_all) {
       out[i] = d <= C ? static_cast<int16_t>(d * d) : big;
     }
   };
+  // Run ends found 8 bytes at a time (bytes are 0 or 1, VoxelGrid's invariant; little-endian
+  // byte order for the ctz): no branch per voxel, which mispredicts at every run end on
+  // cluttered maps.
+  constexpr uint64_t kLow = 0x0101010101010101ull;
+  auto firstSet = [](uint64_t m) { return __builtin_ctzll(m) >> 3; };
   for (int64_t row = 0; row < total; row += nx) {
     const uint8_t* o = &occ[row];
     int16_t* out = out_all + row;
     int prev = -kNone;  // last occupied index
     int u = 0;
     while (true) {
-      while (u + 8 <= nx) {
+      // u = first occupied voxel at or after u (nx if none)
+      for (;; u += 8) {
+        if (u + 8 > nx) {
+          while (u < nx && !o[u]) ++u;
+          break;
+        }
         uint64_t w;
         std::memcpy(&w, o + u, sizeof w);
-        if (w) break;
-        u += 8;
+        if (w & kLow) {
+          u += firstSet(w & kLow);
+          break;
+        }
       }
-      while (u < nx && !o[u]) ++u;
       if (u >= nx) break;
       fill(out, std::max(prev + 1, 0), u, prev, u);
-      while (u < nx && o[u]) out[u++] = 0;  // the run of occupied voxels
+      // e = first free voxel after the run of occupied voxels starting at u
+      int e = u + 1;
+      for (;; e += 8) {
+        if (e + 8 > nx) {
+          while (e < nx && o[e]) ++e;
+          break;
+        }
+        uint64_t w;
+        std::memcpy(&w, o + e, sizeof w);
+        if (~w & kLow) {
+          e += firstSet(~w & kLow);
+          break;
+        }
+      }
+      std::fill(out + u, out + e, int16_t{0});
+      u = e;
       prev = u - 1;
     }
     fill(out, std::max(prev + 1, 0), nx, prev, nx - 1 + kNone);
