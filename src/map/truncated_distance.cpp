@@ -185,10 +185,13 @@ QP_AVX2_CLONES void yPassEarlyExit(const int16_t* g1, int16_t* g2, int nx, int n
 // the column minima of a run of voxels along x at once (vectorised, contiguous loads: one
 // voxel's column alone costs a cache miss per dz), stopping as soon as no minimum is above
 // best (D2 cannot raise the maximum) or dz^2 reaches the largest one (no farther plane lowers
-// any). Same integers as one column at a time, so the same maximum.
+// any). A plane whose run minimum (run_min[dz * runs], the same run in plane k + dz) + dz^2
+// reaches the largest minimum cannot lower any lane and is not read: open space above and
+// below (the sky of real windows) costs a comparison per plane. Same integers as one column at
+// a time, so the same maximum.
 constexpr int kRun = 64;
-QP_AVX2_CLONES int evaluateRun(const int16_t* g2, int64_t idx, int n, int k, int nz,
-                               int64_t plane, int best) {
+QP_AVX2_CLONES int evaluateRun(const int16_t* g2, const int16_t* run_min, int64_t runs,
+                               int64_t idx, int n, int k, int nz, int64_t plane, int best) {
   int16_t m[kRun];
   int16_t top = 0;
   for (int i = 0; i < n; ++i) {
@@ -198,20 +201,24 @@ QP_AVX2_CLONES int evaluateRun(const int16_t* g2, int64_t idx, int n, int k, int
   for (int dz = 1; dz * dz < top; ++dz) {
     if (k - dz < 0 && k + dz >= nz) break;
     const int16_t dd = static_cast<int16_t>(dz * dz);
-    if (k - dz >= 0) {
+    bool lowered = false;
+    if (k - dz >= 0 && run_min[-dz * runs] + dd < top) {
       const int16_t* o = g2 + idx - dz * plane;
       for (int i = 0; i < n; ++i) {
         const int16_t a = static_cast<int16_t>(o[i] + dd);
         m[i] = a < m[i] ? a : m[i];
       }
+      lowered = true;
     }
-    if (k + dz < nz) {
+    if (k + dz < nz && run_min[dz * runs] + dd < top) {
       const int16_t* o = g2 + idx + dz * plane;
       for (int i = 0; i < n; ++i) {
         const int16_t a = static_cast<int16_t>(o[i] + dd);
         m[i] = a < m[i] ? a : m[i];
       }
+      lowered = true;
     }
+    if (!lowered) continue;
     top = 0;
     for (int i = 0; i < n; ++i) top = m[i] > top ? m[i] : top;
     if (top <= best) return best;
@@ -243,23 +250,42 @@ int maxTruncatedSquared(const VoxelGrid& grid, int C, int16_t big) {
   rowPass(grid, C, big, g1.data());
   yPassEarlyExit(g1.data(), g2.data(), nx, ny, nz, C);
   // z pass, branch and bound on the maximum (g2 <= big everywhere: the x pass caps at big and
-  // the y pass only lowers values). Start from the largest G2 value: usually at or next to the
-  // maximum, so the bound is tight from the first voxel on.
-  int best = 0;
+  // the y pass only lowers values), over runs of kRun voxels along x inside a plane (a run
+  // never crosses planes: one k for all lanes); per run its minimum and maximum G2 first.
+  const int64_t runs = (plane + kRun - 1) / kRun;
+  thread_local std::vector<int16_t> run_min, run_max;
+  run_min.resize(static_cast<size_t>(runs * nz));
+  run_max.resize(static_cast<size_t>(runs * nz));
   int16_t top = 0;
-  for (int64_t i = 0; i < total; ++i) top = g2[i] > top ? g2[i] : top;  // vectorised
-  const int64_t first = std::find(g2.begin(), g2.begin() + total, top) - g2.begin();
-  const int first_k = static_cast<int>(first / plane);
-  best = evaluateRun(g2.data(), first, 1, first_k, nz, plane, best);
-  // Runs of kRun voxels inside each plane (a run never crosses planes: one k for all lanes);
-  // a run whose largest G2 is not above best is skipped (D2 <= G2).
+  int64_t top_run = 0;
   for (int k = 0; k < nz; ++k)
-    for (int64_t c0 = k * plane; c0 < (k + 1) * plane; c0 += kRun) {
+    for (int64_t r = 0; r < runs; ++r) {
+      const int64_t c0 = k * plane + r * kRun;
       const int n = static_cast<int>(std::min<int64_t>(kRun, (k + 1) * plane - c0));
-      int16_t m = 0;
-      for (int i = 0; i < n; ++i) m = g2[c0 + i] > m ? g2[c0 + i] : m;
-      if (m > best) best = evaluateRun(g2.data(), c0, n, k, nz, plane, best);
+      int16_t lo = g2[c0], hi = 0;
+      for (int i = 0; i < n; ++i) {  // vectorised
+        lo = g2[c0 + i] < lo ? g2[c0 + i] : lo;
+        hi = g2[c0 + i] > hi ? g2[c0 + i] : hi;
+      }
+      run_min[k * runs + r] = lo;
+      run_max[k * runs + r] = hi;
+      if (hi > top) {
+        top = hi;
+        top_run = k * runs + r;
+      }
     }
+  auto evaluate = [&](int64_t run_index, int best) {
+    const int k = static_cast<int>(run_index / runs);
+    const int64_t c0 = k * plane + (run_index % runs) * kRun;
+    const int n = static_cast<int>(std::min<int64_t>(kRun, (k + 1) * plane - c0));
+    return evaluateRun(g2.data(), &run_min[run_index], runs, c0, n, k, nz, plane, best);
+  };
+  // Start from the run holding the largest G2 value: usually at or next to the maximum, so the
+  // bound is tight from the first run on; a run whose largest G2 is not above best is skipped
+  // (D2 <= G2).
+  int best = evaluate(top_run, 0);
+  for (int64_t r = 0; r < runs * nz; ++r)
+    if (run_max[r] > best) best = evaluate(r, best);
   return best;
 }
 }  // namespace
