@@ -66,6 +66,20 @@ GridSearch::GridSearch(bool use_jps) : use_jps_(use_jps), tables_(jpsTables()) {
     // Exact constants (not sqrt of the offset) keep A* and JPS sums bit-comparable.
     const int r2 = e.squaredNorm();
     step_len_[b] = r2 == 1 ? 1.0 : r2 == 2 ? kSqrt2 : r2 == 3 ? kSqrt3 : 0.0;
+    if (r2 >= 2) {
+      const JpsDirTable& t = tables_.dir[b];
+      DiagMove& dm = diag_move_[b];
+      dm.req = tables_.move_req[b];
+      dm.has_rules = !t.rules.empty();
+      dm.layer_lo = t.layer_lo;
+      dm.layer_hi = t.layer_hi;
+      dm.n_sub = static_cast<int>(t.sub_dirs.size());
+      for (int i = 0; i < dm.n_sub && i < 6; ++i) {
+        dm.sub[i] = t.sub_dirs[i];
+        dm.sub_req[i] = tables_.move_req[t.sub_dirs[i]];
+        dm.sub_rank[i] = tables_.dir[t.sub_dirs[i]].rank;
+      }
+    }
     if (r2 == 1) {
       AxisMove& am = axis_move_[b];
       am.axis = e.x() != 0 ? 0 : e.y() != 0 ? 1 : 2;
@@ -340,7 +354,9 @@ void GridSearch::expandAStar(int64_t v, const Vec3i& c) {
 }
 
 int GridSearch::jump(int64_t x, const Vec3i& c, int d_bit, uint32_t m) {
-  return tables_.dir[d_bit].rank == 1 ? jumpStraight(c, d_bit) : jumpDiagonal(x, c, d_bit, m);
+  const int rank = tables_.dir[d_bit].rank;
+  return rank == 1 ? jumpStraight(c, d_bit)
+                   : rank == 2 ? jumpPlanar(x, c, d_bit, m) : jumpDiagonal(x, c, d_bit, m);
 }
 
 // Axis jump, 64 voxels per word. Along the row, the stop candidates are the first blocked
@@ -416,25 +432,58 @@ int GridSearch::jumpStraight(const Vec3i& c, int d_bit) {
   }
 }
 
-int GridSearch::jumpDiagonal(int64_t x, const Vec3i& c0, int d_bit, uint32_t m) {
-  const JpsDirTable& t = tables_.dir[d_bit];
+// Planar diagonal: forced neighbours only off-plane (the layer filter of jps.h), then the two
+// axis sub-jumps, decided from the current word where possible.
+int GridSearch::jumpPlanar(int64_t x, Vec3i c, int d_bit, uint32_t m) {
+  const DiagMove& dm = diag_move_[d_bit];
   const int64_t step = off_[d_bit];
   const Vec3i d = offset_[d_bit];
-  Vec3i c = c0;
+  const int s0 = dm.sub[0], s1 = dm.sub[1];
   for (int k = 1;; ++k) {
-    if (m & tables_.move_req[d_bit]) return 0;
+    if (m & dm.req) return 0;
     x += step;
     c += d;
     ++jump_steps_;
     if (isGoal(x, c)) return k;
     m = gatherMaskBits(c);
-    if (!tables_.quickNoForced(d_bit, m) && tables_.forced(d_bit, m)) return k;
-    for (int sd : t.sub_dirs) {
-      if (m & tables_.move_req[sd]) continue;
-      if (tables_.dir[sd].rank == 1) {
+    if (dm.has_rules) {
+      const uint32_t lo = m & dm.layer_lo, hi = m & dm.layer_hi;
+      const bool quiet = (lo == 0 || lo == dm.layer_lo) && (hi == 0 || hi == dm.layer_hi);
+      if (!quiet && tables_.forced(d_bit, m)) return k;
+    }
+    if (!(m & dm.sub_req[0])) {
+      const int q = straightQuick(c, s0);
+      if (q > 0 || (q < 0 && jumpStraight(c, s0))) return k;
+    }
+    if (!(m & dm.sub_req[1])) {
+      const int q = straightQuick(c, s1);
+      if (q > 0 || (q < 0 && jumpStraight(c, s1))) return k;
+    }
+  }
+}
+
+// 3-D diagonal: no forced neighbours (derived, tested), sub-jumps along its 3 axes, then its 3
+// planar diagonals.
+int GridSearch::jumpDiagonal(int64_t x, const Vec3i& c0, int d_bit, uint32_t m) {
+  const DiagMove& dm = diag_move_[d_bit];
+  const int64_t step = off_[d_bit];
+  const Vec3i d = offset_[d_bit];
+  Vec3i c = c0;
+  for (int k = 1;; ++k) {
+    if (m & dm.req) return 0;
+    x += step;
+    c += d;
+    ++jump_steps_;
+    if (isGoal(x, c)) return k;
+    m = gatherMaskBits(c);
+    if (dm.has_rules && !tables_.quickNoForced(d_bit, m) && tables_.forced(d_bit, m)) return k;
+    for (int i = 0; i < dm.n_sub; ++i) {
+      if (m & dm.sub_req[i]) continue;
+      const int sd = dm.sub[i];
+      if (dm.sub_rank[i] == 1) {
         const int q = straightQuick(c, sd);
         if (q > 0 || (q < 0 && jumpStraight(c, sd))) return k;
-      } else if (jumpDiagonal(x, c, sd, m)) {
+      } else if (jumpPlanar(x, c, sd, m)) {
         return k;
       }
     }

@@ -77,7 +77,19 @@ class __attribute__((visibility("hidden"))) GridSearch {
   // m: the blocked mask at c (the caller has it already).
   int jump(int64_t x, const Vec3i& c, int d_bit, uint32_t m);
   int jumpStraight(const Vec3i& c, int d_bit);
-  int jumpDiagonal(int64_t x, const Vec3i& c, int d_bit, uint32_t m);
+  int jumpDiagonal(int64_t x, const Vec3i& c, int d_bit, uint32_t m);  // rank 3
+  int jumpPlanar(int64_t x, Vec3i c, int d_bit, uint32_t m);            // rank 2
+  // A diagonal direction's table entries in one place (the jump loops' per-step constants).
+  struct DiagMove {
+    uint32_t req = 0;                 // move requirement of the direction
+    bool has_rules = false;           // any forced-neighbour rule at all
+    uint32_t layer_lo = 0, layer_hi = 0;  // rank 2: quick filter layers
+    int n_sub = 0;
+    int sub[6] = {};                  // natural sub-directions, axis moves first
+    uint32_t sub_req[6] = {};
+    int sub_rank[6] = {};
+  };
+  DiagMove diag_move_[kNumBlockBits];
 
   const bool use_jps_;
   const JpsTables& tables_;
