@@ -486,3 +486,33 @@ TEST(Jps, FreshInstancesOnGeneratedMapsMatchAStar) {
     }
   }
 }
+
+// The bit rows keep what jumps learnt about candidates (not forced: cleared; forced: marked)
+// for as long as the map is unchanged, across searches and plans of one instance: many
+// start / goal pairs on one cluttered map, with and without the tolerance fallback, must keep
+// matching A*'s grid cost.
+TEST(Jps, CandidateMemoryAcrossPlansOnOneMap) {
+  Rng rng(4242);
+  VoxelGrid g = makeGrid(Vec3(70, 40, 12), 1.0);  // rows longer than one 64-bit word along x
+  for (int64_t i = 0; i < g.numVoxels(); ++i)
+    if (rng.bernoulli(0.25)) g.setOccupied(g.unlinear(i));
+  std::vector<Vec3> free;
+  for (int64_t i = 0; i < g.numVoxels(); ++i)
+    if (!g.occupiedLinear(i)) free.push_back(g.center(g.unlinear(i)));
+  JpsFrontEnd jps;
+  AStarFrontEnd astar;
+  int solved = 0;
+  for (int it = 0; it < 60; ++it) {
+    const Vec3 s = free[rng.integer(0, static_cast<int64_t>(free.size()) - 1)];
+    const Vec3 t = free[rng.integer(0, static_cast<int64_t>(free.size()) - 1)];
+    const Problem p = makeProblem(g, s, t, it % 2 ? 1.5 : 0.0);
+    auto rj = jps.plan(p, StopCondition());
+    auto ra = astar.plan(p, StopCondition());
+    ASSERT_EQ(rj.status, ra.status) << it;
+    if (!ra.ok()) continue;
+    ++solved;
+    ASSERT_NEAR(rj.stats["grid_cost"], ra.stats["grid_cost"], 1e-9 * ra.stats["grid_cost"])
+        << it;
+  }
+  EXPECT_GT(solved, 20);
+}
