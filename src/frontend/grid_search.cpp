@@ -79,6 +79,19 @@ GridSearch::GridSearch(bool use_jps) : use_jps_(use_jps), tables_(jpsTables()) {
         dm.sub_req[i] = tables_.move_req[t.sub_dirs[i]];
         dm.sub_rank[i] = tables_.dir[t.sub_dirs[i]].rank;
       }
+      if (r2 == 2) {
+        static const std::array<PlanarFn, 36> table =
+            planarTable(std::make_index_sequence<36>());
+        auto axisSign = [](int bit, int* a, int* sign_pos) {
+          const Vec3i e = jps::bitOffset(bit);
+          *a = e.x() != 0 ? 0 : e.y() != 0 ? 1 : 2;
+          *sign_pos = e(*a) > 0 ? 1 : 0;
+        };
+        int a0, p0, a1, p1;
+        axisSign(dm.sub[0], &a0, &p0);
+        axisSign(dm.sub[1], &a1, &p1);
+        planar_fn_[b] = table[a0 * 12 + p0 * 6 + a1 * 2 + p1];
+      }
     }
     if (r2 == 1) {
       AxisMove& am = axis_move_[b];
@@ -356,7 +369,8 @@ void GridSearch::expandAStar(int64_t v, const Vec3i& c) {
 int GridSearch::jump(int64_t x, const Vec3i& c, int d_bit, uint32_t m) {
   const int rank = tables_.dir[d_bit].rank;
   return rank == 1 ? jumpStraight(c, d_bit)
-                   : rank == 2 ? jumpPlanar(x, c, d_bit, m) : jumpDiagonal(x, c, d_bit, m);
+                   : rank == 2 ? (this->*planar_fn_[d_bit])(x, c, d_bit, m)
+                               : jumpDiagonal(x, c, d_bit, m);
 }
 
 // Axis jump, 64 voxels per word. Along the row, the stop candidates are the first blocked
@@ -432,13 +446,37 @@ int GridSearch::jumpStraight(const Vec3i& c, int d_bit) {
   }
 }
 
+template <int A, int S>
+inline int GridSearch::straightQuickT(const Vec3i& c) {
+  constexpr int P1 = A == 0 ? 1 : 0, P2 = A == 2 ? 1 : 2;
+  if (heuristic_ == HeuristicKind::kBall) {
+    const double du = c(P1) - target_(P1), dv = c(P2) - target_(P2);
+    if (du * du + dv * dv <= tol_vox_ * tol_vox_ + 1e-9) return -1;  // row may cross the ball
+  } else if (goal_pad_(P1) == c(P1) && goal_pad_(P2) == c(P2)) {
+    return -1;
+  }
+  const int64_t row = static_cast<int64_t>(c(P2)) * pdims_(P1) + c(P1);
+  const uint64_t* axis = &bits_[A][row * row_stride_[A]];
+  const uint64_t* cand = candRow(A, S > 0 ? 0 : 1, row);
+  const int first = c(A) + S, w = first >> 6, o = first & 63;
+  uint64_t bits = axis[w] | cand[w];
+  if constexpr (S > 0)
+    bits &= ~0ull << o;
+  else
+    bits &= o == 63 ? ~0ull : ((1ull << (o + 1)) - 1);
+  if (!bits) return -1;
+  const int t = S > 0 ? __builtin_ctzll(bits) : 63 - __builtin_clzll(bits);
+  if ((axis[w] >> t) & 1u) return 0;
+  return (cand[2 * words_[A] + w] >> t) & 1u ? 1 : -1;  // verified forced: the jump succeeds
+}
+
 // Planar diagonal: forced neighbours only off-plane (the layer filter of jps.h), then the two
-// axis sub-jumps, decided from the current word where possible.
+// axis sub-jumps, decided from the current word where possible (straightQuick).
+template <int A0, int S0, int A1, int S1>
 int GridSearch::jumpPlanar(int64_t x, Vec3i c, int d_bit, uint32_t m) {
   const DiagMove& dm = diag_move_[d_bit];
   const int64_t step = off_[d_bit];
   const Vec3i d = offset_[d_bit];
-  const int s0 = dm.sub[0], s1 = dm.sub[1];
   for (int k = 1;; ++k) {
     if (m & dm.req) return 0;
     x += step;
@@ -452,14 +490,30 @@ int GridSearch::jumpPlanar(int64_t x, Vec3i c, int d_bit, uint32_t m) {
       if (!quiet && tables_.forced(d_bit, m)) return k;
     }
     if (!(m & dm.sub_req[0])) {
-      const int q = straightQuick(c, s0);
-      if (q > 0 || (q < 0 && jumpStraight(c, s0))) return k;
+      const int q = straightQuickT<A0, S0>(c);
+      if (q > 0 || (q < 0 && jumpStraight(c, dm.sub[0]))) return k;
     }
     if (!(m & dm.sub_req[1])) {
-      const int q = straightQuick(c, s1);
-      if (q > 0 || (q < 0 && jumpStraight(c, s1))) return k;
+      const int q = straightQuickT<A1, S1>(c);
+      if (q > 0 || (q < 0 && jumpStraight(c, dm.sub[1]))) return k;
     }
   }
+}
+
+// Code = a0 * 12 + (s0 > 0) * 6 + a1 * 2 + (s1 > 0); pairs on one axis are not directions.
+template <int Code>
+constexpr GridSearch::PlanarFn GridSearch::planarEntry() {
+  constexpr int a0 = Code / 12, s0 = (Code / 6) % 2 ? 1 : -1;
+  constexpr int a1 = (Code / 2) % 3, s1 = Code % 2 ? 1 : -1;
+  if constexpr (a0 == a1)
+    return nullptr;
+  else
+    return &GridSearch::jumpPlanar<a0, s0, a1, s1>;
+}
+
+template <size_t... I>
+std::array<GridSearch::PlanarFn, 36> GridSearch::planarTable(std::index_sequence<I...>) {
+  return {planarEntry<static_cast<int>(I)>()...};
 }
 
 // 3-D diagonal: no forced neighbours (derived, tested), sub-jumps along its 3 axes, then its 3
@@ -483,7 +537,7 @@ int GridSearch::jumpDiagonal(int64_t x, const Vec3i& c0, int d_bit, uint32_t m) 
       if (dm.sub_rank[i] == 1) {
         const int q = straightQuick(c, sd);
         if (q > 0 || (q < 0 && jumpStraight(c, sd))) return k;
-      } else if (jumpPlanar(x, c, sd, m)) {
+      } else if ((this->*planar_fn_[sd])(x, c, sd, m)) {
         return k;
       }
     }

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "jps_tables.h"
@@ -78,7 +80,20 @@ class __attribute__((visibility("hidden"))) GridSearch {
   int jump(int64_t x, const Vec3i& c, int d_bit, uint32_t m);
   int jumpStraight(const Vec3i& c, int d_bit);
   int jumpDiagonal(int64_t x, const Vec3i& c, int d_bit, uint32_t m);  // rank 3
-  int jumpPlanar(int64_t x, Vec3i c, int d_bit, uint32_t m);            // rank 2
+  // Rank 2, specialised per pair of axis sub-directions (axis A0 sign S0, then A1 S1, the
+  // table's order): the two sub-jump tests per step are the inner loop of JPS on these maps,
+  // and fixed axes and signs fold the row arithmetic. planar_fn_ holds the instance per
+  // direction.
+  template <int A0, int S0, int A1, int S1>
+  int jumpPlanar(int64_t x, Vec3i c, int d_bit, uint32_t m);
+  using PlanarFn = int (GridSearch::*)(int64_t, Vec3i, int, uint32_t);
+  PlanarFn planar_fn_[kNumBlockBits] = {};
+  template <int Code>
+  static constexpr PlanarFn planarEntry();
+  template <size_t... I>
+  static std::array<PlanarFn, 36> planarTable(std::index_sequence<I...>);
+  template <int A, int S>
+  __attribute__((always_inline)) inline int straightQuickT(const Vec3i& c);
   // A diagonal direction's table entries in one place (the jump loops' per-step constants).
   struct DiagMove {
     uint32_t req = 0;                 // move requirement of the direction
