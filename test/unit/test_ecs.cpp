@@ -117,6 +117,32 @@ TEST(Ecs, MaxFreeDistanceEqualsTheFullTransform) {
   EXPECT_EQ(maxFreeDistance(full), 0.0);
 }
 
+// Real windows are mostly open space: a ground layer, a few tall columns and trees, sky above
+// (max free distance ~40-50 voxels). The pruned passes skip offset rows and planes that cannot
+// lower anything there and walk columns a run of 64 voxels at a time (runs that straddle rows,
+// planes whose size is not a multiple of 64): the maximum must still equal the full transform.
+TEST(Ecs, MaxFreeDistanceOnOpenRealLikeWindows) {
+  Rng rng(11);
+  for (int trial = 0; trial < 4; ++trial) {
+    VoxelGrid g = grid(Vec3(0.1 * rng.integer(90, 130), 0.1 * rng.integer(40, 70), 5.0));
+    const Vec3i n = g.dims();
+    for (int i = 0; i < n.x(); ++i)
+      for (int j = 0; j < n.y(); ++j)
+        if (rng.bernoulli(0.6)) g.setOccupied(Vec3i(i, j, 0));  // patchy ground
+    const int columns = static_cast<int>(rng.integer(1, 5));
+    for (int c = 0; c < columns; ++c) {
+      const int ci = static_cast<int>(rng.integer(0, n.x() - 1));
+      const int cj = static_cast<int>(rng.integer(0, n.y() - 1));
+      const int h = static_cast<int>(rng.integer(3, n.z() - 1));
+      for (int k = 0; k < h; ++k) g.setOccupied(Vec3i(ci, cj, k));
+    }
+    const std::vector<float> d = g.distanceField();
+    const double want = *std::max_element(d.begin(), d.end());
+    EXPECT_NEAR(maxFreeDistance(g), want, 1e-5) << trial;
+    EXPECT_GT(want, 2.0) << trial;  // the open-space regime, not a cluttered map
+  }
+}
+
 // Issue 11: the ECS fast paths (branch-free structure count, pruned last pass of the truncated
 // transform, inlined voxelisation) give the values of the straightforward definitions on the
 // product's generated maps and on random dense grids: structure by a per-voxel neighbour test,
