@@ -21,7 +21,8 @@ constexpr int kMaxCap = 100;
 // x pass: squared distance to the nearest occupied voxel of the row, C voxels at most (`big`
 // beyond). Occupied voxels are found 8 bytes at a time; each gap between two of them is filled
 // by one branch-free (vectorised) loop.
-void rowPass(const VoxelGrid& grid, int C, int16_t big, int16_t* out_all) {
+// Cloned for AVX2 like the y pass: the gap fill is most of its instructions.
+QP_AVX2_CLONES void rowPass(const VoxelGrid& grid, int C, int16_t big, int16_t* out_all) {
   const Vec3i& n = grid.dims();
   const int nx = n.x();
   const int64_t total = static_cast<int64_t>(nx) * n.y() * n.z();
