@@ -305,27 +305,6 @@ uint64_t* GridSearch::computeCandRow(int a, int sgn, int64_t row) {
   return out;
 }
 
-inline int GridSearch::straightQuick(const Vec3i& c, int d_bit) {
-  const AxisMove& am = axis_move_[d_bit];
-  const int a = am.axis, p1 = am.p1, p2 = am.p2, s = am.sign;
-  if (heuristic_ == HeuristicKind::kBall) {
-    const double du = c(p1) - target_(p1), dv = c(p2) - target_(p2);
-    if (du * du + dv * dv <= tol_vox_ * tol_vox_ + 1e-9) return -1;  // row may cross the ball
-  } else if (goal_pad_(p1) == c(p1) && goal_pad_(p2) == c(p2)) {
-    return -1;
-  }
-  const int64_t row = static_cast<int64_t>(c(p2)) * pdims_(p1) + c(p1);
-  const uint64_t* axis = &bits_[a][row * row_stride_[a]];
-  const uint64_t* cand = candRow(a, s > 0 ? 0 : 1, row);
-  const int first = c(a) + s, w = first >> 6, o = first & 63;
-  uint64_t bits = axis[w] | cand[w];
-  bits &= s > 0 ? (~0ull << o) : (o == 63 ? ~0ull : ((1ull << (o + 1)) - 1));
-  if (!bits) return -1;
-  const int t = s > 0 ? __builtin_ctzll(bits) : 63 - __builtin_clzll(bits);
-  if ((axis[w] >> t) & 1u) return 0;
-  return (cand[2 * words_[a] + w] >> t) & 1u ? 1 : -1;  // verified forced: the jump succeeds
-}
-
 double GridSearch::heuristic(const Vec3i& c) const {
   const Vec3 d = c.cast<double>() - target_;
   switch (heuristic_) {
@@ -468,6 +447,18 @@ inline int GridSearch::straightQuickT(const Vec3i& c) {
   const int t = S > 0 ? __builtin_ctzll(bits) : 63 - __builtin_clzll(bits);
   if ((axis[w] >> t) & 1u) return 0;
   return (cand[2 * words_[A] + w] >> t) & 1u ? 1 : -1;  // verified forced: the jump succeeds
+}
+
+inline int GridSearch::straightQuick(const Vec3i& c, int d_bit) {
+  const AxisMove& am = axis_move_[d_bit];
+  switch (am.axis * 2 + (am.sign > 0)) {
+    case 0: return straightQuickT<0, -1>(c);
+    case 1: return straightQuickT<0, 1>(c);
+    case 2: return straightQuickT<1, -1>(c);
+    case 3: return straightQuickT<1, 1>(c);
+    case 4: return straightQuickT<2, -1>(c);
+    default: return straightQuickT<2, 1>(c);
+  }
 }
 
 // Planar diagonal: forced neighbours only off-plane (the layer filter of jps.h), then the two
