@@ -46,19 +46,28 @@ std::vector<std::vector<uint64_t>>& bitRowPool() {
   thread_local std::vector<std::vector<uint64_t>> pool;
   return pool;
 }
+std::vector<std::vector<uint64_t>>& knownRowPool() {
+  thread_local std::vector<std::vector<uint64_t>> pool;
+  return pool;
+}
 }  // namespace
 
 GridSearch::~GridSearch() {
-  auto& pool = bitRowPool();
-  for (auto& b : bits_)
-    if (b.capacity() > 0 && pool.size() < kMaxPooledRows) pool.push_back(std::move(b));
+  for (auto* rows : {bits_, known_}) {
+    auto& pool = rows == bits_ ? bitRowPool() : knownRowPool();
+    for (int a = 0; a < 3; ++a)
+      if (rows[a].capacity() > 0 && pool.size() < kMaxPooledRows)
+        pool.push_back(std::move(rows[a]));
+  }
 }
 
 GridSearch::GridSearch(bool use_jps) : use_jps_(use_jps), tables_(jpsTables()) {
-  auto& pool = bitRowPool();
-  for (int a = 0; a < 3 && use_jps_ && !pool.empty(); ++a) {
-    bits_[a] = std::move(pool.back());
-    pool.pop_back();
+  for (auto* rows : {bits_, known_}) {
+    auto& pool = rows == bits_ ? bitRowPool() : knownRowPool();
+    for (int a = 0; a < 3 && use_jps_ && !pool.empty(); ++a) {
+      rows[a] = std::move(pool.back());
+      pool.pop_back();
+    }
   }
   for (int b = 0; b < kNumBlockBits; ++b) {
     const Vec3i e = jps::bitOffset(b);
@@ -208,11 +217,12 @@ void GridSearch::buildBits(const VoxelGrid& map) {
   const int px = pdims_.x(), py = pdims_.y(), pz = pdims_.z();
   for (int a = 0; a < 3; ++a) {
     words_[a] = (pdims_(a) + 63) / 64;
-    row_stride_[a] = 5 * words_[a];
+    row_stride_[a] = 3 * words_[a];
     const int64_t rows = static_cast<int64_t>(px) * py * pz / pdims_(a);
     // No fill: every blocked word is written below, candidate words when first computed
     // (a 2.5 MB memset per episode otherwise).
     bits_[a].resize(static_cast<size_t>(rows * row_stride_[a]));
+    known_[a].resize(static_cast<size_t>(rows * 2 * words_[a]));
     cand_ready_[a].assign(static_cast<size_t>(rows), 0);
   }
   const int wx = words_[0], wy = words_[1], wz = words_[2];
@@ -290,7 +300,7 @@ uint64_t* GridSearch::computeCandRow(int a, int sgn, int64_t row) {
   const int p1 = a == 0 ? 1 : 0;
   const int64_t n1 = pdims_(p1);
   const uint64_t* base = bits_[a].data();
-  uint64_t* known = out + 2 * W;  // the verified-forced words of this direction
+  uint64_t* known = knownRow(a, sgn, row);
   for (int w = 0; w < W; ++w) out[w] = known[w] = 0;
   for (int dv = -1; dv <= 1; ++dv)
     for (int du = -1; du <= 1; ++du) {
@@ -410,7 +420,7 @@ int GridSearch::jumpStraight(const Vec3i& c, int d_bit) {
       }
       Vec3i ct = c;
       ct(a) += steps * s;
-      uint64_t& known = cand[2 * words_[a] + w];
+      uint64_t& known = knownRow(a, s > 0 ? 0 : 1, row)[w];
       if ((goal_bits & bit) || (known & bit)) {
         jump_steps_ += steps;
         return steps;
@@ -446,7 +456,7 @@ inline int GridSearch::straightQuickT(const Vec3i& c) {
   if (!bits) return -1;
   const int t = S > 0 ? __builtin_ctzll(bits) : 63 - __builtin_clzll(bits);
   if ((axis[w] >> t) & 1u) return 0;
-  return (cand[2 * words_[A] + w] >> t) & 1u ? 1 : -1;  // verified forced: the jump succeeds
+  return (knownRow(A, S > 0 ? 0 : 1, row)[w] >> t) & 1u ? 1 : -1;  // verified forced: succeeds
 }
 
 inline int GridSearch::straightQuick(const Vec3i& c, int d_bit) {

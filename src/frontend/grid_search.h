@@ -121,16 +121,22 @@ class __attribute__((visibility("hidden"))) GridSearch {
   // A*: one byte per padded voxel (1 = blocked).
   std::vector<uint8_t> blocked_;
   // JPS: per axis a, rows along a indexed by the two other padded coordinates (lower axis
-  // fastest); each row holds 5 x words_[a] words: the blocked bits (bit t = voxel at coordinate
-  // t), then per direction (+, -) the candidate bits: bit t set where one of the 8 rows around
-  // is blocked one step back (t - s) and free at t, i.e. where the ring filter of jps.h fails;
-  // then per direction the candidates verified forced. Axis jumps test 64 voxels at once.
+  // fastest); each row holds 3 x words_[a] words (one cache line or two): the blocked bits (bit
+  // t = voxel at coordinate t), then per direction (+, -) the candidate bits: bit t set where
+  // one of the 8 rows around is blocked one step back (t - s) and free at t, i.e. where the ring
+  // filter of jps.h fails. known_ holds per row and direction the candidates verified forced
+  // (apart: touched only at candidates, the hot rows stay compact). Axis jumps test 64 voxels
+  // at once.
   // Candidates are computed lazily per row (cand_ready_ bit per direction): most rows are never
   // jumped along. The forced test depends on the voxel and the direction only and the map does
   // not change while the rows live, so each candidate is tested once: cleared when not forced,
   // marked when forced.
   std::vector<uint64_t> bits_[3];
+  std::vector<uint64_t> known_[3];
   std::vector<uint8_t> cand_ready_[3];
+  uint64_t* knownRow(int a, int sgn, int64_t row) {
+    return &known_[a][(2 * row + sgn) * words_[a]];
+  }
   uint64_t* candRow(int a, int sgn, int64_t row) {
     if (cand_ready_[a][row] & (1 << sgn))
       return &bits_[a][row * row_stride_[a] + words_[a] * (1 + sgn)];
