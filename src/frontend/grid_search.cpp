@@ -6,6 +6,9 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "quadplan/frontend/jps.h"
 #include "quadplan/map/path_utils.h"
@@ -35,7 +38,7 @@ bool heapWorse(const std::pair<double, double>& a, const std::pair<double, doubl
 }  // namespace
 
 namespace {
-// The pipeline makes a new front-end per episode; a fresh 1.5 MB of JPS bit rows per instance
+// The pipeline makes a new front-end per episode; a fresh 2.5 MB of JPS bit rows per instance
 // costs more in page faults than filling them. Destroyed instances leave their bit rows to the
 // next one on the same thread (at most two instances' worth kept).
 constexpr size_t kMaxPooledRows = 6;
@@ -43,19 +46,28 @@ std::vector<std::vector<uint64_t>>& bitRowPool() {
   thread_local std::vector<std::vector<uint64_t>> pool;
   return pool;
 }
+std::vector<std::vector<uint64_t>>& knownRowPool() {
+  thread_local std::vector<std::vector<uint64_t>> pool;
+  return pool;
+}
 }  // namespace
 
 GridSearch::~GridSearch() {
-  auto& pool = bitRowPool();
-  for (auto& b : bits_)
-    if (b.capacity() > 0 && pool.size() < kMaxPooledRows) pool.push_back(std::move(b));
+  for (auto* rows : {bits_, known_}) {
+    auto& pool = rows == bits_ ? bitRowPool() : knownRowPool();
+    for (int a = 0; a < 3; ++a)
+      if (rows[a].capacity() > 0 && pool.size() < kMaxPooledRows)
+        pool.push_back(std::move(rows[a]));
+  }
 }
 
 GridSearch::GridSearch(bool use_jps) : use_jps_(use_jps), tables_(jpsTables()) {
-  auto& pool = bitRowPool();
-  for (int a = 0; a < 3 && use_jps_ && !pool.empty(); ++a) {
-    bits_[a] = std::move(pool.back());
-    pool.pop_back();
+  for (auto* rows : {bits_, known_}) {
+    auto& pool = rows == bits_ ? bitRowPool() : knownRowPool();
+    for (int a = 0; a < 3 && use_jps_ && !pool.empty(); ++a) {
+      rows[a] = std::move(pool.back());
+      pool.pop_back();
+    }
   }
   for (int b = 0; b < kNumBlockBits; ++b) {
     const Vec3i e = jps::bitOffset(b);
@@ -63,6 +75,33 @@ GridSearch::GridSearch(bool use_jps) : use_jps_(use_jps), tables_(jpsTables()) {
     // Exact constants (not sqrt of the offset) keep A* and JPS sums bit-comparable.
     const int r2 = e.squaredNorm();
     step_len_[b] = r2 == 1 ? 1.0 : r2 == 2 ? kSqrt2 : r2 == 3 ? kSqrt3 : 0.0;
+    if (r2 >= 2) {
+      const JpsDirTable& t = tables_.dir[b];
+      DiagMove& dm = diag_move_[b];
+      dm.req = tables_.move_req[b];
+      dm.has_rules = !t.rules.empty();
+      dm.layer_lo = t.layer_lo;
+      dm.layer_hi = t.layer_hi;
+      dm.n_sub = static_cast<int>(t.sub_dirs.size());
+      for (int i = 0; i < dm.n_sub && i < 6; ++i) {
+        dm.sub[i] = t.sub_dirs[i];
+        dm.sub_req[i] = tables_.move_req[t.sub_dirs[i]];
+        dm.sub_rank[i] = tables_.dir[t.sub_dirs[i]].rank;
+      }
+      if (r2 == 2) {
+        static const std::array<PlanarFn, 36> table =
+            planarTable(std::make_index_sequence<36>());
+        auto axisSign = [](int bit, int* a, int* sign_pos) {
+          const Vec3i e = jps::bitOffset(bit);
+          *a = e.x() != 0 ? 0 : e.y() != 0 ? 1 : 2;
+          *sign_pos = e(*a) > 0 ? 1 : 0;
+        };
+        int a0, p0, a1, p1;
+        axisSign(dm.sub[0], &a0, &p0);
+        axisSign(dm.sub[1], &a1, &p1);
+        planar_fn_[b] = table[a0 * 12 + p0 * 6 + a1 * 2 + p1];
+      }
+    }
     if (r2 == 1) {
       AxisMove& am = axis_move_[b];
       am.axis = e.x() != 0 ? 0 : e.y() != 0 ? 1 : 2;
@@ -152,14 +191,23 @@ inline uint64_t pack8(uint64_t w) {
 }
 
 // In-place 64x64 bit-matrix transpose (bit c of a[r] <-> bit r of a[c]) by recursive block
-// swaps (Hacker's Delight, 7-3, least-significant-bit-first convention).
+// swaps (Hacker's Delight, 7-3, least-significant-bit-first convention). Each round is written
+// as contiguous runs of j words so that the wide rounds vectorise (AVX2 clone: 4 words per
+// operation); the map's y and z rows are built with ~800 of these per episode.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 void transpose64(uint64_t a[64]) {
   uint64_t m = 0x00000000FFFFFFFFull;
   for (int j = 32; j != 0; j >>= 1, m ^= m << j) {
-    for (int k = 0; k < 64; k = ((k | j) + 1) & ~j) {
-      const uint64_t t = ((a[k] >> j) ^ a[k | j]) & m;
-      a[k | j] ^= t;
-      a[k] ^= t << j;
+    for (int base = 0; base < 64; base += 2 * j) {
+      uint64_t* lo = a + base;
+      uint64_t* hi = a + base + j;
+      for (int k = 0; k < j; ++k) {
+        const uint64_t t = ((lo[k] >> j) ^ hi[k]) & m;
+        hi[k] ^= t;
+        lo[k] ^= t << j;
+      }
     }
   }
 }
@@ -171,7 +219,10 @@ void GridSearch::buildBits(const VoxelGrid& map) {
     words_[a] = (pdims_(a) + 63) / 64;
     row_stride_[a] = 3 * words_[a];
     const int64_t rows = static_cast<int64_t>(px) * py * pz / pdims_(a);
-    bits_[a].assign(static_cast<size_t>(rows * row_stride_[a]), 0ull);
+    // No fill: every blocked word is written below, candidate words when first computed
+    // (a 2.5 MB memset per episode otherwise).
+    bits_[a].resize(static_cast<size_t>(rows * row_stride_[a]));
+    known_[a].resize(static_cast<size_t>(rows * 2 * words_[a]));
     cand_ready_[a].assign(static_cast<size_t>(rows), 0);
   }
   const int wx = words_[0], wy = words_[1], wz = words_[2];
@@ -188,12 +239,22 @@ void GridSearch::buildBits(const VoxelGrid& map) {
     for (int j = 0; j < py; ++j) {
       uint64_t* row = bx + (static_cast<int64_t>(k) * py + j) * sx;
       if (k == 0 || j == 0 || k == pz - 1 || j == py - 1) {
+        for (int w = 0; w < wx; ++w) row[w] = 0;
         for (int i = 0; i < px; ++i) row[i >> 6] |= 1ull << (i & 63);
         continue;
       }
       const uint8_t* src = &occ[(static_cast<int64_t>(k - 1) * dims_.y() + (j - 1)) * nx];
       std::fill(tmp.begin(), tmp.end(), 0ull);
       int i = 0;
+#ifdef __SSE2__
+      // 16 voxels per compare + movemask (SSE2 is baseline on x86-64).
+      for (; i + 16 <= nx; i += 16) {
+        const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + i));
+        const uint32_t free16 =
+            static_cast<uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, _mm_setzero_si128())));
+        tmp[i >> 6] |= static_cast<uint64_t>(~free16 & 0xFFFFu) << (i & 63);
+      }
+#endif
       for (; i + 8 <= nx; i += 8) {
         uint64_t w;
         std::memcpy(&w, src + i, sizeof w);
@@ -232,14 +293,15 @@ void GridSearch::buildBits(const VoxelGrid& map) {
       }
 }
 
-const uint64_t* GridSearch::computeCandRow(int a, int sgn, int64_t row) {
+uint64_t* GridSearch::computeCandRow(int a, int sgn, int64_t row) {
   const int W = words_[a], S = row_stride_[a];
   uint64_t* out = &bits_[a][row * S + W * (1 + sgn)];
   cand_ready_[a][row] |= static_cast<uint8_t>(1 << sgn);
   const int p1 = a == 0 ? 1 : 0;
   const int64_t n1 = pdims_(p1);
   const uint64_t* base = bits_[a].data();
-  for (int w = 0; w < W; ++w) out[w] = 0;
+  uint64_t* known = knownRow(a, sgn, row);
+  for (int w = 0; w < W; ++w) out[w] = known[w] = 0;
   for (int dv = -1; dv <= 1; ++dv)
     for (int du = -1; du <= 1; ++du) {
       if (du == 0 && dv == 0) continue;
@@ -251,26 +313,6 @@ const uint64_t* GridSearch::computeCandRow(int a, int sgn, int64_t row) {
       }
     }
   return out;
-}
-
-bool GridSearch::straightFailsFast(const Vec3i& c, int d_bit) {
-  const AxisMove& am = axis_move_[d_bit];
-  const int a = am.axis, p1 = am.p1, p2 = am.p2, s = am.sign;
-  if (heuristic_ == HeuristicKind::kBall) {
-    const double du = c(p1) - target_(p1), dv = c(p2) - target_(p2);
-    if (du * du + dv * dv <= tol_vox_ * tol_vox_ + 1e-9) return false;  // row may cross the ball
-  } else if (goal_pad_(p1) == c(p1) && goal_pad_(p2) == c(p2)) {
-    return false;
-  }
-  const int64_t row = static_cast<int64_t>(c(p2)) * pdims_(p1) + c(p1);
-  const uint64_t* axis = &bits_[a][row * row_stride_[a]];
-  const uint64_t* cand = candRow(a, s > 0 ? 0 : 1, row);
-  const int first = c(a) + s, w = first >> 6, o = first & 63;
-  uint64_t bits = axis[w] | cand[w];
-  bits &= s > 0 ? (~0ull << o) : (o == 63 ? ~0ull : ((1ull << (o + 1)) - 1));
-  if (!bits) return false;
-  const int t = s > 0 ? __builtin_ctzll(bits) : 63 - __builtin_clzll(bits);
-  return (axis[w] >> t) & 1u;
 }
 
 double GridSearch::heuristic(const Vec3i& c) const {
@@ -313,8 +355,11 @@ void GridSearch::expandAStar(int64_t v, const Vec3i& c) {
   }
 }
 
-int GridSearch::jump(int64_t x, const Vec3i& c, int d_bit) {
-  return tables_.dir[d_bit].rank == 1 ? jumpStraight(c, d_bit) : jumpDiagonal(x, c, d_bit);
+int GridSearch::jump(int64_t x, const Vec3i& c, int d_bit, uint32_t m) {
+  const int rank = tables_.dir[d_bit].rank;
+  return rank == 1 ? jumpStraight(c, d_bit)
+                   : rank == 2 ? (this->*planar_fn_[d_bit])(x, c, d_bit, m)
+                               : jumpDiagonal(x, c, d_bit, m);
 }
 
 // Axis jump, 64 voxels per word. Along the row, the stop candidates are the first blocked
@@ -348,7 +393,7 @@ int GridSearch::jumpStraight(const Vec3i& c, int d_bit) {
   }
   const int64_t row = static_cast<int64_t>(c(p2)) * pdims_(p1) + c(p1);
   const uint64_t* axis = &bits_[a][row * row_stride_[a]];
-  const uint64_t* cand = candRow(a, s > 0 ? 0 : 1, row);
+  uint64_t* cand = candRow(a, s > 0 ? 0 : 1, row);
   const int start = c(a);
   const int first = start + s;
   for (int w = first >> 6;; w += s) {
@@ -375,33 +420,125 @@ int GridSearch::jumpStraight(const Vec3i& c, int d_bit) {
       }
       Vec3i ct = c;
       ct(a) += steps * s;
-      if ((goal_bits & bit) || tables_.forced(d_bit, gatherMaskBits(ct))) {
+      uint64_t& known = knownRow(a, s > 0 ? 0 : 1, row)[w];
+      if ((goal_bits & bit) || (known & bit)) {
         jump_steps_ += steps;
         return steps;
       }
+      if (tables_.forced(d_bit, gatherMaskBits(ct))) {
+        known |= bit;
+        jump_steps_ += steps;
+        return steps;
+      }
+      cand[w] &= ~bit;  // not forced
     }
   }
 }
 
-int GridSearch::jumpDiagonal(int64_t x, const Vec3i& c0, int d_bit) {
-  const JpsDirTable& t = tables_.dir[d_bit];
+template <int A, int S>
+inline int GridSearch::straightQuickT(const Vec3i& c) {
+  constexpr int P1 = A == 0 ? 1 : 0, P2 = A == 2 ? 1 : 2;
+  if (heuristic_ == HeuristicKind::kBall) {
+    const double du = c(P1) - target_(P1), dv = c(P2) - target_(P2);
+    if (du * du + dv * dv <= tol_vox_ * tol_vox_ + 1e-9) return -1;  // row may cross the ball
+  } else if (goal_pad_(P1) == c(P1) && goal_pad_(P2) == c(P2)) {
+    return -1;
+  }
+  const int64_t row = static_cast<int64_t>(c(P2)) * pdims_(P1) + c(P1);
+  const uint64_t* axis = &bits_[A][row * row_stride_[A]];
+  const uint64_t* cand = candRow(A, S > 0 ? 0 : 1, row);
+  const int first = c(A) + S, w = first >> 6, o = first & 63;
+  uint64_t bits = axis[w] | cand[w];
+  if constexpr (S > 0)
+    bits &= ~0ull << o;
+  else
+    bits &= o == 63 ? ~0ull : ((1ull << (o + 1)) - 1);
+  if (!bits) return -1;
+  const int t = S > 0 ? __builtin_ctzll(bits) : 63 - __builtin_clzll(bits);
+  if ((axis[w] >> t) & 1u) return 0;
+  return (knownRow(A, S > 0 ? 0 : 1, row)[w] >> t) & 1u ? 1 : -1;  // verified forced: succeeds
+}
+
+inline int GridSearch::straightQuick(const Vec3i& c, int d_bit) {
+  const AxisMove& am = axis_move_[d_bit];
+  switch (am.axis * 2 + (am.sign > 0)) {
+    case 0: return straightQuickT<0, -1>(c);
+    case 1: return straightQuickT<0, 1>(c);
+    case 2: return straightQuickT<1, -1>(c);
+    case 3: return straightQuickT<1, 1>(c);
+    case 4: return straightQuickT<2, -1>(c);
+    default: return straightQuickT<2, 1>(c);
+  }
+}
+
+// Planar diagonal: forced neighbours only off-plane (the layer filter of jps.h), then the two
+// axis sub-jumps, decided from the current word where possible (straightQuick).
+template <int A0, int S0, int A1, int S1>
+int GridSearch::jumpPlanar(int64_t x, Vec3i c, int d_bit, uint32_t m) {
+  const DiagMove& dm = diag_move_[d_bit];
   const int64_t step = off_[d_bit];
   const Vec3i d = offset_[d_bit];
-  Vec3i c = c0;
-  uint32_t m = gatherMaskBits(c);
   for (int k = 1;; ++k) {
-    if (m & tables_.move_req[d_bit]) return 0;
+    if (m & dm.req) return 0;
     x += step;
     c += d;
     ++jump_steps_;
     if (isGoal(x, c)) return k;
     m = gatherMaskBits(c);
-    if (!tables_.quickNoForced(d_bit, m) && tables_.forced(d_bit, m)) return k;
-    for (int sd : t.sub_dirs) {
-      if (m & tables_.move_req[sd]) continue;
-      if (tables_.dir[sd].rank == 1) {
-        if (!straightFailsFast(c, sd) && jumpStraight(c, sd)) return k;
-      } else if (jumpDiagonal(x, c, sd)) {
+    if (dm.has_rules) {
+      const uint32_t lo = m & dm.layer_lo, hi = m & dm.layer_hi;
+      const bool quiet = (lo == 0 || lo == dm.layer_lo) && (hi == 0 || hi == dm.layer_hi);
+      if (!quiet && tables_.forced(d_bit, m)) return k;
+    }
+    if (!(m & dm.sub_req[0])) {
+      const int q = straightQuickT<A0, S0>(c);
+      if (q > 0 || (q < 0 && jumpStraight(c, dm.sub[0]))) return k;
+    }
+    if (!(m & dm.sub_req[1])) {
+      const int q = straightQuickT<A1, S1>(c);
+      if (q > 0 || (q < 0 && jumpStraight(c, dm.sub[1]))) return k;
+    }
+  }
+}
+
+// Code = a0 * 12 + (s0 > 0) * 6 + a1 * 2 + (s1 > 0); pairs on one axis are not directions.
+template <int Code>
+constexpr GridSearch::PlanarFn GridSearch::planarEntry() {
+  constexpr int a0 = Code / 12, s0 = (Code / 6) % 2 ? 1 : -1;
+  constexpr int a1 = (Code / 2) % 3, s1 = Code % 2 ? 1 : -1;
+  if constexpr (a0 == a1)
+    return nullptr;
+  else
+    return &GridSearch::jumpPlanar<a0, s0, a1, s1>;
+}
+
+template <size_t... I>
+std::array<GridSearch::PlanarFn, 36> GridSearch::planarTable(std::index_sequence<I...>) {
+  return {planarEntry<static_cast<int>(I)>()...};
+}
+
+// 3-D diagonal: no forced neighbours (derived, tested), sub-jumps along its 3 axes, then its 3
+// planar diagonals.
+int GridSearch::jumpDiagonal(int64_t x, const Vec3i& c0, int d_bit, uint32_t m) {
+  const DiagMove& dm = diag_move_[d_bit];
+  const int64_t step = off_[d_bit];
+  const Vec3i d = offset_[d_bit];
+  Vec3i c = c0;
+  for (int k = 1;; ++k) {
+    if (m & dm.req) return 0;
+    x += step;
+    c += d;
+    ++jump_steps_;
+    if (isGoal(x, c)) return k;
+    m = gatherMaskBits(c);
+    if (dm.has_rules && !tables_.quickNoForced(d_bit, m) && tables_.forced(d_bit, m)) return k;
+    for (int i = 0; i < dm.n_sub; ++i) {
+      if (m & dm.sub_req[i]) continue;
+      const int sd = dm.sub[i];
+      if (dm.sub_rank[i] == 1) {
+        const int q = straightQuick(c, sd);
+        if (q > 0 || (q < 0 && jumpStraight(c, sd))) return k;
+      } else if ((this->*planar_fn_[sd])(x, c, sd, m)) {
         return k;
       }
     }
@@ -421,7 +558,7 @@ void GridSearch::expandJps(int64_t v, const Vec3i& c) {
   const double g = node(v).g;
   for (int b = 0; b < kNumBlockBits; ++b) {
     if (!(succ & (1u << b)) || (m & tables_.move_req[b])) continue;
-    const int steps = jump(v, c, b);
+    const int steps = jump(v, c, b, m);
     if (steps == 0) continue;
     relax(v, v + steps * off_[b], g + steps * step_len_[b], b, c + steps * offset_[b]);
   }

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "jps_tables.h"
@@ -40,7 +42,7 @@ class __attribute__((visibility("hidden"))) GridSearch {
       m |= static_cast<uint32_t>(blocked_[idx + off_[b]]) << b;
     return m & ~(1u << kCentreBit);
   }
-  uint32_t gatherMaskBits(const Vec3i& c) const {
+  __attribute__((always_inline)) uint32_t gatherMaskBits(const Vec3i& c) const {
     const int w = (c.x() - 1) >> 6, o = (c.x() - 1) & 63;
     const uint64_t* centre =
         &bits_[0][(static_cast<int64_t>(c.z()) * pdims_.y() + c.y()) * row_stride_[0] + w];
@@ -74,9 +76,35 @@ class __attribute__((visibility("hidden"))) GridSearch {
   void relax(int64_t from, int64_t to, double g, int dir_bit, const Vec3i& to_coords);
   // Jumps from voxel x (padded coordinates c) along d; returns the number of steps to the jump
   // point, 0 if there is none.
-  int jump(int64_t x, const Vec3i& c, int d_bit);
+  // m: the blocked mask at c (the caller has it already).
+  int jump(int64_t x, const Vec3i& c, int d_bit, uint32_t m);
   int jumpStraight(const Vec3i& c, int d_bit);
-  int jumpDiagonal(int64_t x, const Vec3i& c, int d_bit);
+  int jumpDiagonal(int64_t x, const Vec3i& c, int d_bit, uint32_t m);  // rank 3
+  // Rank 2, specialised per pair of axis sub-directions (axis A0 sign S0, then A1 S1, the
+  // table's order): the two sub-jump tests per step are the inner loop of JPS on these maps,
+  // and fixed axes and signs fold the row arithmetic. planar_fn_ holds the instance per
+  // direction.
+  template <int A0, int S0, int A1, int S1>
+  int jumpPlanar(int64_t x, Vec3i c, int d_bit, uint32_t m);
+  using PlanarFn = int (GridSearch::*)(int64_t, Vec3i, int, uint32_t);
+  PlanarFn planar_fn_[kNumBlockBits] = {};
+  template <int Code>
+  static constexpr PlanarFn planarEntry();
+  template <size_t... I>
+  static std::array<PlanarFn, 36> planarTable(std::index_sequence<I...>);
+  template <int A, int S>
+  __attribute__((always_inline)) inline int straightQuickT(const Vec3i& c);
+  // A diagonal direction's table entries in one place (the jump loops' per-step constants).
+  struct DiagMove {
+    uint32_t req = 0;                 // move requirement of the direction
+    bool has_rules = false;           // any forced-neighbour rule at all
+    uint32_t layer_lo = 0, layer_hi = 0;  // rank 2: quick filter layers
+    int n_sub = 0;
+    int sub[6] = {};                  // natural sub-directions, axis moves first
+    uint32_t sub_req[6] = {};
+    int sub_rank[6] = {};
+  };
+  DiagMove diag_move_[kNumBlockBits];
 
   const bool use_jps_;
   const JpsTables& tables_;
@@ -96,19 +124,30 @@ class __attribute__((visibility("hidden"))) GridSearch {
   // fastest); each row holds 3 x words_[a] words (one cache line or two): the blocked bits (bit
   // t = voxel at coordinate t), then per direction (+, -) the candidate bits: bit t set where
   // one of the 8 rows around is blocked one step back (t - s) and free at t, i.e. where the ring
-  // filter of jps.h fails. Axis jumps test 64 voxels at once. Candidates are computed lazily
-  // per row (cand_ready_ bit per direction): most rows are never jumped along.
+  // filter of jps.h fails. known_ holds per row and direction the candidates verified forced
+  // (apart: touched only at candidates, the hot rows stay compact). Axis jumps test 64 voxels
+  // at once.
+  // Candidates are computed lazily per row (cand_ready_ bit per direction): most rows are never
+  // jumped along. The forced test depends on the voxel and the direction only and the map does
+  // not change while the rows live, so each candidate is tested once: cleared when not forced,
+  // marked when forced.
   std::vector<uint64_t> bits_[3];
+  std::vector<uint64_t> known_[3];
   std::vector<uint8_t> cand_ready_[3];
-  const uint64_t* candRow(int a, int sgn, int64_t row) {
+  uint64_t* knownRow(int a, int sgn, int64_t row) {
+    return &known_[a][(2 * row + sgn) * words_[a]];
+  }
+  uint64_t* candRow(int a, int sgn, int64_t row) {
     if (cand_ready_[a][row] & (1 << sgn))
       return &bits_[a][row * row_stride_[a] + words_[a] * (1 + sgn)];
     return computeCandRow(a, sgn, row);
   }
-  const uint64_t* computeCandRow(int a, int sgn, int64_t row);
-  // True only if the axis jump from c along d_bit surely fails: the row holds no goal voxel and
-  // the first stop in the current word is blocked. Lets diagonal jumps skip most sub-jumps.
-  bool straightFailsFast(const Vec3i& c, int d_bit);
+  uint64_t* computeCandRow(int a, int sgn, int64_t row);
+  // Whether the axis jump from c along d_bit succeeds, decided from the current word when the
+  // row holds no goal voxel: 0 if its first stop is blocked, 1 if it is a candidate verified
+  // forced, -1 (undecided: run jumpStraight) otherwise. Lets diagonal jumps skip most
+  // sub-jumps.
+  __attribute__((always_inline)) inline int straightQuick(const Vec3i& c, int d_bit);
   int words_[3] = {0, 0, 0};
   int row_stride_[3] = {0, 0, 0};
   int64_t gather_row_off_[9] = {};  // x-row offsets (words) of the 9 rows of a 3x3x3 block
