@@ -1,6 +1,7 @@
 // Benchmark of the ALTRO-style back-end (AL-iLQR on the full quadrotor model).
 //
 //   bench_altro [--maps N] [--seed S] [--frontends jps,rrt_star] [--ipopt N] [--config YAML]
+//               [--log debug]
 //
 // Part 1: for generated maze and obstacle maps (seeds S .. S+N-1, the product generator with
 // its feasibility filter) and each front-end: front-end -> corridor -> altro, every back-end
@@ -58,6 +59,7 @@ struct SetResult {
   int episodes = 0, reached_backend = 0, successes = 0;
   std::vector<double> cpu, wall, iterations, knots;
   std::map<std::string, int> failures;
+  std::map<std::string, std::vector<double>> phases;  // cpu_* stats of the successes [s]
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -129,6 +131,8 @@ void runEpisodes(const std::string& type, int maps, uint64_t seed,
       r.wall.push_back(traj.stats.at("time"));
       r.iterations.push_back(traj.stats.at("iterations"));
       r.knots.push_back(traj.stats.at("knots"));
+      for (const auto& [key, value] : traj.stats)
+        if (key.rfind("cpu_", 0) == 0 && key != "cpu_time") r.phases[key].push_back(value);
     }
   }
 }
@@ -165,6 +169,7 @@ int main(int argc, char** argv) {
   int maps = 10, ipopt_runs = 5;
   uint64_t seed = 1;
   std::string frontends = "jps,rrt_star", config;
+  bool log_debug = false;  // --log debug: the solver's per-outer-iteration trace on stderr
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
     if (k == "--maps") maps = std::atoi(v.c_str());
@@ -172,12 +177,13 @@ int main(int argc, char** argv) {
     else if (k == "--frontends") frontends = v;
     else if (k == "--ipopt") ipopt_runs = std::atoi(v.c_str());
     else if (k == "--config") config = v;
+    else if (k == "--log") log_debug = v == "debug";
     else {
       std::fprintf(stderr, "quadplan: error: unknown option %s\n", k.c_str());
       return 2;
     }
   }
-  setLogLevel(LogLevel::kWarn);
+  setLogLevel(log_debug ? LogLevel::kDebug : LogLevel::kWarn);
   const auto fes = split(frontends);
   for (const std::string type : {"maze", "obstacles"}) {
     std::map<std::string, SetResult> res;
@@ -197,6 +203,21 @@ int main(int argc, char** argv) {
           "paper Table II ALTRO back-end %.0f ms: target <= %.0f ms %s\n",
           "", cpu_ms, 1e3 * median(r.wall), median(r.knots), median(r.iterations),
           paper.backend_ms, paper.backend_ms / 2, cpu_ms <= paper.backend_ms / 2 ? "MET" : "NOT MET");
+      if (!r.phases.empty()) {
+        // Sum over the episodes of each phase's thread CPU time, as a share of the back-end's.
+        double all = 0.0;
+        for (double c : r.cpu) all += c;
+        std::string split;
+        for (const auto& [key, v] : r.phases) {
+          double sum = 0.0;
+          for (double x : v) sum += x;
+          char buf[96];
+          std::snprintf(buf, sizeof buf, " %s %.1f ms (%.0f%%)", key.c_str() + 4,
+                        1e3 * median(v), 100.0 * sum / std::max(all, 1e-12));
+          split += buf;
+        }
+        std::printf("%-18s phases (median, share of the summed CPU time):%s\n", "", split.c_str());
+      }
       for (const auto& kv : r.failures)
         std::printf("%18s failure x%d: %s\n", "", kv.second, kv.first.c_str());
     }

@@ -103,6 +103,34 @@ TEST(AltroModel, ContinuousAndDiscreteJacobiansMatchFiniteDifferences) {
   }
 }
 
+TEST(AltroModel, ErrorStateJacobiansMatchFiniteDifferencesAndTheProjectedStep) {
+  const QuadModel model{VehicleModel()};
+  Rng rng(5);
+  for (int trial = 0; trial < 5; ++trial) {
+    const StateVec x = randomState(rng);
+    const InputVec u = randomInput(rng);
+    MatEE Ae;
+    MatEU Be;
+    const StateVec xn = model.stepError(x, u, 0.1, &Ae, &Be);
+    EXPECT_LT((xn - model.step(x, u, 0.1)).cwiseAbs().maxCoeff(), 1e-14);
+    // The error-state map dx -> step(x (+) dx, u) (-) x+, and du -> step(x, u + du) (-) x+.
+    const auto ex = [&](const Eigen::VectorXd& d) -> Eigen::VectorXd {
+      return difference(model.step(retract(x, ErrVec(d)), u, 0.1), xn);
+    };
+    const auto eu = [&](const Eigen::VectorXd& d) -> Eigen::VectorXd {
+      return difference(model.step(x, u + InputVec(d), 0.1), xn);
+    };
+    EXPECT_LT((numericJacobian(ex, ErrVec::Zero()) - Ae).cwiseAbs().maxCoeff(), 1e-6) << trial;
+    EXPECT_LT((numericJacobian(eu, InputVec::Zero()) - Be).cwiseAbs().maxCoeff(), 1e-6) << trial;
+    MatXX A;
+    MatXU B;
+    model.step(x, u, 0.1, &A, &B);
+    const MatXE E = errorJacobian(x), En = errorJacobian(xn);
+    EXPECT_LT((En.transpose() * A * E - Ae).cwiseAbs().maxCoeff(), 1e-12) << trial;
+    EXPECT_LT((En.transpose() * B - Be).cwiseAbs().maxCoeff(), 1e-12) << trial;
+  }
+}
+
 TEST(AltroModel, ErrorStateRetraction) {
   Rng rng(4);
   const StateVec x = randomState(rng);

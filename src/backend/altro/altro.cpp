@@ -81,19 +81,32 @@ Result<Trajectory> AltroBackEnd::optimize(const BackEndInput& input, const StopC
     return fail(Status::kInfeasible, "altro: the goal lies outside the corridor");
 
   Stopwatch phase;
+  const double c_setup = clockSeconds(BudgetClock::kThreadCpu);
   AltroProblem prob;
   e = prob.setup(input, params_);
   stats["setup_time"] = phase.seconds();
+  stats["cpu_setup"] = clockSeconds(BudgetClock::kThreadCpu) - c_setup;
   if (!e.empty()) return fail(Status::kInvalidInput, "altro: " + e);
   stats["knots"] = prob.N() + 1;
 
   phase = Stopwatch();
+  // Thread CPU time per phase (cpu_*; the solver's split in SolveReport::times).
+  auto cpuNow = [] { return clockSeconds(BudgetClock::kThreadCpu); };
+  double c0 = cpuNow();
+  const std::vector<InputVec> U0 = params_.tracking_guess
+                                       ? trackingInitialGuess(prob)
+                                       : std::vector<InputVec>(prob.N(), prob.hoverInput());
+  stats["cpu_guess"] = cpuNow() - c0;
   AlIlqrSolver solver(prob);
-  const SolveReport rep =
-      solver.solve(params_.tracking_guess ? trackingInitialGuess(prob)
-                                          : std::vector<InputVec>(prob.N(), prob.hoverInput()),
-                   stop);
+  const SolveReport rep = solver.solve(U0, stop);
   stats["solve_time"] = phase.seconds();
+  stats["cpu_initial_rollout"] = rep.times.initial_rollout;
+  stats["cpu_dynamics"] = rep.times.dynamics;
+  stats["cpu_expansion"] = rep.times.expansion;
+  stats["cpu_backward"] = rep.times.backward;
+  stats["cpu_forward"] = rep.times.forward;
+  stats["cpu_outer"] = rep.times.outer;
+  stats["cpu_polish"] = rep.times.polish;
   stats["iterations"] = rep.iterations;
   stats["outer_iterations"] = rep.outer_iterations;
   stats["cost"] = rep.cost;
@@ -104,10 +117,12 @@ Result<Trajectory> AltroBackEnd::optimize(const BackEndInput& input, const StopC
   if (rep.numerical_failure) return fail(Status::kNumericalFailure, "altro: " + rep.message);
   if (!rep.converged) return fail(Status::kInfeasible, "altro: " + rep.message);
 
+  c0 = cpuNow();
   auto traj = knotTrajectory(prob, solver.states(), solver.inputs());
   if (!traj.ok()) return fail(Status::kNumericalFailure, "altro: " + traj.message);
   stats["duration"] = traj.value.duration();
   stats["jerk_integral"] = traj.value.integralSquaredDerivative(3);
+  stats["cpu_interpolation"] = cpuNow() - c0;
 
   CheckTarget target;
   target.start = input.start;
@@ -117,9 +132,11 @@ Result<Trajectory> AltroBackEnd::optimize(const BackEndInput& input, const StopC
   target.map = input.map.get();
   target.vehicle = input.vehicle;
   phase = Stopwatch();
+  c0 = cpuNow();
   const TrajectoryCheckReport check =
       checkTrajectory(traj.value, target, checkLimits(input), params_.check);
   stats["check_time"] = phase.seconds();
+  stats["cpu_check"] = cpuNow() - c0;
   stats["max_speed"] = check.max_speed;
   if (!check.ok) {
     logDebug("altro: post-check failed: ", check.message);

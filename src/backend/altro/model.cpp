@@ -230,6 +230,51 @@ StateVec QuadModel::step(const StateVec& x, const InputVec& u, double h, MatXX* 
   return y;
 }
 
+StateVec QuadModel::stepError(const StateVec& x, const InputVec& u, double h, MatEE* Ae,
+                             MatEU* Be) const {
+  SparseJacobian J1, J2, J3, J4;
+  const StateVec k1 = fSparse(x, u, &J1);
+  const StateVec k2 = fSparse(x + 0.5 * h * k1, u, &J2);
+  const StateVec k3 = fSparse(x + 0.5 * h * k2, u, &J3);
+  const StateVec k4 = fSparse(x + h * k3, u, &J4);
+  StateVec y = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  const double qn = y.segment<4>(kQ).norm();
+  y.segment<4>(kQ) /= qn;
+  // Columns: the attitude error (3), the rate (3), the inputs (4). As in step(), the p and v
+  // columns are exact without the chain.
+  using Cols = Eigen::Matrix<double, kNx, 10>;
+  Cols E = Cols::Zero();
+  E.block<4, 3>(kQ, 0) = attitudeJacobian(x.segment<4>(kQ));
+  E.block<3, 3>(kW, 3).setIdentity();
+  auto addInput = [](const SparseJacobian& J, Cols* K) {
+    K->block<3, 4>(kV, 6) += J.vu;
+    K->block<3, 4>(kW, 6) += J.wu;
+  };
+  Cols K1 = J1.apply<10>(E);
+  addInput(J1, &K1);
+  Cols K2 = J2.apply<10>(E + (0.5 * h) * K1);
+  addInput(J2, &K2);
+  Cols K3 = J3.apply<10>(E + (0.5 * h) * K2);
+  addInput(J3, &K3);
+  Cols K4 = J4.apply<10>(E + h * K3);
+  addInput(J4, &K4);
+  const Cols Y = E + (h / 6.0) * (K1 + 2.0 * K2 + 2.0 * K3 + K4);
+  // Rows in the error state of x+: the quaternion rows by G(q+)^T / |y_q|.
+  const Eigen::Matrix<double, 3, 4> Gt = attitudeJacobian(y.segment<4>(kQ)).transpose() / qn;
+  Eigen::Matrix<double, kNe, 10> R;
+  R.topRows<3>() = Y.middleRows<3>(kP);
+  R.middleRows<3>(3).noalias() = Gt * Y.middleRows<4>(kQ);
+  R.bottomRows<6>() = Y.bottomRows<6>();
+  Ae->setZero();
+  Ae->block<3, 3>(0, 0).setIdentity();
+  Ae->block<3, 3>(0, 6).setIdentity() *= h;
+  Ae->block<3, 3>(6, 6).setIdentity();
+  Ae->middleCols<3>(3) = R.leftCols<3>();
+  Ae->middleCols<3>(9) = R.middleCols<3>(3);
+  *Be = R.rightCols<4>();
+  return y;
+}
+
 StateVec QuadModel::hoverState(const Vec3& p) const {
   StateVec x = StateVec::Zero();
   x.segment<3>(kP) = p;

@@ -13,6 +13,16 @@ namespace quadplan {
 namespace altro {
 
 namespace {
+// Adds the thread CPU time of its scope to *acc (the PhaseTimes profile).
+class PhaseClock {
+ public:
+  explicit PhaseClock(double* acc) : acc_(acc), t0_(clockSeconds(BudgetClock::kThreadCpu)) {}
+  ~PhaseClock() { *acc_ += clockSeconds(BudgetClock::kThreadCpu) - t0_; }
+
+ private:
+  double* acc_;
+  double t0_;
+};
 using Mat43 = Eigen::Matrix<double, 4, 3>;
 // E(x)^T M for M with 13 rows: the quaternion rows mapped by G^T (E is identity elsewhere).
 template <int C>
@@ -176,21 +186,18 @@ double AlIlqrSolver::rollout(double alpha) {
 
 void AlIlqrSolver::linearizeDynamics() {
   const double dt = prob_.dt();
-  MatXX A;
-  MatXU B;
-  Mat43 G = attitudeJacobian(X_[0].segment<4>(kQ));
   for (int k = 0; k < N_; ++k) {
-    const Mat43 Gnext = attitudeJacobian(X_[k + 1].segment<4>(kQ));
-    prob_.model().step(X_[k], U_[k], dt, &A, &B);
-    Ae_[k] = projectCols<kNe>(projectRows<kNx>(Gnext, A), G);
-    Be_[k] = projectRows<kNu>(Gnext, B);
+    prob_.model().stepError(X_[k], U_[k], dt, &Ae_[k], &Be_[k]);
     Be_t_[k] = Be_[k].transpose();
-    G = Gnext;
   }
 }
 
-void AlIlqrSolver::linearize() {
-  linearizeDynamics();
+void AlIlqrSolver::linearize(PhaseTimes* times) {
+  {
+    PhaseClock clock(&times->dynamics);
+    linearizeDynamics();
+  }
+  PhaseClock clock(&times->expansion);
   const InputVec none = InputVec::Zero();
   for (int k = 0; k <= N_; ++k) {
     const Mat43 G = attitudeJacobian(X_[k].segment<4>(kQ));
@@ -257,10 +264,14 @@ bool AlIlqrSolver::backwardPass(double rho, double* dv1, double* dv2) {
     d_[k] = KD.col(kNe);
     *dv1 += d_[k].dot(Qu);
     *dv2 += 0.5 * d_[k].dot(Quu * d_[k]);
-    const Eigen::Matrix<double, kNe, kNu> KtQuu = K_[k].transpose() * Quu;
-    const MatEE KtQux = K_[k].transpose().lazyProduct(Qux);
-    P = Qxx + KtQuu.lazyProduct(K_[k]) + KtQux + KtQux.transpose();
-    p = Qx + KtQuu * d_[k] + K_[k].transpose() * Qu + Qux.transpose() * d_[k];
+    // P = Qxx + K^T Quu K + K^T Qux + Qux^T K and p = Qx + K^T Quu d + K^T Qu + Qux^T d
+    // (the form that stays exact with rho > 0), simplified with (Quu + rho I) [K d] =
+    // -[Qux Qu]: Quu K + Qux = -rho K and Quu d + Qu = -rho d, so P = Qxx + K^T (Qux - rho K)
+    // and p = Qx + (Qux - rho K)^T d. One 12 x 4 x 12 product instead of three.
+    const MatUE Qr = Qux - rho * K_[k];
+    const MatEE KtQr = K_[k].transpose().lazyProduct(Qr);
+    P = Qxx + KtQr;
+    p = Qx + Qr.transpose() * d_[k];
     P = 0.5 * (P + P.transpose()).eval();
   }
   return true;
@@ -371,14 +382,19 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
   const AltroParams& prm = prob_.params();
   SolveReport rep;
   const double dt = prob_.dt();
+  PhaseTimes& times = rep.times;
   U_ = U0;
-  X_[0] = prob_.start();
-  for (int k = 0; k < N_; ++k) X_[k + 1] = prob_.model().step(X_[k], U_[k], dt);
-  for (int k = 0; k <= N_; ++k) {
-    lambda_[k].setZero();
-    mu_[k].setConstant(prm.penalty_initial);
+  double J;
+  {
+    PhaseClock clock(&times.initial_rollout);
+    X_[0] = prob_.start();
+    for (int k = 0; k < N_; ++k) X_[k + 1] = prob_.model().step(X_[k], U_[k], dt);
+    for (int k = 0; k <= N_; ++k) {
+      lambda_[k].setZero();
+      mu_[k].setConstant(prm.penalty_initial);
+    }
+    J = alCost(X_, U_);
   }
-  double J = alCost(X_, U_);
   if (!std::isfinite(J)) {
     rep.numerical_failure = true;
     rep.message = "initial rollout is not finite";
@@ -402,18 +418,23 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
         budget = true;
         break;
       }
-      linearize();
+      linearize(&times);
       double dv1 = 0.0, dv2 = 0.0;
-      bool ok = backwardPass(rho, &dv1, &dv2);
-      while (!ok && rho < prm.reg_max) {
-        rho = std::max(rho * prm.reg_factor, 1e-8);
+      bool ok;
+      {
+        PhaseClock clock(&times.backward);
         ok = backwardPass(rho, &dv1, &dv2);
+        while (!ok && rho < prm.reg_max) {
+          rho = std::max(rho * prm.reg_factor, 1e-8);
+          ok = backwardPass(rho, &dv1, &dv2);
+        }
       }
       if (!ok) break;  // regularisation exhausted: next outer iteration (or give up)
       if (-dv1 < prm.gradient_tol) break;
       double alpha = 1.0;
       bool accepted = false;
       double Jn = J;
+      PhaseClock forward_clock(&times.forward);
       for (int s = 0; s < prm.line_search_steps; ++s, alpha *= 0.5) {
         Jn = rollout(alpha);
         const double expected = -(alpha * dv1 + alpha * alpha * dv2);
@@ -434,8 +455,10 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
         if (rho > prm.reg_max) break;
       }
     }
+    PhaseClock outer_clock(&times.outer);
     rep.violation = prob_.maxViolation(X_, U_);
-    logDebug("altro: outer ", outer, " iterations ", total, " violation ", rep.violation);
+    logDebug("altro: outer ", outer, " iterations ", total, " violation ", rep.violation,
+             " AL cost ", J, " rho ", rho);
     if (rep.violation <= prm.constraint_tol) {
       rep.converged = true;
       break;
@@ -444,7 +467,14 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
       X_keep = X_;
       U_keep = U_;
       const int before = rep.polish_iterations;
-      const bool ok = polish(prm.constraint_tol, &rep);
+      double t_outer = 0.0;  // the polish is not an outer-loop cost
+      bool ok;
+      {
+        PhaseClock polish_clock(&times.polish);
+        PhaseClock excluded(&t_outer);
+        ok = polish(prm.constraint_tol, &rep);
+      }
+      times.outer -= t_outer;
       logDebug("altro: polish ", ok ? "converged" : "failed", " after ",
                rep.polish_iterations - before, " steps, violation ", prob_.maxViolation(X_, U_));
       if (ok) {

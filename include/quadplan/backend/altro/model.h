@@ -62,6 +62,13 @@ class QuadModel {
   StateVec step(const StateVec& x, const InputVec& u, double dt, MatXX* A = nullptr,
                 MatXU* B = nullptr) const;
 
+  // The discrete map with its Jacobians in the error state, A_e = E(x+)^T A E(x) and
+  // B_e = E(x+)^T B, computed directly: the RK4 chain runs on the 6 error columns of q and w
+  // (q columns G(q)), and E(x+)^T on the normalisation's projection reduces to G(q+)^T / |y_q|
+  // (G(q+)^T q+ = 0), so no 13 x 13 matrix is formed. Same values as projecting step()'s A, B.
+  StateVec stepError(const StateVec& x, const InputVec& u, double dt, MatEE* Ae,
+                     MatEU* Be) const;
+
   // Hover: rest at p with identity attitude and equal rotor thrusts m g / 4.
   StateVec hoverState(const Vec3& p) const;
   InputVec hoverInput() const { return InputVec::Constant(vehicle_.weight() / 4.0); }

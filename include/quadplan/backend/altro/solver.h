@@ -35,6 +35,17 @@
 namespace quadplan {
 namespace altro {
 
+// Thread CPU time [s] per solver phase (profiling; the sum is about the solve time).
+struct PhaseTimes {
+  double initial_rollout = 0.0;  // rollout of the initial guess
+  double dynamics = 0.0;         // RK4 Jacobians in the error state (iLQR iterations)
+  double expansion = 0.0;        // cost and AL expansion
+  double backward = 0.0;         // backward passes (incl. regularisation retries)
+  double forward = 0.0;          // line-search rollouts and their AL costs
+  double outer = 0.0;            // violation checks, multiplier and penalty updates
+  double polish = 0.0;           // projected-Newton polish (incl. its linearisations)
+};
+
 struct SolveReport {
   bool converged = false;  // max violation <= constraint_tol (or acceptable_tol: `acceptable`)
   bool stopped = false;    // StopCondition fired
@@ -47,6 +58,7 @@ struct SolveReport {
   int polish_iterations = 0;  // Gauss-Newton projection steps that were accepted
   bool polished = false;      // the polish reached constraint_tol
   bool acceptable = false;    // converged at acceptable_tol only (constraint_tol not reached)
+  PhaseTimes times;
   std::string message;
 };
 
@@ -70,7 +82,7 @@ class AlIlqrSolver {
   double rollout(double alpha);  // into Xn_, Un_; returns the AL cost (inf if not finite)
   double alCost(const std::vector<StateVec>& X, const std::vector<InputVec>& U);
   void linearizeDynamics();      // Ae_, Be_ at X_, U_
-  void linearize();              // Jacobians and expansions at X_, U_
+  void linearize(PhaseTimes* times);  // Jacobians and expansions at X_, U_
   bool backwardPass(double rho, double* dv1, double* dv2);
   double knotAl(int k, const Eigen::VectorXd& c) const;
   // Projection onto the active constraints (see above); true if the violation reached tol.
