@@ -9,6 +9,7 @@
 #include "quadplan/backend/altro/ipopt_reference.h"
 #include "quadplan/backend/altro/solver.h"
 #include "quadplan/core/rng.h"
+#include "quadplan/dynamics/flatness.h"
 #include "quadplan/eval/map_feasibility.h"
 #include "quadplan/eval/pipeline.h"
 #include "quadplan/eval/flight.h"
@@ -349,6 +350,9 @@ TEST(AltroSolver, PolishReachesOneMicroWithFewerOuterIterations) {
 
 TEST(AltroSolver, TrackingInitialGuessFollowsTheReference) {
   AltroParams params;
+  // One inner tolerance for both guesses (the hover guess starts above intermediate_violation
+  // and would otherwise get the looser cost_tol_intermediate in its first outer iteration).
+  params.cost_tol_intermediate = params.cost_tol;
   // A long, slow reference like the front-ends' (15 m in 15 s, 150 knots).
   const Box box{Vec3(-1, -1, 0), Vec3(16, 1, 2)};
   const AltroProblem p = straightProblem(params, Vec3(0, 0, 1), Vec3(15, 0, 1), 15.0, box);
@@ -407,6 +411,60 @@ TEST(AltroBackEnd, ReferenceEndingMovingIsBroughtToRestInTheGoalRegion) {
   EXPECT_TRUE(checkTrajectory(r.value, target, be.checkLimits(in), be.params().check).ok);
   target.goal.vel = Vec3(0, 0, 0);
   EXPECT_TRUE(checkTrajectory(r.value, target, be.checkLimits(in), be.params().check).ok);
+}
+
+namespace {
+// Largest gap between the body rate the interpolated position curve implies (flatness, as the
+// post-check reads it) and the knots' body rate (linear between knots), over the trajectory.
+double flatnessBodyRateGap(const Trajectory& traj, const VehicleModel& vehicle) {
+  FlatnessMap flat(vehicle);
+  double gap = 0.0;
+  for (double t = 0.0; t <= traj.duration(); t += 1e-3) {
+    const TrajectorySample s = traj.sample(t);
+    const FlatState fs = flat.forward(s.vel, s.acc, s.jerk);
+    gap = std::max(gap, std::abs(fs.body_rate.norm() - s.body_rate->norm()));
+  }
+  return gap;
+}
+}  // namespace
+
+TEST(AltroBackEnd, InterpolatedBodyRateFollowsTheKnotsWhenTheThrustJumps) {
+  // Held thrust that alternates by +-25 % of the weight each knot while a roll torque turns
+  // the vehicle: the true acceleration jumps at every knot along the (rotating) thrust axis.
+  // The knot form's one acceleration per knot is the mean of the two sides; taking one side
+  // puts the jump into the neighbouring piece's jerk, which the post-check's flatness map
+  // reads as body rate.
+  AltroParams params;
+  const VehicleModel vehicle;
+  const Box box{Vec3(-5, -5, -5), Vec3(5, 5, 5)};
+  const AltroProblem p = straightProblem(params, Vec3(0, 0, 0), Vec3(1, 0, 0), 2.0, box);
+  const QuadModel& model = p.model();
+  const Eigen::Matrix4d alloc_inv = rotorGeometry(vehicle).allocation_inverse;
+  std::vector<StateVec> X(p.N() + 1);
+  std::vector<InputVec> U(p.N());
+  X[0] = p.start();
+  for (int k = 0; k < p.N(); ++k) {
+    Eigen::Vector4d wrench;
+    wrench << vehicle.weight() * (1.0 + 0.25 * (k % 2 ? 1 : -1)),
+        0.02 * std::sin(0.4 * k), 0.0, 0.0;
+    U[k] = alloc_inv * wrench;
+    X[k + 1] = model.step(X[k], U[k], p.dt());
+  }
+  const auto traj = knotTrajectory(p, X, U);
+  ASSERT_TRUE(traj.ok()) << traj.message;
+  // The same knots with the one-sided acceleration (the input applied from each knot on).
+  KnotSequence one_sided = *traj.value.knots();
+  for (int k = 0; k <= p.N(); ++k)
+    one_sided.accelerations[k] = model.acceleration(X[k], U[std::min(k, p.N() - 1)]);
+  const auto traj1 = Trajectory::fromKnots(one_sided);
+  ASSERT_TRUE(traj1.ok());
+  double w_max = 0.0;
+  for (const auto& x : X) w_max = std::max(w_max, x.segment<3>(kW).norm());
+  const double gap = flatnessBodyRateGap(traj.value, vehicle);
+  const double gap1 = flatnessBodyRateGap(traj1.value, vehicle);
+  // Measured: w_max 1.48 rad/s, gap 0.73 (mean) vs 2.94 rad/s (one-sided).
+  EXPECT_LT(gap, 0.5 * gap1);
+  EXPECT_LT(gap, 0.6 * w_max);
 }
 
 TEST(AltroBackEnd, StatusesOfBadInput) {

@@ -35,8 +35,16 @@ Result<Trajectory> knotTrajectory(const AltroProblem& problem, const std::vector
     const StateVec& x = X[k];
     ks.positions.push_back(x.segment<3>(kP));
     ks.velocities.push_back(x.segment<3>(kV));
-    // The acceleration the input applied from this knot on (the last knot: the last input).
-    ks.accelerations.push_back(problem.model().acceleration(x, U[std::min(k, N - 1)]));
+    // The thrust is held over each interval, so the true acceleration jumps at a knot from
+    // R(q_k) e3 F_{k-1} / m - g to R(q_k) e3 F_k / m - g (the direction of the thrust is
+    // continuous, its size is not). The C^2 interpolation needs one value: the mean of the
+    // two sides (thrust direction exact, size the mean). Taking one side (as before) put the
+    // whole jump into the neighbouring piece's jerk, and the jerk across the rotating thrust
+    // axis is what the post-check reads as body rate (3.4 rad/s on a solution whose knots
+    // stay below 1.9). The first and last knots have one side only.
+    const InputVec u_knot =
+        k == 0 ? U[0] : k == N ? U[N - 1] : InputVec(0.5 * (U[k - 1] + U[k]));
+    ks.accelerations.push_back(problem.model().acceleration(x, u_knot));
     ks.attitudes.push_back(quatOf(x).normalized());
     ks.body_rates.push_back(x.segment<3>(kW));
     if (k < N) ks.rotor_thrusts.push_back(U[k]);

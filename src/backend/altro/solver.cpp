@@ -405,8 +405,22 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
   bool budget = false;
   std::vector<StateVec> X_keep;
   std::vector<InputVec> U_keep;
+  // Violation at the start of the next outer iteration. An outer iteration reduces it by
+  // about penalty_scaling, so one that starts far above polish_start_tol (above
+  // intermediate_violation) will not end where the polish can take over: its inner solve
+  // only needs cost_tol_intermediate (the final precision comes from the later inner solves
+  // and the polish).
+  double violation_start;
+  {
+    PhaseClock clock(&times.outer);
+    violation_start = prob_.maxViolation(X_, U_);
+  }
   for (int outer = 0; outer < prm.max_outer_iterations && !budget; ++outer) {
     rep.outer_iterations = outer + 1;
+    const double inner_tol =
+        violation_start > prm.intermediate_violation && prm.polish
+            ? std::max(prm.cost_tol, prm.cost_tol_intermediate)
+            : prm.cost_tol;
     for (int inner = 0; inner < prm.max_inner_iterations; ++inner) {
       if (stop.shouldStop()) {
         rep.stopped = true;
@@ -449,7 +463,7 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
         const double dJ = J - Jn;
         J = Jn;
         rho = std::max(prm.reg_min, rho / prm.reg_factor);
-        if (dJ < prm.cost_tol * (1.0 + std::abs(J))) break;
+        if (dJ < inner_tol * (1.0 + std::abs(J))) break;
       } else {
         rho = std::max(rho * prm.reg_factor, 1e-8);
         if (rho > prm.reg_max) break;
@@ -496,6 +510,7 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
       }
     }
     J = alCost(X_, U_);
+    violation_start = rep.violation;
     rho = std::max(rho, prm.reg_initial);
   }
   rep.iterations = std::min(total, prm.max_total_iterations);

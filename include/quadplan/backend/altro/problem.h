@@ -65,6 +65,8 @@ struct AltroParams {
   int max_inner_iterations = 60;    // per outer iteration
   int max_total_iterations = 400;   // iLQR iterations over all outer iterations
   double cost_tol = 1e-4;           // relative AL cost decrease that ends an inner solve
+  double cost_tol_intermediate = 1e-2;  // the same for an outer iteration that starts with a
+  double intermediate_violation = 1e-1;  // violation above this (solver.h)
   double gradient_tol = 1e-5;       // expected decrease below this ends an inner solve
   double reg_initial = 1e-6;        // rho added to Quu
   double reg_min = 1e-8;
@@ -128,6 +130,12 @@ struct AltroParams {
     v("max_total_iterations", max_total_iterations, "-", "iLQR iterations in total",
       ParamRange::between(1, 100000));
     v("cost_tol", cost_tol, "-", "relative cost decrease ending an inner solve",
+      ParamRange::greaterThan(0));
+    v("cost_tol_intermediate", cost_tol_intermediate, "-",
+      "cost_tol of outer iterations that start above intermediate_violation",
+      ParamRange::greaterThan(0));
+    v("intermediate_violation", intermediate_violation, "-",
+      "violation above which an outer iteration uses cost_tol_intermediate",
       ParamRange::greaterThan(0));
     v("gradient_tol", gradient_tol, "-", "expected decrease ending an inner solve",
       ParamRange::greaterThan(0));
