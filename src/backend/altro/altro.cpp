@@ -40,8 +40,8 @@ Result<Trajectory> knotTrajectory(const AltroProblem& problem, const std::vector
     // continuous, its size is not). The C^2 interpolation needs one value: the mean of the
     // two sides (thrust direction exact, size the mean). Taking one side (as before) put the
     // whole jump into the neighbouring piece's jerk, and the jerk across the rotating thrust
-    // axis is what the post-check reads as body rate (3.4 rad/s on a solution whose knots
-    // stay below 1.9). The first and last knots have one side only.
+    // axis is what the post-check reads as body rate (test_altro: 4x the gap to the knots'
+    // body rate on alternating thrust). The first and last knots have one side only.
     const InputVec u_knot =
         k == 0 ? U[0] : k == N ? U[N - 1] : InputVec(0.5 * (U[k - 1] + U[k]));
     ks.accelerations.push_back(problem.model().acceleration(x, u_knot));
