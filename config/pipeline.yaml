@@ -267,7 +267,7 @@ altro:
   max_inner_iterations: 60                # iLQR iterations per outer iteration ([1, 10000])
   max_total_iterations: 400               # iLQR iterations in total ([1, 100000])
   cost_tol: 0.0001                        # relative cost decrease ending an inner solve (> 0)
-  cost_tol_intermediate: 0.01             # cost_tol of outer iterations that start above intermediate_violation (> 0)
+  cost_tol_intermediate: 0.0001           # cost_tol of outer iterations that start above intermediate_violation (> 0)
   intermediate_violation: 0.1             # violation above which an outer iteration uses cost_tol_intermediate (> 0)
   gradient_tol: 1.0e-05                   # expected decrease ending an inner solve (> 0)
   reg_initial: 1.0e-06                    # initial iLQR regularisation (>= 0)

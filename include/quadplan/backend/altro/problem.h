@@ -65,8 +65,10 @@ struct AltroParams {
   int max_inner_iterations = 60;    // per outer iteration
   int max_total_iterations = 400;   // iLQR iterations over all outer iterations
   double cost_tol = 1e-4;           // relative AL cost decrease that ends an inner solve
-  double cost_tol_intermediate = 1e-2;  // the same for an outer iteration that starts with a
-  double intermediate_violation = 1e-1;  // violation above this (solver.h)
+  double cost_tol_intermediate = 1e-4;  // the same for an outer iteration that starts with a
+  double intermediate_violation = 1e-1;  // violation above this (solver.h); off by default
+                                         // (= cost_tol): 1e-2 saves 1-2 iterations after JPS
+                                         // and RRT* but costs 4-8 after MPL (docs/altro.md)
   double gradient_tol = 1e-5;       // expected decrease below this ends an inner solve
   double reg_initial = 1e-6;        // rho added to Quu
   double reg_min = 1e-8;
