@@ -4,9 +4,10 @@
 //
 // Pipeline: (1) the front-end's timed reference sampled every dt gives N = ceil(T / dt)
 // intervals and the tracking reference; each knot gets the polytopes whose time window
-// contains it; (2) initial guess: hover inputs rolled out from the start state; (3) AL-iLQR;
-// (4) knots (positions, velocities, accelerations R e3 F / m - g, attitudes, body rates,
-// rotor thrusts) -> Trajectory::fromKnots; (5) the shared post-check. Success only if the
+// contains it; (2) initial guess: a tracking rollout of the reference (tracking_guess; else
+// hover inputs); (3) AL-iLQR; (4) knots (positions, velocities, accelerations R e3 F / m - g
+// with F the mean of the two held thrusts, attitudes, body rates, rotor thrusts) ->
+// Trajectory::fromKnots; (5) the shared post-check. Success only if the
 // solver met constraint_tol and the post-check passed.
 //
 // Statuses: kInvalidInput (bad params, untimed reference, corridor without time windows,
