@@ -35,8 +35,16 @@ Result<Trajectory> knotTrajectory(const AltroProblem& problem, const std::vector
     const StateVec& x = X[k];
     ks.positions.push_back(x.segment<3>(kP));
     ks.velocities.push_back(x.segment<3>(kV));
-    // The acceleration the input applied from this knot on (the last knot: the last input).
-    ks.accelerations.push_back(problem.model().acceleration(x, U[std::min(k, N - 1)]));
+    // The thrust is held over each interval, so the true acceleration jumps at a knot from
+    // R(q_k) e3 F_{k-1} / m - g to R(q_k) e3 F_k / m - g (the direction of the thrust is
+    // continuous, its size is not). The C^2 interpolation needs one value: the mean of the
+    // two sides (thrust direction exact, size the mean). Taking one side (as before) put the
+    // whole jump into the neighbouring piece's jerk, and the jerk across the rotating thrust
+    // axis is what the post-check reads as body rate (test_altro: 4x the gap to the knots'
+    // body rate on alternating thrust). The first and last knots have one side only.
+    const InputVec u_knot =
+        k == 0 ? U[0] : k == N ? U[N - 1] : InputVec(0.5 * (U[k - 1] + U[k]));
+    ks.accelerations.push_back(problem.model().acceleration(x, u_knot));
     ks.attitudes.push_back(quatOf(x).normalized());
     ks.body_rates.push_back(x.segment<3>(kW));
     if (k < N) ks.rotor_thrusts.push_back(U[k]);
@@ -81,19 +89,32 @@ Result<Trajectory> AltroBackEnd::optimize(const BackEndInput& input, const StopC
     return fail(Status::kInfeasible, "altro: the goal lies outside the corridor");
 
   Stopwatch phase;
+  const double c_setup = clockSeconds(BudgetClock::kThreadCpu);
   AltroProblem prob;
   e = prob.setup(input, params_);
   stats["setup_time"] = phase.seconds();
+  stats["cpu_setup"] = clockSeconds(BudgetClock::kThreadCpu) - c_setup;
   if (!e.empty()) return fail(Status::kInvalidInput, "altro: " + e);
   stats["knots"] = prob.N() + 1;
 
   phase = Stopwatch();
+  // Thread CPU time per phase (cpu_*; the solver's split in SolveReport::times).
+  auto cpuNow = [] { return clockSeconds(BudgetClock::kThreadCpu); };
+  double c0 = cpuNow();
+  const std::vector<InputVec> U0 = params_.tracking_guess
+                                       ? trackingInitialGuess(prob)
+                                       : std::vector<InputVec>(prob.N(), prob.hoverInput());
+  stats["cpu_guess"] = cpuNow() - c0;
   AlIlqrSolver solver(prob);
-  const SolveReport rep =
-      solver.solve(params_.tracking_guess ? trackingInitialGuess(prob)
-                                          : std::vector<InputVec>(prob.N(), prob.hoverInput()),
-                   stop);
+  const SolveReport rep = solver.solve(U0, stop);
   stats["solve_time"] = phase.seconds();
+  stats["cpu_initial_rollout"] = rep.times.initial_rollout;
+  stats["cpu_dynamics"] = rep.times.dynamics;
+  stats["cpu_expansion"] = rep.times.expansion;
+  stats["cpu_backward"] = rep.times.backward;
+  stats["cpu_forward"] = rep.times.forward;
+  stats["cpu_outer"] = rep.times.outer;
+  stats["cpu_polish"] = rep.times.polish;
   stats["iterations"] = rep.iterations;
   stats["outer_iterations"] = rep.outer_iterations;
   stats["cost"] = rep.cost;
@@ -104,10 +125,12 @@ Result<Trajectory> AltroBackEnd::optimize(const BackEndInput& input, const StopC
   if (rep.numerical_failure) return fail(Status::kNumericalFailure, "altro: " + rep.message);
   if (!rep.converged) return fail(Status::kInfeasible, "altro: " + rep.message);
 
+  c0 = cpuNow();
   auto traj = knotTrajectory(prob, solver.states(), solver.inputs());
   if (!traj.ok()) return fail(Status::kNumericalFailure, "altro: " + traj.message);
   stats["duration"] = traj.value.duration();
   stats["jerk_integral"] = traj.value.integralSquaredDerivative(3);
+  stats["cpu_interpolation"] = cpuNow() - c0;
 
   CheckTarget target;
   target.start = input.start;
@@ -117,9 +140,11 @@ Result<Trajectory> AltroBackEnd::optimize(const BackEndInput& input, const StopC
   target.map = input.map.get();
   target.vehicle = input.vehicle;
   phase = Stopwatch();
+  c0 = cpuNow();
   const TrajectoryCheckReport check =
       checkTrajectory(traj.value, target, checkLimits(input), params_.check);
   stats["check_time"] = phase.seconds();
+  stats["cpu_check"] = cpuNow() - c0;
   stats["max_speed"] = check.max_speed;
   if (!check.ok) {
     logDebug("altro: post-check failed: ", check.message);

@@ -4,16 +4,20 @@
 //
 // Pipeline: (1) the front-end's timed reference sampled every dt gives N = ceil(T / dt)
 // intervals and the tracking reference; each knot gets the polytopes whose time window
-// contains it; (2) initial guess: hover inputs rolled out from the start state; (3) AL-iLQR;
-// (4) knots (positions, velocities, accelerations R e3 F / m - g, attitudes, body rates,
-// rotor thrusts) -> Trajectory::fromKnots; (5) the shared post-check. Success only if the
+// contains it; (2) initial guess: a tracking rollout of the reference (tracking_guess; else
+// hover inputs); (3) AL-iLQR; (4) knots (positions, velocities, accelerations R e3 F / m - g
+// with F the mean of the two held thrusts, attitudes, body rates, rotor thrusts) ->
+// Trajectory::fromKnots; (5) the shared post-check. Success only if the
 // solver met constraint_tol and the post-check passed.
 //
 // Statuses: kInvalidInput (bad params, untimed reference, corridor without time windows,
 // vehicle with drag), kInfeasible (goal outside the corridor, or the AL loop ended above
 // constraint_tol), kTimeout / kCancelled, kNumericalFailure, kValidationFailed (post-check).
 // Stats: time, setup_time, solve_time, check_time [s], iterations, outer_iterations, knots,
-// cost, violation, duration [s], jerk_integral [m^2/s^5], max_speed [m/s].
+// cost, violation, duration [s], jerk_integral [m^2/s^5], max_speed [m/s]; the thread CPU
+// time [s] per phase: cpu_setup, cpu_guess, cpu_initial_rollout, cpu_dynamics, cpu_expansion,
+// cpu_backward, cpu_forward, cpu_outer, cpu_polish (solver.h PhaseTimes), cpu_interpolation,
+// cpu_check.
 #pragma once
 
 #include <string>
