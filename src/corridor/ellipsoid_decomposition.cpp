@@ -36,41 +36,76 @@ struct Ellipsoid {
   double dist2(const Vec3& p) const { return local(p).cwiseQuotient(r).squaredNorm(); }
 };
 
+// Obstacle points in structure-of-arrays form: the per-point loops below (ball test,
+// ellipsoid distance, plane filtering) then run over contiguous doubles and vectorise.
+struct Points {
+  std::vector<double> x, y, z;
+  size_t size() const { return x.size(); }
+  void clear() {
+    x.clear();
+    y.clear();
+    z.clear();
+  }
+  void reserve(size_t n) {
+    x.reserve(n);
+    y.reserve(n);
+    z.reserve(n);
+  }
+  void push(double px, double py, double pz) {
+    x.push_back(px);
+    y.push_back(py);
+    z.push_back(pz);
+  }
+  Vec3 at(size_t i) const { return Vec3(x[i], y[i], z[i]); }
+};
+
 // Occupied voxels of `map` in the index range [lo, hi], classified in one pass: flag 1 =
 // surface (some in-map 6-neighbour free), 2 = interior, 0 = free; flags are stored x-fastest
 // for the range. Surface centres are appended to *surface in z, y, x order. The inner loop
 // has no branches so the compiler vectorises it (the scan of a long segment's box visits
 // ~10^5 voxels; the per-voxel branches of a naive scan dominated the corridor's time).
-void classifyOccupied(const VoxelGrid& map, const Vec3i& lo, const Vec3i& hi,
-                      std::vector<Vec3>* surface, std::vector<uint8_t>* flags) {
+void classifyOccupied(const VoxelGrid& map, const Vec3i& lo, const Vec3i& hi, Points* surface,
+                      std::vector<uint8_t>* flags) {
   surface->clear();
   const Vec3i& dims = map.dims();
   const int nx = hi.x() - lo.x() + 1, ny = hi.y() - lo.y() + 1, nz = hi.z() - lo.z() + 1;
   flags->assign(static_cast<size_t>(std::max(nx, 0)) * std::max(ny, 0) * std::max(nz, 0), 0);
   if (nx <= 0 || ny <= 0 || nz <= 0) return;
+  // Surface voxels are a few per cent of the box: one reservation instead of regrowth.
+  surface->reserve(flags->size() / 16 + 64);
   const uint8_t* occ = map.data().data();
   const int64_t sy = dims.x(), sz = static_cast<int64_t>(dims.x()) * dims.y();
   // Neighbours outside the map count as occupied (only an in-map free neighbour makes a
   // surface voxel): rows beyond the map read this row of ones.
   const std::vector<uint8_t> ones(dims.x() + 2, 1);
-  std::vector<uint8_t> cur(dims.x() + 2);
+  // This row's x-range [lo.x - 1, hi.x + 1] (ones beyond the map): only the box's part of
+  // the row is copied, not the whole map row.
+  std::vector<uint8_t> cur(nx + 2);
+  const int copy_lo = std::max(lo.x() - 1, 0), copy_hi = std::min(hi.x() + 1, dims.x() - 1);
   const double res = map.resolution();
   const Vec3 c0 = map.origin() + Vec3::Constant(0.5 * res);
   uint8_t* f = flags->data();
   for (int k = lo.z(); k <= hi.z(); ++k)
     for (int j = lo.y(); j <= hi.y(); ++j, f += nx) {
       const int64_t row = k * sz + j * sy;
+      // A row without an occupied voxel in the range has only free flags (already 0).
+      {
+        const uint8_t* __restrict r = occ + row + lo.x();
+        uint8_t any = 0;
+        for (int t = 0; t < nx; ++t) any |= r[t];
+        if (!any) continue;
+      }
       const uint8_t* ym = j > 0 ? occ + row - sy : ones.data();
       const uint8_t* yp = j + 1 < dims.y() ? occ + row + sy : ones.data();
       const uint8_t* zm = k > 0 ? occ + row - sz : ones.data();
       const uint8_t* zp = k + 1 < dims.z() ? occ + row + sz : ones.data();
-      // The row with a one on either side (x neighbours outside the map).
-      cur[0] = 1;
-      cur[dims.x() + 1] = 1;
-      std::copy(occ + row, occ + row + dims.x(), cur.begin() + 1);
+      // cur[t + 1] is voxel lo.x + t of this row, with a one on either side at the map edge.
+      cur.front() = 1;
+      cur.back() = 1;
+      std::copy(occ + row + copy_lo, occ + row + copy_hi + 1, cur.begin() + (copy_lo - lo.x() + 1));
       // Local restrict pointers and bounds: uint8_t stores alias everything otherwise and
       // the loop would reload its bounds and not vectorise.
-      const uint8_t* __restrict c = cur.data() + 1 + lo.x();
+      const uint8_t* __restrict c = cur.data() + 1;
       const uint8_t* __restrict a = ym + lo.x();
       const uint8_t* __restrict b = yp + lo.x();
       const uint8_t* __restrict d = zm + lo.x();
@@ -94,25 +129,52 @@ void classifyOccupied(const VoxelGrid& map, const Vec3i& lo, const Vec3i& hi,
         w &= 0x0101010101010101ULL;
         while (w) {
           const int i = t + __builtin_ctzll(w) / 8;
-          surface->emplace_back(c0.x() + (lo.x() + i) * res, y, z);
+          surface->push(c0.x() + (lo.x() + i) * res, y, z);
           w &= w - 1;
         }
       }
       for (; t < nx; ++t)
-        if (f[t] == 1) surface->emplace_back(c0.x() + (lo.x() + t) * res, y, z);
+        if (f[t] == 1) surface->push(c0.x() + (lo.x() + t) * res, y, z);
     }
 }
 
+// Squared ellipsoid distances of all points, d[i] = |R^T (p_i - c) ./ r|^2 (the same
+// operations as Ellipsoid::dist2, so ties break the same way), written per coordinate so the
+// loop vectorises.
+void ellipsoidDist2(const Ellipsoid& E, const Points& P, std::vector<double>* d) {
+  const size_t n = P.size();
+  d->resize(n);
+  const Eigen::Matrix3d& R = E.R;
+  const double r00 = R(0, 0), r10 = R(1, 0), r20 = R(2, 0), r01 = R(0, 1), r11 = R(1, 1),
+               r21 = R(2, 1), r02 = R(0, 2), r12 = R(1, 2), r22 = R(2, 2);
+  const double s0 = E.r(0), s1 = E.r(1), s2 = E.r(2);
+  const double cx = E.c.x(), cy = E.c.y(), cz = E.c.z();
+  const double* __restrict px = P.x.data();
+  const double* __restrict py = P.y.data();
+  const double* __restrict pz = P.z.data();
+  double* __restrict out = d->data();
+  for (size_t i = 0; i < n; ++i) {
+    const double dx = px[i] - cx, dy = py[i] - cy, dz = pz[i] - cz;
+    const double u = (r00 * dx + r10 * dy + r20 * dz) / s0;
+    const double v = (r01 * dx + r11 * dy + r21 * dz) / s1;
+    const double w = (r02 * dx + r12 * dy + r22 * dz) / s2;
+    out[i] = u * u + v * v + w * w;
+  }
+}
+
 // Liu et al.'s ellipsoid: the ball on [a, b], shrunk until no obstacle is strictly inside.
-Ellipsoid fitEllipsoid(const Vec3& a, const Vec3& b, const std::vector<Vec3>& obs,
-                       double default_radius) {
+Ellipsoid fitEllipsoid(const Vec3& a, const Vec3& b, const Points& obs, double default_radius) {
   Ellipsoid E;
   E.c = 0.5 * (a + b);
   const double len = (b - a).norm();
+  const size_t n = obs.size();
   if (len < kPointSeed) {
-    double rmin = default_radius;
-    for (const Vec3& o : obs) rmin = std::min(rmin, (o - E.c).norm());
-    E.r = Vec3::Constant(std::max(rmin, kPointSeed));
+    double r2min = default_radius * default_radius;
+    for (size_t i = 0; i < n; ++i) {
+      const double dx = obs.x[i] - E.c.x(), dy = obs.y[i] - E.c.y(), dz = obs.z[i] - E.c.z();
+      r2min = std::min(r2min, dx * dx + dy * dy + dz * dz);
+    }
+    E.r = Vec3::Constant(std::max(std::sqrt(r2min), kPointSeed));
     return E;
   }
   const Vec3 e1 = (b - a) / len;
@@ -121,51 +183,63 @@ Ellipsoid fitEllipsoid(const Vec3& a, const Vec3& b, const std::vector<Vec3>& ob
   E.R.col(1) = e2;
   E.R.col(2) = e1.cross(e2);
   E.r = Vec3::Constant(0.5 * len);
-  // Obstacles strictly inside E, in index order, and the closest of them (first on ties);
-  // refilter() recomputes both after E shrank (it only shrinks: no obstacle re-enters).
-  std::vector<int> inside;
-  int nearest = -1;
-  for (int i = 0; i < static_cast<int>(obs.size()); ++i) {
-    const double d = E.dist2(obs[i]);
-    if (d < 1.0 - kInsideEps) {
-      if (inside.empty() || d < E.dist2(obs[nearest])) nearest = i;
-      inside.push_back(i);
+  // Obstacles strictly inside the starting ball (a plain distance test), copied out: the
+  // shrinking loop only ever looks at these (E only shrinks: no obstacle re-enters).
+  Points inside;
+  {
+    const double r2 = 0.25 * len * len * (1.0 - kInsideEps);
+    for (size_t i = 0; i < n; ++i) {
+      const double dx = obs.x[i] - E.c.x(), dy = obs.y[i] - E.c.y(), dz = obs.z[i] - E.c.z();
+      if (dx * dx + dy * dy + dz * dz < r2) inside.push(obs.x[i], obs.y[i], obs.z[i]);
     }
   }
-  auto closest = [&]() { return nearest; };
-  auto refilter = [&](int drop) {
+  std::vector<double> d;
+  // The closest point strictly inside E (first on ties) after dropping those on or outside
+  // its boundary; -1 if none is left.
+  auto refilter = [&]() {
+    ellipsoidDist2(E, inside, &d);
     size_t k = 0;
+    int nearest = -1;
     double bd = std::numeric_limits<double>::infinity();
-    nearest = -1;
-    for (int i : inside) {
-      if (i == drop) continue;
-      const double d = E.dist2(obs[i]);
-      if (d < 1.0 - kInsideEps) {
-        if (d < bd) {
-          bd = d;
-          nearest = i;
-        }
-        inside[k++] = i;
+    for (size_t i = 0; i < inside.size(); ++i) {
+      if (!(d[i] < 1.0 - kInsideEps)) continue;
+      if (d[i] < bd) {
+        bd = d[i];
+        nearest = static_cast<int>(k);
       }
+      inside.x[k] = inside.x[i];
+      inside.y[k] = inside.y[i];
+      inside.z[k] = inside.z[i];
+      ++k;
     }
-    inside.resize(k);
+    inside.x.resize(k);
+    inside.y.resize(k);
+    inside.z.resize(k);
+    return nearest;
   };
-  if (!inside.empty()) {
+  // The obstacle that defined the last shrink lies on the boundary; rounding may leave it a
+  // hair inside, so it is dropped explicitly.
+  auto drop = [&](int i) {
+    inside.x.erase(inside.x.begin() + i);
+    inside.y.erase(inside.y.begin() + i);
+    inside.z.erase(inside.z.begin() + i);
+  };
+  int p = refilter();
+  if (p >= 0) {
     // Axis 2 towards the closest obstacle, shrunk to put it on the boundary.
-    const int p = closest();
-    const Vec3 q = E.local(obs[p]);
+    const Vec3 q = E.local(inside.at(p));
     const double rho = std::max(std::hypot(q.y(), q.z()), kPointSeed);
     e2 = (q.y() * E.R.col(1) + q.z() * E.R.col(2)) / rho;
     E.R.col(1) = e2;
     E.R.col(2) = e1.cross(e2);
     const double r2 = rho / std::sqrt(std::max(1.0 - (q.x() / E.r(0)) * (q.x() / E.r(0)), 1e-18));
     E.r(1) = E.r(2) = std::min(r2, E.r(0));
-    refilter(p);
+    drop(p);
+    p = refilter();
   }
-  while (!inside.empty()) {
+  while (p >= 0) {
     // Shrink axis 3 (or axis 2, whichever keeps the larger cross-section r2 r3).
-    const int p = closest();
-    const Vec3 q = E.local(obs[p]);
+    const Vec3 q = E.local(inside.at(p));
     const double ux = (q.x() / E.r(0)) * (q.x() / E.r(0));
     const double d12 = 1.0 - ux - (q.y() / E.r(1)) * (q.y() / E.r(1));
     const double d13 = 1.0 - ux - (q.z() / E.r(2)) * (q.z() / E.r(2));
@@ -175,7 +249,8 @@ Ellipsoid fitEllipsoid(const Vec3& a, const Vec3& b, const std::vector<Vec3>& ob
       E.r(2) = std::max(std::min(r3, E.r(2)), kPointSeed);
     else
       E.r(1) = std::max(std::min(r2, E.r(1)), kPointSeed);
-    refilter(p);
+    drop(p);
+    p = refilter();
   }
   return E;
 }
@@ -203,7 +278,7 @@ Polytope EllipsoidDecomposition::decomposeSegment(const Vec3& a, const Vec3& b,
   box.hi = box.hi.cwiseMin((mb.hi - m).cwiseMax(a.cwiseMax(b)));
   const Vec3i lo = map.toIndex(box.lo).cwiseMax(Vec3i::Zero());
   const Vec3i hi = map.toIndex(box.hi).cwiseMin(map.dims() - Vec3i::Ones());
-  std::vector<Vec3> obs;
+  Points obs;
   std::vector<uint8_t> flags;
   classifyOccupied(map, lo, hi, &obs, &flags);
   if (obstacles) *obstacles = static_cast<int>(obs.size());
@@ -213,45 +288,64 @@ Polytope EllipsoidDecomposition::decomposeSegment(const Vec3& a, const Vec3& b,
   const Eigen::Matrix3d M = E.R * E.r.cwiseInverse().cwiseAbs2().asDiagonal() * E.R.transpose();
   std::vector<Vec3> normals;
   std::vector<double> offsets, supports;
-  // Repeatedly the closest obstacle (ellipsoid distance, then index) not cut off yet adds a
-  // plane; each plane typically cuts off most of the rest, so this beats sorting.
-  auto addPlanes = [&](const std::vector<Vec3>& pts) {
-    std::vector<std::pair<double, int>> live(pts.size());
-    size_t best = 0;
-    for (size_t i = 0; i < pts.size(); ++i) {
-      live[i] = {E.dist2(pts[i]), static_cast<int>(i)};
-      if (live[i].first < live[best].first) best = i;
-    }
-    while (!live.empty()) {
-      const Vec3 o = pts[live[best].second];
-      live[best] = live.back();
-      live.pop_back();
-      Vec3 n = M * (o - E.c);
-      const double nn = n.norm();
+  // Repeatedly the closest obstacle (ellipsoid distance) not cut off yet adds a plane; each
+  // plane typically cuts off most of the rest, so this beats sorting. The live points are
+  // compacted in place (points consumed, order kept otherwise).
+  std::vector<double> dist;
+  auto addPlanes = [&](Points& pts) {
+    ellipsoidDist2(E, pts, &dist);
+    size_t n = pts.size();
+    double* __restrict px = pts.x.data();
+    double* __restrict py = pts.y.data();
+    double* __restrict pz = pts.z.data();
+    double* __restrict pd = dist.data();
+    auto argmin = [&]() {
+      size_t best = 0;
+      for (size_t i = 1; i < n; ++i)
+        if (pd[i] < pd[best]) best = i;
+      return best;
+    };
+    size_t best = argmin();
+    while (n > 0) {
+      const Vec3 o(px[best], py[best], pz[best]);
+      --n;
+      px[best] = px[n];
+      py[best] = py[n];
+      pz[best] = pz[n];
+      pd[best] = pd[n];
+      Vec3 nrm = M * (o - E.c);
+      const double nn = nrm.norm();
       if (!(nn > 0.0)) {
-        best = 0;
-        for (size_t i = 1; i < live.size(); ++i)
-          if (live[i].first < live[best].first) best = i;
+        if (n > 0) best = argmin();
         continue;
       }
-      n /= nn;
+      nrm /= nn;
       // Half-cube support along n (voxel_margin), or a hair so the centre is strictly
       // outside; never cut the seed segment.
-      const double support = p.voxel_margin ? h * n.cwiseAbs().sum() : kCentreClearance;
-      const double off = std::max(n.dot(o) - support, std::max(n.dot(a), n.dot(b)));
-      normals.push_back(n);
+      const double support = p.voxel_margin ? h * nrm.cwiseAbs().sum() : kCentreClearance;
+      const double off = std::max(nrm.dot(o) - support, std::max(nrm.dot(a), nrm.dot(b)));
+      normals.push_back(nrm);
       offsets.push_back(off);
       supports.push_back(support);
       // Keep the obstacles this plane does not cut off (order kept) and find the closest.
+      const double nx = nrm.x(), ny = nrm.y(), nz = nrm.z(), lim = off - kInsideEps + support;
       size_t k = 0;
       best = 0;
-      for (size_t i = 0; i < live.size(); ++i)
-        if (n.dot(pts[live[i].second]) - support < off - kInsideEps) {
-          live[k] = live[i];
-          if (live[k].first < live[best].first) best = k;
-          ++k;
+      double best_d = std::numeric_limits<double>::infinity();
+      for (size_t i = 0; i < n; ++i) {
+        const double x = px[i], y = py[i], z = pz[i], dd = pd[i];
+        const bool keep = nx * x + ny * y + nz * z < lim;
+        px[k] = x;
+        py[k] = y;
+        pz[k] = z;
+        pd[k] = dd;
+        if (keep && dd < best_d) {
+          best_d = dd;
+          best = k;
         }
-      live.resize(k);
+        k += keep;
+      }
+      n = k;
     }
   };
   addPlanes(obs);
@@ -260,7 +354,7 @@ Polytope EllipsoidDecomposition::decomposeSegment(const Vec3& a, const Vec3& b,
   // Only the x-interval of each row that every plane admits is tested (widened by a voxel
   // against rounding; the exact test follows), so free space and walls behind the planes
   // cost one interval per row.
-  std::vector<Vec3> reached;
+  Points reached;
   {
     const int nx = hi.x() - lo.x() + 1;
     const double res = map.resolution();
@@ -292,7 +386,7 @@ Polytope EllipsoidDecomposition::decomposeSegment(const Vec3& a, const Vec3& b,
           bool inside = true;
           for (size_t pl = 0; pl < normals.size() && inside; ++pl)
             inside = normals[pl].dot(q) - supports[pl] < offsets[pl] - kInsideEps;
-          if (inside && box.contains(q)) reached.push_back(q);
+          if (inside && box.contains(q)) reached.push(q.x(), q.y(), q.z());
         }
       }
   }
