@@ -61,15 +61,17 @@ struct Points {
 
 // Occupied voxels of `map` in the index range [lo, hi], classified in one pass: flag 1 =
 // surface (some in-map 6-neighbour free), 2 = interior, 0 = free; flags are stored x-fastest
-// for the range. Surface centres are appended to *surface in z, y, x order. The inner loop
+// for the range; (*interior_rows)[row] says whether that row of the range has an interior
+// voxel. Surface centres are appended to *surface in z, y, x order. The inner loop
 // has no branches so the compiler vectorises it (the scan of a long segment's box visits
 // ~10^5 voxels; the per-voxel branches of a naive scan dominated the corridor's time).
 void classifyOccupied(const VoxelGrid& map, const Vec3i& lo, const Vec3i& hi, Points* surface,
-                      std::vector<uint8_t>* flags) {
+                      std::vector<uint8_t>* flags, std::vector<uint8_t>* interior_rows) {
   surface->clear();
   const Vec3i& dims = map.dims();
   const int nx = hi.x() - lo.x() + 1, ny = hi.y() - lo.y() + 1, nz = hi.z() - lo.z() + 1;
   flags->assign(static_cast<size_t>(std::max(nx, 0)) * std::max(ny, 0) * std::max(nz, 0), 0);
+  interior_rows->assign(static_cast<size_t>(std::max(ny, 0)) * std::max(nz, 0), 0);
   if (nx <= 0 || ny <= 0 || nz <= 0) return;
   // Surface voxels are a few per cent of the box: one reservation instead of regrowth.
   surface->reserve(flags->size() / 16 + 64);
@@ -85,8 +87,9 @@ void classifyOccupied(const VoxelGrid& map, const Vec3i& lo, const Vec3i& hi, Po
   const double res = map.resolution();
   const Vec3 c0 = map.origin() + Vec3::Constant(0.5 * res);
   uint8_t* f = flags->data();
+  uint8_t* has_interior = interior_rows->data();
   for (int k = lo.z(); k <= hi.z(); ++k)
-    for (int j = lo.y(); j <= hi.y(); ++j, f += nx) {
+    for (int j = lo.y(); j <= hi.y(); ++j, f += nx, ++has_interior) {
       const int64_t row = k * sz + j * sy;
       // A row without an occupied voxel in the range has only free flags (already 0).
       {
@@ -111,14 +114,16 @@ void classifyOccupied(const VoxelGrid& map, const Vec3i& lo, const Vec3i& hi, Po
       const uint8_t* __restrict d = zm + lo.x();
       const uint8_t* __restrict e = zp + lo.x();
       uint8_t* __restrict out = f;
-      uint8_t any_surface = 0;
+      uint8_t any_surface = 0, any_interior = 0;
       for (int t = 0; t < nx; ++t) {
         const uint8_t o = c[t] != 0;
         const uint8_t all = (c[t - 1] != 0) & (c[t + 1] != 0) & (a[t] != 0) & (b[t] != 0) &
                             (d[t] != 0) & (e[t] != 0);
         out[t] = static_cast<uint8_t>(o * (1 + all));
         any_surface |= o & (all ^ 1);
+        any_interior |= o & all;
       }
+      *has_interior = any_interior;
       if (!any_surface) continue;
       const double y = c0.y() + j * res, z = c0.z() + k * res;
       // Surface flags are the bytes with bit 0 set (flags are 0, 1, 2): 8 at a time.
@@ -279,8 +284,8 @@ Polytope EllipsoidDecomposition::decomposeSegment(const Vec3& a, const Vec3& b,
   const Vec3i lo = map.toIndex(box.lo).cwiseMax(Vec3i::Zero());
   const Vec3i hi = map.toIndex(box.hi).cwiseMin(map.dims() - Vec3i::Ones());
   Points obs;
-  std::vector<uint8_t> flags;
-  classifyOccupied(map, lo, hi, &obs, &flags);
+  std::vector<uint8_t> flags, interior_rows;
+  classifyOccupied(map, lo, hi, &obs, &flags, &interior_rows);
   if (obstacles) *obstacles = static_cast<int>(obs.size());
   const Ellipsoid E = fitEllipsoid(a, b, obs, 0.5 * box.size().minCoeff());
 
@@ -352,16 +357,18 @@ Polytope EllipsoidDecomposition::decomposeSegment(const Vec3& a, const Vec3& b,
   // Interior voxels are normally behind the surface planes, but a sliver polytope can reach
   // one through a staircase edge between two surface voxels: cut those off as well.
   // Only the x-interval of each row that every plane admits is tested (widened by a voxel
-  // against rounding; the exact test follows), so free space and walls behind the planes
-  // cost one interval per row.
+  // against rounding; the exact test follows), so walls behind the planes cost one interval
+  // per row; rows without an interior voxel (most of the box) are skipped outright.
   Points reached;
   {
     const int nx = hi.x() - lo.x() + 1;
     const double res = map.resolution();
     const Vec3 c0 = map.origin() + Vec3::Constant(0.5 * res);
     const uint8_t* f = flags.data();
+    const uint8_t* has_interior = interior_rows.data();
     for (int k = lo.z(); k <= hi.z(); ++k)
-      for (int j = lo.y(); j <= hi.y(); ++j, f += nx) {
+      for (int j = lo.y(); j <= hi.y(); ++j, f += nx, ++has_interior) {
+        if (!*has_interior) continue;  // most rows: free space or surface only
         const double y = c0.y() + j * res, z = c0.z() + k * res;
         double xlo = -std::numeric_limits<double>::infinity(), xhi = -xlo;
         for (size_t pl = 0; pl < normals.size() && xlo <= xhi; ++pl) {
