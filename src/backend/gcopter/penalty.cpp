@@ -80,28 +80,38 @@ double addSampledPenalties(const PenaltySetup& s, const std::vector<Polytope>& p
                           s.w_tilt > 0.0,
                           s.w_body_rate > 0.0};
   const Eigen::Vector4d zero4 = Eigen::Vector4d::Zero();
-  Eigen::Matrix<double, 6, 1> b0, b1, b2, b3, b4;
+  Eigen::Matrix<double, 6, 1> b0, b1, b2, b3;
+  Eigen::VectorXd viol_buf;
   for (int i = 0; i < n; ++i) {
     const Eigen::Matrix<double, 6, 3> c = coeffs.middleRows<6>(6 * i);
     const Polytope& poly = polys[i];
     const int faces = poly.numFaces();
+    viol_buf.resize(faces);
     const double h = T(i) / K;
+    // Coefficient rows (c_r: coefficient of t^r) scaled for each derivative, so a sample is
+    // five Horner evaluations; the basis vectors are built only where a penalty is active.
+    const Vec3 c0 = c.row(0).transpose(), c1 = c.row(1).transpose(), c2 = c.row(2).transpose(),
+               c3 = c.row(3).transpose(), c4 = c.row(4).transpose(), c5 = c.row(5).transpose();
+    const Vec3 v1 = c1, v2 = 2.0 * c2, v3 = 3.0 * c3, v4 = 4.0 * c4, v5 = 5.0 * c5;
+    const Vec3 a2 = 2.0 * c2, a3 = 6.0 * c3, a4 = 12.0 * c4, a5 = 20.0 * c5;
+    const Vec3 j3 = 6.0 * c3, j4 = 24.0 * c4, j5 = 60.0 * c5;
+    const Vec3 s4 = 24.0 * c4, s5 = 120.0 * c5;
     Eigen::Matrix<double, 6, 3> gc = Eigen::Matrix<double, 6, 3>::Zero();
     double gT = 0.0;
     for (int j = 0; j <= K; ++j) {
-      const double t1 = j * h, t2 = t1 * t1, t3 = t2 * t1, t4 = t3 * t1, t5 = t4 * t1;
-      b0 << 1.0, t1, t2, t3, t4, t5;
-      b1 << 0.0, 1.0, 2.0 * t1, 3.0 * t2, 4.0 * t3, 5.0 * t4;
-      b2 << 0.0, 0.0, 2.0, 6.0 * t1, 12.0 * t2, 20.0 * t3;
-      b3 << 0.0, 0.0, 0.0, 6.0, 24.0 * t1, 60.0 * t2;
-      b4 << 0.0, 0.0, 0.0, 0.0, 24.0, 120.0 * t1;
-      const Vec3 pos = c.transpose() * b0, vel = c.transpose() * b1, acc = c.transpose() * b2,
-                 jer = c.transpose() * b3, snp = c.transpose() * b4;
+      const double t1 = j * h;
+      const Vec3 pos = ((((c5 * t1 + c4) * t1 + c3) * t1 + c2) * t1 + c1) * t1 + c0;
+      const Vec3 vel = (((v5 * t1 + v4) * t1 + v3) * t1 + v2) * t1 + v1;
+      const Vec3 acc = ((a5 * t1 + a4) * t1 + a3) * t1 + a2;
+      const Vec3 jer = (j5 * t1 + j4) * t1 + j3;
+      const Vec3 snp = s5 * t1 + s4;
       Vec3 gp = Vec3::Zero(), gv = Vec3::Zero(), ga = Vec3::Zero(), gj = Vec3::Zero();
       double P = 0.0, d = 0.0;
       if (s.w_corridor > 0.0) {
+        // All faces at once (A is column-major: three vectorised column updates).
+        viol_buf.noalias() = poly.A * pos - poly.b;
         for (int f = 0; f < faces; ++f) {
-          const double viol = poly.A.row(f).dot(pos) - poly.b(f);
+          const double viol = viol_buf(f);
           if (viol > 0.0) {
             const double pen = s.w_corridor * smoothedL1(viol, mu, &d);
             P += pen;
@@ -166,6 +176,11 @@ double addSampledPenalties(const PenaltySetup& s, const std::vector<Polytope>& p
         }
       }
       if (P == 0.0) continue;
+      const double t2 = t1 * t1, t3 = t2 * t1, t4 = t3 * t1, t5 = t4 * t1;
+      b0 << 1.0, t1, t2, t3, t4, t5;
+      b1 << 0.0, 1.0, 2.0 * t1, 3.0 * t2, 4.0 * t3, 5.0 * t4;
+      b2 << 0.0, 0.0, 2.0, 6.0 * t1, 12.0 * t2, 20.0 * t3;
+      b3 << 0.0, 0.0, 0.0, 6.0, 24.0 * t1, 60.0 * t2;
       const double w = (j == 0 || j == K) ? 0.5 : 1.0;
       gc.noalias() += (w * h) * (b0 * gp.transpose() + b1 * gv.transpose() + b2 * ga.transpose() +
                                  b3 * gj.transpose());
