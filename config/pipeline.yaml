@@ -300,11 +300,12 @@ gcopter:
   optimizer: "lbfgs"                      # lbfgs (hand-written) or ceres
   rel_cost_tol: 5.0e-05                   # relative cost tolerance (> 0)
   max_iterations: 5000                    # iteration limit per attempt ([1, 1000000])
-  lbfgs_memory: 32                        # L-BFGS history length ([1, 1000])
+  lbfgs_memory: 16                        # L-BFGS history length ([1, 1000])
   lbfgs_past: 3                           # window of the relative cost decrease test ([1, 1000])
   init_speed_ratio: 0.5                   # initial durations from distance/(r v_max) (> 0)
   init_min_duration: 0.5                  # [s] floor on initial piece durations (> 0)
   init_rel_cost_tol: 1.0e-06              # shortest-path init tolerance (> 0)
+  init_lbfgs_memory: 8                    # L-BFGS history of the initial-guess problems ([1, 1000])
   init_length_smoothing: 0.001            # [m] smoothing of segment lengths (> 0)
   vertex_tol: 1.0e-09                     # [m] vertex enumeration tolerance (> 0)
   bounding_margin: 20.0                   # [m] box closing unbounded polytopes (> 0)

@@ -146,7 +146,7 @@ Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& 
     }
     if (overlap_dim > 0) {
       MinimizerOptions o;
-      o.memory = params_.lbfgs_memory;
+      o.memory = params_.init_lbfgs_memory;
       o.max_iterations = params_.max_iterations;
       o.rel_cost_tol = params_.init_rel_cost_tol;
       o.past = params_.lbfgs_past;
@@ -284,7 +284,7 @@ Eigen::VectorXd GcopterProblem::invertSphereToHull(const Eigen::Matrix3Xd& V, co
     return d.squaredNorm() + w * r * r;
   };
   MinimizerOptions o;
-  o.memory = params_.lbfgs_memory;
+  o.memory = params_.init_lbfgs_memory;
   o.max_iterations = params_.max_iterations;
   o.rel_cost_tol = params_.init_rel_cost_tol;
   o.past = params_.lbfgs_past;

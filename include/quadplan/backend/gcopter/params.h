@@ -39,13 +39,19 @@ struct GcopterParams {
   // iterations, trajectory durations +0.1 / +0.5 % on average (bench_gcopter --maps 10).
   double rel_cost_tol = 5e-5;       // relative cost decrease that counts as converged
   int max_iterations = 5000;        // per optimisation attempt
-  int lbfgs_memory = 32;            // L-BFGS history length
+  // 16 (was 32): the two-loop recursion was a sixth to a quarter of the back-end's time; on
+  // the generated maps 8 % more evaluations on mazes, 9 % fewer on obstacle maps
+  // (bench_gcopter --maps 10, medians 70 / 157 against 65 / 172).
+  int lbfgs_memory = 16;            // L-BFGS history length
   int lbfgs_past = 3;               // relative decrease measured over this many iterations
   // --- initial guess ----------------------------------------------------------------------
   double init_speed_ratio = 0.5;        // initial durations = distance / (ratio * v_max)
   double init_min_duration = 0.5;       // [s] floor on initial piece durations (tiny pieces
                                         // start very stiff: energy ~ T^-5)
   double init_rel_cost_tol = 1e-6;      // shortest-path optimisation tolerance
+  // L-BFGS history of the shortest-path and waypoint-inversion problems: smooth and cheap to
+  // evaluate, so the two-loop recursion of a 32-pair history was most of their time.
+  int init_lbfgs_memory = 8;
   double init_length_smoothing = 1e-3;  // [m] sqrt(|d|^2 + eps^2) in the path length
   // --- geometry ---------------------------------------------------------------------------
   double vertex_tol = 1e-9;       // [m] half-space tolerance of vertex enumeration
@@ -105,6 +111,8 @@ struct GcopterParams {
       ParamRange::greaterThan(0));
     v("init_rel_cost_tol", init_rel_cost_tol, "-", "shortest-path init tolerance",
       ParamRange::greaterThan(0));
+    v("init_lbfgs_memory", init_lbfgs_memory, "-", "L-BFGS history of the initial-guess problems",
+      ParamRange::between(1, 1000));
     v("init_length_smoothing", init_length_smoothing, "m", "smoothing of segment lengths",
       ParamRange::greaterThan(0));
     v("vertex_tol", vertex_tol, "m", "vertex enumeration tolerance",
