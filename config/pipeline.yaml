@@ -312,7 +312,7 @@ gcopter:
   endpoint_tol: 0.001                     # [m] start/goal allowed outside their polytope (>= 0)
   prune_length: 0.1                       # [m] drop polytopes the initial path crosses for less (>= 0)
   check:
-    sample_dt: 0.001                      # [s] sampling step of the post-check
+    sample_dt: 0.002                      # [s] sampling step of the post-check
     corridor_tol: 0.01                    # [m] allowed excursion outside the corridor
     relative_tol: 0.05                    # allowed relative excess over each dynamic limit
     endpoint_tol: 0.05                    # [m] allowed start/goal position error

@@ -61,7 +61,18 @@ struct GcopterParams {
   // neighbours overlap (conservative: the usable corridor only shrinks); 0 disables.
   double prune_length = 0.1;  // [m]
   // --- post-check and retries -------------------------------------------------------------
-  TrajectoryCheckParams check;        // independent sampler (tolerances stated there)
+  // Independent sampler (tolerances stated there) at a 2 ms step (the shared default is 1 ms):
+  // between two samples a face's violation a.p(t) - b exceeds the larger sampled value by at
+  // most |p''| dt^2 / 8 (< 1e-4 m at 2 ms for any thrust-limited acceleration, against
+  // corridor_tol 0.01 m), and consecutive samples are <= 6 mm apart at v_max 3 m/s. The
+  // pipeline's validation stage re-checks every trajectory at the `check` step and verify
+  // bounds the clearance continuously, so a reported success is held to the same standard;
+  // this check decides the back-end's retries and was 40 % of its time on mazes.
+  TrajectoryCheckParams check = [] {
+    TrajectoryCheckParams c;
+    c.sample_dt = 2e-3;
+    return c;
+  }();
   int max_retries = 2;                // re-optimise with heavier penalties after a failed check
   double retry_weight_factor = 10.0;  // penalty weights are multiplied by this per retry
   // If every retry fails, rebuild once with max_piece_length = retry_piece_length (if that is
