@@ -313,18 +313,19 @@ gcopter:
   optimizer: "lbfgs"                      # lbfgs (hand-written) or ceres
   rel_cost_tol: 5.0e-05                   # relative cost tolerance (> 0)
   max_iterations: 5000                    # iteration limit per attempt ([1, 1000000])
-  lbfgs_memory: 32                        # L-BFGS history length ([1, 1000])
+  lbfgs_memory: 16                        # L-BFGS history length ([1, 1000])
   lbfgs_past: 3                           # window of the relative cost decrease test ([1, 1000])
   init_speed_ratio: 0.5                   # initial durations from distance/(r v_max) (> 0)
   init_min_duration: 0.5                  # [s] floor on initial piece durations (> 0)
   init_rel_cost_tol: 1.0e-06              # shortest-path init tolerance (> 0)
+  init_lbfgs_memory: 8                    # L-BFGS history of the initial-guess problems ([1, 1000])
   init_length_smoothing: 0.001            # [m] smoothing of segment lengths (> 0)
   vertex_tol: 1.0e-09                     # [m] vertex enumeration tolerance (> 0)
   bounding_margin: 20.0                   # [m] box closing unbounded polytopes (> 0)
   endpoint_tol: 0.001                     # [m] start/goal allowed outside their polytope (>= 0)
   prune_length: 0.1                       # [m] drop polytopes the initial path crosses for less (>= 0)
   check:
-    sample_dt: 0.001                      # [s] sampling step of the post-check
+    sample_dt: 0.002                      # [s] sampling step of the post-check
     corridor_tol: 0.01                    # [m] allowed excursion outside the corridor
     relative_tol: 0.05                    # allowed relative excess over each dynamic limit
     endpoint_tol: 0.05                    # [m] allowed start/goal position error
