@@ -14,7 +14,7 @@
 #   scripts/quadplan recommend --model config/selector_model_fine.yaml \
 #       --evaluate out/selector_fine/results.db
 name: selector_fine
-seed: 1810
+seed: 1820
 generate_config: config/selector_mapgen_fine.yaml   # config/mapgen.yaml at 0.05 m
 planner_config:
   pipeline:

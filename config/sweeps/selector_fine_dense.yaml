@@ -5,7 +5,7 @@
 #   scripts/quadplan bench --config config/sweeps/selector_fine_dense.yaml --jobs 1 \
 #       --out out/selector_fine/results.db
 name: selector_fine_dense
-seed: 1811
+seed: 1821
 generate_config: config/selector_mapgen_fine_dense.yaml   # occupancy [0.25, 0.45] at 0.05 m
 planner_config:
   pipeline:
