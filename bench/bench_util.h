@@ -5,10 +5,38 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <utility>
 #include <vector>
+
+#include "quadplan/mapgen/mapgen.h"
 
 namespace quadplan {
 namespace bench {
+
+// --maps TYPE:COUNT,...: the registered map types with their counts; "" or the error.
+inline std::string parseMapCounts(const std::string& list,
+                                  std::vector<std::pair<std::string, int>>* out) {
+  out->clear();
+  const auto types = mapTypes();
+  std::stringstream ss(list);
+  for (std::string item; std::getline(ss, item, ',');) {
+    if (item.empty()) continue;
+    const size_t colon = item.find(':');
+    if (colon == std::string::npos) return "--maps wants TYPE:COUNT, got '" + item + "'";
+    const std::string count = item.substr(colon + 1);
+    char* end = nullptr;
+    const long n = std::strtol(count.c_str(), &end, 10);
+    if (count.empty() || *end != '\0' || n < 0) return "bad map count in '" + item + "'";
+    const std::string type = item.substr(0, colon);
+    if (std::find(types.begin(), types.end(), type) == types.end())
+      return "unknown map type '" + type + "' (known: maze, obstacles, real)";
+    out->emplace_back(type, static_cast<int>(n));
+  }
+  return "";
+}
 
 // NaN for an empty sample (nothing to report, not zero).
 inline double median(std::vector<double> v) {

@@ -50,21 +50,8 @@ Options parse(int argc, char** argv) {
       return argv[++i];
     };
     if (a == "--maps") {
-      o.maps.clear();
-      std::stringstream ss(value());
-      for (std::string item; std::getline(ss, item, ',');) {
-        const size_t colon = item.find(':');
-        char* end = nullptr;
-        const long n = colon == std::string::npos
-                           ? -1
-                           : std::strtol(item.c_str() + colon + 1, &end, 10);
-        if (n < 0 || *end != '\0') usageError("--maps wants TYPE:COUNT, got '" + item + "'");
-        const std::string type = item.substr(0, colon);
-        const auto types = mapTypes();
-        if (std::find(types.begin(), types.end(), type) == types.end())
-          usageError("unknown map type '" + type + "'");
-        o.maps.emplace_back(type, static_cast<int>(n));
-      }
+      const std::string err = bench::parseMapCounts(value(), &o.maps);
+      if (!err.empty()) usageError(err);
     } else if (a == "--reps") {
       o.reps = std::atoi(value().c_str());
       if (o.reps < 1) usageError("--reps must be >= 1");

@@ -72,20 +72,8 @@ Options parse(int argc, char** argv) {
       return argv[++i];
     };
     if (a == "--maps") {
-      o.maps.clear();
-      for (const std::string& item : splitList(value())) {
-        const size_t colon = item.find(':');
-        if (colon == std::string::npos) usageError("--maps wants TYPE:COUNT, got '" + item + "'");
-        char* end = nullptr;
-        const std::string count = item.substr(colon + 1);
-        const long n = std::strtol(count.c_str(), &end, 10);
-        if (count.empty() || *end != '\0' || n < 0) usageError("bad map count in '" + item + "'");
-        const std::string type = item.substr(0, colon);
-        const auto types = qp::mapTypes();
-        if (std::find(types.begin(), types.end(), type) == types.end())
-          usageError("unknown map type '" + type + "' (known: maze, obstacles, real)");
-        o.maps.emplace_back(type, static_cast<int>(n));
-      }
+      const std::string err = qp::bench::parseMapCounts(value(), &o.maps);
+      if (!err.empty()) usageError(err);
     } else if (a == "--reps") {
       o.reps = std::atoi(value().c_str());
       if (o.reps < 1) usageError("--reps must be >= 1");

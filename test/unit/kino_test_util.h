@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <memory>
+#include <string>
 
 #include "quadplan/core/limits.h"
 #include "quadplan/frontend/frontend.h"
@@ -65,6 +66,14 @@ inline void expectFeasible(const Problem& p, const Path& path) {
         << k;
   }
   EXPECT_EQ(firstCollidingSegmentDense(path, *p.map, p.map->resolution() / 10), -1);
+}
+
+// One plan of a fresh `name` front-end configured by `yaml` (which must be accepted).
+inline Result<Path> planWith(const std::string& name, const Problem& p, const std::string& yaml,
+                             const StopCondition& stop = StopCondition()) {
+  auto fe = frontEndRegistry().create(name);
+  EXPECT_EQ(fe->configure(yaml), "") << name;
+  return fe->plan(p, stop);
 }
 
 }  // namespace kino_test

@@ -106,11 +106,7 @@ TEST(KinoRegressionNarrow, RrtStarPassesAOneVoxelTunnel) {
   p.goal.pos = Vec3(5.0, 2.2, 1.5);
   p.goal_tolerance = 0.5;
   p.seed = 5;
-  auto plan = [&](const std::string& yaml) {
-    auto fe = frontEndRegistry().create("rrt_star");
-    EXPECT_EQ(fe->configure(yaml), "");
-    return fe->plan(p, StopCondition());
-  };
+  auto plan = [&](const std::string& yaml) { return kino_test::planWith("rrt_star", p, yaml); };
   const std::string cap = "max_iterations: 3000, time_budget: 60";
   const auto uniform = plan("{" + cap + ", guide_bias: 0}");
   EXPECT_FALSE(uniform.ok()) << "the tunnel should be hard for uniform sampling";
@@ -146,11 +142,7 @@ TEST(KinoRegressionNarrow, MplRouteBoundDropsCutOffStarts) {
   p.start.pos = Vec3(1.0, 1.5, 1.0);
   p.goal.pos = Vec3(5.0, 1.5, 1.0);
   p.goal_tolerance = 0.5;
-  auto plan = [&](const std::string& yaml) {
-    auto fe = frontEndRegistry().create("mpl");
-    EXPECT_EQ(fe->configure(yaml), "");
-    return fe->plan(p, StopCondition());
-  };
+  auto plan = [&](const std::string& yaml) { return kino_test::planWith("mpl", p, yaml); };
   const auto route = plan("{}");  // the default
   ASSERT_FALSE(route.ok());
   EXPECT_EQ(route.status, Status::kNoSolution);
@@ -173,9 +165,7 @@ TEST(KinoRegressionNarrow, RouteSearchPastItsBudgetShareIsSkippedNotFatal) {
   p.seed = 5;
   const StopCondition deadline = StopCondition::afterSeconds(600.0);
   auto plan = [&](const std::string& name, const std::string& yaml) {
-    auto fe = frontEndRegistry().create(name);
-    EXPECT_EQ(fe->configure(yaml), "");
-    return fe->plan(p, deadline);
+    return kino_test::planWith(name, p, yaml, deadline);
   };
   const std::string cap = "max_iterations: 3000, time_budget: 600";
   const auto shared = plan("rrt_star", "{" + cap + "}");
@@ -217,11 +207,7 @@ TEST(KinoRegressionNarrow, SstSteersThroughAOneVoxelSlab) {
   p.goal.pos = Vec3(5.0, 1.5, 1.0);
   p.goal_tolerance = 0.5;
   p.seed = 3;
-  auto plan = [&](const std::string& yaml) {
-    auto fe = frontEndRegistry().create("sst");
-    EXPECT_EQ(fe->configure(yaml), "");
-    return fe->plan(p, StopCondition());
-  };
+  auto plan = [&](const std::string& yaml) { return kino_test::planWith("sst", p, yaml); };
   const std::string cap = "max_iterations: 20000, time_budget: 60";
   const auto random_only = plan("{" + cap + ", steer_prob: 0}");
   EXPECT_FALSE(random_only.ok()) << "the slab should be out of reach of random controls";
@@ -258,11 +244,7 @@ TEST(KinoRegressionNarrow, DispersionRouteNodesPassAOneVoxelSlab) {
   p.start.pos = Vec3(1.0, 1.5, 1.0);
   p.goal.pos = Vec3(5.0, 1.5, 1.0);
   p.goal_tolerance = 0.5;
-  auto plan = [&](const std::string& yaml) {
-    auto fe = frontEndRegistry().create("dispersion");
-    EXPECT_EQ(fe->configure(yaml), "");
-    return fe->plan(p, StopCondition());
-  };
+  auto plan = [&](const std::string& yaml) { return kino_test::planWith("dispersion", p, yaml); };
   const auto graph_only = plan("{route_hops: 0}");
   ASSERT_FALSE(graph_only.ok());
   EXPECT_EQ(graph_only.status, Status::kNoSolution) << graph_only.message;
