@@ -199,9 +199,13 @@ def connect(path):
         conn = sqlite3.connect(path, timeout=60.0)
         conn.row_factory = sqlite3.Row
         conn.execute("PRAGMA foreign_keys = ON")
-        conn.execute("PRAGMA journal_mode = WAL")
+        _retry_locked(lambda: conn.execute("PRAGMA journal_mode = WAL"))
         conn.execute("PRAGMA synchronous = NORMAL")
-        conn.executescript(SCHEMA)
+        # The schema is set up under the write lock from the start: two clients starting on a
+        # new file would otherwise both read, then both try to write, and SQLite answers one
+        # of them "database is locked" at once (no busy wait on a lock upgrade that could
+        # deadlock).
+        _retry_locked(lambda: conn.executescript("BEGIN IMMEDIATE;\n" + SCHEMA))
         row = conn.execute("SELECT value FROM meta WHERE key = 'schema_version'").fetchone()
         if row is None:
             conn.execute("INSERT INTO meta VALUES ('schema_version', ?)", (str(SCHEMA_VERSION),))
@@ -221,6 +225,17 @@ def connect(path):
         conn.close()
         raise
     return conn
+
+
+def _retry_locked(fn, attempts=60, wait_s=0.5):
+    """fn() again while SQLite reports the database locked (another client initialising it)."""
+    for k in range(attempts):
+        try:
+            return fn()
+        except sqlite3.OperationalError as e:
+            if "locked" not in str(e) or k == attempts - 1:
+                raise
+            time.sleep(wait_s)
 
 
 def _migrate_v1(conn):

@@ -1,5 +1,6 @@
 """Results database: schema, unique keys, inserts."""
 import sqlite3
+import time
 
 import pytest
 
@@ -122,3 +123,27 @@ def test_v2_database_without_flight_columns_gets_them(tmp_path):
     assert {"energy_wh", "flight_profile"} <= {r[1] for r in
                                                conn.execute("PRAGMA table_info(runs)")}
     conn.close()
+
+
+def _open_at(path, start):
+    while time.time() < start:
+        pass
+    try:
+        db.connect(path).close()
+        return ""
+    except db.BadDatabase as e:
+        return str(e)
+
+
+def test_clients_starting_together_on_a_new_database_all_open_it(tmp_path):
+    # Two sweep clients on one new file both read, then both tried to write the schema, and
+    # SQLite answered one "database is locked" at once (4 processes x 30: 14 failures before).
+    import multiprocessing
+
+    ctx = multiprocessing.get_context("forkserver")
+    with ctx.Pool(4) as pool:
+        for k in range(8):
+            path = str(tmp_path / f"r{k}.db")
+            start = time.time() + 0.3
+            errors = [e for e in pool.starmap(_open_at, [(path, start)] * 4) if e]
+            assert not errors, errors
