@@ -514,9 +514,16 @@ class Orchestrator:
             pos = self.odom.pose.pose.position if self.odom else None
             end_dist = (math.dist([pos.x, pos.y, pos.z], goal) if pos else float("inf"))
             window = [(t, e, p) for t, e, p in self.rpm3 if t_start <= t <= t_start + T]
-            # Electrical energy over [0, T], as the batch flight integrates it (here from the
-            # simulator's published power, each sample held until the next).
-            joules = sum(a[2] * (b[0] - a[0]) for a, b in zip(window, window[1:]))
+            # Electrical energy over exactly [0, T], as the batch flight integrates it (here
+            # from the simulator's published power, each sample held until the next): the
+            # sample before the start is held into the window and the last one to T, so a
+            # late first or a missing last sample (callbacks lag on a loaded machine) does not
+            # shorten the integral.
+            before = [(t, e, p) for t, e, p in self.rpm3 if t < t_start]
+            held = ([(t_start,) + before[-1][1:]] if before else []) + window
+            if held:
+                held.append((t_start + T,) + held[-1][1:])
+            joules = sum(a[2] * (b[0] - a[0]) for a, b in zip(held, held[1:]))
             errors = [float(np.linalg.norm(np.asarray(p) - poly_eval(traj, t - t_start)))
                       for t, p in self.truth if t_start <= t <= t_start + T]
             return {"tracking_error_mean": float(np.mean(errors)) if errors else None,
