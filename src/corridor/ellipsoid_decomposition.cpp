@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <type_traits>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -59,14 +60,16 @@ struct Points {
   Vec3 at(size_t i) const { return Vec3(x[i], y[i], z[i]); }
 };
 
-// 16 voxels of a row: flags as in classifyOccupied; bit 0 of the result = some surface
-// voxel, bit 1 = some interior voxel. c points at the row (c[-1], c[16] readable), a, b, d, e
-// at its four y/z neighbour rows. Fixed length and restrict: one vector, no alias check.
-inline uint8_t classifyBlock16(const uint8_t* __restrict c, const uint8_t* __restrict a,
-                               const uint8_t* __restrict b, const uint8_t* __restrict d,
-                               const uint8_t* __restrict e, uint8_t* __restrict out) {
+// n voxels of a row: flags as in classifyOccupied; bit 0 of the result = some surface voxel,
+// bit 1 = some interior voxel. c points at the row (c[-1], c[n] readable), a, b, d, e at its
+// four y/z neighbour rows. With a compile-time n (std::integral_constant) and restrict the
+// loop is one vector without alias checks.
+template <typename Len>
+inline uint8_t classifyRun(const uint8_t* __restrict c, const uint8_t* __restrict a,
+                           const uint8_t* __restrict b, const uint8_t* __restrict d,
+                           const uint8_t* __restrict e, uint8_t* __restrict out, Len n) {
   uint8_t any_surface = 0, any_interior = 0;
-  for (int t = 0; t < 16; ++t) {
+  for (int t = 0; t < static_cast<int>(n); ++t) {
     const uint8_t o = c[t] != 0;
     const uint8_t all = (c[t - 1] != 0) & (c[t + 1] != 0) & (a[t] != 0) & (b[t] != 0) &
                         (d[t] != 0) & (e[t] != 0);
@@ -139,19 +142,15 @@ void classifyOccupied(const VoxelGrid& map, const Vec3i& lo, const Vec3i& hi, Po
       if (nx >= 16) {
         for (int t0 = 0; t0 < nx; t0 += 16) {
           const int s0 = std::min(t0, nx - 16);
-          const uint8_t any = classifyBlock16(c + s0, a + s0, b + s0, d + s0, e + s0, out + s0);
+          const uint8_t any = classifyRun(c + s0, a + s0, b + s0, d + s0, e + s0, out + s0,
+                                          std::integral_constant<int, 16>());
           any_surface |= any & 1;
           any_interior |= any >> 1;
         }
       } else {
-        for (int t = 0; t < nx; ++t) {
-          const uint8_t o = c[t] != 0;
-          const uint8_t all = (c[t - 1] != 0) & (c[t + 1] != 0) & (a[t] != 0) & (b[t] != 0) &
-                              (d[t] != 0) & (e[t] != 0);
-          out[t] = static_cast<uint8_t>(o * (1 + all));
-          any_surface |= o & (all ^ 1);
-          any_interior |= o & all;
-        }
+        const uint8_t any = classifyRun(c, a, b, d, e, out, nx);
+        any_surface |= any & 1;
+        any_interior |= any >> 1;
       }
       *has_interior = any_interior;
       if (!any_surface) continue;
