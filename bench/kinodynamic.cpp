@@ -52,6 +52,7 @@ const std::map<std::string, Paper> kPaper = {{"mpl", {18.7, 82.8, 87.4, 184}},
 struct Summary {
   int ok = 0, runs = 0;
   std::vector<double> time, time_ok;  // per-map medians [s]
+  std::vector<double> duration_ok;     // per-map median trajectory duration of successes [s]
   std::map<std::string, int> failures;
 };
 
@@ -326,7 +327,7 @@ int main(int argc, char** argv) {
         auto fe = frontEndRegistry().create(name);
         const std::string err = fe->configure(cfg.plannerYaml(name));
         if (!err.empty()) usage(name + ": " + err);
-        std::vector<double> times;
+        std::vector<double> times, durations;
         bool all_ok = true;
         std::string why;
         for (int r = 0; r < reps; ++r) {
@@ -345,6 +346,7 @@ int main(int argc, char** argv) {
             }
           }
           all_ok = all_ok && bad.empty();
+          if (bad.empty() && !res.value.times.empty()) durations.push_back(res.value.times.back());
         }
         Summary& s = sum[type][name];
         ++s.runs;
@@ -352,6 +354,7 @@ int main(int argc, char** argv) {
         if (all_ok) {
           ++s.ok;
           s.time_ok.push_back(median(times));
+          s.duration_ok.push_back(median(durations));
         } else {
           ++s.failures[why];
         }
@@ -364,8 +367,8 @@ int main(int argc, char** argv) {
               "+ %d real maps, %d rep(s); load average before %.2f, after %.2f (1 min)\n",
               cfg.pipeline.frontend_timeout, cfg.pipeline.budget_clock.c_str(),
               cfg.pipeline.goal_tolerance, maps, maps, real, reps, load0[0], load1[0]);
-  std::printf("%-10s %-10s %5s %8s %10s %10s | %-32s\n", "map", "planner", "maps", "success",
-              "med ms", "med ok ms", "PAPER Table I success / II ms");
+  std::printf("%-10s %-10s %5s %8s %10s %10s %8s | %-32s\n", "map", "planner", "maps", "success",
+              "med ms", "med ok ms", "traj s", "PAPER Table I success / II ms");
   for (const std::string type : {"maze", "obstacles", "real"}) {
     if (!sum.count(type)) continue;
     for (const std::string& name : planners) {
@@ -379,9 +382,9 @@ int main(int argc, char** argv) {
       char paper_s[32];
       if (std::isnan(paper)) std::snprintf(paper_s, sizeof paper_s, "   -  ");
       else std::snprintf(paper_s, sizeof paper_s, "%5.1f%%", paper);
-      std::printf("%-10s %-10s %5d %7.1f%% %10.1f %10.1f | paper: %s, %3.0f ms%s\n", type.c_str(),
-                  name.c_str(), s.runs, 100.0 * s.ok / std::max(1, s.runs), 1e3 * median(s.time),
-                  1e3 * median(s.time_ok), paper_s, pp.time_ms,
+      std::printf("%-10s %-10s %5d %7.1f%% %10.1f %10.1f %8.2f | paper: %s, %3.0f ms%s\n",
+                  type.c_str(), name.c_str(), s.runs, 100.0 * s.ok / std::max(1, s.runs),
+                  1e3 * median(s.time), 1e3 * median(s.time_ok), median(s.duration_ok), paper_s, pp.time_ms,
                   fails.empty() ? "" : ("  (failures:" + fails + ")").c_str());
     }
   }

@@ -217,7 +217,7 @@ rrt_star:
   route_budget_share: 0.25                # share of the remaining front-end budget the exact voxel route search may take; if it does not finish (fine grids), the planner goes on without the route ([0, 1])
 
 sst:
-  time_budget: 0.2                        # [s] planning time budget (anytime: uses all of it) ((0, 3600])
+  time_budget: 0.2                        # [s] planning time budget (all of it with converge_iterations 0) ((0, 3600])
   max_iterations: 0                       # iteration limit, 0 = none; > 0 with a non-binding time budget is reproducible ([0, 100000000])
   accel_xy: 3.0                           # [m/s^2] per-axis acceleration bound in x, y (the norm is also capped at limits.a_max) (> 0)
   accel_z: 2.0                            # [m/s^2] acceleration bound in z (the norm is also capped at limits.a_max) (> 0)
@@ -238,6 +238,8 @@ sst:
   steer_lookahead: 8                      # [voxels] route voxels ahead considered as the steering target ([1, 1000])
   steer_tau: 0.1                          # [s] velocity-tracking time constant of the steering law ([0.001, 100])
   steer_min_speed: 0.3                    # [m/s] lowest sampled steering speed ([0, 100])
+  converge_iterations: 1200               # after the first solution, stop when the best trajectory time has not improved by converge_rel within this many iterations (0 = use the whole budget) ([0, 100000000])
+  converge_rel: 0.01                      # relative improvement of the trajectory time that restarts the converge_time window ([0, 1])
   guide_cells: 4                          # [voxels] cell size of the coarse geodesic guide ([1, 64])
 
 ellipsoid:

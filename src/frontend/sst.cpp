@@ -1,5 +1,7 @@
 #include "quadplan/frontend/sst.h"
 
+#include <functional>
+
 #include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/StateSampler.h>
 #include <ompl/base/StateValidityChecker.h>
@@ -323,16 +325,25 @@ class MinimumTimeObjective : public ob::OptimizationObjective {
 
 class GoalPositionRegion : public ob::GoalSampleableRegion {
  public:
+  // on_reached(t) is told the arrival time of every state found in the region: OMPL 1.5's SST
+  // tests each new tree state here and reports no intermediate solutions, so this is where the
+  // best solution's cost (the minimum-time objective's arrival time) becomes visible.
   GoalPositionRegion(const ob::SpaceInformationPtr& si, const Vec3& goal, const Vec3& goal_vel,
-                     double tolerance, double max_speed)
-      : ob::GoalSampleableRegion(si), goal_(goal), goal_vel_(goal_vel), max_speed_(max_speed) {
+                     double tolerance, double max_speed, std::function<void(double)> on_reached)
+      : ob::GoalSampleableRegion(si),
+        goal_(goal),
+        goal_vel_(goal_vel),
+        max_speed_(max_speed),
+        on_reached_(std::move(on_reached)) {
     setThreshold(tolerance);
   }
   double distanceGoal(const ob::State* s) const override { return (pos(s) - goal_).norm(); }
   bool isSatisfied(const ob::State* s, double* distance) const override {
     const double d = distanceGoal(s);
     if (distance) *distance = d;
-    return d <= threshold_ && (max_speed_ <= 0.0 || vel(s).norm() <= max_speed_);
+    const bool in = d <= threshold_ && (max_speed_ <= 0.0 || vel(s).norm() <= max_speed_);
+    if (in && on_reached_) on_reached_(timeOf(s));
+    return in;
   }
   bool isSatisfied(const ob::State* s) const override { return isSatisfied(s, nullptr); }
   void sampleGoal(ob::State* s) const override { setState(s, goal_, goal_vel_, 0.0); }
@@ -341,6 +352,7 @@ class GoalPositionRegion : public ob::GoalSampleableRegion {
  private:
   Vec3 goal_, goal_vel_;
   double max_speed_;
+  std::function<void(double)> on_reached_;
 };
 
 // SST whose RNG (durations, goal bias) is seeded locally and whose tree size is visible.
@@ -458,14 +470,28 @@ Result<Path> SstFrontEnd::plan(const Problem& problem, const StopCondition& stop
   pdef->addStartState(start);
   Vec3 goal_vel = problem.goal.vel.allFinite() ? problem.goal.vel : Vec3::Zero();
   if (goal_vel.norm() > v_max) goal_vel *= v_max / goal_vel.norm();
-  pdef->setGoal(std::make_shared<GoalPositionRegion>(si, problem.goal.pos, goal_vel,
-                                                     problem.goal_tolerance, p.goal_max_speed));
-  pdef->setOptimizationObjective(std::make_shared<MinimumTimeObjective>(si));
   double first_solution_time = -1.0;
-  pdef->setIntermediateSolutionCallback(
-      [&](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost) {
-        if (first_solution_time < 0.0) first_solution_time = watch.seconds();
-      });
+  // The planner's own budget runs on the caller's clock (thread CPU time or wall time).
+  const StopCondition budget = StopCondition::afterSeconds(p.time_budget, stop.clock());
+  // Iteration of the last improvement by more than converge_rel, and its cost.
+  int64_t window_start = -1;
+  double window_cost = std::numeric_limits<double>::infinity();
+  double best_cost = std::numeric_limits<double>::infinity();
+  int solutions = 0;
+  auto on_reached = [&](double arrival) {
+    if (arrival >= best_cost) return;
+    best_cost = arrival;
+    ++solutions;
+    if (first_solution_time < 0.0) first_solution_time = watch.seconds();
+    if (arrival < window_cost * (1.0 - p.converge_rel)) {
+      window_cost = arrival;
+      window_start = iterations.load();
+    }
+  };
+  pdef->setGoal(std::make_shared<GoalPositionRegion>(si, problem.goal.pos, goal_vel,
+                                                     problem.goal_tolerance, p.goal_max_speed,
+                                                     on_reached));
+  pdef->setOptimizationObjective(std::make_shared<MinimumTimeObjective>(si));
 
   auto planner = std::make_shared<SeededSst>(si, planner_seed);
   planner->setGoalBias(p.goal_bias);
@@ -474,11 +500,12 @@ Result<Path> SstFrontEnd::plan(const Problem& problem, const StopCondition& stop
   planner->setProblemDefinition(pdef);
   planner->setup();
 
-  // The planner's own budget runs on the caller's clock (thread CPU time or wall time).
-  const StopCondition budget = StopCondition::afterSeconds(p.time_budget, stop.clock());
-  bool hit_time = false, hit_iterations = false;
+  bool hit_time = false, hit_iterations = false, converged = false;
   ob::PlannerTerminationCondition ptc([&] {
     if (stop.shouldStop() || budget.expired()) return hit_time = true;
+    if (p.converge_iterations > 0 && window_start >= 0 &&
+        iterations.load() - window_start >= p.converge_iterations)
+      return converged = true;
     if (p.max_iterations > 0 && iterations.load() >= p.max_iterations)
       return hit_iterations = true;
     return false;
@@ -489,6 +516,8 @@ Result<Path> SstFrontEnd::plan(const Problem& problem, const StopCondition& stop
   stats["samples"] = static_cast<double>(iterations.load());
   stats["expansions"] = static_cast<double>(planner->treeSize());
   if (first_solution_time >= 0.0) stats["first_solution_time"] = first_solution_time;
+  stats["solutions"] = solutions;
+  stats["converged"] = converged ? 1.0 : 0.0;
   auto finish = [&](R r) {
     stats["collision_checks"] = static_cast<double>(checks.load());
     stats["time"] = watch.seconds();

@@ -34,9 +34,10 @@ Problem wallProblem(uint64_t seed) {
 
 Result<Path> planCapped(const Problem& p, int64_t iterations, const std::string& extra = "") {
   SstFrontEnd fe;
-  // Uniform sampling (guide_bias 0): the iteration caps below were calibrated on it.
+  // Uniform sampling (guide_bias 0): the iteration caps below were calibrated on it. No early
+  // stop: these runs use every capped iteration.
   const std::string yaml = "{max_iterations: " + std::to_string(iterations) +
-                           ", time_budget: 60, guide_bias: 0" +
+                           ", time_budget: 60, guide_bias: 0, converge_iterations: 0" +
                            (extra.empty() ? "" : ", " + extra) + "}";
   EXPECT_EQ(fe.configure(yaml), "");
   return fe.plan(p, StopCondition());
@@ -181,6 +182,35 @@ TEST(Sst, AnytimeMinimumTimeImprovesWithIterations) {
   ASSERT_TRUE(short_run.ok()) << short_run.message;
   ASSERT_TRUE(long_run.ok()) << long_run.message;
   EXPECT_LE(long_run.stats["duration"], short_run.stats["duration"] + 1e-12);
+}
+
+TEST(Sst, ConvergenceStopIsEarlyAndReproducibleWithoutACap) {
+  // The default early stop: no iteration cap and a budget that does not bind, so the stop is
+  // the convergence window alone, counted in iterations: the same seed gives the same path.
+  auto plan = [](uint64_t seed) {
+    SstFrontEnd fe;
+    EXPECT_EQ(fe.configure("{time_budget: 60, guide_bias: 0, converge_iterations: 2000}"), "");
+    return fe.plan(wallProblem(seed), StopCondition());
+  };
+  auto a = plan(13), b = plan(13);
+  ASSERT_TRUE(a.ok()) << a.message;
+  ASSERT_TRUE(b.ok()) << b.message;
+  EXPECT_EQ(a.stats["converged"], 1.0);
+  EXPECT_GE(a.stats["solutions"], 1.0);
+  EXPECT_GE(a.stats["samples"], 2000.0);  // at least one window after the first solution
+  EXPECT_LT(a.stats["samples"], 1e6);
+  EXPECT_GT(a.stats["first_solution_time"], 0.0);
+  EXPECT_EQ(a.value.positions, b.value.positions);
+  EXPECT_EQ(a.value.times, b.value.times);
+  EXPECT_EQ(a.stats["samples"], b.stats["samples"]);
+  // The window restarts on every improvement: a longer one runs at least as many iterations
+  // and, repeating the same iterations first, ends no slower.
+  SstFrontEnd fe;
+  ASSERT_EQ(fe.configure("{time_budget: 60, guide_bias: 0, converge_iterations: 8000}"), "");
+  auto c = fe.plan(wallProblem(13), StopCondition());
+  ASSERT_TRUE(c.ok()) << c.message;
+  EXPECT_GE(c.stats["samples"], a.stats["samples"] + 6000.0);
+  EXPECT_LE(c.stats["duration"], a.stats["duration"] + 1e-12);
 }
 
 TEST(Sst, PlansFromAMovingStart) {

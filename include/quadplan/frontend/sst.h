@@ -93,10 +93,20 @@ struct SstParams {
   int64_t steer_lookahead = 8;   // [voxels] of the route ahead
   double steer_tau = 0.1;        // [s] velocity-tracking time constant (>= step)
   double steer_min_speed = 0.3;  // [m/s]
+  // Early stop: after the first solution, SST stops once its best trajectory time has not
+  // dropped by more than converge_rel within the last converge_iterations iterations; 0 =
+  // anytime, the whole budget. Counted in iterations, not seconds, so that the stop (and the
+  // path) is reproducible under a seed whatever the load. OMPL's
+  // CostConvergenceTerminationCondition needs intermediate solutions, which SST 1.5 does not report.
+  // 1200: 0.3-0.4x the planning time of the whole 0.2 s budget, trajectories ~14 % longer
+  // (bench_kinodynamic, 50 mazes + 50 obstacle maps; README "Kinodynamic front-ends").
+  int64_t converge_iterations = 1200;  // [iterations]
+  double converge_rel = 0.01;       // [1]
 
   template <class V>
   void visit(V& v) {
-    v("time_budget", time_budget, "s", "planning time budget (anytime: uses all of it)",
+    v("time_budget", time_budget, "s",
+      "planning time budget (all of it with converge_iterations 0)",
       ParamRange::between(0, 3600).exclusiveMin());
     v("max_iterations", max_iterations, "",
       "iteration limit, 0 = none; > 0 with a non-binding time budget is reproducible",
@@ -144,6 +154,13 @@ struct SstParams {
       ParamRange::between(1e-3, 100));
     v("steer_min_speed", steer_min_speed, "m/s", "lowest sampled steering speed",
       ParamRange::between(0, 100));
+    v("converge_iterations", converge_iterations, "",
+      "after the first solution, stop when the best trajectory time has not improved by "
+      "converge_rel within this many iterations (0 = use the whole budget)",
+      ParamRange::between(0, 1e8));
+    v("converge_rel", converge_rel, "",
+      "relative improvement of the trajectory time that restarts the converge_time window",
+      ParamRange::between(0, 1));
     v("guide_cells", guide_cells, "voxels", "cell size of the coarse geodesic guide",
       ParamRange::between(1, 64));
   }
