@@ -60,6 +60,26 @@ def stats_of(msg):
     return out
 
 
+def energy_between(samples, t0, t1):
+    """Electrical energy [J] over [t0, t1] from rotor_speeds samples (stamp, rpm3, power,
+    running energy). The simulator's running sum makes this exact at the samples, however many
+    messages the subscriber missed (callbacks lag and queues drop on a loaded machine; summing
+    the power of the samples that arrived was off by up to 5 %); between samples the power of
+    the sample before is held, or of the first one after when there is none before."""
+    if not samples:
+        return None
+
+    def energy_at(t):
+        before = [r for r in samples if r[0] <= t]
+        if before:
+            r = before[-1]
+            return r[3] + r[2] * (t - r[0])
+        r = samples[0]
+        return r[3] - r[2] * (r[0] - t)
+
+    return energy_at(t1) - energy_at(t0)
+
+
 def poly_eval(traj, t, deriv=0):
     """Evaluates a PolynomialTrajectory message (see msg/PolynomialTrajectory.msg)."""
     d = traj.degree + 1
@@ -180,7 +200,7 @@ class Orchestrator:
     def _on_rpm(self, msg):
         if self.recording and msg.rpm:
             self.rpm3.append((msg.header.stamp.to_sec(), float(np.mean(np.asarray(msg.rpm) ** 3)),
-                              msg.electrical_power))
+                              msg.electrical_power, msg.energy))
 
     def _on_cmd(self, msg):
         self.n_cmd += 1
@@ -513,24 +533,15 @@ class Orchestrator:
             goal_tol = rospy.get_param("frontend/pipeline/goal_tolerance")
             pos = self.odom.pose.pose.position if self.odom else None
             end_dist = (math.dist([pos.x, pos.y, pos.z], goal) if pos else float("inf"))
-            window = [(t, e, p) for t, e, p in self.rpm3 if t_start <= t <= t_start + T]
-            # Electrical energy over exactly [0, T], as the batch flight integrates it (here
-            # from the simulator's published power, each sample held until the next): the
-            # sample before the start is held into the window and the last one to T, so a
-            # late first or a missing last sample (callbacks lag on a loaded machine) does not
-            # shorten the integral.
-            before = [(t, e, p) for t, e, p in self.rpm3 if t < t_start]
-            held = ([(t_start,) + before[-1][1:]] if before else []) + window
-            if held:
-                held.append((t_start + T,) + held[-1][1:])
-            joules = sum(a[2] * (b[0] - a[0]) for a, b in zip(held, held[1:]))
+            window = [r for r in self.rpm3 if t_start <= r[0] <= t_start + T]
+            joules = energy_between(self.rpm3, t_start, t_start + T)
             errors = [float(np.linalg.norm(np.asarray(p) - poly_eval(traj, t - t_start)))
                       for t, p in self.truth if t_start <= t <= t_start + T]
             return {"tracking_error_mean": float(np.mean(errors)) if errors else None,
                     "tracking_error_max": max(errors) if errors else None,
-                    "energy_rpm3": float(np.mean([e for _, e, _ in window])) if window else None,
-                    "energy_wh": joules / 3600.0 if len(window) > 1 else None,
-                    "mean_power_w": joules / T if len(window) > 1 and T > 0 else None,
+                    "energy_rpm3": float(np.mean([r[1] for r in window])) if window else None,
+                    "energy_wh": joules / 3600.0 if joules is not None else None,
+                    "mean_power_w": joules / T if joules is not None and T > 0 else None,
                     "profile": self.flight_profile,
                     "disturbance": self.disturbance,
                     "crashed": self.crash is not None, "reached_goal": bool(

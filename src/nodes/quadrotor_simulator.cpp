@@ -177,6 +177,7 @@ class SimulatorNode {
       sim_->setTime(sim_->time() + sim_->dt());
       return;
     }
+    energy_j_ += electricalPower(vp_, sim_->state().rpm, powertrain_efficiency_) * sim_->dt();
     sim_->step();
     sensor_->observe(sim_->time(), sim_->state());
     const SimState& s = sim_->state();
@@ -248,6 +249,7 @@ class SimulatorNode {
     r.armed = sim_->armed();
     r.rpm.assign(s.rpm.data(), s.rpm.data() + 4);
     r.electrical_power = electricalPower(vp_, s.rpm, powertrain_efficiency_);
+    r.energy = energy_j_;
     rotor_pub_.publish(r);
     if (publish_tf_) {
       geometry_msgs::TransformStamped tf;
@@ -361,6 +363,7 @@ class SimulatorNode {
     sim_->setTime(t);
     sim_->setCommand(s.rpm, req.hover_rotors);
     sensor_->reset(t, sim_->state());  // a teleport: the estimator restarts there
+    energy_j_ = 0.0;
     crashed_ = false;
     ground_reported_ = false;
     airborne_ = false;
@@ -381,6 +384,7 @@ class SimulatorNode {
   std::string profile_;
   uint64_t seed_ = 0;
   double powertrain_efficiency_ = 0.7;  // [-] FlightOptions::powertrain_efficiency
+  double energy_j_ = 0.0;               // [J] electrical energy since the last set_state
   std::unique_ptr<Simulator> sim_;
   std::unique_ptr<OdometrySensor> sensor_;
   std::unique_ptr<VoxelGrid> map_;

@@ -119,3 +119,26 @@ def test_refused_parameters_fail_the_runs_and_are_set_again(orch):
     del orch.refuse["backend"]
     assert orch._apply_params({"pipeline": {"inflation": -1.0}}) == ""
     assert len(orch.reloads) == 6
+
+
+def test_flight_energy_is_exact_at_the_samples_however_many_are_missed():
+    """The simulator's running energy makes the integral independent of which rotor_speeds
+    messages reached the orchestrator: with every other one and whole stretches dropped it
+    is the same, where summing the arrived powers (held) is off."""
+    mod = load_orchestrator()
+    dt, power = 0.01, [200.0 + 80.0 * ((k // 25) % 2) for k in range(400)]
+    samples, energy = [], 0.0
+    for k, p in enumerate(power):
+        samples.append((10.0 + k * dt, 0.0, p, energy))  # stamp, rpm3, power, running energy
+        energy += p * dt
+    exact = sum(power[100:300]) * dt  # [11.0, 13.0)
+    assert mod.energy_between(samples, 11.0, 13.0) == pytest.approx(exact, rel=1e-12)
+    sparse = samples[::2][:40] + samples[130:160] + samples[250:]  # drops, bursts of them
+    assert mod.energy_between(sparse, 11.0, 13.0) == pytest.approx(exact, rel=1e-12)
+    held = sum(a[2] * (b[0] - a[0]) for a, b in zip(sparse, sparse[1:])
+               if 11.0 <= a[0] < 13.0)
+    assert abs(held - exact) > 0.01 * exact  # what the old integral would have measured
+    # Between samples the power before is held; before the first one the first is used.
+    assert mod.energy_between(samples, 10.005, 10.015) == pytest.approx(2.0, rel=1e-9)
+    assert mod.energy_between(samples[5:], 10.0, 10.05) == pytest.approx(10.0, rel=1e-9)
+    assert mod.energy_between([], 0.0, 1.0) is None
