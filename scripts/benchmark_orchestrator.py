@@ -116,10 +116,11 @@ class Collector:
         self.msgs = {}
         self.arrived = {}  # (kind, request_id) -> time.monotonic() at arrival
 
-    def put(self, kind, msg):
+    def put(self, kind, msg, arrived=None):
         with self.cv:
             self.msgs[(kind, msg.request_id)] = msg
-            self.arrived[(kind, msg.request_id)] = time.monotonic()
+            self.arrived[(kind, msg.request_id)] = (time.monotonic() if arrived is None
+                                                    else arrived)
             self.cv.notify_all()
 
     def wait(self, kind, rid, timeout):
@@ -159,11 +160,9 @@ class Orchestrator:
         # the profile uses: rotor speeds (ideal) or attitude + thrust (mocap).
         self.n_cmd = 0
         self.rpm3 = []  # (stamp, mean rpm^3) samples while flying
-        rospy.Subscriber("path", PlannedPath, lambda m: self.col.put("path", m), queue_size=50)
-        rospy.Subscriber("corridor", SafeCorridor, lambda m: self.col.put("corridor", m),
-                         queue_size=50)
-        rospy.Subscriber("trajectory", PolynomialTrajectory,
-                         lambda m: self.col.put("trajectory", m), queue_size=50)
+        for topic, cls in (("path", PlannedPath), ("corridor", SafeCorridor),
+                           ("trajectory", PolynomialTrajectory)):
+            self._subscribe_timed(topic, cls)
         for n in STAGE_NODES:
             rospy.Subscriber(f"{n}/map_ready", Header, self._on_ready, callback_args=n,
                              queue_size=5)
@@ -180,6 +179,16 @@ class Orchestrator:
         self.req_pub = rospy.Publisher("plan_request", PlanRequest, queue_size=10)
         self.fly_pub = rospy.Publisher("flight_trajectory", PolynomialTrajectory, queue_size=2,
                                        latch=True)
+
+    def _subscribe_timed(self, kind, cls):
+        """Stage answers arrive as raw bytes and are timed before this script deserialises
+        them: rospy's deserialisation of a corridor (hundreds of polytope faces, the reference's
+        points) is this measuring client's cost, not the node graph's (the back-end node reads
+        the same message in C++), and it was counted in the stage latencies."""
+        def on_raw(raw):
+            arrived = time.monotonic()
+            self.col.put(kind, cls().deserialize(raw._buff), arrived)
+        rospy.Subscriber(kind, rospy.AnyMsg, on_raw, queue_size=50)
 
     # --- callbacks -----------------------------------------------------------------------
     def _on_ready(self, msg, node):
