@@ -288,7 +288,7 @@ altro:
   line_search_c1: 0.0001                  # Armijo fraction of the expected decrease ([0, 1))
   line_search_steps: 10                   # step halvings per line search ([1, 60])
   check:
-    sample_dt: 0.001                      # [s] sampling step of the post-check
+    sample_dt: 0.002                      # [s] sampling step of the post-check
     corridor_tol: 0.01                    # [m] allowed excursion outside the corridor
     relative_tol: 0.05                    # allowed relative excess over each dynamic limit
     endpoint_tol: 0.05                    # [m] allowed start/goal position error

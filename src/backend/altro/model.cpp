@@ -87,6 +87,7 @@ QuadModel::QuadModel(const VehicleModel& vehicle) : vehicle_(vehicle) {
   alloc_ = rotorGeometry(vehicle).allocation;
   inertia_ = vehicle.inertiaMatrix();
   inertia_inv_ = inertia_.inverse();
+  torque_accel_ = inertia_inv_ * alloc_.bottomRows<3>();
 }
 
 StateVec QuadModel::f(const StateVec& x, const InputVec& u, MatXX* A, MatXU* B) const {
@@ -142,6 +143,20 @@ struct SparseJacobian {
     R.template middleRows<3>(kW).noalias() = ww * M.template middleRows<3>(kW);
     return R;
   }
+  // A M for the 10 error-state columns of stepError (attitude error 3, rate 3, input 4): the
+  // attitude columns have zero rate rows at every stage (w' does not depend on q), so their
+  // q rows skip the qw product and their rate rows stay zero.
+  Eigen::Matrix<double, kNx, 10> applyError(const Eigen::Matrix<double, kNx, 10>& M) const {
+    Eigen::Matrix<double, kNx, 10> R;
+    R.template middleRows<3>(kP) = M.template middleRows<3>(kV);
+    R.template block<4, 3>(kQ, 0).noalias() = qq * M.template block<4, 3>(kQ, 0);
+    R.template block<4, 7>(kQ, 3).noalias() =
+        qq * M.template block<4, 7>(kQ, 3) + qw * M.template block<3, 7>(kW, 3);
+    R.template middleRows<3>(kV).noalias() = vq * M.template middleRows<4>(kQ);
+    R.template block<3, 3>(kW, 0).setZero();
+    R.template block<3, 7>(kW, 3).noalias() = ww * M.template block<3, 7>(kW, 3);
+    return R;
+  }
   // B as a dense 13 x 4 matrix.
   MatXU inputMatrix() const {
     MatXU B = MatXU::Zero();
@@ -160,21 +175,24 @@ StateVec QuadModel::fSparse(const StateVec& x, const InputVec& u, void* jac) con
   const Vec3 v = x.segment<3>(kV), w = x.segment<3>(kW);
   const Eigen::Vector4d wrench = alloc_ * u;
   const double m = vehicle_.mass;
-  const Vec3 Jw = inertia_ * w;
+  const Vec3 Jw = inertia_.diagonal().cwiseProduct(w);
   Eigen::Vector4d w4;
   w4 << 0.0, w;
   const Vec3 zb = bodyZ(q);
   J->qq = 0.5 * rightMul(w4);
   J->qw = 0.5 * leftMul(q).rightCols<3>();
   J->vq = bodyZJacobian(q) * (wrench(0) / m);
-  J->ww = -inertia_inv_ * (skew(w) * inertia_ - skew(Jw));
+  // d(J^-1 (M - w x Jw))/dw = -J^-1 ([w]x J - [Jw]x), J diagonal (VehicleModel's principal
+  // moments): row i scaled by 1/J_i, column k of [w]x by J_k.
+  const Vec3 jd = inertia_.diagonal(), jinv = inertia_inv_.diagonal();
+  J->ww = -(jinv.asDiagonal() * (skew(w) * jd.asDiagonal() - skew(Jw)));
   J->vu = zb * alloc_.row(0) / m;
-  J->wu = inertia_inv_ * alloc_.bottomRows<3>();
+  J->wu = torque_accel_;
   StateVec xd;
   xd.segment<3>(kP) = v;
   xd.segment<4>(kQ) = J->qq * q;
   xd.segment<3>(kV) = zb * (wrench(0) / m) - Vec3(0, 0, vehicle_.gravity);
-  xd.segment<3>(kW) = inertia_inv_ * (wrench.tail<3>() - w.cross(Jw));
+  xd.segment<3>(kW) = jinv.cwiseProduct(wrench.tail<3>() - w.cross(Jw));
   return xd;
 }
 
@@ -250,13 +268,13 @@ StateVec QuadModel::stepError(const StateVec& x, const InputVec& u, double h, Ma
     K->block<3, 4>(kV, 6) += J.vu;
     K->block<3, 4>(kW, 6) += J.wu;
   };
-  Cols K1 = J1.apply<10>(E);
+  Cols K1 = J1.applyError(E);
   addInput(J1, &K1);
-  Cols K2 = J2.apply<10>(E + (0.5 * h) * K1);
+  Cols K2 = J2.applyError(E + (0.5 * h) * K1);
   addInput(J2, &K2);
-  Cols K3 = J3.apply<10>(E + (0.5 * h) * K2);
+  Cols K3 = J3.applyError(E + (0.5 * h) * K2);
   addInput(J3, &K3);
-  Cols K4 = J4.apply<10>(E + h * K3);
+  Cols K4 = J4.applyError(E + h * K3);
   addInput(J4, &K4);
   const Cols Y = E + (h / 6.0) * (K1 + 2.0 * K2 + 2.0 * K3 + K4);
   // Rows in the error state of x+: the quaternion rows by G(q+)^T / |y_q|.

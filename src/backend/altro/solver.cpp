@@ -127,6 +127,8 @@ AlIlqrSolver::AlIlqrSolver(const AltroProblem& problem) : prob_(problem), N_(pro
   Un_ = U_;
   Ae_.assign(N_, MatEE::Zero());
   Be_.assign(N_, MatEU::Zero());
+  Aen_ = Ae_;
+  Ben_ = Be_;
   Be_t_.assign(N_, MatUE::Zero());
   K_.assign(N_, Eigen::Matrix<double, kNu, kNe>::Zero());
   d_.assign(N_, InputVec::Zero());
@@ -172,24 +174,38 @@ double AlIlqrSolver::alCost(const std::vector<StateVec>& X, const std::vector<In
   return std::isfinite(J) ? J : std::numeric_limits<double>::infinity();
 }
 
-double AlIlqrSolver::rollout(double alpha) {
+double AlIlqrSolver::rollout(double alpha, bool jacobians) {
   const double dt = prob_.dt();
   Xn_[0] = prob_.start();
   for (int k = 0; k < N_; ++k) {
     const ErrVec dx = difference(Xn_[k], X_[k]);
     Un_[k] = U_[k] + alpha * d_[k] + K_[k] * dx;
-    Xn_[k + 1] = prob_.model().step(Xn_[k], Un_[k], dt);
+    Xn_[k + 1] = jacobians ? prob_.model().stepError(Xn_[k], Un_[k], dt, &Aen_[k], &Ben_[k])
+                           : prob_.model().step(Xn_[k], Un_[k], dt);
     if (!Xn_[k + 1].allFinite()) return std::numeric_limits<double>::infinity();
   }
   return alCost(Xn_, Un_);
 }
 
+void AlIlqrSolver::acceptRollout(bool with_jacobians) {
+  std::swap(X_, Xn_);
+  std::swap(U_, Un_);
+  if (with_jacobians) {
+    std::swap(Ae_, Aen_);
+    std::swap(Be_, Ben_);
+    for (int k = 0; k < N_; ++k) Be_t_[k] = Be_[k].transpose();
+  }
+  jacobians_current_ = with_jacobians;
+}
+
 void AlIlqrSolver::linearizeDynamics() {
+  if (jacobians_current_) return;
   const double dt = prob_.dt();
   for (int k = 0; k < N_; ++k) {
     prob_.model().stepError(X_[k], U_[k], dt, &Ae_[k], &Be_[k]);
     Be_t_[k] = Be_[k].transpose();
   }
+  jacobians_current_ = true;
 }
 
 void AlIlqrSolver::linearize(PhaseTimes* times) {
@@ -241,20 +257,37 @@ bool AlIlqrSolver::backwardPass(double rho, double* dv1, double* dv2) {
     Aqw.leftCols<3>() = A.middleCols<3>(3);
     Aqw.rightCols<3>() = A.middleCols<3>(9);
     const Eigen::Matrix<double, kNe, 6> PAqw = P.lazyProduct(Aqw);
-    MatEE PA;
-    PA.middleCols<3>(0) = P.middleCols<3>(0);
-    PA.middleCols<3>(6) = h * P.middleCols<3>(0) + P.middleCols<3>(6);
-    PA.middleCols<3>(3) = PAqw.leftCols<3>();
-    PA.middleCols<3>(9) = PAqw.rightCols<3>();
-    const Eigen::Matrix<double, 6, kNe> AqwtPA = Aqw.transpose().lazyProduct(PA);
+    // Qxx = lxx + A^T P A (symmetric). Its p and v rows are rows of P A (A's p, v columns);
+    // of the q, w rows only the q, w columns take a product, Aqw^T (P Aqw); their p, v columns
+    // are the transposes of the p, v rows' q, w columns.
     MatEE Qxx = lxx_[k];
-    Qxx.middleRows<3>(0) += PA.middleRows<3>(0);
-    Qxx.middleRows<3>(6) += h * PA.middleRows<3>(0) + PA.middleRows<3>(6);
-    Qxx.middleRows<3>(3) += AqwtPA.topRows<3>();
-    Qxx.middleRows<3>(9) += AqwtPA.bottomRows<3>();
+    const Eigen::Matrix3d PApv = h * P.block<3, 3>(0, 0) + P.block<3, 3>(0, 6);  // (P A)_pv
+    Qxx.block<3, 3>(0, 0) += P.block<3, 3>(0, 0);
+    Qxx.block<3, 3>(0, 6) += PApv;
+    Qxx.block<3, 3>(6, 0) += PApv.transpose();
+    Qxx.block<3, 3>(6, 6) += h * PApv + h * P.block<3, 3>(6, 0) + P.block<3, 3>(6, 6);
+    Qxx.block<3, 3>(0, 3) += PAqw.block<3, 3>(0, 0);
+    Qxx.block<3, 3>(0, 9) += PAqw.block<3, 3>(0, 3);
+    const Eigen::Matrix<double, 3, 6> PAqw_v = h * PAqw.topRows<3>() + PAqw.middleRows<3>(6);
+    Qxx.block<3, 3>(6, 3) += PAqw_v.leftCols<3>();
+    Qxx.block<3, 3>(6, 9) += PAqw_v.rightCols<3>();
+    const Eigen::Matrix<double, 6, 6> AqwtPAqw = Aqw.transpose().lazyProduct(PAqw);
+    Qxx.block<3, 3>(3, 3) += AqwtPAqw.block<3, 3>(0, 0);
+    Qxx.block<3, 3>(3, 9) += AqwtPAqw.block<3, 3>(0, 3);
+    Qxx.block<3, 3>(9, 3) += AqwtPAqw.block<3, 3>(3, 0);
+    Qxx.block<3, 3>(9, 9) += AqwtPAqw.block<3, 3>(3, 3);
+    for (const int r : {3, 9})
+      for (const int c : {0, 6})
+        Qxx.block<3, 3>(r, c) = Qxx.block<3, 3>(c, r).transpose();
+    // Qux = B^T P A = (P B)^T A, with the same column structure of A.
     const MatEU PB = P.lazyProduct(B);
     const MatUU Quu = luu_[k] + Be_t_[k].lazyProduct(PB);
-    const MatUE Qux = Be_t_[k].lazyProduct(PA);  // no state-input cross term in the cost
+    MatUE Qux;  // no state-input cross term in the cost
+    Qux.middleCols<3>(0) = PB.topRows<3>().transpose();
+    Qux.middleCols<3>(6) = h * PB.topRows<3>().transpose() + PB.middleRows<3>(6).transpose();
+    const Eigen::Matrix<double, kNu, 6> PBtAqw = PB.transpose().lazyProduct(Aqw);
+    Qux.middleCols<3>(3) = PBtAqw.leftCols<3>();
+    Qux.middleCols<3>(9) = PBtAqw.rightCols<3>();
     if (!cholesky4(Quu + rho * MatUU::Identity(), &L)) return false;
     KD.leftCols<kNe>() = -Qux;
     KD.col(kNe) = -Qu;
@@ -290,6 +323,7 @@ bool AlIlqrSolver::polish(double tol, SolveReport* rep) {
   std::vector<Row> rows;
   std::vector<MatEE> Acl(N_);
   std::vector<InputVec> dv(N_);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Jm;
   for (int it = 0; it < prm.polish_iterations && viol > tol; ++it) {
     linearizeDynamics();
     for (int k = 0; k < N_; ++k) Acl[k] = Ae_[k] + Be_[k] * K_[k];
@@ -303,7 +337,9 @@ bool AlIlqrSolver::polish(double tol, SolveReport* rep) {
     const int m = static_cast<int>(rows.size());
     if (m == 0 || m > prm.polish_max_rows) return false;
     // J: sensitivities of the active rows to dv (closed-loop adjoint, row by row).
-    Eigen::MatrixXd Jm = Eigen::MatrixXd::Zero(m, kNu * N_);
+    // Row-major, and only each row's support [lo, min(k, N - 1)] is written and read (the
+    // sensitivities before lo are damped out): no zero fill of the m x 4N matrix.
+    Jm.resize(m, kNu * N_);
     {
       int r = 0;
       for (int k = 0; k <= N_; ++k) {
@@ -321,7 +357,7 @@ bool AlIlqrSolver::polish(double tol, SolveReport* rep) {
           const double scale = std::max(1e-300, g.norm() + cu_[k].row(i).norm());
           int j = k - 1;
           for (; j >= 0; --j) {
-            if (g.norm() < 1e-12 * scale) break;  // the closed loop has damped it out
+            if (g.norm() < 1e-9 * scale) break;  // the closed loop has damped it out
             Jm.block<1, kNu>(r, kNu * j) = (Be_t_[j] * g).transpose();
             g = Acl[j].transpose() * g;
           }
@@ -351,23 +387,29 @@ bool AlIlqrSolver::polish(double tol, SolveReport* rep) {
     if (ldlt.info() != Eigen::Success) return false;
     const Eigen::VectorXd nu = ldlt.solve(rhs);
     if (!nu.allFinite()) return false;
-    const Eigen::VectorXd step = Jm.transpose() * nu;
-    for (int k = 0; k < N_; ++k) dv[k] = step.segment<kNu>(kNu * k);
+    for (int k = 0; k < N_; ++k) dv[k].setZero();
+    for (int r = 0; r < m; ++r) {
+      const int hr = std::min(rows[r].k, N_ - 1);
+      for (int k = rows[r].lo; k <= hr; ++k)
+        dv[k] += nu(r) * Jm.block<1, kNu>(r, kNu * k).transpose();
+    }
     // Closed-loop rollout with the step; halve it if the violation does not drop.
     bool accepted = false;
     for (double alpha = 1.0; alpha > 0.1 && !accepted; alpha *= 0.5) {
+      // The full step (usually accepted) also linearises for the next projection step.
+      const bool jac = alpha == 1.0;
       Xn_[0] = prob_.start();
       bool finite = true;
       for (int k = 0; k < N_ && finite; ++k) {
         Un_[k] = U_[k] + alpha * dv[k] + K_[k] * difference(Xn_[k], X_[k]);
-        Xn_[k + 1] = prob_.model().step(Xn_[k], Un_[k], dt);
+        Xn_[k + 1] = jac ? prob_.model().stepError(Xn_[k], Un_[k], dt, &Aen_[k], &Ben_[k])
+                         : prob_.model().step(Xn_[k], Un_[k], dt);
         finite = Xn_[k + 1].allFinite();
       }
       if (!finite) continue;
       const double v = prob_.maxViolation(Xn_, Un_);
       if (v < viol) {
-        std::swap(X_, Xn_);
-        std::swap(U_, Un_);
+        acceptRollout(jac);
         viol = v;
         accepted = true;
         ++rep->polish_iterations;
@@ -388,7 +430,10 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
   {
     PhaseClock clock(&times.initial_rollout);
     X_[0] = prob_.start();
-    for (int k = 0; k < N_; ++k) X_[k + 1] = prob_.model().step(X_[k], U_[k], dt);
+    for (int k = 0; k < N_; ++k)
+      X_[k + 1] = prob_.model().stepError(X_[k], U_[k], dt, &Ae_[k], &Be_[k]);
+    for (int k = 0; k < N_; ++k) Be_t_[k] = Be_[k].transpose();
+    jacobians_current_ = true;
     for (int k = 0; k <= N_; ++k) {
       lambda_[k].setZero();
       mu_[k].setConstant(prm.penalty_initial);
@@ -449,17 +494,18 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
       bool accepted = false;
       double Jn = J;
       PhaseClock forward_clock(&times.forward);
+      bool accepted_with_jacobians = false;
       for (int s = 0; s < prm.line_search_steps; ++s, alpha *= 0.5) {
-        Jn = rollout(alpha);
+        Jn = rollout(alpha, s == 0);
         const double expected = -(alpha * dv1 + alpha * alpha * dv2);
         if (std::isfinite(Jn) && J - Jn >= prm.line_search_c1 * expected && Jn < J) {
           accepted = true;
+          accepted_with_jacobians = s == 0;
           break;
         }
       }
       if (accepted) {
-        std::swap(X_, Xn_);
-        std::swap(U_, Un_);
+        acceptRollout(accepted_with_jacobians);
         const double dJ = J - Jn;
         J = Jn;
         rho = std::max(prm.reg_min, rho / prm.reg_factor);
@@ -497,6 +543,7 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
       }
       X_ = X_keep;
       U_ = U_keep;
+      jacobians_current_ = false;
     }
     // Multiplier and penalty update.
     const InputVec none = InputVec::Zero();

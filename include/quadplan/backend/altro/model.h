@@ -82,6 +82,7 @@ class QuadModel {
   Eigen::Matrix4d alloc_ = Eigen::Matrix4d::Zero();  // u -> [F, Mx, My, Mz]
   Eigen::Matrix3d inertia_ = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d inertia_inv_ = Eigen::Matrix3d::Identity();
+  Eigen::Matrix<double, 3, 4> torque_accel_ = Eigen::Matrix<double, 3, 4>::Zero();  // J^-1 A_M
 };
 
 }  // namespace altro

@@ -77,7 +77,18 @@ struct AltroParams {
   double line_search_c1 = 1e-4;     // Armijo fraction of the expected decrease
   int line_search_steps = 10;       // step halvings before the step counts as failed
   // --- post-check ---------------------------------------------------------------------------
-  TrajectoryCheckParams check;
+  // The shared sampler at a 2 ms step (its default is 1 ms), as GCOPTER's: the output is a
+  // quintic per 0.1 s interval, so between two samples a face's violation a.p(t) - b exceeds
+  // the larger sampled value by at most max|p''| dt^2 / 8 (< 2e-5 m at 2 ms for the
+  // thrust-limited |p''| < 30 m/s^2, against corridor_tol 0.01 m), and the rate, tilt and
+  // thrust move by at most their derivative times 1 ms between a point and its nearest sample.
+  // The pipeline's validation stage re-checks every trajectory at 1 ms, so a reported success
+  // is held to the same standard; this check was 15-20 % of the back-end's time.
+  TrajectoryCheckParams check = [] {
+    TrajectoryCheckParams c;
+    c.sample_dt = 2e-3;
+    return c;
+  }();
 
   template <class V>
   void visit(V& v) {

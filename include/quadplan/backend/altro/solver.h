@@ -79,9 +79,12 @@ class AlIlqrSolver {
   const std::vector<InputVec>& inputs() const { return U_; }
 
  private:
-  double rollout(double alpha);  // into Xn_, Un_; returns the AL cost (inf if not finite)
+  // Into Xn_, Un_ (with jacobians: also the error-state Jacobians at Xn_, Un_ into Aen_,
+  // Ben_, which share the RK4 stages with the step); returns the AL cost (inf if not finite).
+  double rollout(double alpha, bool jacobians);
+  void acceptRollout(bool with_jacobians);  // Xn_, Un_ (and Aen_, Ben_) become X_, U_
   double alCost(const std::vector<StateVec>& X, const std::vector<InputVec>& U);
-  void linearizeDynamics();      // Ae_, Be_ at X_, U_
+  void linearizeDynamics();      // Ae_, Be_ at X_, U_ (unless jacobians_current_)
   void linearize(PhaseTimes* times);  // Jacobians and expansions at X_, U_
   bool backwardPass(double rho, double* dv1, double* dv2);
   double knotAl(int k, const Eigen::VectorXd& c) const;
@@ -92,9 +95,13 @@ class AlIlqrSolver {
   int N_;
   std::vector<StateVec> X_, Xn_;
   std::vector<InputVec> U_, Un_;
-  std::vector<MatEE> Ae_;
+  std::vector<MatEE> Ae_, Aen_;
   std::vector<MatUE> Be_t_;  // B_e^T
-  std::vector<MatEU> Be_;
+  std::vector<MatEU> Be_, Ben_;
+  // Ae_, Be_ belong to X_, U_: the accepted rollout computed them (an accepted first
+  // line-search trial, i.e. most steps, needs no separate linearisation; the polish and the
+  // next outer iteration reuse them).
+  bool jacobians_current_ = false;
   std::vector<Eigen::Matrix<double, kNu, kNe>> K_;
   std::vector<InputVec> d_;
   // Per-knot AL expansion: gradient and GN Hessian in error coordinates.
