@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <vector>
 
 namespace quadplan {
 
@@ -68,20 +69,85 @@ double violationOf(const Polytope& p, const Vec3& x) {
 }
 
 // Derivatives 0..3 of a polynomial piece (3 x n coefficients, column k multiplies tau^k).
-void evalDerivatives(const Trajectory::Coeffs& c, double tau, Vec3* p, Vec3* v, Vec3* a, Vec3* j) {
-  p->setZero();
-  v->setZero();
-  a->setZero();
-  j->setZero();
-  // Simultaneous Horner: afterwards p = P, v = P', a = P''/2, j = P'''/6.
+// Simultaneous Horner: afterwards p = P, v = P', a = P''/2, j = P'''/6. Templated on the
+// coefficient matrix so that the quintic pieces every back-end makes run fully unrolled.
+template <class C>
+inline void evalDerivatives(const C& c, double tau, Vec3* p, Vec3* v, Vec3* a, Vec3* j) {
+  Vec3 P = Vec3::Zero(), V = Vec3::Zero(), A = Vec3::Zero(), J = Vec3::Zero();
   for (int k = static_cast<int>(c.cols()) - 1; k >= 0; --k) {
-    *j = *j * tau + *a;
-    *a = *a * tau + *v;
-    *v = *v * tau + *p;
-    *p = *p * tau + c.col(k);
+    J = J * tau + A;
+    A = A * tau + V;
+    V = V * tau + P;
+    P = P * tau + c.col(k);
   }
-  *a *= 2.0;
-  *j *= 6.0;
+  *p = P;
+  *v = V;
+  *a = 2.0 * A;
+  *j = 6.0 * J;
+}
+
+// Samples one polynomial piece. snap_bound bounds the 4th derivative's norm on [0, T] (sum over
+// k >= 4 of k!/(k-4)! |c_k| T^(k-4)), so that from a sample's velocity, acceleration and jerk
+// |p(tau + h) - p(tau)| <= |v| h + |a| h^2/2 + |j| h^3/6 + snap_bound h^4/24 (Taylor).
+struct PieceSampler {
+  const Trajectory::Coeffs* coeffs = nullptr;
+  Eigen::Matrix<double, 3, 6> quintic;  // a copy of *coeffs when it has 6 columns
+  double snap_bound = 0.0;
+  void reset(const Trajectory::Coeffs& c, double T) {
+    coeffs = &c;
+    if (c.cols() == 6) quintic = c;
+    snap_bound = 0.0;
+    double Tk = 1.0;  // T^(k-4)
+    for (int k = 4; k < static_cast<int>(c.cols()); ++k, Tk *= T)
+      snap_bound += static_cast<double>(k * (k - 1) * (k - 2) * (k - 3)) * c.col(k).norm() * Tk;
+  }
+  void eval(double tau, Vec3* p, Vec3* v, Vec3* a, Vec3* j) const {
+    if (coeffs->cols() == 6) {
+      evalDerivatives(quintic, tau, p, v, a, j);
+    } else {
+      evalDerivatives(*coeffs, tau, p, v, a, j);
+    }
+  }
+  // A time step h >= 0 over which the piece moves less than dist from a sample with these
+  // derivative norms: each Taylor term is held to dist / 4.
+  double stepWithin(double dist, double v, double a, double j) const {
+    const double q = 0.25 * dist;
+    double h = std::numeric_limits<double>::infinity();
+    if (v > 0.0) h = std::min(h, q / v);
+    if (a > 0.0) h = std::min(h, std::sqrt(2.0 * q / a));
+    if (j > 0.0) h = std::min(h, std::cbrt(6.0 * q / j));
+    if (snap_bound > 0.0) h = std::min(h, std::sqrt(std::sqrt(24.0 * q / snap_bound)));
+    return h;
+  }
+};
+
+// Cheap bounds on what FlatnessMap::forward (yaw 0) returns at one sample, from the thrust
+// vector z = m (a + g e3) + D v and dz = m j + D a as forward() forms them (dynamics/flatness.h):
+// thrust |z| and cos tilt z_z / |z| are forward()'s own expressions (1e-12 to spare); for the
+// body rate w, with n = z / f and dn = (I - n n^T) dz / f, w_x^2 + w_y^2 = |dn|^2 and
+// |w_z| = |n_y dn_x - n_x dn_y| / (1 + n_z) <= |dn| sqrt((1 - n_z) / (1 + n_z)), so
+// |w|^2 <= |dn|^2 2 / (1 + n_z) (relative 1e-6 to spare). Where forward() takes its free-fall
+// branch or 1 + n_z is small the bounds are infinite, i.e. the sample always goes to forward().
+struct SampleBounds {
+  double f_hi, f_lo, cos_lo, rate2_hi;
+};
+SampleBounds flatBounds(const Vec3& v, const Vec3& a, const Vec3& j, double mass, double gravity,
+                        const Vec3& drag) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const Vec3 z = mass * (a + gravity * Vec3::UnitZ()) + drag.cwiseProduct(v);
+  const double f = z.norm();
+  SampleBounds b{f * (1.0 + 1e-12), f * (1.0 - 1e-12), -kInf, kInf};
+  if (!(f > 1e-6) || !(f < 1e150)) return SampleBounds{kInf, -kInf, -kInf, kInf};
+  const double c = z.z() / f;
+  b.cos_lo = c - 1e-12;
+  const double opc = 1.0 + c;
+  if (!(opc > 0.5)) return b;
+  const Vec3 dz = mass * j + drag.cwiseProduct(a);
+  const double along = z.dot(dz) / f;
+  const double dz2 = dz.squaredNorm();
+  const double r2 = ((dz2 - along * along) + 1e-12 * dz2) / (f * f) * (2.0 / opc) * (1.0 + 1e-6);
+  if (r2 >= 0.0 && r2 < kInf) b.rate2_hi = r2;
+  return b;
 }
 
 std::string describe(const ConstraintCheck& c) {
@@ -155,24 +221,44 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
 
   const bool use_corridor = target.corridor && target.corridor->size() > 0;
   const bool use_map = params.check_map && target.map && target.map->numVoxels() > 0;
-  FlatnessMap flat(target.vehicle);
+  // Largest face-normal norm per polytope: a point d * norm inside every face of a polytope has
+  // all points within d of it inside too (the corridor skip below).
+  std::vector<double> normal_max;
+  if (use_corridor) {
+    for (const Polytope& poly : target.corridor->polytopes) {
+      double m = 0.0;
+      for (int i = 0; i < poly.numFaces(); ++i) m = std::max(m, poly.A.row(i).norm());
+      normal_max.push_back(m);
+    }
+  }
+  const Vec3 drag(0.5 * (target.vehicle.drag_coefficient.x() + target.vehicle.drag_coefficient.y()),
+                  0.5 * (target.vehicle.drag_coefficient.x() + target.vehicle.drag_coefficient.y()),
+                  target.vehicle.drag_coefficient.z());
+  const double mass = target.vehicle.mass, gravity = target.vehicle.gravity;
+  // Pass 1 bounds per sample (thread-local: no allocation per check).
+  static thread_local std::vector<SampleBounds> bounds;
+  bounds.clear();
   size_t last_poly = 0;
   double hits = 0.0, first_hit = 0.0;
-  double min_cos = 1.0, min_cos_t = 0.0;
   double t0 = 0.0;
   int samples = 0;
+  PieceSampler sampler;
+  size_t arg_fmax = 0, arg_fmin = 0, arg_cmin = 0, arg_rate = 0;
+  // Pass 1: every sample's corridor, map, speed and acceleration (exact), and cheap bounds on
+  // its thrust, tilt and body rate.
   for (size_t piece = 0; piece < traj.numPieces(); ++piece) {
     const double T = traj.durations()[piece];
     const int steps = std::max(1, static_cast<int>(std::ceil(T / params.sample_dt)));
-    const Trajectory::Coeffs& coeffs = traj.coeffs()[piece];
+    sampler.reset(traj.coeffs()[piece], T);
+    double inside_until = -1.0;  // [s] piece time up to which the samples are in last_poly
     // Every piece is sampled on [0, T] inclusive, so knots are checked from both sides.
     for (int s = 0; s <= steps; ++s) {
       const double tau = T * static_cast<double>(s) / steps;
       const double t = t0 + tau;
       Vec3 p, v, a, j;
-      evalDerivatives(coeffs, tau, &p, &v, &a, &j);
+      sampler.eval(tau, &p, &v, &a, &j);
       ++samples;
-      if (use_corridor) {
+      if (use_corridor && !(tau < inside_until)) {
         const auto& polys = target.corridor->polytopes;
         double best = violationOf(polys[last_poly], p);
         if (best > 0.0) {
@@ -185,6 +271,14 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
           }
         }
         corridor.add(std::max(best, 0.0), t);
+        // Inside last_poly by a distance of -best / normal_max: the samples of this piece that
+        // the Taylor bound keeps closer than that (1 % and 1 nm to spare for rounding) are
+        // inside it too, so they would add a violation of 0 and leave last_poly as it is.
+        if (best < 0.0 && normal_max[last_poly] > 0.0) {
+          const double dist = 0.99 * (-best / normal_max[last_poly]) - 1e-9;
+          if (dist > 0.0)
+            inside_until = tau + sampler.stepWithin(dist, v.norm(), a.norm(), j.norm());
+        }
       }
       if (use_map && target.map->pointCollides(p)) {
         if (hits == 0.0) first_hit = t;
@@ -192,6 +286,63 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
       }
       speed.add(v.norm(), t);
       acc.add(a.norm(), t);
+      const SampleBounds b = flatBounds(v, a, j, mass, gravity, drag);
+      const size_t i = bounds.size();
+      bounds.push_back(b);
+      if (b.f_hi > bounds[arg_fmax].f_hi) arg_fmax = i;
+      if (b.f_lo < bounds[arg_fmin].f_lo) arg_fmin = i;
+      if (b.cos_lo < bounds[arg_cmin].cos_lo) arg_cmin = i;
+      if (b.rate2_hi > bounds[arg_rate].rate2_hi) arg_rate = i;
+    }
+    t0 += T;
+  }
+  map_hits.add(hits, first_hit);
+
+  // Pass 2: the flatness map at the samples whose bounds reach the worst exact value found at
+  // the samples with the extreme bounds. Any other sample's value is strictly below (above, for
+  // the lower limits) the final worst, so it would change neither the worst value nor its time:
+  // the trackers end as if every sample had gone through the flatness map.
+  FlatnessMap flat(target.vehicle);
+  auto exactAt = [&](size_t index) {
+    size_t k = 0;
+    for (size_t piece = 0; piece < traj.numPieces(); ++piece) {
+      const double T = traj.durations()[piece];
+      const int steps = std::max(1, static_cast<int>(std::ceil(T / params.sample_dt)));
+      if (index > k + steps) {
+        k += steps + 1;
+        continue;
+      }
+      const int s = static_cast<int>(index - k);
+      sampler.reset(traj.coeffs()[piece], T);
+      Vec3 p, v, a, j;
+      sampler.eval(T * static_cast<double>(s) / steps, &p, &v, &a, &j);
+      return flat.forward(v, a, j);
+    }
+    return FlatState();
+  };
+  const double f_max = exactAt(arg_fmax).thrust, f_min = exactAt(arg_fmin).thrust;
+  const double cos_min = exactAt(arg_cmin).cosTilt();
+  const double rate_lo = exactAt(arg_rate).body_rate.norm();
+  const double rate2_lo = rate_lo * rate_lo * (1.0 - 1e-9);
+  double min_cos = 1.0, min_cos_t = 0.0;
+  t0 = 0.0;
+  size_t index = 0;
+  for (size_t piece = 0; piece < traj.numPieces(); ++piece) {
+    const double T = traj.durations()[piece];
+    const int steps = std::max(1, static_cast<int>(std::ceil(T / params.sample_dt)));
+    bool reset = false;
+    for (int s = 0; s <= steps; ++s, ++index) {
+      const SampleBounds& b = bounds[index];
+      if (!(b.f_hi >= f_max || b.f_lo <= f_min || b.cos_lo <= cos_min || b.rate2_hi >= rate2_lo))
+        continue;
+      if (!reset) {
+        sampler.reset(traj.coeffs()[piece], T);
+        reset = true;
+      }
+      const double tau = T * static_cast<double>(s) / steps;
+      const double t = t0 + tau;
+      Vec3 p, v, a, j;
+      sampler.eval(tau, &p, &v, &a, &j);
       const FlatState fs = flat.forward(v, a, j);
       thr_max.add(fs.thrust, t);
       thr_min.add(fs.thrust, t);
@@ -203,7 +354,6 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
     }
     t0 += T;
   }
-  map_hits.add(hits, first_hit);
   tilt.add(std::acos(std::clamp(min_cos, -1.0, 1.0)), min_cos_t);
 
   rep.samples = samples;
