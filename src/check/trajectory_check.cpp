@@ -129,23 +129,24 @@ struct PieceSampler {
 // |w|^2 <= |dn|^2 2 / (1 + n_z) (relative 1e-6 to spare). Where forward() takes its free-fall
 // branch or 1 + n_z is small the bounds are infinite, i.e. the sample always goes to forward().
 struct SampleBounds {
-  double f_hi, f_lo, cos_lo, rate2_hi;
+  double f, cos_lo, rate2_hi;  // thrust (up to 1e-12), lower bound on cos tilt, upper on |w|^2
 };
-SampleBounds flatBounds(const Vec3& v, const Vec3& a, const Vec3& j, double mass, double gravity,
-                        const Vec3& drag) {
+inline SampleBounds flatBounds(const Vec3& v, const Vec3& a, const Vec3& j, double mass,
+                               double gravity, const Vec3& drag) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const Vec3 z = mass * (a + gravity * Vec3::UnitZ()) + drag.cwiseProduct(v);
   const double f = z.norm();
-  SampleBounds b{f * (1.0 + 1e-12), f * (1.0 - 1e-12), -kInf, kInf};
-  if (!(f > 1e-6) || !(f < 1e150)) return SampleBounds{kInf, -kInf, -kInf, kInf};
-  const double c = z.z() / f;
-  b.cos_lo = c - 1e-12;
+  if (!(f > 1e-6) || !(f < 1e150)) return SampleBounds{f, -kInf, kInf};
+  const double inv_f = 1.0 / f;
+  const double c = z.z() * inv_f;
+  SampleBounds b{f, c - 1e-12, kInf};
   const double opc = 1.0 + c;
   if (!(opc > 0.5)) return b;
   const Vec3 dz = mass * j + drag.cwiseProduct(a);
-  const double along = z.dot(dz) / f;
+  const double along = z.dot(dz) * inv_f;
   const double dz2 = dz.squaredNorm();
-  const double r2 = ((dz2 - along * along) + 1e-12 * dz2) / (f * f) * (2.0 / opc) * (1.0 + 1e-6);
+  const double r2 =
+      ((dz2 - along * along) + 1e-12 * dz2) * (inv_f * inv_f) * (2.0 / opc) * (1.0 + 1e-6);
   if (r2 >= 0.0 && r2 < kInf) b.rate2_hi = r2;
   return b;
 }
@@ -236,14 +237,22 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
                   target.vehicle.drag_coefficient.z());
   const double mass = target.vehicle.mass, gravity = target.vehicle.gravity;
   // Pass 1 bounds per sample (thread-local: no allocation per check).
-  static thread_local std::vector<SampleBounds> bounds;
-  bounds.clear();
+  static thread_local std::vector<SampleBounds> bounds_buffer;
+  std::vector<SampleBounds>& bounds = bounds_buffer;
+  {
+    size_t total = 0;
+    for (size_t piece = 0; piece < traj.numPieces(); ++piece)
+      total += 1 + std::max(1, static_cast<int>(std::ceil(traj.durations()[piece] / params.sample_dt)));
+    bounds.resize(total);
+  }
   size_t last_poly = 0;
   double hits = 0.0, first_hit = 0.0;
   double t0 = 0.0;
   int samples = 0;
   PieceSampler sampler;
   size_t arg_fmax = 0, arg_fmin = 0, arg_cmin = 0, arg_rate = 0;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double f_hi = -kInf, f_lo = kInf, cos_lo = kInf, rate2_hi = -kInf;
   // Pass 1: every sample's corridor, map, speed and acceleration (exact), and cheap bounds on
   // its thrust, tilt and body rate.
   for (size_t piece = 0; piece < traj.numPieces(); ++piece) {
@@ -258,6 +267,7 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
       Vec3 p, v, a, j;
       sampler.eval(tau, &p, &v, &a, &j);
       ++samples;
+      const double vn = v.norm(), an = a.norm();
       if (use_corridor && !(tau < inside_until)) {
         const auto& polys = target.corridor->polytopes;
         double best = violationOf(polys[last_poly], p);
@@ -276,23 +286,22 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
         // inside it too, so they would add a violation of 0 and leave last_poly as it is.
         if (best < 0.0 && normal_max[last_poly] > 0.0) {
           const double dist = 0.99 * (-best / normal_max[last_poly]) - 1e-9;
-          if (dist > 0.0)
-            inside_until = tau + sampler.stepWithin(dist, v.norm(), a.norm(), j.norm());
+          if (dist > 0.0) inside_until = tau + sampler.stepWithin(dist, vn, an, j.norm());
         }
       }
       if (use_map && target.map->pointCollides(p)) {
         if (hits == 0.0) first_hit = t;
         hits += 1.0;
       }
-      speed.add(v.norm(), t);
-      acc.add(a.norm(), t);
+      speed.add(vn, t);
+      acc.add(an, t);
       const SampleBounds b = flatBounds(v, a, j, mass, gravity, drag);
-      const size_t i = bounds.size();
-      bounds.push_back(b);
-      if (b.f_hi > bounds[arg_fmax].f_hi) arg_fmax = i;
-      if (b.f_lo < bounds[arg_fmin].f_lo) arg_fmin = i;
-      if (b.cos_lo < bounds[arg_cmin].cos_lo) arg_cmin = i;
-      if (b.rate2_hi > bounds[arg_rate].rate2_hi) arg_rate = i;
+      const size_t i = static_cast<size_t>(samples - 1);
+      bounds[i] = b;
+      if (b.f > f_hi) f_hi = b.f, arg_fmax = i;
+      if (b.f < f_lo) f_lo = b.f, arg_fmin = i;
+      if (b.cos_lo < cos_lo) cos_lo = b.cos_lo, arg_cmin = i;
+      if (b.rate2_hi > rate2_hi) rate2_hi = b.rate2_hi, arg_rate = i;
     }
     t0 += T;
   }
@@ -320,10 +329,15 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
     }
     return FlatState();
   };
-  const double f_max = exactAt(arg_fmax).thrust, f_min = exactAt(arg_fmin).thrust;
-  const double cos_min = exactAt(arg_cmin).cosTilt();
+  double f_max = exactAt(arg_fmax).thrust, f_min = exactAt(arg_fmin).thrust;
+  double cos_min = exactAt(arg_cmin).cosTilt();
   const double rate_lo = exactAt(arg_rate).body_rate.norm();
-  const double rate2_lo = rate_lo * rate_lo * (1.0 - 1e-9);
+  double rate2_lo = rate_lo * rate_lo * (1.0 - 1e-9);
+  if (!std::isfinite(f_max) || !std::isfinite(f_min) || !std::isfinite(cos_min) ||
+      !std::isfinite(rate2_lo)) {  // overflowing values: every sample through forward()
+    f_max = rate2_lo = -kInf;
+    f_min = cos_min = kInf;
+  }
   double min_cos = 1.0, min_cos_t = 0.0;
   t0 = 0.0;
   size_t index = 0;
@@ -333,7 +347,8 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
     bool reset = false;
     for (int s = 0; s <= steps; ++s, ++index) {
       const SampleBounds& b = bounds[index];
-      if (!(b.f_hi >= f_max || b.f_lo <= f_min || b.cos_lo <= cos_min || b.rate2_hi >= rate2_lo))
+      if (!(b.f * (1.0 + 1e-12) >= f_max || b.f * (1.0 - 1e-12) <= f_min ||
+            b.cos_lo <= cos_min || b.rate2_hi >= rate2_lo))
         continue;
       if (!reset) {
         sampler.reset(traj.coeffs()[piece], T);
