@@ -109,15 +109,16 @@ struct PieceSampler {
     }
   }
   // A time step h >= 0 over which the piece moves less than dist from a sample with these
-  // derivative norms: each Taylor term is held to dist / 4.
+  // derivative norms (the Taylor bound above): the step the speed alone allows, halved until
+  // the bound holds.
   double stepWithin(double dist, double v, double a, double j) const {
-    const double q = 0.25 * dist;
-    double h = std::numeric_limits<double>::infinity();
-    if (v > 0.0) h = std::min(h, q / v);
-    if (a > 0.0) h = std::min(h, std::sqrt(2.0 * q / a));
-    if (j > 0.0) h = std::min(h, std::cbrt(6.0 * q / j));
-    if (snap_bound > 0.0) h = std::min(h, std::sqrt(std::sqrt(24.0 * q / snap_bound)));
-    return h;
+    auto moved = [&](double h) {
+      return h * (v + h * (0.5 * a + h * (j / 6.0 + h * (snap_bound / 24.0))));
+    };
+    double h = v > 0.0 ? 0.9 * dist / v : 0.1;
+    for (int i = 0; i < 8; ++i, h *= 0.5)
+      if (moved(h) <= dist) return h;
+    return 0.0;
   }
 };
 
@@ -260,6 +261,7 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
     const int steps = std::max(1, static_cast<int>(std::ceil(T / params.sample_dt)));
     sampler.reset(traj.coeffs()[piece], T);
     double inside_until = -1.0;  // [s] piece time up to which the samples are in last_poly
+    double free_until = -1.0;    // [s] piece time up to which the samples are in a free voxel
     // Every piece is sampled on [0, T] inclusive, so knots are checked from both sides.
     for (int s = 0; s <= steps; ++s) {
       const double tau = T * static_cast<double>(s) / steps;
@@ -289,9 +291,24 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
           if (dist > 0.0) inside_until = tau + sampler.stepWithin(dist, vn, an, j.norm());
         }
       }
-      if (use_map && target.map->pointCollides(p)) {
-        if (hits == 0.0) first_hit = t;
-        hits += 1.0;
+      if (use_map && !(tau < free_until)) {
+        // pointCollides(p), with the voxel kept: the samples that the Taylor bound keeps inside
+        // a free voxel (1 nm to spare for rounding) are free too.
+        const VoxelGrid& map = *target.map;
+        bool collides = !map.inBounds(p);
+        if (!collides) {
+          const Vec3i ijk = map.toIndex(p);
+          collides = map.occupied(ijk);
+          if (!collides) {
+            const double margin =
+                0.5 * map.resolution() - (p - map.center(ijk)).cwiseAbs().maxCoeff() - 1e-9;
+            if (margin > 0.0) free_until = tau + sampler.stepWithin(margin, vn, an, j.norm());
+          }
+        }
+        if (collides) {
+          if (hits == 0.0) first_hit = t;
+          hits += 1.0;
+        }
       }
       speed.add(vn, t);
       acc.add(an, t);
