@@ -233,18 +233,22 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
       normal_max.push_back(m);
     }
   }
-  const Vec3 drag(0.5 * (target.vehicle.drag_coefficient.x() + target.vehicle.drag_coefficient.y()),
-                  0.5 * (target.vehicle.drag_coefficient.x() + target.vehicle.drag_coefficient.y()),
-                  target.vehicle.drag_coefficient.z());
+  // FlatnessMap's drag: horizontal = mean of the body x and y coefficients (dynamics/flatness.h).
+  const Vec3& dc = target.vehicle.drag_coefficient;
+  const Vec3 drag(0.5 * (dc.x() + dc.y()), 0.5 * (dc.x() + dc.y()), dc.z());
   const double mass = target.vehicle.mass, gravity = target.vehicle.gravity;
   // Pass 1 bounds per sample (thread-local: no allocation per check).
   static thread_local std::vector<SampleBounds> bounds_buffer;
   std::vector<SampleBounds>& bounds = bounds_buffer;
+  // Sampling steps of a piece of duration T: every piece is sampled on [0, T] inclusive, so
+  // knots are checked from both sides.
+  auto stepsOf = [&](double T) {
+    return std::max(1, static_cast<int>(std::ceil(T / params.sample_dt)));
+  };
   {
-    size_t total = 0;
-    for (size_t piece = 0; piece < traj.numPieces(); ++piece)
-      total += 1 + std::max(1, static_cast<int>(std::ceil(traj.durations()[piece] / params.sample_dt)));
-    bounds.resize(total);
+    size_t count = 0;
+    for (double T : traj.durations()) count += 1 + stepsOf(T);
+    bounds.resize(count);
   }
   size_t last_poly = 0;
   double hits = 0.0, first_hit = 0.0;
@@ -258,11 +262,10 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
   // its thrust, tilt and body rate.
   for (size_t piece = 0; piece < traj.numPieces(); ++piece) {
     const double T = traj.durations()[piece];
-    const int steps = std::max(1, static_cast<int>(std::ceil(T / params.sample_dt)));
+    const int steps = stepsOf(T);
     sampler.reset(traj.coeffs()[piece], T);
     double inside_until = -1.0;  // [s] piece time up to which the samples are in last_poly
     double free_until = -1.0;    // [s] piece time up to which the samples are in a free voxel
-    // Every piece is sampled on [0, T] inclusive, so knots are checked from both sides.
     for (int s = 0; s <= steps; ++s) {
       const double tau = T * static_cast<double>(s) / steps;
       const double t = t0 + tau;
@@ -333,7 +336,7 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
     size_t k = 0;
     for (size_t piece = 0; piece < traj.numPieces(); ++piece) {
       const double T = traj.durations()[piece];
-      const int steps = std::max(1, static_cast<int>(std::ceil(T / params.sample_dt)));
+      const int steps = stepsOf(T);
       if (index > k + steps) {
         k += steps + 1;
         continue;
@@ -360,7 +363,7 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
   size_t index = 0;
   for (size_t piece = 0; piece < traj.numPieces(); ++piece) {
     const double T = traj.durations()[piece];
-    const int steps = std::max(1, static_cast<int>(std::ceil(T / params.sample_dt)));
+    const int steps = stepsOf(T);
     bool reset = false;
     for (int s = 0; s <= steps; ++s, ++index) {
       const SampleBounds& b = bounds[index];
@@ -387,6 +390,8 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
     t0 += T;
   }
   tilt.add(std::acos(std::clamp(min_cos, -1.0, 1.0)), min_cos_t);
+  // Do not keep a long trajectory's buffer (24 bytes a sample) for the thread's lifetime.
+  if (bounds.capacity() > (size_t{1} << 18)) std::vector<SampleBounds>().swap(bounds);
 
   rep.samples = samples;
   rep.max_speed = speed.c.worst;
