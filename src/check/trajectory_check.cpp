@@ -238,8 +238,7 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
   const Vec3 drag(0.5 * (dc.x() + dc.y()), 0.5 * (dc.x() + dc.y()), dc.z());
   const double mass = target.vehicle.mass, gravity = target.vehicle.gravity;
   // Pass 1 bounds per sample (thread-local: no allocation per check).
-  static thread_local std::vector<SampleBounds> bounds_buffer;
-  std::vector<SampleBounds>& bounds = bounds_buffer;
+  static thread_local std::vector<SampleBounds> bounds;
   // Sampling steps of a piece of duration T: every piece is sampled on [0, T] inclusive, so
   // knots are checked from both sides.
   auto stepsOf = [&](double T) {
@@ -250,6 +249,7 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
     for (double T : traj.durations()) count += 1 + stepsOf(T);
     bounds.resize(count);
   }
+  SampleBounds* const bound = bounds.data();  // one TLS lookup, not one per sample
   size_t last_poly = 0;
   double hits = 0.0, first_hit = 0.0;
   double t0 = 0.0;
@@ -317,7 +317,7 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
       acc.add(an, t);
       const SampleBounds b = flatBounds(v, a, j, mass, gravity, drag);
       const size_t i = static_cast<size_t>(samples - 1);
-      bounds[i] = b;
+      bound[i] = b;
       if (b.f > f_hi) f_hi = b.f, arg_fmax = i;
       if (b.f < f_lo) f_lo = b.f, arg_fmin = i;
       if (b.cos_lo < cos_lo) cos_lo = b.cos_lo, arg_cmin = i;
@@ -366,7 +366,7 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
     const int steps = stepsOf(T);
     bool reset = false;
     for (int s = 0; s <= steps; ++s, ++index) {
-      const SampleBounds& b = bounds[index];
+      const SampleBounds& b = bound[index];
       if (!(b.f * (1.0 + 1e-12) >= f_max || b.f * (1.0 - 1e-12) <= f_min ||
             b.cos_lo <= cos_min || b.rate2_hi >= rate2_lo))
         continue;
