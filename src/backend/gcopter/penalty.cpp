@@ -81,12 +81,14 @@ double addSampledPenalties(const PenaltySetup& s, const std::vector<Polytope>& p
                           s.w_body_rate > 0.0};
   const Eigen::Vector4d zero4 = Eigen::Vector4d::Zero();
   Eigen::Matrix<double, 6, 1> b0, b1, b2, b3;
-  Eigen::VectorXd viol_buf;
+  // One buffer for every piece's face violations (resizing it per piece allocated).
+  int max_faces = 0;
+  for (int i = 0; i < n; ++i) max_faces = std::max(max_faces, polys[i].numFaces());
+  Eigen::VectorXd viol_buf(max_faces);
   for (int i = 0; i < n; ++i) {
     const Eigen::Matrix<double, 6, 3> c = coeffs.middleRows<6>(6 * i);
     const Polytope& poly = polys[i];
     const int faces = poly.numFaces();
-    viol_buf.resize(faces);
     const double h = T(i) / K;
     // Coefficient rows (c_r: coefficient of t^r) scaled for each derivative, so a sample is
     // five Horner evaluations; the basis vectors are built only where a penalty is active.
@@ -109,7 +111,9 @@ double addSampledPenalties(const PenaltySetup& s, const std::vector<Polytope>& p
       double P = 0.0, d = 0.0;
       if (s.w_corridor > 0.0) {
         // All faces at once (A is column-major: three vectorised column updates).
-        viol_buf.noalias() = poly.A * pos - poly.b;
+        auto viol_all = viol_buf.head(faces);
+        viol_all.noalias() = poly.A * pos;  // in place: "A * pos - b" evaluated A * pos into a
+        viol_all -= poly.b;                 // heap temporary at every sample
         for (int f = 0; f < faces; ++f) {
           const double viol = viol_buf(f);
           if (viol > 0.0) {
