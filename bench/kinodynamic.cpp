@@ -9,8 +9,10 @@
 // planned --reps times; per-map median first), next to the paper's Table I / II.
 //   bench_kinodynamic [--maps N] [--real N] [--realmaps DIR] [--reps R] [--only a,b]
 //                     [--types maze,obstacles,real] [--pick i,j] [--timeout S]
-//                     [--config YAML] [--verbose] [--diagnose]
+//                     [--config YAML] [--seed-base B] [--verbose] [--diagnose]
 // --types / --pick: only these map types / map indices (0-based, as printed by --verbose).
+// --seed-base B: map i is generated from the seed of map B + i (another range of maps: B = 50
+//   with --maps 50 gives maps 50..99; the maze wall-deletion spread still follows i).
 // --config: a pipeline YAML (planner sections such as `mpl: {...}` are applied).
 // --verbose: one line per failed run (message and the planner's statistics).
 // --diagnose: --verbose plus the map's narrowest passage and JPS's view of it (diagnose()).
@@ -51,6 +53,7 @@ const std::map<std::string, Paper> kPaper = {{"mpl", {18.7, 82.8, 87.4, 184}},
                                              {"rrt_star", {99.8, 99.8, 98.5, 109}}};
 struct Summary {
   int ok = 0, runs = 0;
+  int via_route = 0;  // successes whose every run needed the route fallback (mpl, dispersion)
   std::vector<double> time, time_ok;  // per-map medians [s]
   std::map<std::string, int> failures;
 };
@@ -219,13 +222,13 @@ std::vector<std::string> split(const std::string& s) {
   std::fprintf(stderr,
                "usage: bench_kinodynamic [--maps N] [--real N] [--realmaps DIR] [--reps R] "
                "[--only a,b] [--types maze,obstacles,real] [--pick i,j] [--timeout S] [--config YAML] "
-               "[--verbose] [--diagnose]\n");
+               "[--seed-base B] [--verbose] [--diagnose]\n");
   std::exit(2);
 }
 }  // namespace
 
 int main(int argc, char** argv) {
-  int maps = 10, real = 0, reps = 1;
+  int maps = 10, real = 0, reps = 1, seed_base = 0;
   std::string only, config_path, realmaps, types = "maze,obstacles,real";
   std::vector<int> pick;  // map indices to run (empty: all)
   double timeout = -1;
@@ -246,6 +249,7 @@ int main(int argc, char** argv) {
       for (const std::string& x : split(value())) pick.push_back(std::atoi(x.c_str()));
     else if (a == "--timeout") timeout = std::atof(value().c_str());
     else if (a == "--config") config_path = value();
+    else if (a == "--seed-base") seed_base = std::max(0, std::atoi(value().c_str()));
     else if (a == "--verbose") verbose = true;
     else if (a == "--diagnose") verbose = diag = true;
     else usage("unknown argument '" + a + "'");
@@ -305,7 +309,7 @@ int main(int argc, char** argv) {
       MapGenParams mp = gen;
       if (type == "maze") mp.maze.p = count > 1 ? 0.5 * i / (count - 1) : 0.1;
       const std::vector<Vec3>* cloud = type == "real" ? &clouds[i % clouds.size()] : nullptr;
-      const uint64_t seed = 7919ull * static_cast<uint64_t>(i) + 1;
+      const uint64_t seed = 7919ull * static_cast<uint64_t>(seed_base + i) + 1;
       auto gm = generateMap(type, seed, mp, cloud, productMapGenHooks(mp));
       if (!gm.ok()) {
         std::fprintf(stderr, "%s %d: %s (skipped)\n", type.c_str(), i, gm.message.c_str());
@@ -327,7 +331,7 @@ int main(int argc, char** argv) {
         const std::string err = fe->configure(cfg.plannerYaml(name));
         if (!err.empty()) usage(name + ": " + err);
         std::vector<double> times;
-        bool all_ok = true;
+        bool all_ok = true, all_route = true;
         std::string why;
         for (int r = 0; r < reps; ++r) {
           auto res = runFrontEndStage(*fe, pm.value, prob.start, prob.goal, seed + r, cfg);
@@ -345,12 +349,15 @@ int main(int argc, char** argv) {
             }
           }
           all_ok = all_ok && bad.empty();
+          auto stat = [&](const char* k) { return res.stats.count(k) ? res.stats.at(k) : 0.0; };
+          all_route = all_route && (stat("route_stage") > 0 || stat("route_fallback") > 0);
         }
         Summary& s = sum[type][name];
         ++s.runs;
         s.time.push_back(median(times));
         if (all_ok) {
           ++s.ok;
+          s.via_route += all_route;
           s.time_ok.push_back(median(times));
         } else {
           ++s.failures[why];
@@ -361,9 +368,9 @@ int main(int argc, char** argv) {
   double load1[3] = {NAN, NAN, NAN};
   getloadavg(load1, 3);
   std::printf("front-end budget %.3f s (%s clock), goal tolerance %.2f m, %d maze + %d obstacle "
-              "+ %d real maps, %d rep(s); load average before %.2f, after %.2f (1 min)\n",
+              "+ %d real maps (seed base %d), %d rep(s); load average before %.2f, after %.2f (1 min)\n",
               cfg.pipeline.frontend_timeout, cfg.pipeline.budget_clock.c_str(),
-              cfg.pipeline.goal_tolerance, maps, maps, real, reps, load0[0], load1[0]);
+              cfg.pipeline.goal_tolerance, maps, maps, real, seed_base, reps, load0[0], load1[0]);
   std::printf("%-10s %-10s %5s %8s %10s %10s | %-32s\n", "map", "planner", "maps", "success",
               "med ms", "med ok ms", "PAPER Table I success / II ms");
   for (const std::string type : {"maze", "obstacles", "real"}) {
@@ -376,13 +383,15 @@ int main(int argc, char** argv) {
                                                  : pp.real_success;
       std::string fails;
       for (const auto& [st, n] : s.failures) fails += " " + st + ":" + std::to_string(n);
+      const std::string route =
+          s.via_route > 0 ? "  (" + std::to_string(s.via_route) + " via the route fallback)" : "";
       char paper_s[32];
       if (std::isnan(paper)) std::snprintf(paper_s, sizeof paper_s, "   -  ");
       else std::snprintf(paper_s, sizeof paper_s, "%5.1f%%", paper);
-      std::printf("%-10s %-10s %5d %7.1f%% %10.1f %10.1f | paper: %s, %3.0f ms%s\n", type.c_str(),
+      std::printf("%-10s %-10s %5d %7.1f%% %10.1f %10.1f | paper: %s, %3.0f ms%s%s\n", type.c_str(),
                   name.c_str(), s.runs, 100.0 * s.ok / std::max(1, s.runs), 1e3 * median(s.time),
                   1e3 * median(s.time_ok), paper_s, pp.time_ms,
-                  fails.empty() ? "" : ("  (failures:" + fails + ")").c_str());
+                  fails.empty() ? "" : ("  (failures:" + fails + ")").c_str(), route.c_str());
     }
   }
   return 0;

@@ -9,6 +9,7 @@
 #include "configure_yaml.h"
 #include "geodesic_guide.h"
 #include "quadplan/frontend/primitives.h"
+#include "quadplan/map/path_utils.h"
 
 namespace quadplan {
 
@@ -60,6 +61,147 @@ struct Entry {
     return id > o.id;
   }
 };
+
+// Route stage: after the lattices, straight rest-to-rest moves along the exact voxel route
+// (geodesic_guide.h VoxelRoute: a face-connected chain of free voxels to the goal region).
+// From a state at rest at p: the goal itself if a straight segment to it is free and within
+// route_hops voxels, else the farthest of the next route_hops route voxels (centres) that a
+// straight segment reaches; the move along it is, with acceleration inputs, accelerate /
+// cruise / brake at constant inputs along the segment (the largest input within a_max, the
+// per-axis input bounds u_xy / u_z and the vertical bounds; cruise at v_max or the per-axis
+// speed bounds), with jerk inputs the rest-to-rest quintic whose duration meets the same
+// bounds. Every piece passes checkSegment as the lattice's primitives do (samples at
+// check_spacing, chords exact, limits); a rejected move tries the next nearer voxel. A moving
+// start first comes to rest (stopManeuver's quintic to its natural stopping point or back to
+// the start). The lattices' time-outs on obstacle maps were in free shells of one or two voxels,
+// which a lattice spaced by its primitives' displacements (0.25-1 m) rarely threads; the route's
+// voxels lie in them. Cost as for primitives: effort + rho T.
+Result<Path> routeStage(const MplParams& P, const Problem& problem,
+                        const detail::VoxelRoute& route, const Vec3& input_bound, int order,
+                        double spacing, const Vec3& axis_v, const Vec3& axis_a,
+                        const StopCondition& stop, const Stopwatch& watch) {
+  using R = Result<Path>;
+  const VoxelGrid& map = *problem.map;
+  const DynamicLimits& lim = problem.limits;
+  const Vec3& goal = problem.goal.pos;
+  const double tol = problem.goal_tolerance;
+  int64_t moves = 0, rejected = 0, chord_checks = 0;
+  double cost = 0.0;
+  std::vector<PolySegment> segs;
+  auto finish = [&](R r) {
+    r.stats["time"] = watch.seconds();
+    r.stats["route_stage"] = 1.0;
+    r.stats["route_moves"] = static_cast<double>(moves);
+    r.stats["route_moves_rejected"] = static_cast<double>(rejected);
+    r.stats["route_collision_checks"] = static_cast<double>(chord_checks);
+    return r;
+  };
+  auto stopped = [&]() {
+    return finish(stop.cancelled() ? R::failure(Status::kCancelled, "mpl: cancelled")
+                                   : R::failure(Status::kTimeout, "mpl: deadline reached"));
+  };
+  auto effort = [&](const PolySegment& seg) {
+    return (order == 3 ? seg.jerkCost() : seg.accelerationCost()) + P.rho * seg.duration;
+  };
+  const State& start = problem.start;
+  State at;  // the current state at rest
+  at.pos = start.pos;
+  const bool start_rest = start.vel.norm() <= 1e-9 && (order == 2 || start.acc.norm() <= 1e-9);
+  if (!start_rest) {
+    PolySegment brake;
+    if (!stopManeuver(start, start.pos, INFINITY, P.stop_durations, map, lim, spacing, &brake,
+                      &chord_checks, axis_v, axis_a))
+      return finish(R::failure(Status::kNoSolution,
+                               "mpl: lattices failed and the start cannot come to rest"));
+    segs.push_back(brake);
+    cost += effort(brake);
+    at.pos = brake.state(brake.duration).pos;
+  }
+  // The move from rest at a to rest at b (one or three segments), empty if rejected.
+  auto restToRest = [&](const Vec3& a, const Vec3& b) {
+    std::vector<PolySegment> out;
+    const Vec3 d = b - a;
+    const double len = d.norm();
+    if (len <= 1e-12) return out;
+    const Vec3 dir = d / len;
+    double acc = lim.a_max, vel = lim.v_max;
+    for (int i = 0; i < 3; ++i) {
+      const double c = std::abs(dir(i));
+      if (c <= 1e-12) continue;
+      acc = std::min({acc, axis_a(i) / c, order == 2 ? input_bound(i) / c : INFINITY});
+      vel = std::min(vel, axis_v(i) / c);
+    }
+    // Inside the bounds by a hair: the checks compare at +1e-9.
+    acc *= 1.0 - 1e-6;
+    vel *= 1.0 - 1e-6;
+    if (!(acc > 0) || !(vel > 0)) return out;
+    State from;
+    from.pos = a;
+    if (order == 2) {
+      double ta = std::sqrt(len / acc), tc = 0.0;
+      if (acc * ta > vel) {
+        ta = vel / acc;
+        tc = (len - vel * ta) / vel;
+      }
+      out.push_back(constantInput(from, acc * dir, ta, 2));
+      if (tc > 0) out.push_back(constantInput(out.back().state(ta), Vec3::Zero(), tc, 2));
+      out.push_back(constantInput(out.back().state(out.back().duration), -acc * dir, ta, 2));
+    } else {
+      // Minimum-jerk rest-to-rest: peak speed 1.875 len / T, peak acceleration 5.7735 len / T^2.
+      const double T = std::max(1.875 * len / vel, std::sqrt(5.7735 * len / acc));
+      State to;
+      to.pos = b;
+      out.push_back(quinticConnection(from, to, T));
+    }
+    for (const PolySegment& seg : out)
+      if (checkSegment(seg, map, lim, spacing, &chord_checks, axis_v, axis_a) !=
+          SegmentCheck::kFree) {
+        out.clear();
+        break;
+      }
+    return out;
+  };
+  const size_t ahead_len = static_cast<size_t>(P.route_hops) + 1;
+  const double reach = P.route_hops * map.resolution();
+  // Each move ends at least one route voxel nearer the goal region (hop counts fall), so the
+  // loop ends; the bound guards against a route that does not.
+  const int32_t h0 = route.hops(at.pos);
+  for (int32_t guard = 0; guard <= std::max<int32_t>(h0, 0) + 2; ++guard) {
+    if (stop.shouldStop()) return stopped();
+    if ((at.pos - goal).norm() <= tol) {
+      R r = R::success(sampleSegments(start, segs, P.output_dt, map, spacing));
+      if (order == 2 && r.value.size() > 1) r.value.accelerations[0] = start.acc;
+      r.stats["cost"] = cost;
+      r.stats["duration"] = r.value.times.back();
+      return finish(r);
+    }
+    std::vector<Vec3> targets;
+    if ((goal - at.pos).norm() <= reach && map.inBounds(goal) && !map.pointCollides(goal))
+      targets.push_back(goal);
+    const std::vector<int64_t> ahead = route.routeFrom(at.pos, ahead_len);
+    for (size_t k = ahead.size(); k-- > 1;) targets.push_back(map.center(map.unlinear(ahead[k])));
+    bool moved = false;
+    for (const Vec3& b : targets) {
+      if (segmentCollidesConservative(map, at.pos, b)) continue;
+      const std::vector<PolySegment> move = restToRest(at.pos, b);
+      if (move.empty()) {
+        ++rejected;
+        continue;
+      }
+      for (const PolySegment& seg : move) {
+        segs.push_back(seg);
+        cost += effort(seg);
+      }
+      at.pos = move.back().state(move.back().duration).pos;
+      ++moves;
+      moved = true;
+      break;
+    }
+    if (!moved) break;
+  }
+  return finish(R::failure(Status::kNoSolution,
+                           "mpl: lattices and the route stage failed to reach the goal"));
+}
 
 }  // namespace
 
@@ -138,6 +280,8 @@ Result<Path> MplFrontEnd::plan(const Problem& problem, const StopCondition& stop
   std::vector<double> durations = {P.primitive_duration};
   if (P.fallback_duration > 0 && P.fallback_duration < P.primitive_duration)
     durations.push_back(P.fallback_duration);
+  // The route stage (see routeStage below) needs the exact voxel route.
+  const bool route_stage = P.route_hops > 0 && route.built();
   std::map<std::string, double> exhausted_stats;
   for (const double T : durations) {
     std::vector<Node> nodes;
@@ -231,6 +375,9 @@ Result<Path> MplFrontEnd::plan(const Problem& problem, const StopCondition& stop
       if (T != durations.back() && P.primary_expansions > 0 &&
           expansions > P.primary_expansions)
         break;  // on to the fallback lattice
+      if (T == durations.back() && route_stage && P.fallback_expansions > 0 &&
+          expansions > P.fallback_expansions)
+        break;  // on to the route stage
       const State s = cur.s;
       const double g = e.g;
       const double dist = (s.pos - goal).norm();
@@ -290,6 +437,12 @@ Result<Path> MplFrontEnd::plan(const Problem& problem, const StopCondition& stop
       }
     }
     exhausted_stats = stats();
+  }
+  if (route_stage) {
+    R r = routeStage(P, problem, route, ub, order, spacing, axis_v, axis_a, stop, watch);
+    for (const auto& [k, v] : exhausted_stats)
+      if (!r.stats.count(k)) r.stats[k] = v;
+    return r;
   }
   R r = R::failure(Status::kNoSolution, "mpl: lattice exhausted without reaching the goal");
   r.stats = exhausted_stats;

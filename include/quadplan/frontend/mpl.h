@@ -69,6 +69,11 @@ struct MplParams {
   // the coarse guide opens a gap that the fine map closes the detour counts. On 50 + 50 maps:
   // obstacles 70 % vs 64-66 % without, mazes 88 % either way, median 46 / 53 ms vs 20 / 49 ms.
   bool route_heuristic = true;
+  // Route stage (mpl.cpp routeStage): after this many expansions of the last lattice (0 = only
+  // when it is exhausted), straight rest-to-rest moves along the exact voxel route, each to the
+  // farthest of the next route_hops route voxels a straight segment reaches (0 = no stage).
+  int64_t fallback_expansions = 2000;
+  int64_t route_hops = 20;
   // [1] the exact voxel route's search may take this share of the remaining budget (it is one
   // pass over the map; at 5 cm voxels it took the whole 0.2 s); past it, no route.
   double route_budget_share = 0.25;
@@ -112,6 +117,12 @@ struct MplParams {
       ParamRange::between(0, 64));
     v("route_heuristic", route_heuristic, "",
       "also bound the heuristic by the exact voxel route to the goal (drops cut-off states)");
+    v("fallback_expansions", fallback_expansions, "",
+      "expansions of the last lattice before the route stage (0 = when it is exhausted)",
+      ParamRange::between(0, 1e9));
+    v("route_hops", route_hops, "voxels",
+      "route stage: farthest route voxel ahead of a rest-to-rest move (0 = no route stage)",
+      ParamRange::between(0, 1000));
     v("route_budget_share", route_budget_share, "",
       "share of the remaining front-end budget the exact voxel route search may take; if it "
       "does not finish (fine grids), the planner goes on without the route",
