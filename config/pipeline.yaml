@@ -198,6 +198,8 @@ mpl:
   state_resolution: 1.0e-06               # lattice state merge resolution (> 0)
   guide_cells: 4                          # [voxels] cell size of the coarse geodesic heuristic (0 = Euclidean minimum time only) ([0, 64])
   route_heuristic: true                   # also bound the heuristic by the exact voxel route to the goal (drops cut-off states)
+  fallback_expansions: 1000               # expansions of the last lattice before the route stage (0 = when it is exhausted) ([0, 1000000000])
+  route_hops: 20                          # [voxels] route stage: farthest route voxel ahead of a rest-to-rest move (0 = no route stage) ([0, 1000])
   route_budget_share: 0.25                # share of the remaining front-end budget the exact voxel route search may take; if it does not finish (fine grids), the planner goes on without the route ([0, 1])
 
 rrt_star:
@@ -214,6 +216,7 @@ rrt_star:
   sample_free_space: true                 # sample uniformly in the free voxels of the map instead of the whole box
   guide_bias: 0.5                         # probability of sampling near the exact voxel route to the goal (0 = uniform only) ([0, 0.99])
   guide_spread: 0.2                       # [m] half-width of the guided sampling box (>= 0)
+  guide_narrow_weight: 0.1                # route voxel sampling weight per blocked neighbour (passages first; 0 = uniform route) (>= 0)
   route_budget_share: 0.25                # share of the remaining front-end budget the exact voxel route search may take; if it does not finish (fine grids), the planner goes on without the route ([0, 1])
 
 sst:

@@ -147,8 +147,8 @@ Result<Path> routeStage(const MplParams& P, const Problem& problem,
       if (tc > 0) out.push_back(constantInput(out.back().state(ta), Vec3::Zero(), tc, 2));
       out.push_back(constantInput(out.back().state(out.back().duration), -acc * dir, ta, 2));
     } else {
-      // Minimum-jerk rest-to-rest: peak speed 1.875 len / T, peak acceleration 5.7735 len / T^2.
-      const double T = std::max(1.875 * len / vel, std::sqrt(5.7735 * len / acc));
+      // Minimum-jerk rest-to-rest: peak speed 1.875 len / T, peak acceleration (10 / sqrt 3) len / T^2.
+      const double T = std::max(1.875 * len / vel, std::sqrt(5.7736 * len / acc));
       State to;
       to.pos = b;
       out.push_back(quinticConnection(from, to, T));

@@ -8,6 +8,7 @@
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -112,14 +113,17 @@ class SeededSampler : public ob::RealVectorStateSampler {
 // or two voxels wide, which uniform samples almost never hit.
 class FreeSpaceSampler : public ob::StateSampler {
  public:
+  // route_cdf: cumulative weights of the route voxels (empty: uniform along the route).
   FreeSpaceSampler(const ob::StateSpace* space, uint32_t seed, const VoxelGrid& map,
                    std::shared_ptr<const std::vector<int64_t>> free,
-                   std::shared_ptr<const std::vector<int64_t>> route, double guide_bias,
+                   std::shared_ptr<const std::vector<int64_t>> route,
+                   std::shared_ptr<const std::vector<double>> route_cdf, double guide_bias,
                    double guide_spread)
       : ob::StateSampler(space),
         map_(map),
         free_(std::move(free)),
         route_(std::move(route)),
+        route_cdf_(std::move(route_cdf)),
         guide_bias_(guide_bias),
         guide_spread_(guide_spread) {
     rng_.setLocalSeed(seed);
@@ -133,7 +137,7 @@ class FreeSpaceSampler : public ob::StateSampler {
         r->values[a] = map_.origin()(a) + (c(a) + rng_.uniform01()) * res;
     };
     if (route_ && !route_->empty() && rng_.uniform01() < guide_bias_) {
-      const int64_t v = (*route_)[rng_.uniformInt(0, static_cast<int>(route_->size()) - 1)];
+      const int64_t v = (*route_)[pickRouteVoxel()];
       const Vec3 c = map_.center(map_.unlinear(v));
       constexpr int kTries = 3;  // free points near the route, else the route voxel itself
       for (int t = 0; t < kTries; ++t) {
@@ -159,11 +163,49 @@ class FreeSpaceSampler : public ob::StateSampler {
   }
 
  private:
+  size_t pickRouteVoxel() {
+    if (!route_cdf_ || route_cdf_->size() != route_->size())
+      return static_cast<size_t>(rng_.uniformInt(0, static_cast<int>(route_->size()) - 1));
+    const double x = rng_.uniform01() * route_cdf_->back();
+    const auto it = std::upper_bound(route_cdf_->begin(), route_cdf_->end(), x);
+    return std::min(route_->size() - 1, static_cast<size_t>(it - route_cdf_->begin()));
+  }
   const VoxelGrid& map_;
   std::shared_ptr<const std::vector<int64_t>> free_, route_;
+  std::shared_ptr<const std::vector<double>> route_cdf_;
   double guide_bias_, guide_spread_;
   ob::RealVectorStateSampler fallback_{space_};
 };
+
+// Cumulative sampling weights of the route voxels: 1 + narrow_weight x (occupied or
+// out-of-map voxels among the 26 neighbours). A voxel in open space weighs 1, one in a
+// one-voxel shaft up to 1 + 24 w: a tree crosses a passage about one voxel per sample that
+// lands just ahead of its frontier there, whereas one sample carries it metres through open
+// space. Linear and mild (w = 0.1: a shaft voxel 3.4x an open one) on purpose: on 100 obstacle
+// maps x 2 runs, w = 0 / 0.1 / 1 and 0.1 x blocked^2 failed 4 / 0 / 2 / 2 runs, since most
+// route voxels of an obstacle map touch an obstacle and a strong weight starves the rest.
+std::vector<double> routeNarrowCdf(const VoxelGrid& map, const std::vector<int64_t>& route,
+                                   double narrow_weight) {
+  std::vector<double> cdf;
+  cdf.reserve(route.size());
+  double total = 0.0;
+  const Vec3i n = map.dims();
+  for (const int64_t v : route) {
+    const Vec3i c = map.unlinear(v);
+    int blocked = 0;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          const Vec3i q = c + Vec3i(dx, dy, dz);
+          if ((q.array() < 0).any() || (q.array() >= n.array()).any() || map.occupied(q))
+            ++blocked;
+        }
+    total += 1.0 + narrow_weight * blocked;
+    cdf.push_back(total);
+  }
+  return cdf;
+}
 
 // RRT* whose goal-bias RNG is seeded locally and whose tree size is visible.
 class SeededRrtStar : public og::RRTstar {
@@ -212,20 +254,27 @@ Result<Path> RrtStarFrontEnd::plan(const Problem& problem, const StopCondition& 
     for (int64_t i = 0; i < map.numVoxels(); ++i)
       if (!map.occupiedLinear(i)) free->push_back(i);
     std::shared_ptr<const std::vector<int64_t>> route;
+    std::shared_ptr<const std::vector<double>> route_cdf;
     if (p.guide_bias > 0.0) {
       Stopwatch guide_watch;
       detail::VoxelRoute guide;
       if (guide.build(map, problem.goal.pos, problem.goal_tolerance, stop,
                       p.route_budget_share * stop.remaining()))
         route = std::make_shared<const std::vector<int64_t>>(guide.routeFrom(problem.start.pos));
+      if (route && p.guide_narrow_weight > 0.0) {
+        auto cdf = std::make_shared<std::vector<double>>(routeNarrowCdf(map, *route, p.guide_narrow_weight));
+        stats["guide_narrow_share"] =
+            cdf->empty() ? 0.0 : 1.0 - static_cast<double>(route->size()) / cdf->back();
+        route_cdf = std::move(cdf);
+      }
       stats["guide_time"] = guide_watch.seconds();
       stats["guide_route_voxels"] = route ? static_cast<double>(route->size()) : 0.0;
     }
     const double bias = p.guide_bias, spread = p.guide_spread;
     space->setStateSamplerAllocator(
-        [sampler_seed, &map, free, route, bias, spread](const ob::StateSpace* s) {
-          return std::make_shared<FreeSpaceSampler>(s, sampler_seed, map, free, route, bias,
-                                                    spread);
+        [sampler_seed, &map, free, route, route_cdf, bias, spread](const ob::StateSpace* s) {
+          return std::make_shared<FreeSpaceSampler>(s, sampler_seed, map, free, route, route_cdf,
+                                                    bias, spread);
         });
   } else {
     space->setStateSamplerAllocator([sampler_seed](const ob::StateSpace* s) {

@@ -259,3 +259,99 @@ TEST(KinoRegressionNarrow, DispersionRouteNodesPassAOneVoxelSlab) {
 }
 
 }  // namespace
+
+namespace {
+
+// mpl on obstacle maps (issue #12): time-outs of both lattices (1 s, then 0.5 s primitives)
+// with 1-9 k expansions in the 0.1-0.3 m free shells the routes pass: a lattice spaced by its
+// primitives' displacements rarely threads a passage one or two voxels wide. The bench's
+// obstacle map 1 (its seed, default generator and pipeline, no deadline): the lattices alone
+// (route_hops 0) exhaust 8000 expansions each; the default goes on to the route stage after
+// 3000 + 1000 and reaches the goal at rest, feasible and collision-free at resolution / 10.
+TEST(KinoRegressionNarrow, MplRouteStageReachesTheGoalThroughObstacleMapShells) {
+  const uint64_t seed = 7919ull * 1 + 1;  // bench_kinodynamic's obstacle map 1
+  MapGenParams mp;
+  auto gm = generateMap("obstacles", seed, mp, nullptr, productMapGenHooks(mp));
+  ASSERT_TRUE(gm.ok()) << gm.message;
+  PipelineConfig cfg;
+  auto pm = buildPlanningMap(gm.value.points, cfg.pipeline, cfg.vehicle.radius);
+  ASSERT_TRUE(pm.ok()) << pm.message;
+  Problem p;
+  p.start = gm.value.start;
+  p.goal = gm.value.goal;
+  p.map = pm.value.inflated;
+  p.limits = cfg.pipeline.limits;
+  p.goal_tolerance = cfg.pipeline.goal_tolerance;
+  auto plan = [&](const std::string& yaml) { return kino_test::planWith("mpl", p, yaml); };
+  const auto lattice_only = plan("{route_hops: 0, max_expansions: 8000, primary_expansions: 0}");
+  ASSERT_FALSE(lattice_only.ok());
+  EXPECT_EQ(lattice_only.status, Status::kNoSolution) << lattice_only.message;
+  const auto routed = plan("{}");
+  ASSERT_TRUE(routed.ok()) << routed.message;
+  EXPECT_EQ(routed.stats.at("route_stage"), 1.0);
+  EXPECT_GT(routed.stats.at("route_moves"), 0.0);
+  kino_test::expectFeasible(p, routed.value);
+}
+
+// The route stage from a moving start (jerk inputs: p, v, a continuous): it first comes to
+// rest, then follows the route; the start state is honoured and the path stays feasible.
+TEST(KinoRegressionNarrow, MplRouteStageFromAMovingStartWithJerkInputs) {
+  Problem p;
+  p.map = slabMap();
+  p.start.pos = Vec3(1.0, 1.5, 1.0);
+  p.start.vel = Vec3(0.5, 0.2, 0.0);
+  p.start.acc = Vec3(0.0, 0.3, 0.0);
+  p.goal.pos = Vec3(5.0, 1.5, 1.0);
+  p.goal_tolerance = 0.5;
+  const auto r = kino_test::planWith("mpl", p, "{control: jerk, fallback_expansions: 1, primary_expansions: 1}");
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.stats.at("route_stage"), 1.0);
+  EXPECT_LT((r.value.velocities.front() - p.start.vel).norm(), 1e-9);
+  EXPECT_LT((r.value.accelerations.front() - p.start.acc).norm(), 1e-9);
+  EXPECT_GT(r.stats.at("route_moves"), 0.0);
+  kino_test::expectFeasible(p, r.value);
+  bool over = false;
+  for (const Vec3& q : r.value.positions) over = over || (q.x() > 2.5 && q.x() < 3.5 && q.z() >= 1.9);
+  EXPECT_TRUE(over) << "over the block through the one-voxel slab";
+}
+
+}  // namespace
+
+namespace {
+
+// rrt_star on obstacle maps (issue #12, second pass): with half of the samples near the exact
+// voxel route, RRT* still timed out on 2 of 50 maps (4 of 200 runs on 100 maps), each time at a
+// passage one or two voxels wide within 2 m of the goal. A tree crosses such a passage about one
+// voxel per sample that lands just ahead of its frontier there, and samples spread evenly over a
+// 250-300 voxel route put only a few percent there. guide_narrow_weight weighs route voxels by
+// their blocked neighbours. The bench's obstacle map 33 (its seed, default generator and
+// pipeline), 3000 iterations: evenly along the route fails, the default passes, collision-free
+// at resolution / 10.
+TEST(KinoRegressionNarrow, RrtStarRouteSamplesFavourPassages) {
+  const uint64_t seed = 7919ull * 33 + 1;  // bench_kinodynamic's obstacle map 33
+  MapGenParams mp;
+  auto gm = generateMap("obstacles", seed, mp, nullptr, productMapGenHooks(mp));
+  ASSERT_TRUE(gm.ok()) << gm.message;
+  PipelineConfig cfg;
+  cfg.pipeline.frontend_timeout = 600;  // the iteration cap ends the runs
+  auto pm = buildPlanningMap(gm.value.points, cfg.pipeline, cfg.vehicle.radius);
+  ASSERT_TRUE(pm.ok()) << pm.message;
+  auto plan = [&](const std::string& yaml) {
+    auto fe = frontEndRegistry().create("rrt_star");
+    EXPECT_EQ(fe->configure(yaml), "");
+    return runFrontEndStage(*fe, pm.value, gm.value.start, gm.value.goal, seed, cfg);
+  };
+  const std::string cap = "max_iterations: 3000, time_budget: 600";
+  const auto even = plan("{" + cap + ", guide_narrow_weight: 0}");
+  EXPECT_FALSE(even.ok()) << "the passage at the goal should be hard for evenly spread samples";
+  const auto weighted = plan("{" + cap + "}");
+  ASSERT_TRUE(weighted.ok()) << weighted.message;
+  EXPECT_GT(weighted.stats.at("guide_narrow_share"), 0.0);
+  const Path& path = weighted.value;
+  EXPECT_EQ(path.positions.front(), gm.value.start.pos);
+  EXPECT_LE((path.positions.back() - gm.value.goal.pos).norm(), cfg.pipeline.goal_tolerance + 1e-9);
+  EXPECT_EQ(firstCollidingSegmentDense(path, *pm.value.inflated, pm.value.inflated->resolution() / 10),
+            -1);
+}
+
+}  // namespace

@@ -22,12 +22,16 @@
 //  * Start state: position, velocity and (jerk inputs) acceleration are the initial state; with
 //    acceleration inputs the acceleration is the input, so it jumps at t = 0 from
 //    Problem::start.acc (reported as the first point) to the first primitive's input.
+//  * Route stage: if both lattices fail (primary_expansions / fallback_expansions), straight
+//    rest-to-rest moves along the exact voxel route (constant inputs: accelerate, cruise,
+//    brake; jerk inputs: the rest-to-rest quintic), checked like every primitive.
 //  * Output: timed Path sampled every output_dt along the chosen primitives (positions,
 //    velocities, accelerations, times from 0), refined where a chord would cut an occupied
 //    voxel (sampleSegments).
 //
 // Stats: "time" [s], "expansions", "primitives_checked", "collision_checks" (chords),
-// "lattice_states", "cost" (search cost), "duration" [s] (path time), "terminal_attempts".
+// "lattice_states", "cost" (search cost), "duration" [s] (path time), "terminal_attempts";
+// after the route stage also "route_stage" (1), "route_moves", "route_moves_rejected".
 #pragma once
 
 #include <cstdint>
@@ -69,10 +73,12 @@ struct MplParams {
   // the coarse guide opens a gap that the fine map closes the detour counts. On 50 + 50 maps:
   // obstacles 70 % vs 64-66 % without, mazes 88 % either way, median 46 / 53 ms vs 20 / 49 ms.
   bool route_heuristic = true;
-  // Route stage (mpl.cpp routeStage): after this many expansions of the last lattice (0 = only
-  // when it is exhausted), straight rest-to-rest moves along the exact voxel route, each to the
-  // farthest of the next route_hops route voxels a straight segment reaches (0 = no stage).
-  int64_t fallback_expansions = 2000;
+  // Route stage (mpl.cpp routeStage, needs route_heuristic): after this many expansions of the
+  // last lattice (0 = only when it is exhausted), straight rest-to-rest moves along the exact
+  // voxel route, each to the farthest of the next route_hops route voxels a straight segment
+  // reaches (0 = no stage). 1000: 100 / 100 % of 50 + 50 maps vs 92 / 100 % at 2000 (mazes
+  // whose fallback lattice spent the budget on terminal attempts before 2000 expansions).
+  int64_t fallback_expansions = 1000;
   int64_t route_hops = 20;
   // [1] the exact voxel route's search may take this share of the remaining budget (it is one
   // pass over the map; at 5 cm voxels it took the whole 0.2 s); past it, no route.

@@ -6,8 +6,10 @@
 // Sampling (sample_free_space): uniform over the free voxels, mixed with probability
 // guide_bias with samples near the exact voxel route start -> goal (a breadth-first search over
 // the free voxels, geodesic_guide.h VoxelRoute), which puts samples into passages one voxel
-// wide; the uniform share keeps a density bounded below on X_free (asymptotic optimality).
-// Stats also: "guide_time" [s] (wall) and "guide_route_voxels".
+// wide (route voxels weighted by their blocked neighbours, guide_narrow_weight); the uniform
+// share keeps a density bounded below on X_free (asymptotic optimality).
+// Stats also: "guide_time" [s] (wall), "guide_route_voxels" and "guide_narrow_share" (the
+// share of the route's sampling weight due to blocked neighbours).
 //
 // Determinism: OMPL's global RNG::setSeed() works only before the first RNG is created in the
 // process, so instead every random decision of a run is taken from RNGs seeded locally from
@@ -56,6 +58,10 @@ struct RrtStarParams {
   // VoxelRoute) instead of uniformly; the uniform share keeps RRT* asymptotically optimal.
   double guide_bias = 0.5;
   double guide_spread = 0.2;  // [m] half-width of the box around a route voxel
+  // Route voxels are picked with weight 1 + this x (blocked voxels among their 26 neighbours):
+  // passages get more of the guided samples (0 = evenly along the route). 0.1: no failure in
+  // 2 x 100 obstacle-map runs vs 4 at 0 and 2 at 1 (bench_kinodynamic --reps 2).
+  double guide_narrow_weight = 0.1;
   // [1] the exact voxel route's search may take this share of the remaining budget (it is one
   // pass over the map; at 5 cm voxels it took the whole 0.2 s); past it, no route.
   double route_budget_share = 0.25;
@@ -86,6 +92,9 @@ struct RrtStarParams {
       "probability of sampling near the exact voxel route to the goal (0 = uniform only)",
       ParamRange::between(0, 0.99));
     v("guide_spread", guide_spread, "m", "half-width of the guided sampling box",
+      ParamRange::atLeast(0));
+    v("guide_narrow_weight", guide_narrow_weight, "",
+      "route voxel sampling weight per blocked neighbour (passages first; 0 = uniform route)",
       ParamRange::atLeast(0));
     v("route_budget_share", route_budget_share, "",
       "share of the remaining front-end budget the exact voxel route search may take; if it "
