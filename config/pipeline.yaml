@@ -200,6 +200,7 @@ mpl:
   route_heuristic: true                   # also bound the heuristic by the exact voxel route to the goal (drops cut-off states)
   fallback_expansions: 1000               # expansions of the last lattice before the route stage (0 = when it is exhausted) ([0, 1000000000])
   route_hops: 20                          # [voxels] route stage: farthest route voxel ahead of a rest-to-rest move (0 = no route stage) ([0, 1000])
+  lattice_budget_share: 0.5               # share of the front-end budget the lattices may use before the route stage ([0, 1])
   route_budget_share: 0.25                # share of the remaining front-end budget the exact voxel route search may take; if it does not finish (fine grids), the planner goes on without the route ([0, 1])
 
 rrt_star:

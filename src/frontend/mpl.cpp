@@ -214,6 +214,9 @@ Result<Path> MplFrontEnd::plan(const Problem& problem, const StopCondition& stop
     if (!c.ok()) return R::failureFrom(c);
   }
   if (stop.cancelled()) return R::failure(Status::kCancelled, "mpl: cancelled");
+  // The lattices may use lattice_budget_share of the budget, then the route stage takes over
+  // (no deadline: only the expansion counts switch).
+  const double route_switch_remaining = (1.0 - P.lattice_budget_share) * stop.remaining();
   const State& start = problem.start;
   const DynamicLimits& lim = problem.limits;
   if (!start.vel.allFinite() || !start.acc.allFinite())
@@ -283,7 +286,9 @@ Result<Path> MplFrontEnd::plan(const Problem& problem, const StopCondition& stop
   // The route stage (see routeStage below) needs the exact voxel route.
   const bool route_stage = P.route_hops > 0 && route.built();
   std::map<std::string, double> exhausted_stats;
+  bool lattice_time_up = false;
   for (const double T : durations) {
+    if (lattice_time_up) break;
     std::vector<Node> nodes;
     std::unordered_map<Key, int, KeyHash> index;
     std::vector<std::pair<int, PolySegment>> goals;  // (node, terminal segment or empty)
@@ -378,6 +383,10 @@ Result<Path> MplFrontEnd::plan(const Problem& problem, const StopCondition& stop
       if (T == durations.back() && route_stage && P.fallback_expansions > 0 &&
           expansions > P.fallback_expansions)
         break;  // on to the route stage
+      if (route_stage && stop.remaining() < route_switch_remaining) {
+        lattice_time_up = true;  // on to the route stage, whichever lattice this is
+        break;
+      }
       const State s = cur.s;
       const double g = e.g;
       const double dist = (s.pos - goal).norm();

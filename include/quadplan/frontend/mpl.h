@@ -80,6 +80,9 @@ struct MplParams {
   // whose fallback lattice spent the budget on terminal attempts before 2000 expansions).
   int64_t fallback_expansions = 1000;
   int64_t route_hops = 20;
+  // [1] share of the front-end budget the lattices may use before the route stage (under a
+  // deadline): a maze's primary lattice once took ~0.15 s for its 3000 expansions.
+  double lattice_budget_share = 0.5;
   // [1] the exact voxel route's search may take this share of the remaining budget (it is one
   // pass over the map; at 5 cm voxels it took the whole 0.2 s); past it, no route.
   double route_budget_share = 0.25;
@@ -129,6 +132,9 @@ struct MplParams {
     v("route_hops", route_hops, "voxels",
       "route stage: farthest route voxel ahead of a rest-to-rest move (0 = no route stage)",
       ParamRange::between(0, 1000));
+    v("lattice_budget_share", lattice_budget_share, "",
+      "share of the front-end budget the lattices may use before the route stage",
+      ParamRange::between(0, 1));
     v("route_budget_share", route_budget_share, "",
       "share of the remaining front-end budget the exact voxel route search may take; if it "
       "does not finish (fine grids), the planner goes on without the route",
