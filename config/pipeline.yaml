@@ -206,16 +206,16 @@ mpl:
 rrt_star:
   time_budget: 0.2                        # [s] planning time budget (anytime: uses all of it) ((0, 3600])
   max_iterations: 0                       # iteration limit, 0 = none; > 0 with a non-binding time budget is reproducible ([0, 10000000])
-  range: 2.0                              # [m] maximum motion length (0 = OMPL default, 20% of the box extent) ([0, 1000])
+  range: 1.0                              # [m] maximum motion length (0 = OMPL default, 20% of the box extent) ([0, 1000])
   goal_bias: 0.05                         # probability of sampling the goal state ([0, 1])
-  rewire_factor: 1.3                      # RRT* rewiring factor (> 1 for asymptotic optimality) ([1, 100])
+  rewire_factor: 1.5                      # RRT* rewiring factor (> 1 for asymptotic optimality) ([1, 100])
   k_nearest: false                        # k-nearest rewiring instead of a radius
   delay_collision_checking: true          # check collisions of rewiring candidates lazily
-  goal_threshold: 0.0                     # [m] distance to the goal that counts as reached (0 = Problem::goal_tolerance; clamped to it) ([0, 1000])
+  goal_threshold: 0.98                    # [m] distance to the goal that counts as reached (0 = Problem::goal_tolerance; clamped to it) ([0, 1000])
   simplify: true                          # drop collinear points and shortcut by line of sight
   connect_goal: true                      # append the exact goal if the last segment is free
   sample_free_space: true                 # sample uniformly in the free voxels of the map instead of the whole box
-  guide_bias: 0.5                         # probability of sampling near the exact voxel route to the goal (0 = uniform only) ([0, 0.99])
+  guide_bias: 0.7                         # probability of sampling near the exact voxel route to the goal (0 = uniform only) ([0, 0.99])
   guide_spread: 0.2                       # [m] half-width of the guided sampling box (>= 0)
   guide_narrow_weight: 0.1                # route voxel sampling weight per blocked neighbour (passages first; 0 = uniform route) (>= 0)
   route_budget_share: 0.25                # share of the remaining front-end budget the exact voxel route search may take; if it does not finish (fine grids), the planner goes on without the route ([0, 1])

@@ -88,7 +88,7 @@ INSTANTIATE_TEST_SUITE_P(Planners, KinoRegression,
 // under the box ceiling (bench_kinodynamic --diagnose); JPS's path through it passes the exact
 // segment check, so it is no corner-cutting artefact. Uniform free-space samples almost never
 // land in such a passage. The same situation in miniature: a wall whose only opening is a
-// one-voxel tunnel. Same iteration cap, uniform sampling fails, the default (half of the samples
+// one-voxel tunnel. Same iteration cap, uniform sampling fails, the default (most of the samples
 // near the exact voxel route) passes, collision-free at resolution / 10.
 std::shared_ptr<VoxelGrid> tunnelMap() {
   auto m = kino_test::emptyMap(Vec3(6, 3, 2));
@@ -341,10 +341,12 @@ TEST(KinoRegressionNarrow, RrtStarRouteSamplesFavourPassages) {
     EXPECT_EQ(fe->configure(yaml), "");
     return runFrontEndStage(*fe, pm.value, gm.value.start, gm.value.goal, seed, cfg);
   };
-  const std::string cap = "max_iterations: 3000, time_budget: 600";
+  // The sampling parameters of the runs that showed it (range 2 m, guide_bias 0.5).
+  const std::string cap =
+      "max_iterations: 3000, time_budget: 600, range: 2.0, guide_bias: 0.5, goal_threshold: 0";
   const auto even = plan("{" + cap + ", guide_narrow_weight: 0}");
   EXPECT_FALSE(even.ok()) << "the passage at the goal should be hard for evenly spread samples";
-  const auto weighted = plan("{" + cap + "}");
+  const auto weighted = plan("{" + cap + ", guide_narrow_weight: 0.1}");
   ASSERT_TRUE(weighted.ok()) << weighted.message;
   EXPECT_GT(weighted.stats.at("guide_narrow_share"), 0.0);
   const Path& path = weighted.value;

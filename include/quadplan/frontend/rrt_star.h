@@ -37,26 +37,30 @@ struct RrtStarParams {
   int64_t max_iterations = 0;  // 0 = unlimited; > 0 also stops after this many iterations
   // [m] maximum motion length, 0 = OMPL's automatic choice (~4.6 m on the paper box). 2 m reached
   // the goal region on 18/20 obstacle maps within 0.2 s vs 15/20 with the automatic range
-  // (20/20 mazes either way).
-  double range = 2.0;
+  // (20/20 mazes either way); 1 m with guide_bias 0.7: no failure in 2 runs on each of 100
+  // obstacle maps, where 2 m / 0.5 failed 3 maps of 50-99 (docs/kinodynamic.md, fifth pass).
+  double range = 1.0;
   double goal_bias = 0.05;     // probability of sampling the goal
-  // Scales the RRT* rewiring radius / k. 1.3 with the route-guided mixture: the uniform share
-  // (1 - guide_bias = 1/2 of the samples) alone must satisfy RRT*'s radius condition, which
-  // needs gamma x 2^(1/3) = 1.26 gamma for half the samples (OMPL's gamma uses the box volume,
-  // a further margin). Same success as 1.1 on 50 + 50 maps (bench_sampling, 100 / 98 %).
-  double rewire_factor = 1.3;
+  // Scales the RRT* rewiring radius / k. 1.5 with the route-guided mixture: the uniform share
+  // (1 - guide_bias = 0.3 of the samples) alone must satisfy RRT*'s radius condition, which
+  // needs gamma x (1 / 0.3)^(1/3) = 1.49 gamma (OMPL's gamma uses the box volume, a further
+  // margin). Within the budget OMPL's cap of the radius at `range` binds either way.
+  double rewire_factor = 1.5;
   // Radius rewiring: ~4x cheaper iterations than k-nearest here (5.3k vs 1.3k vertices in
   // 0.2 s on mazes), 100 % vs 92 % of 50 generated mazes (docs/sampling_planners.md).
   bool k_nearest = false;      // k-nearest (true) or radius rewiring
   bool delay_collision_checking = true;
-  double goal_threshold = 0.0;  // [m] OMPL goal threshold; 0 = Problem::goal_tolerance
+  // [m] OMPL goal threshold (clamped to Problem::goal_tolerance; 0 = the tolerance). 0.98: a
+  // margin inside the 1 m tolerance, since a back-end ends a few mm off the reference (ALTRO
+  // after an RRT* path ending 0.997 m from the goal: 1.001 m); 0.9 cost 2 of 100 maps.
+  double goal_threshold = 0.98;
   bool simplify = true;         // drop collinear points + line-of-sight shortcut
   bool connect_goal = true;     // append the exact goal when visible from the path end
   bool sample_free_space = true;  // sample uniformly in the free voxels instead of the box
   // With sample_free_space: probability of sampling near the exact voxel route start -> goal
   // (breadth-first search over the free voxels of the planning map, geodesic_guide.h
   // VoxelRoute) instead of uniformly; the uniform share keeps RRT* asymptotically optimal.
-  double guide_bias = 0.5;
+  double guide_bias = 0.7;  // 0.5 until the fifth pass (see range)
   double guide_spread = 0.2;  // [m] half-width of the box around a route voxel
   // Route voxels are picked with weight 1 + this x (blocked voxels among their 26 neighbours):
   // passages get more of the guided samples (0 = evenly along the route). 0.1: no failure in
