@@ -15,6 +15,28 @@ using namespace quadplan;
 
 namespace {
 
+// bench_kinodynamic's obstacle map `index` (its seed and default generator) and its planning
+// map under cfg: the maps the regression tests below failed on.
+struct BenchObstacleMap {
+  uint64_t seed = 0;
+  GeneratedMap gen;
+  PlanningMap planning;
+};
+BenchObstacleMap benchObstacleMap(int index, const PipelineConfig& cfg) {
+  BenchObstacleMap b;
+  b.seed = 7919ull * static_cast<uint64_t>(index) + 1;
+  MapGenParams mp;
+  auto gm = generateMap("obstacles", b.seed, mp, nullptr, productMapGenHooks(mp));
+  EXPECT_TRUE(gm.ok()) << gm.message;
+  if (!gm.ok()) return b;
+  b.gen = gm.value;
+  auto pm = buildPlanningMap(b.gen.points, cfg.pipeline, cfg.vehicle.radius);
+  EXPECT_TRUE(pm.ok()) << pm.message;
+  if (pm.ok()) b.planning = pm.value;
+  return b;
+}
+
+
 // 8 x 4 x 2 m maze of 2 m cells (4 x 2) and an 8 x 4 x 3 m obstacle map, paper voxels.
 GeneratedMap smallMap(const std::string& type, uint64_t seed) {
   MapGenParams mp;
@@ -269,17 +291,13 @@ namespace {
 // (route_hops 0) exhaust 8000 expansions each; the default goes on to the route stage after
 // 3000 + 1000 and reaches the goal at rest, feasible and collision-free at resolution / 10.
 TEST(KinoRegressionNarrow, MplRouteStageReachesTheGoalThroughObstacleMapShells) {
-  const uint64_t seed = 7919ull * 1 + 1;  // bench_kinodynamic's obstacle map 1
-  MapGenParams mp;
-  auto gm = generateMap("obstacles", seed, mp, nullptr, productMapGenHooks(mp));
-  ASSERT_TRUE(gm.ok()) << gm.message;
   PipelineConfig cfg;
-  auto pm = buildPlanningMap(gm.value.points, cfg.pipeline, cfg.vehicle.radius);
-  ASSERT_TRUE(pm.ok()) << pm.message;
+  const BenchObstacleMap b = benchObstacleMap(1, cfg);
+  ASSERT_TRUE(b.planning.inflated);
   Problem p;
-  p.start = gm.value.start;
-  p.goal = gm.value.goal;
-  p.map = pm.value.inflated;
+  p.start = b.gen.start;
+  p.goal = b.gen.goal;
+  p.map = b.planning.inflated;
   p.limits = cfg.pipeline.limits;
   p.goal_tolerance = cfg.pipeline.goal_tolerance;
   auto plan = [&](const std::string& yaml) { return kino_test::planWith("mpl", p, yaml); };
@@ -328,18 +346,15 @@ namespace {
 // pipeline), 3000 iterations: evenly along the route fails, the default passes, collision-free
 // at resolution / 10.
 TEST(KinoRegressionNarrow, RrtStarRouteSamplesFavourPassages) {
-  const uint64_t seed = 7919ull * 33 + 1;  // bench_kinodynamic's obstacle map 33
-  MapGenParams mp;
-  auto gm = generateMap("obstacles", seed, mp, nullptr, productMapGenHooks(mp));
-  ASSERT_TRUE(gm.ok()) << gm.message;
   PipelineConfig cfg;
   cfg.pipeline.frontend_timeout = 600;  // the iteration cap ends the runs
-  auto pm = buildPlanningMap(gm.value.points, cfg.pipeline, cfg.vehicle.radius);
-  ASSERT_TRUE(pm.ok()) << pm.message;
+  const BenchObstacleMap b = benchObstacleMap(33, cfg);
+  ASSERT_TRUE(b.planning.inflated);
+  const GeneratedMap& gm = b.gen;
   auto plan = [&](const std::string& yaml) {
     auto fe = frontEndRegistry().create("rrt_star");
     EXPECT_EQ(fe->configure(yaml), "");
-    return runFrontEndStage(*fe, pm.value, gm.value.start, gm.value.goal, seed, cfg);
+    return runFrontEndStage(*fe, b.planning, gm.start, gm.goal, b.seed, cfg);
   };
   // The sampling parameters of the runs that showed it (range 2 m, guide_bias 0.5).
   const std::string cap =
@@ -350,9 +365,10 @@ TEST(KinoRegressionNarrow, RrtStarRouteSamplesFavourPassages) {
   ASSERT_TRUE(weighted.ok()) << weighted.message;
   EXPECT_GT(weighted.stats.at("guide_narrow_share"), 0.0);
   const Path& path = weighted.value;
-  EXPECT_EQ(path.positions.front(), gm.value.start.pos);
-  EXPECT_LE((path.positions.back() - gm.value.goal.pos).norm(), cfg.pipeline.goal_tolerance + 1e-9);
-  EXPECT_EQ(firstCollidingSegmentDense(path, *pm.value.inflated, pm.value.inflated->resolution() / 10),
+  EXPECT_EQ(path.positions.front(), gm.start.pos);
+  EXPECT_LE((path.positions.back() - gm.goal.pos).norm(), cfg.pipeline.goal_tolerance + 1e-9);
+  EXPECT_EQ(firstCollidingSegmentDense(path, *b.planning.inflated,
+                                       b.planning.inflated->resolution() / 10),
             -1);
 }
 
