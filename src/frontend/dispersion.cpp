@@ -323,26 +323,25 @@ Result<Path> DispersionFrontEnd::plan(const Problem& problem, const StopConditio
   auto connectAlongRoute = [&](int from) {
     const State fs = nodes[from].s;
     const double g0 = nodes[from].g;
-    const std::vector<int64_t> ahead = route.routeFrom(fs.pos, static_cast<size_t>(P.route_hops) + 1);
     int tries = 0;
-    for (size_t k = ahead.size(); k-- > 1 && tries < 2;) {
-      const Vec3i c = map.unlinear(ahead[k]);
-      State to;
-      to.pos = map.center(c);
-      if (segmentCollidesConservative(map, fs.pos, to.pos)) continue;
+    route.visitVisibleAhead(fs.pos, static_cast<size_t>(P.route_hops), [&](const Vec3& q) {
       ++tries;
+      State to;
+      to.pos = q;
       double T = 0.0;
       const double cost = dispersionCost(fs, to, G.build, &T);
-      if (!std::isfinite(cost)) continue;
+      if (!std::isfinite(cost)) return tries >= 2;
       const PolySegment seg = quinticConnection(fs, to, T);
       ++edges_checked;
-      if (checkSegment(seg, map, lim, spacing, &chord_checks) != SegmentCheck::kFree) continue;
+      if (checkSegment(seg, map, lim, spacing, &chord_checks) != SegmentCheck::kFree)
+        return tries >= 2;
       ++route_connections;
       start_segs.push_back(seg);
+      const Vec3i c = map.toIndex(q);
       if (better(kRouteVertex, c, g0 + cost))
         relax(from, kRouteVertex, c, g0 + cost, -1, static_cast<int>(start_segs.size()) - 1);
-      return;
-    }
+      return true;
+    });
   };
   if (!connectToGraph(0, static_cast<int>(G.build.edge_tiles), P.start_edges)) return stopped();
   open.push({heuristic(root.s), 0.0, 0});

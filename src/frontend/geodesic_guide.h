@@ -17,6 +17,7 @@
 
 #include "quadplan/core/stop_condition.h"
 #include "quadplan/core/types.h"
+#include "quadplan/map/path_utils.h"
 #include "quadplan/map/voxel_grid.h"
 
 namespace quadplan::detail {
@@ -63,6 +64,24 @@ class VoxelRoute {
   // Linear voxel indices from p's voxel down the hop count to the goal region (empty if
   // unreachable): a 6-connected chain of free voxels; at most max_len voxels (p's first).
   std::vector<int64_t> routeFrom(const Vec3& p, size_t max_len = SIZE_MAX) const;
+  // The route voxels ahead of p, at most `hops` steps down the route, farthest first: visit(q)
+  // for the centre q of each one that a straight segment from p reaches on the map (free under
+  // segmentCollidesConservative) until visit returns true. Returns the number of segment tests;
+  // *next (if given) is the route's next voxel after p's, -1 if none. The shortcut every
+  // route-following planner takes (sst steering, mpl route stage, dispersion route nodes).
+  template <class Visit>
+  int64_t visitVisibleAhead(const Vec3& p, size_t hops, Visit&& visit,
+                            int64_t* next = nullptr) const {
+    const std::vector<int64_t> ahead = routeFrom(p, hops + 1);
+    if (next) *next = ahead.size() > 1 ? ahead[1] : -1;
+    int64_t tests = 0;
+    for (size_t k = ahead.size(); k-- > 1;) {
+      const Vec3 q = map_->center(map_->unlinear(ahead[k]));
+      ++tests;
+      if (!segmentCollidesConservative(*map_, p, q) && visit(q)) break;
+    }
+    return tests;
+  }
 
  private:
   static constexpr int32_t kBlocked = -2, kUnseen = -1;

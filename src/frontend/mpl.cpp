@@ -161,7 +161,6 @@ Result<Path> routeStage(const MplParams& P, const Problem& problem,
       }
     return out;
   };
-  const size_t ahead_len = static_cast<size_t>(P.route_hops) + 1;
   const double reach = P.route_hops * map.resolution();
   // Each move ends at least one route voxel nearer the goal region (hop counts fall), so the
   // loop ends; the bound guards against a route that does not.
@@ -175,18 +174,13 @@ Result<Path> routeStage(const MplParams& P, const Problem& problem,
       r.stats["duration"] = r.value.times.back();
       return finish(r);
     }
-    std::vector<Vec3> targets;
-    if ((goal - at.pos).norm() <= reach && map.inBounds(goal) && !map.pointCollides(goal))
-      targets.push_back(goal);
-    const std::vector<int64_t> ahead = route.routeFrom(at.pos, ahead_len);
-    for (size_t k = ahead.size(); k-- > 1;) targets.push_back(map.center(map.unlinear(ahead[k])));
+    // The move to b if accepted: the goal first when near, else the farthest route voxel.
     bool moved = false;
-    for (const Vec3& b : targets) {
-      if (segmentCollidesConservative(map, at.pos, b)) continue;
+    auto tryMove = [&](const Vec3& b) {
       const std::vector<PolySegment> move = restToRest(at.pos, b);
       if (move.empty()) {
         ++rejected;
-        continue;
+        return false;
       }
       for (const PolySegment& seg : move) {
         segs.push_back(seg);
@@ -194,9 +188,12 @@ Result<Path> routeStage(const MplParams& P, const Problem& problem,
       }
       at.pos = move.back().state(move.back().duration).pos;
       ++moves;
-      moved = true;
-      break;
-    }
+      return moved = true;
+    };
+    if ((goal - at.pos).norm() <= reach && map.inBounds(goal) && !map.pointCollides(goal) &&
+        !segmentCollidesConservative(map, at.pos, goal))
+      tryMove(goal);
+    if (!moved) route.visitVisibleAhead(at.pos, static_cast<size_t>(P.route_hops), tryMove);
     if (!moved) break;
   }
   return finish(R::failure(Status::kNoSolution,

@@ -92,19 +92,17 @@ class SteerLaw {
   bool enabled() const { return route_ != nullptr && route_->built(); }
 
   Vec3 accel(const Vec3& p, const Vec3& v, double speed, std::atomic<int64_t>* checks) const {
+    bool seen = false;
     Vec3 target = goal_;
-    const std::vector<int64_t> ahead = route_->routeFrom(p, static_cast<size_t>(lookahead_) + 1);
-    if (ahead.size() > 1) {
-      target = map_.center(map_.unlinear(ahead[1]));
-      for (size_t k = ahead.size() - 1; k >= 1; --k) {
-        const Vec3 q = map_.center(map_.unlinear(ahead[k]));
-        ++*checks;
-        if (!segmentCollidesConservative(map_, p, q)) {
+    int64_t next = -1;
+    *checks += route_->visitVisibleAhead(
+        p, static_cast<size_t>(lookahead_),
+        [&](const Vec3& q) {
           target = q;
-          break;
-        }
-      }
-    }
+          return seen = true;
+        },
+        &next);
+    if (!seen && next >= 0) target = map_.center(map_.unlinear(next));  // none ahead visible
     const Vec3 d = target - p;
     const double dist = d.norm();
     const Vec3 v_des = dist > 1e-9 ? Vec3(d * (speed / dist)) : Vec3::Zero();
