@@ -360,8 +360,9 @@ class Orchestrator:
         stats JSON): from the request (front-end) or the previous stage's answer (corridor,
         back-end: its input reaches that node on the same topic) to this stage's answer, and
         `node_overhead` = latency - the stage's own compute time (transport, serialisation and
-        map lookups of the node graph). The back-end node also runs the validation and verify
-        stages before it answers: their times are compute, not overhead."""
+        map lookups of the node graph), split into `node_in_node` and `node_transport`. The
+        back-end node also runs the validation and verify stages before it answers: their
+        times are compute, not overhead."""
         previous = t0
         for stage, kind in (("frontend", "path"), ("corridor", "corridor"),
                             ("backend", "trajectory")):
@@ -378,6 +379,12 @@ class Orchestrator:
                     own += sum(float((doc["stages"].get(s) or {}).get("time") or 0.0)
                                for s in ("validation", "verify"))
                 st["stats"]["node_overhead"] = latency - own
+                # The node's `node_handling` (callback entry to publish) splits the overhead
+                # into the node's own work besides the stage and the transport around it.
+                handling = st["stats"].get("node_handling")
+                if handling is not None:
+                    st["stats"]["node_in_node"] = float(handling) - own
+                    st["stats"]["node_transport"] = latency - float(handling)
 
     def _episode(self, rid, combo, seed, start, goal):
         msg = PlanRequest()

@@ -291,27 +291,33 @@ def node_graph_table(runs):
     graph's overhead (transport, serialisation, map lookups). None without such runs."""
     rows = []
     for stage in NODE_STAGES:
-        lat, over, own = [], [], []
+        lat, over, own, in_node, transport = [], [], [], [], []
         for r in runs:
             st = _stats_of(r).get(stage)
             if not isinstance(st, dict) or st.get("latency") is None:
                 continue
             lat.append(1e3 * float(st["latency"]))
-            if st.get("node_overhead") is not None:
-                over.append(1e3 * float(st["node_overhead"]))
+            for key, into in (("node_overhead", over), ("node_in_node", in_node),
+                              ("node_transport", transport)):
+                if st.get(key) is not None:
+                    into.append(1e3 * float(st[key]))
             own.append(r.get(f"{stage}_ms"))
         if lat:
             rows.append([stage, len(lat), fmt_num(median([v for v in own if v is not None]), 1),
                          fmt_num(median(lat), 1), fmt_num(median(over), 1),
-                         fmt_num(_decile(over, 9), 1)])
+                         fmt_num(_decile(over, 9), 1), fmt_num(median(in_node), 1),
+                         fmt_num(median(transport), 1)])
     if not rows:
         return None
     return Table(["stage", "runs", "compute median (ms)", "latency median (ms)",
-                  "node overhead median (ms)", "overhead p90 (ms)"], rows,
+                  "node overhead median (ms)", "overhead p90 (ms)", "of which in the node (ms)",
+                  "of which transport (ms)"], rows,
                  "Node graph: request-to-answer latency per stage",
                  "Latency from the request (front-end) or the previous stage's answer to this "
                  "stage's answer, as the orchestrator hears it; overhead = latency - compute "
-                 "(the back-end's validation and verify count as compute).")
+                 "(the back-end's validation and verify count as compute); in the node = the "
+                 "node's callback (entry to publish) minus compute, transport = the rest "
+                 "(serialisation, the wire, the subscriber's wake-up).")
 
 
 def verdict_line(runs):

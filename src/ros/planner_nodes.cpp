@@ -328,7 +328,17 @@ void FrontEndServer::onSelection(const PlannerSelectionConstPtr& sel) {
   default_backend_ = sel->backend;
 }
 
+namespace {
+// The node's own share of a stage's latency: from the callback's entry to the publish call
+// (decoding done by roscpp before it, and the wire after it, are not in it). The orchestrator
+// splits a stage's node overhead into this part minus the stage's compute and the transport.
+void appendHandlingTime(std::vector<diagnostic_msgs::KeyValue>* stats, const Stopwatch& sw) {
+  stats->push_back(ros_conv::statsToMsg({{"node_handling", sw.seconds()}}).front());
+}
+}  // namespace
+
 void FrontEndServer::onRequest(const PlanRequestConstPtr& req) {
+  const Stopwatch handling;
   quadplan::PlannedPath out;
   out.header.frame_id = map_.frame();
   out.header.stamp = ros::Time::now();
@@ -342,7 +352,9 @@ void FrontEndServer::onRequest(const PlanRequestConstPtr& req) {
   const auto snap = map_.snapshot();
   const PipelineConfig& cfg = snap.config->cfg;
   out.config_hash = snap.config->hash;
-  auto planner = frontEndRegistry().create(out.planner);
+  auto lease = planners_.take(frontEndRegistry(), out.planner, cfg.plannerYaml(out.planner),
+                              snap.config->hash);
+  FrontEnd* planner = lease.planner.get();
   State start, goal;
   start.pos = ros_conv::fromPoint(req->start);
   start.vel = ros_conv::fromVector3(req->start_velocity);
@@ -359,6 +371,8 @@ void FrontEndServer::onRequest(const PlanRequestConstPtr& req) {
   };
   if (!snap.map) {
     fail(Status::kInvalidInput, snap.no_map_reason);
+  } else if (!lease.error.empty()) {
+    fail(Status::kInvalidInput, lease.error);
   } else if (!planner) {
     fail(Status::kUnknownName, "unknown front-end '" + out.planner +
                                    "' (known: " + frontEndRegistry().namesJoined() + ")");
@@ -367,8 +381,6 @@ void FrontEndServer::onRequest(const PlanRequestConstPtr& req) {
     fail(Status::kInvalidInput, "start or goal state is not finite");
   } else if (!map_.toPlanningFrame(req->header.frame_id, req->header.stamp, &T, &frame_error)) {
     fail(Status::kInvalidInput, "request: " + frame_error);
-  } else if (std::string e = planner->configure(cfg.plannerYaml(out.planner)); !e.empty()) {
-    fail(Status::kInvalidInput, e);
   } else {
     // Positions move with the frame, velocities and accelerations turn with it.
     start.pos = T * start.pos;
@@ -376,7 +388,7 @@ void FrontEndServer::onRequest(const PlanRequestConstPtr& req) {
     start.vel = T.linear() * start.vel;
     start.acc = T.linear() * start.acc;
     goal.vel = T.linear() * goal.vel;
-    out.params = planner->paramsYaml();
+    out.params = lease.params;
     auto r = runFrontEndStage(*planner, *snap.map, start, goal, req->seed, cfg);
     out.result = ros_conv::toStageStatus("frontend", r.status);
     out.status = ros_conv::stageStatusString("frontend", r.status);
@@ -392,7 +404,9 @@ void FrontEndServer::onRequest(const PlanRequestConstPtr& req) {
       shown = r.value;
     }
   }
+  planners_.give(out.planner, snap.config->hash, std::move(lease));
   // The answer first: the markers are for people, the next stage is waiting.
+  appendHandlingTime(&out.stats, handling);
   pub_.publish(out);
   if (shown) {
     markers_.publish(marker_set_.replace(
@@ -418,6 +432,7 @@ CorridorServer::CorridorServer(ros::NodeHandle nh, ros::NodeHandle pnh) {
 }
 
 void CorridorServer::onPath(const quadplan::PlannedPathConstPtr& path) {
+  const Stopwatch handling;
   quadplan::SafeCorridor out;
   out.header.frame_id = map_.frame();
   out.header.stamp = ros::Time::now();
@@ -435,7 +450,9 @@ void CorridorServer::onPath(const quadplan::PlannedPathConstPtr& path) {
     pub_.publish(out);
     return;
   }
-  auto gen = corridorRegistry().create(out.generator);
+  auto lease = generators_.take(corridorRegistry(), out.generator,
+                                cfg.plannerYaml(out.generator), snap.config->hash);
+  CorridorGenerator* gen = lease.planner.get();
   auto fail = [&](Status s, const std::string& message) {
     out.result = ros_conv::toStageStatus("corridor", s);
     out.status = ros_conv::stageStatusString("corridor", s);
@@ -444,15 +461,15 @@ void CorridorServer::onPath(const quadplan::PlannedPathConstPtr& path) {
   Corridor shown;  // what corridor_markers draws for this front-end: empty on failure
   if (!snap.map) {
     fail(Status::kInvalidInput, snap.no_map_reason);
+  } else if (!lease.error.empty()) {
+    fail(Status::kInvalidInput, lease.error);
   } else if (!gen) {
     fail(Status::kUnknownName, "unknown corridor generator '" + out.generator + "'");
   } else if (!path->header.frame_id.empty() && path->header.frame_id != map_.frame()) {
     fail(Status::kInvalidInput, "path in frame '" + path->header.frame_id +
                                     "', not the planning frame '" + map_.frame() + "'");
-  } else if (std::string e = gen->configure(cfg.plannerYaml(out.generator)); !e.empty()) {
-    fail(Status::kInvalidInput, e);
   } else {
-    out.params = gen->paramsYaml();
+    out.params = lease.params;
     auto r = runCorridorStage(*gen, ros_conv::fromPathMsg(*path), *snap.map, cfg);
     out.result = ros_conv::toStageStatus("corridor", r.status);
     out.status = ros_conv::stageStatusString("corridor", r.status);
@@ -467,6 +484,8 @@ void CorridorServer::onPath(const quadplan::PlannedPathConstPtr& path) {
       shown = r.value;
     }
   }
+  generators_.give(out.generator, snap.config->hash, std::move(lease));
+  appendHandlingTime(&out.stats, handling);
   pub_.publish(out);  // before the markers: the back-end is waiting
   markers_.publish(marker_set_.replace(
       {path->planner}, ros_conv::corridorMarkers(shown, map_.frame(), path->planner)));
@@ -490,6 +509,7 @@ BackEndServer::BackEndServer(ros::NodeHandle nh, ros::NodeHandle pnh) {
 }
 
 void BackEndServer::onCorridor(const quadplan::SafeCorridorConstPtr& corridor) {
+  const Stopwatch handling;
   quadplan::PolynomialTrajectory out;
   const std::string name = corridor->reference.backend;
   const std::string& frame = map_.frame();
@@ -507,15 +527,20 @@ void BackEndServer::onCorridor(const quadplan::SafeCorridorConstPtr& corridor) {
     pub_.publish(out);
     return;
   }
-  std::unique_ptr<BackEnd> backend;
+  ConfiguredPlanners<BackEnd>::Lease lease;
+  if (name != "none")
+    lease = backends_.take(backEndRegistry(), name, cfg.plannerYaml(name), snap.config->hash);
+  BackEnd* backend = lease.planner.get();
   Status code = Status::kSuccess;
   std::string stage = "backend", message, params;
   std::map<std::string, double> stats;
   Trajectory traj;
-  if (name != "none") backend = backEndRegistry().create(name);
   if (!snap.map) {
     code = Status::kInvalidInput;
     message = snap.no_map_reason;
+  } else if (!lease.error.empty()) {
+    code = Status::kInvalidInput;
+    message = lease.error;
   } else if (name != "none" && !backend) {
     code = Status::kUnknownName;
     message = "unknown back-end '" + name + "' (known: " + backEndRegistry().namesJoined() +
@@ -524,14 +549,10 @@ void BackEndServer::onCorridor(const quadplan::SafeCorridorConstPtr& corridor) {
     code = Status::kInvalidInput;
     message = "corridor in frame '" + corridor->header.frame_id + "', not the planning frame '" +
               frame + "'";
-  } else if (std::string e = backend ? backend->configure(cfg.plannerYaml(name)) : "";
-             !e.empty()) {
-    code = Status::kInvalidInput;
-    message = e;
   } else {
-    if (backend) params = backend->paramsYaml();
+    params = lease.params;
     const Path ref = ros_conv::fromPathMsg(corridor->reference);
-    auto r = runBackEndStage(backend.get(), ref, ros_conv::fromCorridorMsg(*corridor), *snap.map,
+    auto r = runBackEndStage(backend, ref, ros_conv::fromCorridorMsg(*corridor), *snap.map,
                              cfg);
     stats = r.stats;
     code = r.status;
@@ -575,6 +596,8 @@ void BackEndServer::onCorridor(const quadplan::SafeCorridorConstPtr& corridor) {
   out.stats = ros_conv::statsToMsg(stats);
   out.params = params;
   out.config_hash = snap.config->hash;
+  backends_.give(name, snap.config->hash, std::move(lease));
+  appendHandlingTime(&out.stats, handling);
   pub_.publish(out);  // before the markers: the orchestrator and the tracker are waiting
   markers_.publish(marker_set_.replace(
       {trajectoryNamespace(*corridor)},

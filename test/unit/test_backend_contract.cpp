@@ -134,10 +134,18 @@ TEST_P(BackEndContract, Deterministic) {
   const BackEndInput in = lInput();
   const auto a = make()->optimize(in, StopCondition());
   const auto b = make()->optimize(in, StopCondition());
-  ASSERT_TRUE(a.ok() && b.ok());
+  // A reused instance answers as a fresh one: the planner nodes keep their configured
+  // back-end between requests (ConfiguredPlanners).
+  auto reused = make();
+  ASSERT_TRUE(reused->optimize(straightInput(), StopCondition()).ok());
+  const auto c = reused->optimize(in, StopCondition());
+  ASSERT_TRUE(a.ok() && b.ok() && c.ok());
   ASSERT_EQ(a.value.duration(), b.value.duration());
-  for (double t = 0.0; t < a.value.duration(); t += 0.37)
+  ASSERT_EQ(a.value.duration(), c.value.duration());
+  for (double t = 0.0; t < a.value.duration(); t += 0.37) {
     EXPECT_EQ(a.value.evaluate(t), b.value.evaluate(t)) << t;
+    EXPECT_EQ(a.value.evaluate(t), c.value.evaluate(t)) << t;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllBackEnds, BackEndContract,

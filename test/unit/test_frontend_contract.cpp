@@ -199,7 +199,12 @@ TEST_P(FrontEndContract, SameSeedSamePath) {
   auto b = make();
   auto ra = a->plan(p, StopCondition());
   auto rb = b->plan(p, StopCondition());
-  auto ra2 = a->plan(p, StopCondition());  // reused instance (buffers, caches)
+  // A reused instance answers as a fresh one, also after another problem: the planner nodes
+  // keep their configured front-end between requests (ConfiguredPlanners).
+  const Problem other =
+      makeProblem(obstacleMap(), Vec3(5.5, 3.5, 1.5), Vec3(0.5, 0.5, 1.5), 0.5, 7);
+  ASSERT_TRUE(a->plan(other, StopCondition()).ok());
+  auto ra2 = a->plan(p, StopCondition());
   ASSERT_TRUE(ra.ok()) << ra.message;
   ASSERT_TRUE(rb.ok()) << rb.message;
   ASSERT_TRUE(ra2.ok()) << ra2.message;

@@ -59,6 +59,7 @@
 #include "quadplan/PolynomialTrajectory.h"
 #include "quadplan/SafeCorridor.h"
 #include "quadplan/eval/pipeline.h"
+#include "quadplan/ros/configured_planners.h"
 #include "quadplan/ros/markers.h"
 
 namespace quadplan {
@@ -149,6 +150,7 @@ class FrontEndServer {
   ros_conv::MarkerAccumulator marker_set_;  // every planner's latest markers, latched together
   std::mutex defaults_mutex_;  // the defaults change from the selection callback
   std::string default_frontend_, default_backend_;
+  ConfiguredPlanners<FrontEnd> planners_;
   bool ok_ = false;
 };
 
@@ -163,6 +165,7 @@ class CorridorServer {
   ros::Subscriber sub_;
   ros::Publisher pub_, markers_;
   ros_conv::MarkerAccumulator marker_set_;  // every planner's latest markers, latched together
+  ConfiguredPlanners<CorridorGenerator> generators_;
   bool ok_ = false;
 };
 
@@ -177,6 +180,7 @@ class BackEndServer {
   ros::Subscriber sub_;
   ros::Publisher pub_, markers_;
   ros_conv::MarkerAccumulator marker_set_;  // every planner's latest markers, latched together
+  ConfiguredPlanners<BackEnd> backends_;
   bool ok_ = false;
 };
 
