@@ -5,6 +5,11 @@ geometry_msgs/Point[] positions
 geometry_msgs/Vector3[] velocities
 geometry_msgs/Vector3[] accelerations
 float64[] times            # [s]
+# The requested goal in the planning frame (goal_given false: unknown, e.g. a path from
+# another source). The back-end node's independent check requires the trajectory to end
+# within pipeline.goal_tolerance of it.
+geometry_msgs/Point goal
+bool goal_given
 string planner
 string backend            # back-end requested for this episode (forwarded)
 uint64 seed

@@ -234,7 +234,7 @@ TrajectoryCheckReport runValidationStage(const Trajectory& traj, const Path& tim
 }
 
 VerifyReport runVerifyStage(const Trajectory& traj, const PlanningMap& map,
-                            const PipelineConfig& cfg) {
+                            const PipelineConfig& cfg, const Vec3* goal) {
   VerifyLimits L;
   L.v_max = cfg.limits.v_max;
   L.a_max = cfg.limits.a_max;
@@ -254,6 +254,11 @@ VerifyReport runVerifyStage(const Trajectory& traj, const PlanningMap& map,
   target.robot_radius = cfg.vehicle.radius;
   target.bounds = map.raw->box();
   target.floor_is_obstacle = true;
+  if (goal) {
+    target.check_goal = true;
+    target.goal = *goal;
+    target.goal_tolerance = cfg.pipeline.goal_tolerance;
+  }
   return verifyTrajectory(traj, target, L, cfg.verify);
 }
 
@@ -360,7 +365,7 @@ EpisodeResult runEpisode(const PlanningMap& map, const EpisodeRequest& req,
 
   // The independent verdict runs whatever the check said, so disagreements are counted.
   Stopwatch vw;
-  e.verify = runVerifyStage(e.trajectory, map, cfg);
+  e.verify = runVerifyStage(e.trajectory, map, cfg, &req.goal.pos);
   StageRecord vr{e.verify->ok ? Status::kSuccess : Status::kValidationFailed,
                  vw.seconds(),
                  e.verify->message,

@@ -388,6 +388,8 @@ void FrontEndServer::onRequest(const PlanRequestConstPtr& req) {
     start.vel = T.linear() * start.vel;
     start.acc = T.linear() * start.acc;
     goal.vel = T.linear() * goal.vel;
+    out.goal = ros_conv::toPoint(goal.pos);
+    out.goal_given = true;
     out.params = lease.params;
     auto r = runFrontEndStage(*planner, *snap.map, start, goal, req->seed, cfg);
     out.result = ros_conv::toStageStatus("frontend", r.status);
@@ -569,7 +571,9 @@ void BackEndServer::onCorridor(const quadplan::SafeCorridorConstPtr& corridor) {
       stats["jerk_integral"] = traj.integralSquaredDerivative(3);
       // The independent verdict too (the same rule as runEpisode: both must pass).
       Stopwatch vw;
-      const VerifyReport ver = runVerifyStage(traj, *snap.map, cfg);
+      const Vec3 goal = ros_conv::fromPoint(corridor->reference.goal);
+      const VerifyReport ver =
+          runVerifyStage(traj, *snap.map, cfg, corridor->reference.goal_given ? &goal : nullptr);
       stats["verify_time"] = vw.seconds();
       stats["verify_ok"] = ver.ok ? 1.0 : 0.0;
       stats["min_clearance"] = ver.min_clearance;

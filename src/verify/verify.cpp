@@ -155,6 +155,9 @@ VerifyReport verifyTrajectory(const Trajectory& traj, const VerifyTarget& target
   std::string err = limits.validate();
   if (err.empty()) err = params.validate();
   if (err.empty() && !(target.robot_radius >= 0.0)) err = "verify: robot_radius must be >= 0";
+  if (err.empty() && target.check_goal &&
+      (!target.goal.allFinite() || !(target.goal_tolerance >= 0.0)))
+    err = "verify: the goal must be finite and its tolerance >= 0";
   if (!err.empty()) return fail("params", err);
   bool finite = !traj.empty();
   for (size_t i = 0; finite && i < traj.numPieces(); ++i)
@@ -246,6 +249,9 @@ VerifyReport verifyTrajectory(const Trajectory& traj, const VerifyTarget& target
   rep.min_thrust = thr_min.value;
   rep.max_body_rate = rate.value;
   rep.max_tilt = tilt.value;
+  if (target.check_goal)
+    rep.goal_distance =
+        (evalPiece(traj.coeffs().back(), traj.durations().back()).p - target.goal).norm();
 
   const double up = 1.0 + limits.relative_tol, down = 1.0 - limits.relative_tol;
   char buf[256];
@@ -273,6 +279,8 @@ VerifyReport verifyTrajectory(const Trajectory& traj, const VerifyTarget& target
        limits.body_rate_max * up, rate.time, "rad/s"},
       {"tilt", tilt.value <= limits.tilt_max * up, tilt.value, limits.tilt_max * up, tilt.time,
        "rad"},
+      {"goal", !target.check_goal || rep.goal_distance <= target.goal_tolerance,
+       rep.goal_distance, target.goal_tolerance, traj.duration(), "m"},
   };
   rep.ok = true;
   for (const Item& it : items) {

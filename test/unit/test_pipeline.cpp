@@ -268,6 +268,12 @@ TEST(Pipeline, CollisionFreeMeansRobotRadiusFromTheRawPointsWhateverTheInflation
   const PlanningMap far = boxMap({p + 0.4 * diag}, grid, 0.0);
   EXPECT_TRUE(runValidationStage(t, endpoints(t), far, cfg).ok);
   EXPECT_TRUE(runVerifyStage(t, far, cfg).ok);
+  // With the requested goal: the end must lie inside pipeline.goal_tolerance of it.
+  const Vec3 end = t.evaluate(t.duration());
+  const Vec3 near_goal = end + Vec3(0, 0, 0.9 * cfg.pipeline.goal_tolerance);
+  const Vec3 far_goal = end + Vec3(0, 0, 1.1 * cfg.pipeline.goal_tolerance);
+  EXPECT_TRUE(runVerifyStage(t, far, cfg, &near_goal).ok);
+  EXPECT_EQ(runVerifyStage(t, far, cfg, &far_goal).failed, "goal");
 }
 
 TEST(Pipeline, TheFloorIsAnObstacleNoSqueezingUnderAWall) {

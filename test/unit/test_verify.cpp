@@ -205,3 +205,22 @@ TEST(Verify, BadInputIsAFailedVerdict) {
   EXPECT_EQ(ok.run(Trajectory({1.0}, {c})).failed, "finite");
   EXPECT_EQ(ok.run(Trajectory()).failed, "finite");
 }
+
+TEST(Verify, TrajectoryMustEndInsideTheGoalRegion) {
+  VerifyCase c({});
+  const Trajectory t = constantVelocity(Vec3(0, 0, 1), Vec3(4, 0, 1), 4.0);
+  EXPECT_TRUE(c.run(t).ok);  // no goal given: the end is not checked
+  c.target.check_goal = true;
+  c.target.goal_tolerance = 1.0;
+  c.target.goal = Vec3(4.0, 0.99, 1.0);
+  VerifyReport r = c.run(t);
+  EXPECT_TRUE(r.ok) << r.message;
+  EXPECT_NEAR(r.goal_distance, 0.99, 1e-12);
+  c.target.goal = Vec3(4.0, 1.01, 1.0);  // 1.01 m from the end
+  r = c.run(t);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.failed, "goal");
+  EXPECT_NEAR(r.goal_distance, 1.01, 1e-12);
+  c.target.goal = Vec3(NAN, 0, 1);
+  EXPECT_EQ(c.run(t).failed, "params");
+}

@@ -134,9 +134,10 @@ Result<Trajectory> runBackEndStage(BackEnd* backend, const Path& timed_path,
 TrajectoryCheckReport runValidationStage(const Trajectory& traj, const Path& timed_path,
                                          const PlanningMap& map, const PipelineConfig& cfg);
 // Independent verdict (module verify): clearance from the raw points and the floor, bounds
-// and limits, computed without the check's code.
+// and limits, computed without the check's code, and with a requested `goal` the end inside
+// its region (pipeline.goal_tolerance).
 VerifyReport runVerifyStage(const Trajectory& traj, const PlanningMap& map,
-                            const PipelineConfig& cfg);
+                            const PipelineConfig& cfg, const Vec3* goal = nullptr);
 
 struct EpisodeRequest {
   State start;  // position, velocity, acceleration (zero: at rest); t ignored

@@ -74,12 +74,17 @@ struct VerifyTarget {
   double robot_radius = 0.0;              // [m] required clearance from points and floor
   Box bounds;                             // the centre must stay inside (sides and top)
   bool floor_is_obstacle = true;          // bounds.lo.z is the ground
+  // The requested goal: the trajectory's end must lie within goal_tolerance [m] of it (the
+  // goal region). check_goal false: no goal given (e.g. a bare trajectory), not checked.
+  bool check_goal = false;
+  Vec3 goal = Vec3::Zero();
+  double goal_tolerance = 0.0;
 };
 
 struct VerifyReport {
   bool ok = false;
   std::string failed;   // first failed item: params, finite, samples, clearance, floor,
-                        // bounds, speed, acceleration, thrust_max, thrust_min, body_rate, tilt
+                        // bounds, speed, acceleration, thrust_max, thrust_min, body_rate, tilt, goal
   std::string message;  // "ok" or what failed, with the worst value and its time
   int64_t samples = 0;
   double max_arc_step = 0.0;   // [m] largest bound on the arc between two samples
@@ -90,6 +95,7 @@ struct VerifyReport {
   double min_floor_clearance = 0.0;  // [m] same bound to the floor
   double max_speed = 0.0, max_acc = 0.0, max_thrust = 0.0, min_thrust = 0.0;
   double max_body_rate = 0.0, max_tilt = 0.0;
+  double goal_distance = 0.0;  // [m] from the end to the goal (0 when not checked)
 };
 
 VerifyReport verifyTrajectory(const Trajectory& traj, const VerifyTarget& target,
