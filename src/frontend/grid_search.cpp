@@ -122,10 +122,12 @@ Vec3i GridSearch::padCoords(int64_t idx) const {
                static_cast<int>(idx / stride_z_));
 }
 
-uint64_t GridSearch::fingerprint(const VoxelGrid& map) {
-  // FNV-1a style over 8-byte words of the occupancy plus the geometry.
+namespace {
+constexpr uint64_t kFnvPrime = 1099511628211ull;
+// FNV-1a style over the geometry.
+uint64_t geometryHash(const VoxelGrid& map) {
   uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](uint64_t w) { h = (h ^ w) * 1099511628211ull; };
+  auto mix = [&h](uint64_t w) { h = (h ^ w) * kFnvPrime; };
   const Vec3i& d = map.dims();
   mix(static_cast<uint64_t>(d.x()) | static_cast<uint64_t>(d.y()) << 21 |
       static_cast<uint64_t>(d.z()) << 42);
@@ -134,27 +136,51 @@ uint64_t GridSearch::fingerprint(const VoxelGrid& map) {
     std::memcpy(&w, &v, sizeof w);
     mix(w);
   }
-  // Four independent lanes over 32-byte blocks (a single multiply chain is latency-bound).
-  const std::vector<uint8_t>& occ = map.data();
-  const size_t n = occ.size();
-  uint64_t lane[4] = {h, h ^ 1, h ^ 2, h ^ 3};
-  size_t i = 0;
-  for (; i + 32 <= n; i += 32)
-    for (int l = 0; l < 4; ++l) {
-      uint64_t w;
-      std::memcpy(&w, &occ[i + 8 * l], sizeof w);
-      lane[l] = (lane[l] ^ w) * 1099511628211ull;
-    }
-  for (uint64_t l : lane) mix(l);
-  for (; i < n; ++i) mix(occ[i]);
   return h;
+}
+// The occupancy hashed row by row (x-rows of the map, in memory order) in four independent
+// lanes (a single multiply chain is latency-bound): the JPS grid build hashes each row while
+// it packs it, so a fresh instance reads the occupancy once.
+struct RowHash {
+  uint64_t lane[4];
+  explicit RowHash(uint64_t h) : lane{h, h ^ 1, h ^ 2, h ^ 3} {}
+  void row(const uint8_t* src, int n) {
+    int i = 0;
+    for (; i + 32 <= n; i += 32)
+      for (int l = 0; l < 4; ++l) {
+        uint64_t w;
+        std::memcpy(&w, src + i + 8 * l, sizeof w);
+        lane[l] = (lane[l] ^ w) * kFnvPrime;
+      }
+    for (; i + 8 <= n; i += 8) {
+      uint64_t w;
+      std::memcpy(&w, src + i, sizeof w);
+      lane[1] = (lane[1] ^ w) * kFnvPrime;
+    }
+    for (; i < n; ++i) lane[2] = (lane[2] ^ src[i]) * kFnvPrime;
+  }
+  uint64_t finish(uint64_t h) const {
+    for (uint64_t l : lane) h = (h ^ l) * kFnvPrime;
+    return h;
+  }
+};
+}  // namespace
+
+uint64_t GridSearch::fingerprint(const VoxelGrid& map) {
+  const uint64_t h = geometryHash(map);
+  RowHash rh(h);
+  const std::vector<uint8_t>& occ = map.data();
+  const int nx = map.dims().x();
+  const int64_t rows = static_cast<int64_t>(map.dims().y()) * map.dims().z();
+  for (int64_t r = 0; r < rows; ++r) rh.row(&occ[r * nx], nx);
+  return rh.finish(h);
 }
 
 void GridSearch::buildGrid(const VoxelGrid& map) {
-  const uint64_t fp = fingerprint(map);
-  if (built_ && fp == map_fingerprint_ && dims_ == map.dims()) return;
+  // Same shape: rebuild only if the content changed. Otherwise the build computes the
+  // fingerprint in passing (JPS).
+  if (built_ && dims_ == map.dims() && fingerprint(map) == map_fingerprint_) return;
   built_ = true;
-  map_fingerprint_ = fp;
   dims_ = map.dims();
   pdims_ = dims_ + Vec3i::Constant(2);
   stride_y_ = pdims_.x();
@@ -166,10 +192,12 @@ void GridSearch::buildGrid(const VoxelGrid& map) {
     nodes_.assign(n, Node{0.0, 0, 0});
     run_ = 0;
   }
-  if (use_jps_)
-    buildBits(map);
-  else
+  if (use_jps_) {
+    map_fingerprint_ = buildBits(map);
+  } else {
     buildBytes(map);
+    map_fingerprint_ = fingerprint(map);
+  }
 }
 
 void GridSearch::buildBytes(const VoxelGrid& map) {
@@ -213,7 +241,7 @@ void transpose64(uint64_t a[64]) {
 }
 }  // namespace
 
-void GridSearch::buildBits(const VoxelGrid& map) {
+uint64_t GridSearch::buildBits(const VoxelGrid& map) {
   const int px = pdims_.x(), py = pdims_.y(), pz = pdims_.z();
   for (int a = 0; a < 3; ++a) {
     words_[a] = (pdims_(a) + 63) / 64;
@@ -223,10 +251,9 @@ void GridSearch::buildBits(const VoxelGrid& map) {
     // (a 2.5 MB memset per episode otherwise).
     bits_[a].resize(static_cast<size_t>(rows * row_stride_[a]));
     known_[a].resize(static_cast<size_t>(rows * 2 * words_[a]));
-    cand_ready_[a].assign(static_cast<size_t>(rows), 0);
+    cand_ready_[a].assign(static_cast<size_t>((rows * 2 * words_[a] + 63) / 64), 0ull);
   }
-  const int wx = words_[0], wy = words_[1], wz = words_[2];
-  const int sx = row_stride_[0], sy = row_stride_[1], sz = row_stride_[2];
+  const int wx = words_[0], sx = row_stride_[0];
   for (int dz = -1, r = 0; dz <= 1; ++dz)
     for (int dy = -1; dy <= 1; ++dy, ++r) gather_row_off_[r] = (dz * py + dy) * sx;
   uint64_t* bx = bits_[0].data();
@@ -234,6 +261,8 @@ void GridSearch::buildBits(const VoxelGrid& map) {
   // one voxel for the padding; border rows and the two end voxels blocked.
   const std::vector<uint8_t>& occ = map.data();
   const int nx = dims_.x();
+  const uint64_t geometry = geometryHash(map);
+  RowHash rh(geometry);
   std::vector<uint64_t> tmp(static_cast<size_t>(wx), 0ull);
   for (int k = 0; k < pz; ++k)
     for (int j = 0; j < py; ++j) {
@@ -261,58 +290,66 @@ void GridSearch::buildBits(const VoxelGrid& map) {
         tmp[i >> 6] |= pack8(w) << (i & 63);
       }
       for (; i < nx; ++i) tmp[i >> 6] |= static_cast<uint64_t>(src[i] != 0) << (i & 63);
+      rh.row(src, nx);  // in L1 now
       for (int w = 0; w < wx; ++w) row[w] = (tmp[w] << 1) | (w > 0 ? tmp[w - 1] >> 63 : 0ull);
       row[0] |= 1ull;
       row[(px - 1) >> 6] |= 1ull << ((px - 1) & 63);
     }
-  // y- and z-rows: 64x64 transposes of x-row blocks.
-  uint64_t blk[64];
-  uint64_t* by = bits_[1].data();
-  for (int k = 0; k < pz; ++k)
-    for (int jb = 0; jb < wy; ++jb)
-      for (int ib = 0; ib < wx; ++ib) {
-        for (int r = 0; r < 64; ++r) {
-          const int j = 64 * jb + r;
-          blk[r] = j < py ? bx[(static_cast<int64_t>(k) * py + j) * sx + ib] : 0ull;
-        }
-        transpose64(blk);
-        for (int c = 0; c < 64 && 64 * ib + c < px; ++c)
-          by[(static_cast<int64_t>(k) * px + 64 * ib + c) * sy + jb] = blk[c];
-      }
-  uint64_t* bz = bits_[2].data();
-  for (int j = 0; j < py; ++j)
-    for (int kb = 0; kb < wz; ++kb)
-      for (int ib = 0; ib < wx; ++ib) {
-        for (int r = 0; r < 64; ++r) {
-          const int k = 64 * kb + r;
-          blk[r] = k < pz ? bx[(static_cast<int64_t>(k) * py + j) * sx + ib] : 0ull;
-        }
-        transpose64(blk);
-        for (int c = 0; c < 64 && 64 * ib + c < px; ++c)
-          bz[(static_cast<int64_t>(j) * px + 64 * ib + c) * sz + kb] = blk[c];
-      }
+  // y- and z-rows: built lazily per 64-voxel block (fillBlock): a search reads a fraction
+  // of them, and the transposes were a third of the per-map set-up.
+  for (int a = 1; a < 3; ++a) block_ready_[a].assign(static_cast<size_t>(pdims_(3 - a) * wx), 0);
+  return rh.finish(geometry);
 }
 
-uint64_t* GridSearch::computeCandRow(int a, int sgn, int64_t row) {
+// The rows along axis a (1: y, 2: z) at p2 = c(z) (a = 1) or c(y) (a = 2) and x in
+// [64 ib, 64 ib + 63]: 64 x 64 transposes of the x-row words.
+void GridSearch::fillBlock(int a, int p2, int ib) {
+  block_ready_[a][static_cast<size_t>(p2) * words_[0] + ib] = 1;
+  const int px = pdims_.x(), py = pdims_.y();
+  const int sx = row_stride_[0], sa = row_stride_[a];
+  const uint64_t* bx = bits_[0].data();
+  uint64_t* out = bits_[a].data();
+  const int n = pdims_(a);
+  uint64_t blk[64];
+  for (int tb = 0; tb < words_[a]; ++tb) {
+    for (int r = 0; r < 64; ++r) {
+      const int t = 64 * tb + r;  // coordinate along a
+      if (t >= n) {
+        blk[r] = 0ull;
+        continue;
+      }
+      const int64_t xrow = a == 1 ? static_cast<int64_t>(p2) * py + t
+                                  : static_cast<int64_t>(t) * py + p2;
+      blk[r] = bx[xrow * sx + ib];
+    }
+    transpose64(blk);
+    for (int c = 0; c < 64 && 64 * ib + c < px; ++c)
+      out[(static_cast<int64_t>(p2) * px + 64 * ib + c) * sa + tb] = blk[c];
+  }
+}
+
+void GridSearch::computeCandWord(int a, int sgn, int64_t row, int w, int64_t ready_index) {
   const int W = words_[a], S = row_stride_[a];
-  uint64_t* out = &bits_[a][row * S + W * (1 + sgn)];
-  cand_ready_[a][row] |= static_cast<uint8_t>(1 << sgn);
+  cand_ready_[a][ready_index >> 6] |= 1ull << (ready_index & 63);
   const int p1 = a == 0 ? 1 : 0;
   const int64_t n1 = pdims_(p1);
+  if (a != 0) {  // the 8 neighbour rows (rows through free voxels: never a border)
+    const int u = static_cast<int>(row % n1), v = static_cast<int>(row / n1);
+    for (int dv = -1; dv <= 1; ++dv)
+      for (int ib = (u - 1) >> 6; ib <= (u + 1) >> 6; ++ib) ensureBlock(a, v + dv, ib);
+  }
   const uint64_t* base = bits_[a].data();
-  uint64_t* known = knownRow(a, sgn, row);
-  for (int w = 0; w < W; ++w) out[w] = known[w] = 0;
+  uint64_t out = 0;
   for (int dv = -1; dv <= 1; ++dv)
     for (int du = -1; du <= 1; ++du) {
       if (du == 0 && dv == 0) continue;
       const uint64_t* r = base + (row + dv * n1 + du) * S;
-      for (int w = 0; w < W; ++w) {
-        const uint64_t back = sgn == 0 ? (r[w] << 1) | (w > 0 ? r[w - 1] >> 63 : 0)
-                                       : (r[w] >> 1) | (w + 1 < W ? r[w + 1] << 63 : 0);
-        out[w] |= back & ~r[w];
-      }
+      const uint64_t back = sgn == 0 ? (r[w] << 1) | (w > 0 ? r[w - 1] >> 63 : 0)
+                                     : (r[w] >> 1) | (w + 1 < W ? r[w + 1] << 63 : 0);
+      out |= back & ~r[w];
     }
-  return out;
+  candRow(a, sgn, row)[w] = out;
+  knownRow(a, sgn, row)[w] = 0;
 }
 
 double GridSearch::heuristic(const Vec3i& c) const {
@@ -321,9 +358,11 @@ double GridSearch::heuristic(const Vec3i& c) const {
     case HeuristicKind::kEuclidean:
       return d.norm();
     case HeuristicKind::kOctile: {
-      double a[3] = {std::abs(d.x()), std::abs(d.y()), std::abs(d.z())};
-      std::sort(a, a + 3);  // a[0] <= a[1] <= a[2]
-      return kSqrt3 * a[0] + kSqrt2 * (a[1] - a[0]) + (a[2] - a[1]);
+      const double x = std::abs(d.x()), y = std::abs(d.y()), z = std::abs(d.z());
+      // Sorted without a branch per comparison: lo <= mid <= hi.
+      const double lo = std::min(std::min(x, y), z), hi = std::max(std::max(x, y), z);
+      const double mid = std::max(std::min(x, y), std::min(std::max(x, y), z));
+      return kSqrt3 * lo + kSqrt2 * (mid - lo) + (hi - mid);
     }
     case HeuristicKind::kBall:
       return std::max(0.0, d.norm() - tol_vox_);
@@ -339,7 +378,8 @@ void GridSearch::relax(int64_t from, int64_t to, double g, int dir_bit, const Ve
   n.g = g;
   n.parent = static_cast<uint32_t>(from);
   n.tag = (run_ << 8) | static_cast<uint32_t>(dir_bit);
-  heap_.push_back({g + heuristic(to_coords), g, to});
+  heap_.push_back({g + heuristic(to_coords), g, static_cast<uint32_t>(to), to_coords.x(),
+                   to_coords.y(), to_coords.z()});
   std::push_heap(heap_.begin(), heap_.end(), [](const HeapEntry& a, const HeapEntry& b) {
     return heapWorse({a.f, a.g}, {b.f, b.g});
   });
@@ -365,9 +405,10 @@ int GridSearch::jump(int64_t x, const Vec3i& c, int d_bit, uint32_t m) {
 // Axis jump, 64 voxels per word. Along the row, the stop candidates are the first blocked
 // voxel, goal voxels, and every position where the ring filter fails (precomputed in cand_);
 // candidates get the exact forced-neighbour test.
-int GridSearch::jumpStraight(const Vec3i& c, int d_bit) {
-  const AxisMove& am = axis_move_[d_bit];
-  const int a = am.axis, p1 = am.p1, p2 = am.p2, s = am.sign;
+template <int A, int S>
+int GridSearch::jumpStraightT(const Vec3i& c) {
+  constexpr int a = A, p1 = A == 0 ? 1 : 0, p2 = A == 2 ? 1 : 2, s = S;
+  constexpr int d_bit = jps::cellBit(A == 0 ? S : 0, A == 1 ? S : 0, A == 2 ? S : 0);
   // Goal positions on this row: [goal_lo, goal_hi] (empty if goal_lo > goal_hi).
   int goal_lo = 1, goal_hi = 0;
   if (heuristic_ == HeuristicKind::kBall) {
@@ -392,11 +433,14 @@ int GridSearch::jumpStraight(const Vec3i& c, int d_bit) {
     goal_lo = goal_hi = goal_pad_(a);
   }
   const int64_t row = static_cast<int64_t>(c(p2)) * pdims_(p1) + c(p1);
+  if constexpr (a != 0) ensureBlock(a, c(p2), c(p1) >> 6);
   const uint64_t* axis = &bits_[a][row * row_stride_[a]];
-  uint64_t* cand = candRow(a, s > 0 ? 0 : 1, row);
+  constexpr int sgn = s > 0 ? 0 : 1;
+  uint64_t* cand = candRow(a, sgn, row);
   const int start = c(a);
   const int first = start + s;
   for (int w = first >> 6;; w += s) {
+    ensureCand(a, sgn, row, w);
     const uint64_t blocked = axis[w];
     uint64_t goal_bits = 0;
     const int lo = std::max(goal_lo, w << 6), hi = std::min(goal_hi, (w << 6) + 63);
@@ -435,6 +479,18 @@ int GridSearch::jumpStraight(const Vec3i& c, int d_bit) {
   }
 }
 
+int GridSearch::jumpStraight(const Vec3i& c, int d_bit) {
+  const AxisMove& am = axis_move_[d_bit];
+  switch (am.axis * 2 + (am.sign > 0)) {
+    case 0: return jumpStraightT<0, -1>(c);
+    case 1: return jumpStraightT<0, 1>(c);
+    case 2: return jumpStraightT<1, -1>(c);
+    case 3: return jumpStraightT<1, 1>(c);
+    case 4: return jumpStraightT<2, -1>(c);
+    default: return jumpStraightT<2, 1>(c);
+  }
+}
+
 template <int A, int S>
 inline int GridSearch::straightQuickT(const Vec3i& c) {
   constexpr int P1 = A == 0 ? 1 : 0, P2 = A == 2 ? 1 : 2;
@@ -445,9 +501,11 @@ inline int GridSearch::straightQuickT(const Vec3i& c) {
     return -1;
   }
   const int64_t row = static_cast<int64_t>(c(P2)) * pdims_(P1) + c(P1);
+  if constexpr (A != 0) ensureBlock(A, c(P2), c(P1) >> 6);
   const uint64_t* axis = &bits_[A][row * row_stride_[A]];
   const uint64_t* cand = candRow(A, S > 0 ? 0 : 1, row);
   const int first = c(A) + S, w = first >> 6, o = first & 63;
+  ensureCand(A, S > 0 ? 0 : 1, row, w);
   uint64_t bits = axis[w] | cand[w];
   if constexpr (S > 0)
     bits &= ~0ull << o;
@@ -492,11 +550,11 @@ int GridSearch::jumpPlanar(int64_t x, Vec3i c, int d_bit, uint32_t m) {
     }
     if (!(m & dm.sub_req[0])) {
       const int q = straightQuickT<A0, S0>(c);
-      if (q > 0 || (q < 0 && jumpStraight(c, dm.sub[0]))) return k;
+      if (q > 0 || (q < 0 && jumpStraightT<A0, S0>(c))) return k;
     }
     if (!(m & dm.sub_req[1])) {
       const int q = straightQuickT<A1, S1>(c);
-      if (q > 0 || (q < 0 && jumpStraight(c, dm.sub[1]))) return k;
+      if (q > 0 || (q < 0 && jumpStraightT<A1, S1>(c))) return k;
     }
   }
 }
@@ -545,9 +603,8 @@ int GridSearch::jumpDiagonal(int64_t x, const Vec3i& c0, int d_bit, uint32_t m) 
   }
 }
 
-void GridSearch::expandJps(int64_t v, const Vec3i& c) {
+void GridSearch::expandJps(int64_t v, const Vec3i& c, double g, int d) {
   const uint32_t m = gatherMaskBits(c);
-  const int d = static_cast<int>(node(v).tag & 0xff);
   uint32_t succ;
   if (d == kCentreBit) {
     succ = ((1u << kNumBlockBits) - 1) & ~(1u << kCentreBit);  // start: every direction
@@ -555,9 +612,9 @@ void GridSearch::expandJps(int64_t v, const Vec3i& c) {
     succ = tables_.dir[d].natural;
     if (!tables_.quickNoForced(d, m)) succ |= tables_.forced(d, m);
   }
-  const double g = node(v).g;
-  for (int b = 0; b < kNumBlockBits; ++b) {
-    if (!(succ & (1u << b)) || (m & tables_.move_req[b])) continue;
+  for (; succ; succ &= succ - 1) {  // ascending bits: the order of the pushes is kept
+    const int b = __builtin_ctz(succ);
+    if (m & tables_.move_req[b]) continue;
     const int steps = jump(v, c, b, m);
     if (steps == 0) continue;
     relax(v, v + steps * off_[b], g + steps * step_len_[b], b, c + steps * offset_[b]);
@@ -578,7 +635,8 @@ GridSearch::Outcome GridSearch::search(int64_t start, const StopCondition& stop,
   if (use_jps_) table_.clear();
   node(start) =
       Node{0.0, static_cast<uint32_t>(start), (run_ << 8) | static_cast<uint32_t>(kCentreBit)};
-  heap_.push_back({heuristic(padCoords(start)), 0.0, start});
+  const Vec3i sc = padCoords(start);
+  heap_.push_back({heuristic(sc), 0.0, static_cast<uint32_t>(start), sc.x(), sc.y(), sc.z()});
   ++pushes_;
   int64_t local = 0;
   while (!heap_.empty()) {
@@ -591,7 +649,7 @@ GridSearch::Outcome GridSearch::search(int64_t start, const StopCondition& stop,
     n.tag = ((run_ + 1) << 8) | (n.tag & 0xff);
     ++expansions_;
     ++local;
-    const Vec3i c = padCoords(v);
+    const Vec3i c(top.x, top.y, top.z);
     if (isGoal(v, c)) {
       *reached = v;
       return Outcome::kFound;
@@ -599,7 +657,7 @@ GridSearch::Outcome GridSearch::search(int64_t start, const StopCondition& stop,
     if (local % kStopCheckInterval == 0 && stop.shouldStop()) return Outcome::kStopped;
     if (max_expansions > 0 && local > max_expansions) return Outcome::kLimit;
     if (use_jps_)
-      expandJps(v, c);
+      expandJps(v, c, n.g, static_cast<int>(n.tag & 0xff));  // by value: relax may rehash
     else
       expandAStar(v, c);
   }

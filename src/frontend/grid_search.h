@@ -30,7 +30,7 @@ class __attribute__((visibility("hidden"))) GridSearch {
   // --- map copies (rebuilt only when the map's fingerprint changes) ---
   void buildGrid(const VoxelGrid& map);
   void buildBytes(const VoxelGrid& map);  // A*
-  void buildBits(const VoxelGrid& map);   // JPS
+  uint64_t buildBits(const VoxelGrid& map);  // JPS; returns fingerprint(map)
   static uint64_t fingerprint(const VoxelGrid& map);
   int64_t padIndex(const Vec3i& ijk) const;  // unpadded voxel index -> padded linear index
   Vec3i padCoords(int64_t idx) const;        // padded linear index -> padded coordinates
@@ -72,13 +72,16 @@ class __attribute__((visibility("hidden"))) GridSearch {
   Outcome search(int64_t start, const StopCondition& stop, int64_t max_expansions,
                  int64_t* reached);
   void expandAStar(int64_t v, const Vec3i& c);
-  void expandJps(int64_t v, const Vec3i& c);
+  void expandJps(int64_t v, const Vec3i& c, double g, int incoming_dir);
   void relax(int64_t from, int64_t to, double g, int dir_bit, const Vec3i& to_coords);
   // Jumps from voxel x (padded coordinates c) along d; returns the number of steps to the jump
   // point, 0 if there is none.
   // m: the blocked mask at c (the caller has it already).
   int jump(int64_t x, const Vec3i& c, int d_bit, uint32_t m);
   int jumpStraight(const Vec3i& c, int d_bit);
+  // Axis A, sign S: the row arithmetic folds (not inlined: the slow path of the planar loops).
+  template <int A, int S>
+  __attribute__((noinline)) int jumpStraightT(const Vec3i& c);
   int jumpDiagonal(int64_t x, const Vec3i& c, int d_bit, uint32_t m);  // rank 3
   // Rank 2, specialised per pair of axis sub-directions (axis A0 sign S0, then A1 S1, the
   // table's order): the two sub-jump tests per step are the inner loop of JPS on these maps,
@@ -127,22 +130,33 @@ class __attribute__((visibility("hidden"))) GridSearch {
   // filter of jps.h fails. known_ holds per row and direction the candidates verified forced
   // (apart: touched only at candidates, the hot rows stay compact). Axis jumps test 64 voxels
   // at once.
-  // Candidates are computed lazily per row (cand_ready_ bit per direction): most rows are never
-  // jumped along. The forced test depends on the voxel and the direction only and the map does
-  // not change while the rows live, so each candidate is tested once: cleared when not forced,
+  // Candidates are computed lazily per word (cand_ready_: one bit per row, direction and
+  // word): most rows are never jumped along, and a diagonal's sub-jump test reads one word of
+  // a row. The forced test depends on the voxel and the direction only and the map does not
+  // change while the rows live, so each candidate is tested once: cleared when not forced,
   // marked when forced.
   std::vector<uint64_t> bits_[3];
   std::vector<uint64_t> known_[3];
-  std::vector<uint8_t> cand_ready_[3];
+  std::vector<uint64_t> cand_ready_[3];
   uint64_t* knownRow(int a, int sgn, int64_t row) {
     return &known_[a][(2 * row + sgn) * words_[a]];
   }
+  // The candidate words of a row (valid where ensureCand() has run).
   uint64_t* candRow(int a, int sgn, int64_t row) {
-    if (cand_ready_[a][row] & (1 << sgn))
-      return &bits_[a][row * row_stride_[a] + words_[a] * (1 + sgn)];
-    return computeCandRow(a, sgn, row);
+    return &bits_[a][row * row_stride_[a] + words_[a] * (1 + sgn)];
   }
-  uint64_t* computeCandRow(int a, int sgn, int64_t row);
+  void ensureCand(int a, int sgn, int64_t row, int w) {
+    const int64_t i = (2 * row + sgn) * words_[a] + w;
+    if (!((cand_ready_[a][i >> 6] >> (i & 63)) & 1u)) computeCandWord(a, sgn, row, w, i);
+  }
+  void computeCandWord(int a, int sgn, int64_t row, int w, int64_t ready_index);
+  // y- and z-rows (a = 1, 2) are transposed from the x-rows per block of 64 rows sharing p2
+  // (the coordinate other than x) and x / 64 = ib, when first read.
+  std::vector<uint8_t> block_ready_[3];
+  void ensureBlock(int a, int p2, int ib) {
+    if (!block_ready_[a][static_cast<size_t>(p2) * words_[0] + ib]) fillBlock(a, p2, ib);
+  }
+  void fillBlock(int a, int p2, int ib);
   // Whether the axis jump from c along d_bit succeeds, decided from the current word when the
   // row holds no goal voxel: 0 if its first stop is blocked, 1 if it is a candidate verified
   // forced, -1 (undecided: run jumpStraight) otherwise. Lets diagonal jumps skip most
@@ -222,10 +236,13 @@ class __attribute__((visibility("hidden"))) GridSearch {
   uint32_t run_ = 0;
   Node& node(int64_t v) { return use_jps_ ? table_.get(static_cast<uint32_t>(v)) : nodes_[v]; }
 
+  // The coordinates travel with the entry: recomputing them from the index took three 64-bit
+  // divisions per expansion.
   struct HeapEntry {
     double f;
     double g;
-    int64_t idx;
+    uint32_t idx;
+    int32_t x, y, z;
   };
   std::vector<HeapEntry> heap_;
 

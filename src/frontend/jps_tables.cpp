@@ -144,11 +144,27 @@ JpsTables buildTables() {
       }
     }
   }
+  t.flatten();
   return t;
 }
 }  // namespace
 
 namespace detail {
+void JpsTables::flatten() {
+  flat_rules.clear();
+  flat_alts.clear();
+  for (int d = 0; d < kNumBlockBits; ++d) {
+    rule_begin[d] = static_cast<uint16_t>(flat_rules.size());
+    for (const JpsRule& r : dir[d].rules) {
+      flat_rules.push_back({r.legal, static_cast<uint16_t>(flat_alts.size()),
+                            static_cast<uint16_t>(r.alts.size()), 1u << r.e_bit});
+      flat_alts.insert(flat_alts.end(), r.alts.begin(), r.alts.end());
+    }
+  }
+  rule_begin[kNumBlockBits] = static_cast<uint16_t>(flat_rules.size());
+  if (flat_alts.size() > 0xFFFF) throw std::logic_error("JPS tables: too many alternatives");
+}
+
 const JpsTables& jpsTables() {
   static const JpsTables tables = buildTables();
   return tables;

@@ -35,17 +35,33 @@ struct JpsTables {
   std::array<uint32_t, kNumBlockBits> move_req{};  // no-squeeze requirement per direction
   std::array<JpsDirTable, kNumBlockBits> dir;
 
+  // The rules of every direction flattened into two contiguous arrays (filled by flatten()):
+  // forced() runs at every expansion and jump candidate, and chasing two levels of vectors
+  // was most of its cost.
+  struct FlatRule {
+    uint32_t legal;
+    uint16_t first_alt, n_alts;
+    uint32_t e_mask;  // 1 << e_bit
+  };
+  std::vector<FlatRule> flat_rules;
+  std::vector<uint32_t> flat_alts;
+  std::array<uint16_t, kNumBlockBits + 1> rule_begin{};  // rules of d: [rule_begin[d], [d + 1])
+  void flatten();
+
   uint32_t forced(int d_bit, uint32_t blocked) const {
     uint32_t out = 0;
-    for (const JpsRule& r : dir[d_bit].rules) {
-      if (r.legal & blocked) continue;
+    const FlatRule* r = flat_rules.data() + rule_begin[d_bit];
+    const FlatRule* end = flat_rules.data() + rule_begin[d_bit + 1];
+    const uint32_t* alts = flat_alts.data();
+    for (; r != end; ++r) {
+      if (r->legal & blocked) continue;
       bool pruned = false;
-      for (uint32_t a : r.alts)
-        if ((a & blocked) == 0) {
+      for (const uint32_t *a = alts + r->first_alt, *ae = a + r->n_alts; a != ae; ++a)
+        if ((*a & blocked) == 0) {
           pruned = true;
           break;
         }
-      if (!pruned) out |= 1u << r.e_bit;
+      if (!pruned) out |= r->e_mask;
     }
     return out;
   }

@@ -516,3 +516,37 @@ TEST(Jps, CandidateMemoryAcrossPlansOnOneMap) {
   }
   EXPECT_GT(solved, 20);
 }
+
+// The y- and z-rows are transposed from the x-rows per 64-voxel block when a jump first reads
+// them, and the candidate words per word: one instance, maps of several blocks per axis whose
+// obstacles change between plans (same dimensions), plans from many start / goal pairs so
+// that blocks are filled in different orders; JPS's grid cost must equal A*'s throughout.
+TEST(Jps, LazyRowBlocksFollowMapChanges) {
+  Rng rng(9090);
+  JpsFrontEnd jps;
+  AStarFrontEnd astar;
+  int solved = 0;
+  for (int version = 0; version < 3; ++version) {
+    VoxelGrid g = makeGrid(Vec3(70, 66, 68), 1.0);  // 2 words along every axis, 2 x-blocks
+    const double density = 0.1 + 0.1 * version;
+    for (int64_t i = 0; i < g.numVoxels(); ++i)
+      if (rng.bernoulli(density)) g.setOccupied(g.unlinear(i));
+    std::vector<Vec3> free;
+    for (int64_t i = 0; i < g.numVoxels(); ++i)
+      if (!g.occupiedLinear(i)) free.push_back(g.center(g.unlinear(i)));
+    for (int it = 0; it < 4; ++it) {
+      const Problem p = makeProblem(g, free[rng.integer(0, static_cast<int64_t>(free.size()) - 1)],
+                                    free[rng.integer(0, static_cast<int64_t>(free.size()) - 1)],
+                                    0.0);
+      auto rj = jps.plan(p, StopCondition());
+      auto ra = astar.plan(p, StopCondition());
+      ASSERT_EQ(rj.status, ra.status) << version << " " << it;
+      if (!ra.ok()) continue;
+      ++solved;
+      ASSERT_NEAR(rj.stats["grid_cost"], ra.stats["grid_cost"], 1e-9 * ra.stats["grid_cost"])
+          << version << " " << it;
+      ASSERT_EQ(firstCollidingSegmentDense(rj.value, g, 0.1), -1) << version << " " << it;
+    }
+  }
+  EXPECT_GT(solved, 6);
+}
