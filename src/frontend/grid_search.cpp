@@ -9,6 +9,10 @@
 #ifdef __SSE2__
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define QP_PACK_AVX2 1
+#endif
 
 #include "quadplan/frontend/jps.h"
 #include "quadplan/map/path_utils.h"
@@ -241,6 +245,27 @@ void transpose64(uint64_t a[64]) {
 }
 }  // namespace
 
+#ifdef QP_PACK_AVX2
+namespace {
+// 32 voxels per compare + movemask where the CPU has AVX2 (the baseline build is x86-64 v1);
+// returns how many bytes it packed (a multiple of 32).
+__attribute__((target("avx2"))) int packAvx2(const uint8_t* src, int n, uint64_t* tmp) {
+  int i = 0;
+  for (; i + 32 <= n; i += 32) {
+    const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(src + i));
+    const uint32_t free32 = static_cast<uint32_t>(
+        _mm256_movemask_epi8(_mm256_cmpeq_epi8(v, _mm256_setzero_si256())));
+    tmp[i >> 6] |= static_cast<uint64_t>(~free32) << (i & 63);
+  }
+  return i;
+}
+bool hasAvx2() {
+  static const bool has = (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
+  return has;
+}
+}  // namespace
+#endif
+
 uint64_t GridSearch::buildBits(const VoxelGrid& map) {
   const int px = pdims_.x(), py = pdims_.y(), pz = pdims_.z();
   for (int a = 0; a < 3; ++a) {
@@ -263,6 +288,9 @@ uint64_t GridSearch::buildBits(const VoxelGrid& map) {
   const int nx = dims_.x();
   const uint64_t geometry = geometryHash(map);
   RowHash rh(geometry);
+#ifdef QP_PACK_AVX2
+  const bool has_avx2 = hasAvx2();
+#endif
   std::vector<uint64_t> tmp(static_cast<size_t>(wx), 0ull);
   for (int k = 0; k < pz; ++k)
     for (int j = 0; j < py; ++j) {
@@ -275,6 +303,9 @@ uint64_t GridSearch::buildBits(const VoxelGrid& map) {
       const uint8_t* src = &occ[(static_cast<int64_t>(k - 1) * dims_.y() + (j - 1)) * nx];
       std::fill(tmp.begin(), tmp.end(), 0ull);
       int i = 0;
+#ifdef QP_PACK_AVX2
+      if (has_avx2) i = packAvx2(src, nx, tmp.data());
+#endif
 #ifdef __SSE2__
       // 16 voxels per compare + movemask (SSE2 is baseline on x86-64).
       for (; i + 16 <= nx; i += 16) {
