@@ -464,7 +464,7 @@ int GridSearch::jumpStraightT(const Vec3i& c) {
     goal_lo = goal_hi = goal_pad_(a);
   }
   const int64_t row = static_cast<int64_t>(c(p2)) * pdims_(p1) + c(p1);
-  if constexpr (a != 0) ensureBlock(a, c(p2), c(p1) >> 6);
+  // Rows along y and z exist once ensureCand() ran for the row (it fills their blocks).
   const uint64_t* axis = &bits_[a][row * row_stride_[a]];
   constexpr int sgn = s > 0 ? 0 : 1;
   uint64_t* cand = candRow(a, sgn, row);
@@ -532,7 +532,6 @@ inline int GridSearch::straightQuickT(const Vec3i& c) {
     return -1;
   }
   const int64_t row = static_cast<int64_t>(c(P2)) * pdims_(P1) + c(P1);
-  if constexpr (A != 0) ensureBlock(A, c(P2), c(P1) >> 6);
   const uint64_t* axis = &bits_[A][row * row_stride_[A]];
   const uint64_t* cand = candRow(A, S > 0 ? 0 : 1, row);
   const int first = c(A) + S, w = first >> 6, o = first & 63;
