@@ -56,7 +56,13 @@ std::vector<std::vector<uint64_t>>& knownRowPool() {
 }
 }  // namespace
 
+std::vector<GridSearch::NodeTable>& GridSearch::tablePool() {
+  thread_local std::vector<NodeTable> pool;
+  return pool;
+}
+
 GridSearch::~GridSearch() {
+  if (use_jps_ && tablePool().size() < 2) tablePool().push_back(std::move(table_));
   for (auto* rows : {bits_, known_}) {
     auto& pool = rows == bits_ ? bitRowPool() : knownRowPool();
     for (int a = 0; a < 3; ++a)
@@ -66,6 +72,10 @@ GridSearch::~GridSearch() {
 }
 
 GridSearch::GridSearch(bool use_jps) : use_jps_(use_jps), tables_(jpsTables()) {
+  if (use_jps_ && !tablePool().empty()) {
+    table_ = std::move(tablePool().back());
+    tablePool().pop_back();
+  }
   for (auto* rows : {bits_, known_}) {
     auto& pool = rows == bits_ ? bitRowPool() : knownRowPool();
     for (int a = 0; a < 3 && use_jps_ && !pool.empty(); ++a) {

@@ -214,25 +214,37 @@ class __attribute__((visibility("hidden"))) GridSearch {
       uint32_t gen = 0, key = 0;
       Node node{0.0, 0, 0};
     };
-    size_t slot(uint32_t key) const { return (key * 2654435761u) & mask_; }
+    // Fibonacci hashing (the product's top bits): a 32-bit product masked to its low bits
+    // depends only on the key's low bits, so keys equal modulo the capacity collided.
+    static size_t slotOf(uint32_t key, int shift) {
+      return static_cast<size_t>((static_cast<uint64_t>(key) * 0x9E3779B97F4A7C15ull) >> shift);
+    }
+    size_t slot(uint32_t key) const { return slotOf(key, shift_); }
     void rehash(size_t capacity) {
       std::vector<Slot> slots(capacity);
       const size_t mask = capacity - 1;
+      const int shift = 64 - __builtin_ctzll(capacity);
       for (const Slot& e : slots_) {
         if (e.gen != gen_) continue;
-        size_t j = (e.key * 2654435761u) & mask;
+        size_t j = slotOf(e.key, shift);
         while (slots[j].gen == gen_) j = (j + 1) & mask;
         slots[j] = e;
       }
       slots_.swap(slots);
       mask_ = mask;
+      shift_ = shift;
     }
     std::vector<Slot> slots_;
     uint32_t gen_ = 0;
     size_t size_ = 0, mask_ = 0;
+    int shift_ = 64;
   };
   std::vector<Node> nodes_;  // A*: flat, indexed by padded voxel index
   NodeTable table_;          // JPS
+  // Like the bit rows, a destroyed instance's table goes to the next one on its thread: the
+  // pipeline makes one per episode, and growing a fresh table (4 096 to ~32 000 slots) cost
+  // rehashes and page faults in every episode.
+  static std::vector<NodeTable>& tablePool();
   uint32_t run_ = 0;
   Node& node(int64_t v) { return use_jps_ ? table_.get(static_cast<uint32_t>(v)) : nodes_[v]; }
 
