@@ -573,30 +573,40 @@ inline int GridSearch::straightQuick(const Vec3i& c, int d_bit) {
 // axis sub-jumps, decided from the current word where possible (straightQuick).
 template <int A0, int S0, int A1, int S1>
 int GridSearch::jumpPlanar(int64_t x, Vec3i c, int d_bit, uint32_t m) {
+  // The per-step constants and the step counter in locals: the out-of-line candidate
+  // computations would otherwise force a reload of the members after every sub-jump test.
   const DiagMove& dm = diag_move_[d_bit];
+  const uint32_t req = dm.req, sub0 = dm.sub_req[0], sub1 = dm.sub_req[1];
+  const uint32_t layer_lo = dm.layer_lo, layer_hi = dm.layer_hi;
+  const bool has_rules = dm.has_rules;
   const int64_t step = off_[d_bit];
   const Vec3i d = offset_[d_bit];
-  for (int k = 1;; ++k) {
-    if (m & dm.req) return 0;
+  int k = 1;
+  for (;; ++k) {
+    if (m & req) {
+      jump_steps_ += k - 1;
+      return 0;
+    }
     x += step;
     c += d;
-    ++jump_steps_;
-    if (isGoal(x, c)) return k;
+    if (isGoal(x, c)) break;
     m = gatherMaskBits(c);
-    if (dm.has_rules) {
-      const uint32_t lo = m & dm.layer_lo, hi = m & dm.layer_hi;
-      const bool quiet = (lo == 0 || lo == dm.layer_lo) && (hi == 0 || hi == dm.layer_hi);
-      if (!quiet && tables_.forced(d_bit, m)) return k;
+    if (has_rules) {
+      const uint32_t lo = m & layer_lo, hi = m & layer_hi;
+      const bool quiet = (lo == 0 || lo == layer_lo) && (hi == 0 || hi == layer_hi);
+      if (!quiet && tables_.forced(d_bit, m)) break;
     }
-    if (!(m & dm.sub_req[0])) {
+    if (!(m & sub0)) {
       const int q = straightQuickT<A0, S0>(c);
-      if (q > 0 || (q < 0 && jumpStraightT<A0, S0>(c))) return k;
+      if (q > 0 || (q < 0 && jumpStraightT<A0, S0>(c))) break;
     }
-    if (!(m & dm.sub_req[1])) {
+    if (!(m & sub1)) {
       const int q = straightQuickT<A1, S1>(c);
-      if (q > 0 || (q < 0 && jumpStraightT<A1, S1>(c))) return k;
+      if (q > 0 || (q < 0 && jumpStraightT<A1, S1>(c))) break;
     }
   }
+  jump_steps_ += k;
+  return k;
 }
 
 // Code = a0 * 12 + (s0 > 0) * 6 + a1 * 2 + (s1 > 0); pairs on one axis are not directions.
