@@ -1,7 +1,7 @@
 // Benchmark of the ALTRO-style back-end (AL-iLQR on the full quadrotor model).
 //
 //   bench_altro [--maps N] [--seed S] [--frontends jps,rrt_star] [--ipopt N] [--config YAML]
-//               [--log debug]
+//               [--types maze,obstacles] [--episodes 1] [--like-stages 1] [--log debug]
 //
 // Part 1: for generated maze and obstacle maps (seeds S .. S+N-1, the product generator with
 // its feasibility filter) and each front-end: front-end -> corridor -> altro, every back-end
@@ -12,7 +12,12 @@
 // Target: median back-end CPU time at most half the paper's.
 // Part 2: Ipopt optimality gap on N small rest-to-rest problems (box corridor, 2-3 s):
 // (J_altro - J_ipopt) / J_ipopt, both violations, and the Ipopt/altro time ratio.
-// --config: a YAML mapping of AltroParams keys applied first.
+// --config: a YAML mapping of AltroParams keys applied first. --episodes 1: one line per
+// episode (seed, knots, iterations, outer iterations, line-search rollouts, polish steps, CPU
+// time, status). --like-stages 1: the maps of `bench_stages --maps maze:N,obstacles:N --seed S`
+// (its seeds and maze wall-deletion spread, default budgets). Per front-end it prints the profile of the successes: medians of the knots N,
+// iLQR iterations, AL outer iterations, line-search rollouts, polish steps and the CPU time per
+// knot and iLQR iteration.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -57,7 +62,7 @@ Paper paperFigures(const std::string& type, const std::string& fe) {
 
 struct SetResult {
   int episodes = 0, reached_backend = 0, successes = 0;
-  std::vector<double> cpu, wall, iterations, knots;
+  std::vector<double> cpu, wall, iterations, knots, outer, rollouts, polish, per_knot_iter;
   std::map<std::string, int> failures;
   std::map<std::string, std::vector<double>> phases;  // cpu_* stats of the successes [s]
 };
@@ -69,17 +74,30 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
+double statOr(const std::map<std::string, double>& stats, const char* key) {
+  const auto it = stats.find(key);
+  return it == stats.end() ? NAN : it->second;
+}
+
 void runEpisodes(const std::string& type, int maps, uint64_t seed,
                  const std::vector<std::string>& frontends, const std::string& config,
-                 std::map<std::string, SetResult>* out) {
+                 bool per_episode, bool like_stages, std::map<std::string, SetResult>* out) {
   PipelineConfig cfg;
   // Generous front-end/corridor budgets: on a loaded machine the wall-clock budgets would
-  // drop episodes before the back-end, which is what is measured here.
-  cfg.pipeline.frontend_timeout = 30.0;
-  cfg.pipeline.corridor_timeout = 30.0;
+  // drop episodes before the back-end, which is what is measured here. --like-stages keeps
+  // the defaults, as bench_stages does.
+  if (!like_stages) {
+    cfg.pipeline.frontend_timeout = 30.0;
+    cfg.pipeline.corridor_timeout = 30.0;
+  }
   for (int i = 0; i < maps; ++i) {
-    const uint64_t s = seed + i;
-    auto gm = generateMap(type, s, MapGenParams(), nullptr, productMapGenHooks(MapGenParams()));
+    uint64_t s = seed + i;
+    MapGenParams gen;
+    if (like_stages) {  // bench_stages' maps: mazes first, then obstacle maps, same seeds
+      s = seed * 1000003ULL + static_cast<uint64_t>(type == "maze" ? i : maps + i);
+      if (type == "maze") gen.maze.p = maps > 1 ? 0.5 * i / (maps - 1) : 0.1;
+    }
+    auto gm = generateMap(type, s, gen, nullptr, productMapGenHooks(gen));
     if (!gm.ok()) continue;
     PipelineParams pp = cfg.pipeline;
     pp.grid = gm.value.box;
@@ -114,6 +132,14 @@ void runEpisodes(const std::string& type, int maps, uint64_t seed,
       const double c0 = cpuSeconds();
       auto traj = runBackEndStage(&be, path.value, corridor.value, pm.value, cfg);
       const double cpu = cpuSeconds() - c0;
+      if (per_episode)
+        std::printf("  %-9s %-10s seed %3llu knots %4.0f it %3.0f outer %2.0f rollouts %3.0f "
+                    "polish %2.0f cpu %6.1f ms  %s\n",
+                    type.c_str(), fe_name.c_str(), static_cast<unsigned long long>(s),
+                    statOr(traj.stats, "knots"), statOr(traj.stats, "iterations"),
+                    statOr(traj.stats, "outer_iterations"), statOr(traj.stats, "rollouts"),
+                    statOr(traj.stats, "polish_iterations"), 1e3 * cpu,
+                    traj.ok() ? "ok" : traj.message.substr(0, 120).c_str());
       if (!traj.ok()) {
         ++r.failures[std::string("backend:") + toString(traj.status) + " (" +
                      traj.message.substr(0, 200) + ")"];
@@ -131,6 +157,10 @@ void runEpisodes(const std::string& type, int maps, uint64_t seed,
       r.wall.push_back(traj.stats.at("time"));
       r.iterations.push_back(traj.stats.at("iterations"));
       r.knots.push_back(traj.stats.at("knots"));
+      r.outer.push_back(traj.stats.at("outer_iterations"));
+      r.rollouts.push_back(statOr(traj.stats, "rollouts"));
+      r.polish.push_back(traj.stats.at("polish_iterations"));
+      r.per_knot_iter.push_back(cpu / (traj.stats.at("knots") * traj.stats.at("iterations")));
       for (const auto& [key, value] : traj.stats)
         if (key.rfind("cpu_", 0) == 0 && key != "cpu_time") r.phases[key].push_back(value);
     }
@@ -170,6 +200,9 @@ int main(int argc, char** argv) {
   uint64_t seed = 1;
   std::string frontends = "jps,rrt_star", config;
   bool log_debug = false;  // --log debug: the solver's per-outer-iteration trace on stderr
+  bool per_episode = false;
+  bool like_stages = false;  // --like-stages 1: bench_stages' maps (--maze/obstacles counts = --maps)
+  std::vector<std::string> types = {"maze", "obstacles"};
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
     if (k == "--maps") maps = std::atoi(v.c_str());
@@ -178,6 +211,9 @@ int main(int argc, char** argv) {
     else if (k == "--ipopt") ipopt_runs = std::atoi(v.c_str());
     else if (k == "--config") config = v;
     else if (k == "--log") log_debug = v == "debug";
+    else if (k == "--types") types = split(v);
+    else if (k == "--episodes") per_episode = v == "1";
+    else if (k == "--like-stages") like_stages = v == "1";
     else {
       std::fprintf(stderr, "quadplan: error: unknown option %s\n", k.c_str());
       return 2;
@@ -185,9 +221,13 @@ int main(int argc, char** argv) {
   }
   setLogLevel(log_debug ? LogLevel::kDebug : LogLevel::kWarn);
   const auto fes = split(frontends);
-  for (const std::string type : {"maze", "obstacles"}) {
+  for (const std::string& type : types) {
+    if (type != "maze" && type != "obstacles") {
+      std::fprintf(stderr, "quadplan: error: --types takes maze and obstacles\n");
+      return 2;
+    }
     std::map<std::string, SetResult> res;
-    runEpisodes(type, maps, seed, fes, config, &res);
+    runEpisodes(type, maps, seed, fes, config, per_episode, like_stages, &res);
     for (const auto& fe : fes) {
       const SetResult& r = res[fe];
       const Paper paper = paperFigures(type, fe);
@@ -203,6 +243,11 @@ int main(int argc, char** argv) {
           "paper Table II ALTRO back-end %.0f ms: target <= %.0f ms %s\n",
           "", cpu_ms, 1e3 * median(r.wall), median(r.knots), median(r.iterations),
           paper.backend_ms, paper.backend_ms / 2, cpu_ms <= paper.backend_ms / 2 ? "MET" : "NOT MET");
+      if (!r.cpu.empty())
+        std::printf("%-18s profile (medians): knots %.0f, iLQR iterations %.0f, outer %.0f, "
+                    "line-search rollouts %.0f, polish steps %.0f, %.2f us per knot-iteration\n",
+                    "", median(r.knots), median(r.iterations), median(r.outer),
+                    median(r.rollouts), median(r.polish), 1e6 * median(r.per_knot_iter));
       if (!r.phases.empty()) {
         // Sum over the episodes of each phase's thread CPU time, as a share of the back-end's.
         double all = 0.0;

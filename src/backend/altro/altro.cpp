@@ -120,6 +120,7 @@ Result<Trajectory> AltroBackEnd::optimize(const BackEndInput& input, const StopC
   stats["cost"] = rep.cost;
   stats["violation"] = rep.violation;
   stats["polish_iterations"] = rep.polish_iterations;
+  stats["rollouts"] = rep.rollouts;
   stats["acceptable"] = rep.acceptable ? 1.0 : 0.0;
   if (rep.stopped) return fail(stopStatus(stop), "altro: stopped during optimisation");
   if (rep.numerical_failure) return fail(Status::kNumericalFailure, "altro: " + rep.message);

@@ -132,7 +132,17 @@ std::string AltroProblem::setupDirect(const VehicleModel& vehicle, const AltroPa
   goal_ = goal;
   ref_ = std::move(reference);
   polys_ = std::move(knot_polytopes);
-  for (auto& p : polys_) p.b.array() -= params.corridor_margin;
+  // Faces shrunk by corridor_margin, but never past the reference position of the knot:
+  // where two consecutive polytopes overlap by less than twice the margin (a knot in both
+  // windows gets their intersection), the full margin leaves an empty or sliver cell, and the
+  // AL loop stalls a few mm outside it (SST references on obstacle maps). The post-check
+  // tests the unshrunk corridor (within corridor_tol), so the margin is a preference only.
+  for (int k = 0; k <= n_; ++k) {
+    Polytope& P = polys_[k];
+    const Vec3 pr = ref_[k].segment<3>(kP);
+    for (int i = 0; i < P.numFaces(); ++i)
+      P.b(i) -= std::clamp(P.b(i) - P.A.row(i).dot(pr), 0.0, params.corridor_margin);
+  }
   f_min_ = vehicle.minRotorThrust();
   f_max_ = vehicle.maxRotorThrust();
   const double s = 1.0 - params.limit_margin;

@@ -497,6 +497,7 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
       bool accepted_with_jacobians = false;
       for (int s = 0; s < prm.line_search_steps; ++s, alpha *= 0.5) {
         Jn = rollout(alpha, s == 0);
+        ++rep.rollouts;
         const double expected = -(alpha * dv1 + alpha * alpha * dv2);
         if (std::isfinite(Jn) && J - Jn >= prm.line_search_c1 * expected && Jn < J) {
           accepted = true;

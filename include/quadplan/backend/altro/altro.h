@@ -14,10 +14,10 @@
 // vehicle with drag), kInfeasible (goal outside the corridor, or the AL loop ended above
 // constraint_tol), kTimeout / kCancelled, kNumericalFailure, kValidationFailed (post-check).
 // Stats: time, setup_time, solve_time, check_time [s], iterations, outer_iterations, knots,
-// cost, violation, duration [s], jerk_integral [m^2/s^5], max_speed [m/s]; the thread CPU
-// time [s] per phase: cpu_setup, cpu_guess, cpu_initial_rollout, cpu_dynamics, cpu_expansion,
-// cpu_backward, cpu_forward, cpu_outer, cpu_polish (solver.h PhaseTimes), cpu_interpolation,
-// cpu_check.
+// rollouts (line-search trials), polish_iterations, acceptable, cost, violation, duration [s],
+// jerk_integral [m^2/s^5], max_speed [m/s]; the thread CPU time [s] per phase: cpu_setup,
+// cpu_guess, cpu_initial_rollout, cpu_dynamics, cpu_expansion, cpu_backward, cpu_forward,
+// cpu_outer, cpu_polish (solver.h PhaseTimes), cpu_interpolation, cpu_check.
 #pragma once
 
 #include <string>

@@ -55,6 +55,7 @@ struct SolveReport {
   double cost = 0.0;       // problem cost (without AL terms)
   double violation = 0.0;  // max constraint violation
   double regularization = 0.0;
+  int rollouts = 0;        // line-search rollouts (trial steps) in the iLQR iterations
   int polish_iterations = 0;  // Gauss-Newton projection steps that were accepted
   bool polished = false;      // the polish reached constraint_tol
   bool acceptable = false;    // converged at acceptable_tol only (constraint_tol not reached)
