@@ -146,7 +146,14 @@ std::string AltroProblem::setupDirect(const VehicleModel& vehicle, const AltroPa
   f_min_ = vehicle.minRotorThrust();
   f_max_ = vehicle.maxRotorThrust();
   const double s = 1.0 - params.limit_margin;
-  v_bound_ = s * v_max;
+  // The speed bound leaves the same headroom above the reference's top speed v_ref (up to
+  // v_max): a kinodynamic reference near v_max (SST) cannot be followed at (1 - limit_margin)
+  // v_max, least of all where the vehicle has to catch up after a corner, so the knots fall
+  // behind the time windows of their polytopes and the AL loop stalls 2-3 cm outside a face.
+  // The post-check allows relative_tol above v_max between the knots.
+  double v_ref = 0.0;
+  for (const StateVec& x : ref_) v_ref = std::max(v_ref, x.segment<3>(kV).norm());
+  v_bound_ = std::min(v_max, std::max(s * v_max, v_ref / s));
   w_bound_ = s * params.max_body_rate;
   cos_tilt_ = std::cos(s * params.max_tilt);
   w_state_.setZero();
