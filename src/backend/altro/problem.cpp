@@ -18,41 +18,58 @@ std::string AltroParams::validate() const {
 }
 
 std::string knotPolytopes(const Corridor& corridor, int N, double dt,
-                          std::vector<Polytope>* out) {
-  const size_t np = corridor.size();
+                          const std::vector<Vec3>& reference, std::vector<Polytope>* out,
+                          std::vector<bool>* switch_knots) {
+  const int np = static_cast<int>(corridor.size());
   if (np == 0) return "empty corridor";
-  if (corridor.time_windows.size() != np)
+  if (corridor.time_windows.size() != corridor.size())
     return "the corridor has no time windows (the reference must be timed)";
+  if (static_cast<int>(reference.size()) != N + 1) return "reference size is not N + 1";
   const double t_origin = corridor.time_windows.front().first;
-  std::vector<std::vector<size_t>> sets(N + 1);
-  for (int k = 0; k <= N; ++k) {
-    const double t = t_origin + k * dt;
-    for (size_t j = 0; j < np; ++j) {
-      const auto& w = corridor.time_windows[j];
-      if (t >= w.first - 1e-9 && t <= w.second + 1e-9) sets[k].push_back(j);
+  auto knotOf = [&](double t) {
+    return std::clamp(static_cast<int>(std::lround((t - t_origin) / dt)), 0, N);
+  };
+  // switch_knot[j]: the knot that lies in polytopes j and j + 1 (their intersection). Polytope
+  // j alone holds the knots between switch_knot[j - 1] and switch_knot[j]. Of the knots in both
+  // time windows, the switch is the one whose reference position is deepest inside both
+  // polytopes; only it is held to the overlap. (Holding every knot of the windows' overlap
+  // to the intersection, as before, asked a slower or lagging trajectory to stay inside a thin
+  // overlap for the whole overlap time: the AL loop stalled there after SST and MPL.)
+  std::vector<int> switch_knot(np, N);
+  int prev = 0;
+  for (int j = 0; j + 1 < np; ++j) {
+    const auto& wa = corridor.time_windows[j];
+    const auto& wb = corridor.time_windows[j + 1];
+    const double lo = wb.first - 1e-9, hi = wa.second + 1e-9;
+    int best = -1;
+    double best_depth = -INFINITY;
+    for (int k = prev; k <= N; ++k) {
+      const double t = t_origin + k * dt;
+      if (t < lo) continue;
+      if (t > hi) break;
+      const double depth = -std::max(corridor.polytopes[j].violation(reference[k]),
+                                     corridor.polytopes[j + 1].violation(reference[k]));
+      if (depth > best_depth) best_depth = depth, best = k;
     }
-    if (sets[k].empty()) {  // past the last window or in a gap: the nearest window
-      size_t best = 0;
-      double best_d = INFINITY;
-      for (size_t j = 0; j < np; ++j) {
-        const auto& w = corridor.time_windows[j];
-        const double d = std::max(w.first - t, t - w.second);
-        if (d < best_d) best_d = d, best = j;
-      }
-      sets[k].push_back(best);
-    }
-  }
-  for (int k = 0; k < N; ++k) {
-    bool shared = false;
-    for (size_t a : sets[k])
-      shared |= std::find(sets[k + 1].begin(), sets[k + 1].end(), a) != sets[k + 1].end();
-    if (!shared) sets[k].push_back(sets[k + 1].front());
+    // No knot in both windows (a gap, or a window shorter than dt): the knot nearest to the
+    // middle of the two windows' boundary.
+    if (best < 0) best = std::max(prev, knotOf(0.5 * (wa.second + wb.first)));
+    switch_knot[j] = prev = best;
   }
   out->assign(N + 1, Polytope());
-  for (int k = 0; k <= N; ++k) {
-    Polytope p = corridor.polytopes[sets[k].front()];
-    for (size_t i = 1; i < sets[k].size(); ++i) p = intersect(p, corridor.polytopes[sets[k][i]]);
-    (*out)[k] = p;
+  std::vector<bool> started(N + 1, false);
+  int first = 0;
+  for (int j = 0; j < np; ++j) {
+    for (int k = first; k <= switch_knot[j]; ++k) {
+      Polytope& P = (*out)[k];
+      P = started[k] ? intersect(P, corridor.polytopes[j]) : corridor.polytopes[j];
+      started[k] = true;
+    }
+    first = switch_knot[j];
+  }
+  if (switch_knots) {
+    switch_knots->assign(N + 1, false);
+    for (int j = 0; j + 1 < np; ++j) (*switch_knots)[switch_knot[j]] = true;
   }
   return "";
 }
@@ -103,7 +120,11 @@ std::string AltroProblem::setup(const BackEndInput& input, const AltroParams& pa
   xr[N].segment<3>(kP) = input.goal.pos;
   xr[N].segment<3>(kV).setZero();
   std::vector<Polytope> polys;
-  const std::string e = knotPolytopes(input.corridor, N, params.dt, &polys);
+  std::vector<Vec3> ref_positions(N + 1);
+  for (int k = 0; k <= N; ++k) ref_positions[k] = xr[k].segment<3>(kP);
+  std::vector<bool> switch_knots;
+  const std::string e =
+      knotPolytopes(input.corridor, N, params.dt, ref_positions, &polys, &switch_knots);
   if (!e.empty()) return e;
   // Start: the given position and velocity, attitude that produces the start acceleration
   // (yaw 0), at rest in rotation.
@@ -115,15 +136,18 @@ std::string AltroProblem::setup(const BackEndInput& input, const AltroParams& pa
     x0.segment<4>(kQ) << q.w(), q.x(), q.y(), q.z();
   }
   return setupDirect(input.vehicle, params, x0, input.goal.pos, std::move(xr), std::move(polys),
-                     input.limits.v_max);
+                     input.limits.v_max, switch_knots);
 }
 
 std::string AltroProblem::setupDirect(const VehicleModel& vehicle, const AltroParams& params,
                                       const StateVec& start, const Vec3& goal,
                                       std::vector<StateVec> reference,
-                                      std::vector<Polytope> knot_polytopes, double v_max) {
+                                      std::vector<Polytope> knot_polytopes, double v_max,
+                                      const std::vector<bool>& switch_knots) {
   if (reference.size() < 3 || knot_polytopes.size() != reference.size())
     return "reference and knot polytopes must have N + 1 >= 3 entries";
+  if (!switch_knots.empty() && switch_knots.size() != reference.size())
+    return "switch_knots must be empty or have N + 1 entries";
   if (!start.allFinite() || !goal.allFinite()) return "non-finite start or goal";
   params_ = params;
   model_ = QuadModel(vehicle);
@@ -132,16 +156,21 @@ std::string AltroProblem::setupDirect(const VehicleModel& vehicle, const AltroPa
   goal_ = goal;
   ref_ = std::move(reference);
   polys_ = std::move(knot_polytopes);
-  // Faces shrunk by corridor_margin, but never past the reference position of the knot:
-  // where two consecutive polytopes overlap by less than twice the margin (a knot in both
-  // windows gets their intersection), the full margin leaves an empty or sliver cell, and the
-  // AL loop stalls a few mm outside it (SST references on obstacle maps). The post-check
-  // tests the unshrunk corridor (within corridor_tol), so the margin is a preference only.
+  // Faces shrunk by corridor_margin; at a switch knot (the intersection of two consecutive
+  // polytopes) by at most half the reference position's distance to the face: where the two
+  // overlap by less than twice the margin, the full margin leaves an empty or sliver cell and
+  // the AL loop stalls a few mm outside it (SST references on obstacle maps); half the
+  // distance keeps the reference strictly inside. Elsewhere the full margin stays (relaxed
+  // there too, trajectories grazed faces the corridor draws at obstacles: a map collision
+  // after dispersion). The post-check tests the unshrunk corridor (within corridor_tol).
   for (int k = 0; k <= n_; ++k) {
     Polytope& P = polys_[k];
+    const bool relax = !switch_knots.empty() && switch_knots[k];
     const Vec3 pr = ref_[k].segment<3>(kP);
     for (int i = 0; i < P.numFaces(); ++i)
-      P.b(i) -= std::clamp(P.b(i) - P.A.row(i).dot(pr), 0.0, params.corridor_margin);
+      P.b(i) -= relax ? std::clamp(0.5 * (P.b(i) - P.A.row(i).dot(pr)), 0.0,
+                                   params.corridor_margin)
+                      : params.corridor_margin;
   }
   f_min_ = vehicle.minRotorThrust();
   f_max_ = vehicle.maxRotorThrust();

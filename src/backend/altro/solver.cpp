@@ -13,10 +13,6 @@ namespace quadplan {
 namespace altro {
 
 namespace {
-std::string k_fmt(const InputVec& u) {
-  return std::to_string(u(0)) + "," + std::to_string(u(1)) + "," + std::to_string(u(2)) + "," +
-         std::to_string(u(3));
-}
 // Adds the thread CPU time of its scope to *acc (the PhaseTimes profile).
 class PhaseClock {
  public:
@@ -521,13 +517,9 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
       }
     }
     PhaseClock outer_clock(&times.outer);
-    int wk = -1, wr = -1;
-    rep.violation = prob_.maxViolation(X_, U_, &wk, &wr);
-    logDebug("altro: outer ", outer, " worst knot ", wk, " row ", wr, " |v| ",
-             X_[std::max(wk, 0)].segment<3>(kV).norm(), " |w| ",
-             X_[std::max(wk, 0)].segment<3>(kW).norm(), " tilt cos ",
-             1 - 2 * (std::pow(X_[std::max(wk, 0)](kQ + 1), 2) + std::pow(X_[std::max(wk, 0)](kQ + 2), 2)),
-             " u ", k_fmt(U_[std::min(std::max(wk, 0), N_ - 1)]), " iterations ", total, " violation ", rep.violation,
+    int worst_k = -1, worst_r = -1;
+    rep.violation = prob_.maxViolation(X_, U_, &worst_k, &worst_r);
+    logDebug("altro: outer ", outer, " worst knot ", worst_k, " row ", worst_r, " iterations ", total, " violation ", rep.violation,
              " AL cost ", J, " rho ", rho);
     if (rep.violation <= prm.constraint_tol) {
       rep.converged = true;

@@ -4,7 +4,7 @@
 //   min  sum_{k<N} 1/2 |x_k - xr_k|^2_Wx + 1/2 |u_k - u_h|^2_Wu  +  1/2 |x_N - xr_N|^2_WN
 //   s.t. x_0 = start,  x_{k+1} = phi(x_k, u_k)                        (model.h, RK4)
 //        f_min <= u_k <= f_max                                        (rotor thrust, vehicle)
-//        A_j p_k <= b_j - corridor_margin  for every polytope j whose time window contains
+//        A_j p_k <= b_j - corridor_margin  for the polytope j whose time window contains
 //                                          t_k = k dt (k >= 1; see knotPolytopes())
 //        |v_k|^2 <= v_s^2 (optional), |w_k|^2 <= w_s^2, 1 - 2(qx^2 + qy^2) >= cos(tilt_s)
 //        terminal: v_N = 0, w_N = 0, |p_N - goal|_inf <= goal_tolerance
@@ -171,11 +171,13 @@ class AltroProblem {
  public:
   // "" on success; otherwise why the input cannot be planned (bad input / infeasible).
   std::string setup(const BackEndInput& input, const AltroParams& params);
-  // Direct construction for tests: reference states, per-knot polytopes (knots 0..N).
+  // Direct construction for tests: reference states, per-knot polytopes (knots 0..N);
+  // switch_knots (empty or N + 1 flags): the knots whose polytope is the intersection of two
+  // consecutive ones (knotPolytopes()), where corridor_margin is relaxed (problem.cpp).
   std::string setupDirect(const VehicleModel& vehicle, const AltroParams& params,
                           const StateVec& start, const Vec3& goal,
                           std::vector<StateVec> reference, std::vector<Polytope> knot_polytopes,
-                          double v_max);
+                          double v_max, const std::vector<bool>& switch_knots = {});
 
   int N() const { return n_; }  // number of intervals; knots 0..N
   double dt() const { return params_.dt; }
@@ -232,12 +234,15 @@ class AltroProblem {
   double v_bound_ = 0.0, w_bound_ = 0.0, cos_tilt_ = 0.0;
 };
 
-// For the input's corridor: the faces each knot t_k = k dt (k = 0..N) must satisfy: every
-// polytope whose time window contains t_k, and where consecutive knots would share none, the
-// next knot's first polytope added to the earlier knot (so each interval lies in one convex
-// cell). Empty time windows: "" error (the corridor needs them).
+// For the input's corridor and the reference positions at the knots t_k = k dt (k = 0..N):
+// the faces each knot must satisfy. Each knot lies in one polytope whose time window contains
+// it, in corridor order; at each switch from polytope j to j + 1 one knot, the one in both time
+// windows whose reference position is deepest inside both, gets their intersection, so each
+// interval lies in one convex cell. Empty time windows: "" error (the corridor needs them).
+// switch_knots (optional): true at the knots that got an intersection.
 std::string knotPolytopes(const Corridor& corridor, int N, double dt,
-                          std::vector<Polytope>* out);
+                          const std::vector<Vec3>& reference, std::vector<Polytope>* out,
+                          std::vector<bool>* switch_knots = nullptr);
 
 }  // namespace altro
 }  // namespace quadplan
