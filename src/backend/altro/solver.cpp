@@ -519,8 +519,8 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
     PhaseClock outer_clock(&times.outer);
     int worst_k = -1, worst_r = -1;
     rep.violation = prob_.maxViolation(X_, U_, &worst_k, &worst_r);
-    logDebug("altro: outer ", outer, " worst knot ", worst_k, " row ", worst_r, " iterations ", total, " violation ", rep.violation,
-             " AL cost ", J, " rho ", rho);
+    logDebug("altro: outer ", outer, " iterations ", total, " violation ", rep.violation,
+             " (knot ", worst_k, ", row ", worst_r, ") AL cost ", J, " rho ", rho);
     if (rep.violation <= prm.constraint_tol) {
       rep.converged = true;
       break;
