@@ -343,9 +343,13 @@ TEST(AltroSolver, PolishReachesOneMicroWithFewerOuterIterations) {
   AlIlqrSolver s2(q);
   const SolveReport r2 = solve(q, &s2);
   EXPECT_FALSE(r2.polished);
-  if (r2.converged) EXPECT_GT(r2.outer_iterations, r.outer_iterations);
+  if (r2.converged) {
+    EXPECT_GT(r2.outer_iterations, r.outer_iterations);
+  }
   // Both solve the same problem: the polished cost is within 1 % of the AL-only one.
-  if (r2.converged) EXPECT_LE(std::abs(r.cost - r2.cost), 0.01 * r2.cost);
+  if (r2.converged) {
+    EXPECT_LE(std::abs(r.cost - r2.cost), 0.01 * r2.cost);
+  }
 }
 
 TEST(AltroSolver, TrackingInitialGuessFollowsTheReference) {

@@ -4,15 +4,19 @@
 //   min  sum_{k<N} 1/2 |x_k - xr_k|^2_Wx + 1/2 |u_k - u_h|^2_Wu  +  1/2 |x_N - xr_N|^2_WN
 //   s.t. x_0 = start,  x_{k+1} = phi(x_k, u_k)                        (model.h, RK4)
 //        f_min <= u_k <= f_max                                        (rotor thrust, vehicle)
-//        A_j p_k <= b_j - corridor_margin  for the polytope j whose time window contains
-//                                          t_k = k dt (k >= 1; see knotPolytopes())
+//        A_j p_k <= b_j - m_kj             for the polytope j whose time window contains
+//                                          t_k = k dt (k >= 1; see knotPolytopes()); m_kj =
+//                                          corridor_margin, at a switch knot at most half
+//                                          the reference's distance to the face
 //        |v_k|^2 <= v_s^2 (optional), |w_k|^2 <= w_s^2, 1 - 2(qx^2 + qy^2) >= cos(tilt_s)
 //        terminal: v_N = 0, w_N = 0, |p_N - goal|_inf <= goal_tolerance
 // Norms |y|^2_W = y^T diag(W) y in the full 13 coordinates (the quaternion as a 4-vector
 // against the hover attitude). xr_k: the front-end's timed reference sampled at t_k
 // (position, velocity; identity attitude, zero rate), u_h the hover input. N = ceil(T / dt)
-// with T the reference duration: no time compression. v_s, w_s, tilt_s are the post-check's
-// limits shrunk by limit_margin so the interpolated trajectory stays inside them.
+// with T the reference duration: no time compression. w_s, tilt_s are the post-check's
+// limits shrunk by limit_margin so the interpolated trajectory stays inside them; v_s =
+// min(v_max, max((1 - limit_margin) v_max, v_ref / (1 - limit_margin))) keeps that headroom
+// above the reference's top speed v_ref (problem.cpp).
 // Constraint rows of a knot: equalities first (terminal only), then inequalities c <= 0.
 #pragma once
 
