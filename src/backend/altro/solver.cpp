@@ -497,6 +497,7 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
       bool accepted_with_jacobians = false;
       for (int s = 0; s < prm.line_search_steps; ++s, alpha *= 0.5) {
         Jn = rollout(alpha, s == 0);
+        ++rep.rollouts;
         const double expected = -(alpha * dv1 + alpha * alpha * dv2);
         if (std::isfinite(Jn) && J - Jn >= prm.line_search_c1 * expected && Jn < J) {
           accepted = true;
@@ -516,9 +517,10 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
       }
     }
     PhaseClock outer_clock(&times.outer);
-    rep.violation = prob_.maxViolation(X_, U_);
+    int worst_k = -1, worst_r = -1;
+    rep.violation = prob_.maxViolation(X_, U_, &worst_k, &worst_r);
     logDebug("altro: outer ", outer, " iterations ", total, " violation ", rep.violation,
-             " AL cost ", J, " rho ", rho);
+             " (knot ", worst_k, ", row ", worst_r, ") AL cost ", J, " rho ", rho);
     if (rep.violation <= prm.constraint_tol) {
       rep.converged = true;
       break;
