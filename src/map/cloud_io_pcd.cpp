@@ -342,6 +342,11 @@ Outcome decodePcd(std::string_view bytes, PointCollector* out) {
   if (h.points == 0) return Outcome::success();  // PCL cannot read some empty bodies
 
   QuietPcl quiet;
+  // PCL reads the header only up to our DATA line: its readHeader keeps parsing lines after
+  // DATA that start with a keyword, and a body line "POINTS 99999999999999999" made it
+  // allocate POINTS x point size (fuzzer-found) before any check of ours could run.
+  MemoryStreamBuf header_buf(bytes.substr(0, h.data_idx));
+  std::istream header_is(&header_buf);
   MemoryStreamBuf buf(bytes);
   std::istream is(&buf);
   pcl::PCDReader reader;
@@ -350,7 +355,8 @@ Outcome decodePcd(std::string_view bytes, PointCollector* out) {
   Eigen::Quaternionf orientation;
   int version = 0, data_type = -1;
   unsigned int data_idx = 0;
-  if (reader.readHeader(is, cloud, origin, orientation, version, data_type, data_idx) != 0) {
+  if (reader.readHeader(header_is, cloud, origin, orientation, version, data_type, data_idx) !=
+      0) {
     return Outcome::io("PCL rejected the header");
   }
   if (data_type != h.data_type || data_idx != h.data_idx || cloud.point_step != h.point_step ||

@@ -879,6 +879,19 @@ TEST_F(CloudIo, PcdTrailingBytesAndUnknownVersionWarn) {
   EXPECT_TRUE(warn.lines.empty());
 }
 
+// Fuzzer-found: PCL's readHeader went on parsing body lines that start with a header keyword,
+// and "POINTS 9999999999999999" made it allocate 10^16 points before any check. The body here
+// is exactly two points whose 24 bytes read as that line.
+TEST_F(CloudIo, PcdBodyLinesAreNotParsedAsHeader) {
+  const std::string body = "POINTS 9999999999999999\n";
+  ASSERT_EQ(body.size(), 24u);
+  writeBytes(path("kw.pcd"), pcdHeader(2, "binary") + body);
+  WarnCapture quiet;
+  auto r = loadCloud(path("kw.pcd"));
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.value.size(), 2u);
+}
+
 // --- issue 10 item 6: atomic output -----------------------------------------------------------
 
 TEST_F(CloudIo, SaveReplacesTheFileAtomically) {
