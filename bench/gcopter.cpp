@@ -153,13 +153,13 @@ int productMain(int maps, int repeats, const std::string& types, const std::stri
   std::printf("bench_gcopter: %zu generated maps, %s paths, %d back-end runs each; load average "
               "%.2f %.2f %.2f\n",
               cases.size(), frontend.c_str(), repeats, load[0], load[1], load[2]);
-  std::printf("%-10s %7s %6s %9s %8s %8s %8s %6s %6s %7s %7s %7s %7s %9s %8s\n", "map", "ok",
-              "valid", "wall[ms]", "cpu[ms]", "p90[ms]", "max[ms]", "iters", "evals", "setup",
-              "opt", "check", "pieces", "dur[s]", "jerk");
+  std::printf("%-10s %7s %6s %9s %8s %8s %8s %6s %6s %7s %7s %7s %7s %9s %8s %8s\n", "map",
+              "ok", "valid", "wall[ms]", "cpu[ms]", "p90[ms]", "max[ms]", "iters", "evals",
+              "setup", "opt", "check", "pieces", "dur[s]", "jerk", "cost");
   int invalid = 0;
   for (const std::string& type : type_list) {
     std::vector<double> wall, cpu, iters, evals, setup, opt, check, pieces, duration, jerk,
-        attempts;
+        attempts, cost;
     int n = 0, ok = 0, valid = 0;
     std::map<std::string, int> failures;
     for (const auto& c : cases) {
@@ -204,19 +204,21 @@ int productMain(int maps, int repeats, const std::string& types, const std::stri
       duration.push_back(r.value.duration());
       attempts.push_back(r.stats["attempts"]);
       jerk.push_back(r.value.integralSquaredDerivative(3));
+      cost.push_back(r.stats["cost"]);
     }
     std::printf(
         "%-10s %3d/%-3d %6d %9.2f %8.2f %8.2f %8.2f %6.0f %6.0f %7.2f %7.2f %7.2f %7.1f %9.3f "
-        "%8.2f\n",
+        "%8.2f %8.2f\n",
         type.c_str(), ok, n, valid, median(wall), median(cpu), quantile(wall, 0.9),
         wall.empty() ? NAN : *std::max_element(wall.begin(), wall.end()), median(iters),
         median(evals), median(setup), median(opt), median(check), median(pieces),
-        median(duration), median(jerk));
+        median(duration), median(jerk), median(cost));
     if (verbose)
       for (size_t i = 0; i < duration.size(); ++i)
-        std::printf("  %s map %zu: duration %.4f s jerk %.3f iterations %.0f attempts %.0f "
-                    "cpu %.2f ms\n",
-                    type.c_str(), i, duration[i], jerk[i], iters[i], attempts[i], cpu[i]);
+        std::printf("  %s map %zu: duration %.4f s jerk %.3f cost %.4f iterations %.0f "
+                    "evaluations %.0f attempts %.0f cpu %.2f ms\n",
+                    type.c_str(), i, duration[i], jerk[i], cost[i], iters[i], evals[i],
+                    attempts[i], cpu[i]);
     for (const auto& kv : failures)
       std::printf("%12s failure x%d: %s\n", "", kv.second, kv.first.c_str());
   }
