@@ -31,26 +31,69 @@ bool gradientSmall(const Eigen::VectorXd& g, const Eigen::VectorXd& x, double to
   return g.lpNorm<Eigen::Infinity>() <= tol * std::max(1.0, x.lpNorm<Eigen::Infinity>());
 }
 
-// Lewis & Overton (2013) weak-Wolfe bracketing: bisect after an Armijo failure, double
-// (until bracketed) after a curvature failure. Returns true with x, f, g at the accepted
-// step.
+// Minimiser of the cubic through (a, fa, da) and (b, fb, db) (function value and
+// directional derivative at two steps; Nocedal & Wright eq. 3.59); NaN if the cubic has no
+// minimiser.
+double cubicMinimizer(double a, double fa, double da, double b, double fb, double db) {
+  const double d1 = da + db - 3.0 * (fa - fb) / (a - b);
+  const double disc = d1 * d1 - da * db;
+  if (!(disc >= 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  const double d2 = std::copysign(std::sqrt(disc), b - a);
+  const double den = db - da + 2.0 * d2;
+  if (den == 0.0) return std::numeric_limits<double>::quiet_NaN();
+  return b - (b - a) * (db + d2 - d1) / den;
+}
+
+// Lewis & Overton (2013) weak-Wolfe bracketing: shrink the bracket after an Armijo failure,
+// grow the step (until bracketed) after a curvature failure. The next trial is the cubic
+// fitted to the two bracket ends' values and slopes, safeguarded to the middle 80 % of the
+// bracket (to [2, 8] x the step while unbracketed); plain bisection / doubling when the fit
+// is unusable (a non-finite end). On the product's maps the fit needs about half the trial
+// steps of pure bisection / doubling, whose line searches took up to 12 evaluations.
+// Returns true with x, f, g at the accepted step.
 bool weakWolfe(const Objective& obj, const Eigen::VectorXd& x0, double f0, double g0d,
                const Eigen::VectorXd& d, double step, const MinimizerOptions& o, Eigen::VectorXd* x,
                double* f, Eigen::VectorXd* g, int* evals) {
-  double lo = 0.0, hi = std::numeric_limits<double>::infinity();
+  const double inf = std::numeric_limits<double>::infinity();
+  double lo = 0.0, hi = inf;
+  double f_lo = f0, d_lo = g0d, f_hi = inf, d_hi = inf;
+  int last_side = 0, same_side = 0;  // +1: the trial became hi, -1: lo
   for (int it = 0; it < o.max_line_search; ++it) {
     *x = x0 + step * d;
     *f = obj(*x, g);
     ++*evals;
-    if (!std::isfinite(*f) || !g->allFinite() || *f > f0 + o.armijo * step * g0d) {
+    const bool finite = std::isfinite(*f) && g->allFinite();
+    const double dd = finite ? g->dot(d) : inf;
+    const int side = !finite || *f > f0 + o.armijo * step * g0d ? 1 : -1;
+    same_side = side == last_side ? same_side + 1 : 0;
+    last_side = side;
+    if (side > 0) {
       hi = step;
-    } else if (g->dot(d) < o.wolfe * g0d) {
+      f_hi = finite ? *f : inf;
+      d_hi = dd;
+    } else if (dd < o.wolfe * g0d) {
       lo = step;
+      f_lo = *f;
+      d_lo = dd;
     } else {
       return true;
     }
-    step = std::isfinite(hi) ? 0.5 * (lo + hi) : 2.0 * lo;
-    if (std::isfinite(hi) && hi - lo < o.min_step) break;
+    if (std::isfinite(hi)) {
+      if (hi - lo < o.min_step) break;
+      const double w = hi - lo;
+      double t = std::isfinite(f_hi) && std::isfinite(d_hi)
+                     ? cubicMinimizer(lo, f_lo, d_lo, hi, f_hi, d_hi)
+                     : std::numeric_limits<double>::quiet_NaN();
+      // A third trial in a row on the same side: the cubic is a poor model here (a penalty
+      // kink), bisect.
+      if (!std::isfinite(t) || same_side >= 2) t = lo + 0.5 * w;
+      step = std::min(std::max(t, lo + 0.1 * w), hi - 0.1 * w);
+    } else {
+      // Extrapolate from the start and the curvature-failing step.
+      double t = cubicMinimizer(0.0, f0, g0d, lo, f_lo, d_lo);
+      if (!std::isfinite(t)) t = 2.0 * lo;
+      step = std::min(std::max(t, 2.0 * lo), 8.0 * lo);
+    }
   }
   return false;
 }

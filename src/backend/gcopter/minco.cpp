@@ -23,44 +23,147 @@ void BandedSystem::resize(int n, int lower, int upper) {
 
 void BandedSystem::setZero() { std::fill(data_.begin(), data_.end(), 0.0); }
 
-bool BandedSystem::factorize(double min_pivot) {
-  for (int k = 0; k < n_; ++k) {
-    const double pivot = (*this)(k, k);
+// The three routines below are written once over raw row pointers (row i's diagonal at
+// a + i * w + lower; entry (i, j) at that + j - i) and instantiated for MINCO's bandwidths
+// 6/6 as compile-time constants, so the inner loops unroll: the generic (i, j) indexing was
+// a quarter of the cost function's instructions. Same operations in the same order as the
+// textbook loops, so the results are bitwise those of the generic instance.
+namespace {
+
+template <int kLower, int kUpper>
+bool bandFactorize(double* a, int n, int lower, int upper, double min_pivot) {
+  const int L = kLower >= 0 ? kLower : lower, U = kUpper >= 0 ? kUpper : upper, w = L + U + 1;
+  for (int k = 0; k < n; ++k) {
+    const double* rk = a + static_cast<size_t>(k) * w + L;
+    const double pivot = rk[0];
     if (!std::isfinite(pivot) || std::abs(pivot) <= min_pivot) return false;
-    const int i_end = std::min(n_ - 1, k + lower_);
-    const int j_end = std::min(n_ - 1, k + upper_);
+    const int i_end = std::min(n - 1, k + L);
+    const int j_cnt = std::min(n - 1, k + U) - k;
     for (int i = k + 1; i <= i_end; ++i) {
-      double& lik = (*this)(i, k);
+      double* ri = a + static_cast<size_t>(i) * w + L - i;  // ri[j] = entry (i, j)
+      double& lik = ri[k];
       if (lik == 0.0) continue;
       lik /= pivot;
-      for (int j = k + 1; j <= j_end; ++j) (*this)(i, j) -= lik * (*this)(k, j);
+      const double l = lik;
+      if (j_cnt == U) {
+        for (int jj = 1; jj <= U; ++jj) ri[k + jj] -= l * rk[jj];
+      } else {
+        for (int jj = 1; jj <= j_cnt; ++jj) ri[k + jj] -= l * rk[jj];
+      }
     }
   }
   return true;
 }
 
-void BandedSystem::solve(Eigen::MatrixX3d* bp) const {
-  Eigen::MatrixX3d& b = *bp;
-  for (int i = 0; i < n_; ++i) {  // L y = b (unit diagonal)
-    for (int j = std::max(0, i - lower_); j < i; ++j) b.row(i) -= (*this)(i, j) * b.row(j);
+// Solves for the three right-hand sides (columns x, y, z) together so that every matrix
+// entry is loaded once; each column sees the same operations in the same order as alone.
+template <int kLower, int kUpper>
+void bandSolve(const double* a, int n, int lower, int upper, double* x, double* y, double* z) {
+  const int L = kLower >= 0 ? kLower : lower, U = kUpper >= 0 ? kUpper : upper, w = L + U + 1;
+  for (int i = 0; i < n; ++i) {  // L y = b (unit diagonal), j ascending
+    const double* ri = a + static_cast<size_t>(i) * w + L - i;
+    double u = x[i], v = y[i], t = z[i];
+    if (i >= L) {
+      for (int jj = L; jj >= 1; --jj) {
+        const double e = ri[i - jj];
+        u -= e * x[i - jj];
+        v -= e * y[i - jj];
+        t -= e * z[i - jj];
+      }
+    } else {
+      for (int j = 0; j < i; ++j) {
+        u -= ri[j] * x[j];
+        v -= ri[j] * y[j];
+        t -= ri[j] * z[j];
+      }
+    }
+    x[i] = u;
+    y[i] = v;
+    z[i] = t;
   }
-  for (int i = n_ - 1; i >= 0; --i) {  // U x = y
-    const int j_end = std::min(n_ - 1, i + upper_);
-    for (int j = i + 1; j <= j_end; ++j) b.row(i) -= (*this)(i, j) * b.row(j);
-    b.row(i) /= (*this)(i, i);
+  for (int i = n - 1; i >= 0; --i) {  // U x = y, j ascending
+    const double* ri = a + static_cast<size_t>(i) * w + L - i;
+    const int j_end = std::min(n - 1, i + U);
+    double u = x[i], v = y[i], t = z[i];
+    if (j_end == i + U) {
+      for (int jj = 1; jj <= U; ++jj) {
+        const double e = ri[i + jj];
+        u -= e * x[i + jj];
+        v -= e * y[i + jj];
+        t -= e * z[i + jj];
+      }
+    } else {
+      for (int j = i + 1; j <= j_end; ++j) {
+        u -= ri[j] * x[j];
+        v -= ri[j] * y[j];
+        t -= ri[j] * z[j];
+      }
+    }
+    const double d = ri[i];
+    x[i] = u / d;
+    y[i] = v / d;
+    z[i] = t / d;
   }
 }
 
+template <int kLower, int kUpper>
+void bandSolveTranspose(const double* a, int n, int lower, int upper, double* x, double* y,
+                        double* z) {
+  const int L = kLower >= 0 ? kLower : lower, U = kUpper >= 0 ? kUpper : upper, w = L + U + 1;
+  // Entry (j, i) of row j at a[j * w + L + i - j]: walking down column i steps by w - 1.
+  const int down = w - 1;
+  for (int i = 0; i < n; ++i) {  // U^T y = b, j ascending
+    const int j0 = std::max(0, i - U);
+    const double* e = a + static_cast<size_t>(j0) * w + L + i - j0;  // entry (j0, i)
+    double u = x[i], v = y[i], t = z[i];
+    for (int j = j0; j < i; ++j, e += down) {
+      u -= *e * x[j];
+      v -= *e * y[j];
+      t -= *e * z[j];
+    }
+    const double d = *e;  // entry (i, i)
+    x[i] = u / d;
+    y[i] = v / d;
+    z[i] = t / d;
+  }
+  for (int i = n - 1; i >= 0; --i) {  // L^T x = y, j ascending
+    const int j_end = std::min(n - 1, i + L);
+    if (j_end == i) continue;
+    const double* e = a + static_cast<size_t>(i + 1) * w + L - 1;  // entry (i + 1, i)
+    double u = x[i], v = y[i], t = z[i];
+    for (int j = i + 1; j <= j_end; ++j, e += down) {
+      u -= *e * x[j];
+      v -= *e * y[j];
+      t -= *e * z[j];
+    }
+    x[i] = u;
+    y[i] = v;
+    z[i] = t;
+  }
+}
+
+}  // namespace
+
+bool BandedSystem::factorize(double min_pivot) {
+  if (lower_ == kBandwidth && upper_ == kBandwidth)
+    return bandFactorize<kBandwidth, kBandwidth>(data_.data(), n_, lower_, upper_, min_pivot);
+  return bandFactorize<-1, -1>(data_.data(), n_, lower_, upper_, min_pivot);
+}
+
+void BandedSystem::solve(Eigen::MatrixX3d* bp) const {
+  double *x = bp->col(0).data(), *y = bp->col(1).data(), *z = bp->col(2).data();
+  if (lower_ == kBandwidth && upper_ == kBandwidth)
+    bandSolve<kBandwidth, kBandwidth>(data_.data(), n_, lower_, upper_, x, y, z);
+  else
+    bandSolve<-1, -1>(data_.data(), n_, lower_, upper_, x, y, z);
+}
+
 void BandedSystem::solveTranspose(Eigen::MatrixX3d* bp) const {
-  Eigen::MatrixX3d& b = *bp;
-  for (int i = 0; i < n_; ++i) {  // U^T y = b
-    for (int j = std::max(0, i - upper_); j < i; ++j) b.row(i) -= (*this)(j, i) * b.row(j);
-    b.row(i) /= (*this)(i, i);
-  }
-  for (int i = n_ - 1; i >= 0; --i) {  // L^T x = y
-    const int j_end = std::min(n_ - 1, i + lower_);
-    for (int j = i + 1; j <= j_end; ++j) b.row(i) -= (*this)(j, i) * b.row(j);
-  }
+  double *x = bp->col(0).data(), *y = bp->col(1).data(), *z = bp->col(2).data();
+  if (lower_ == kBandwidth && upper_ == kBandwidth)
+    bandSolveTranspose<kBandwidth, kBandwidth>(data_.data(), n_, lower_, upper_, x, y, z);
+  else
+    bandSolveTranspose<-1, -1>(data_.data(), n_, lower_, upper_, x, y, z);
 }
 
 // ----------------------------------------------------------------------------- MINCO
@@ -89,6 +192,26 @@ void MincoS3::reset(const Eigen::Matrix3d& head, const Eigen::Matrix3d& tail, in
 namespace {
 // Which end-of-piece derivative each row of knot block evaluates (see minco.h).
 constexpr int kKnotRowDerivative[6] = {3, 4, 0, 0, 1, 2};
+
+// quinticBasis(t, d) for d = 0..5 at once (row d), from one power table: the system and
+// its gradient need six rows per knot, and building each row alone was 3 % of the cost
+// function. Same products as quinticBasis, so the entries are bitwise equal.
+struct BasisRows {
+  explicit BasisRows(double t) {
+    double pw[kCoeffs];
+    pw[0] = 1.0;
+    for (int k = 1; k < kCoeffs; ++k) pw[k] = pw[k - 1] * t;
+    for (int d = 0; d < kCoeffs; ++d) {
+      for (int k = 0; k < d; ++k) rows[d](k) = 0.0;
+      for (int k = d; k < kCoeffs; ++k) {
+        double f = 1.0;
+        for (int j = 0; j < d; ++j) f *= static_cast<double>(k - j);
+        rows[d](k) = f * pw[k - d];
+      }
+    }
+  }
+  Eigen::Matrix<double, 1, 6> rows[kCoeffs];
+};
 }  // namespace
 
 bool MincoS3::generate(const Eigen::Matrix3Xd& q, const Eigen::VectorXd& T) {
@@ -105,9 +228,10 @@ bool MincoS3::generate(const Eigen::Matrix3Xd& q, const Eigen::VectorXd& T) {
   c_.row(2) = head_.col(2).transpose();
   for (int i = 0; i + 1 < n_; ++i) {
     const int r0 = kCoeffs * i + 3, c0 = kCoeffs * i, c1 = kCoeffs * (i + 1);
+    const BasisRows basis(T(i));
     for (int k = 0; k < 6; ++k) {
       const int d = kKnotRowDerivative[k];
-      const auto beta = quinticBasis(T(i), d);
+      const auto& beta = basis.rows[d];
       for (int j = d; j < kCoeffs; ++j) m_(r0 + k, c0 + j) = beta(j);
     }
     // Continuity rows subtract the next piece's derivative at tau = 0 (d! c_d).
@@ -119,8 +243,9 @@ bool MincoS3::generate(const Eigen::Matrix3Xd& q, const Eigen::VectorXd& T) {
     c_.row(r0 + 2) = q.col(i).transpose();
   }
   const int rl = kCoeffs * n_ - 3, cl = kCoeffs * (n_ - 1);
+  const BasisRows last(T(n_ - 1));
   for (int d = 0; d < 3; ++d) {
-    const auto beta = quinticBasis(T(n_ - 1), d);
+    const auto& beta = last.rows[d];
     for (int j = d; j < kCoeffs; ++j) m_(rl + d, cl + j) = beta(j);
     c_.row(rl + d) = tail_.col(d).transpose();
   }
@@ -168,17 +293,16 @@ void MincoS3::propagateGradient(const Eigen::MatrixX3d& partial_c, const Eigen::
     const int r0 = kCoeffs * i + 3;
     const auto ci = c_.middleRows<kCoeffs>(kCoeffs * i);
     grad_q->col(i) = g.row(r0 + 2).transpose();
+    const BasisRows basis(T_(i));
     double s = 0.0;
-    for (int k = 0; k < 6; ++k) {
-      const auto beta = quinticBasis(T_(i), kKnotRowDerivative[k] + 1);
-      s += g.row(r0 + k).dot(beta * ci);
-    }
+    for (int k = 0; k < 6; ++k) s += g.row(r0 + k).dot(basis.rows[kKnotRowDerivative[k] + 1] * ci);
     (*grad_t)(i) -= s;
   }
   const int rl = kCoeffs * n_ - 3;
   const auto cl = c_.middleRows<kCoeffs>(kCoeffs * (n_ - 1));
+  const BasisRows last(T_(n_ - 1));
   double s = 0.0;
-  for (int d = 0; d < 3; ++d) s += g.row(rl + d).dot(quinticBasis(T_(n_ - 1), d + 1) * cl);
+  for (int d = 0; d < 3; ++d) s += g.row(rl + d).dot(last.rows[d + 1] * cl);
   (*grad_t)(n_ - 1) -= s;
 }
 

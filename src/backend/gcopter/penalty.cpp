@@ -114,13 +114,16 @@ double addSampledPenalties(const PenaltySetup& s, const std::vector<Polytope>& p
         auto viol_all = viol_buf.head(faces);
         viol_all.noalias() = poly.A * pos;  // in place: "A * pos - b" evaluated A * pos into a
         viol_all -= poly.b;                 // heap temporary at every sample
-        for (int f = 0; f < faces; ++f) {
-          const double viol = viol_buf(f);
-          if (viol > 0.0) {
-            const double pen = s.w_corridor * smoothedL1(viol, mu, &d);
-            P += pen;
-            acc_terms.corridor += pen * h * (j == 0 || j == K ? 0.5 : 1.0);
-            gp += s.w_corridor * d * poly.A.row(f).transpose();
+        // Most samples are inside every face: one vectorised max skips the per-face loop.
+        if (viol_all.maxCoeff() > 0.0) {
+          for (int f = 0; f < faces; ++f) {
+            const double viol = viol_buf(f);
+            if (viol > 0.0) {
+              const double pen = s.w_corridor * smoothedL1(viol, mu, &d);
+              P += pen;
+              acc_terms.corridor += pen * h * (j == 0 || j == K ? 0.5 : 1.0);
+              gp += s.w_corridor * d * poly.A.row(f).transpose();
+            }
           }
         }
       }

@@ -88,14 +88,16 @@ Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& 
   pen_.tilt_max = params_.max_tilt;
   pen_.vehicle = in.vehicle;
 
-  // Overlap vertices by (polytope, polytope) of the input order, computed once.
+  // Overlap vertices by (polytope, polytope) of the input order, computed once. The overlap
+  // is closed by the box faces of polys_[a] only (a second copy of the box doubled the work
+  // of the O(m^3) enumeration for the same vertices, found in the same order).
   std::map<std::pair<int, int>, Result<Eigen::Matrix3Xd>> overlap_cache;
   auto overlap = [&](int a, int b) -> const Result<Eigen::Matrix3Xd>& {
     auto it = overlap_cache.find({a, b});
     if (it == overlap_cache.end())
       it = overlap_cache
                .emplace(std::make_pair(a, b),
-                        enumerateVertices(intersect(polys_[a], polys_[b]), params_.vertex_tol))
+                        enumerateVertices(intersect(polys_[a], polys[b]), params_.vertex_tol))
                .first;
     return it->second;
   };
@@ -240,6 +242,8 @@ Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& 
   for (int i = 0; i < n_; ++i) {
     for (int s = 0; s < split[i]; ++s) {
       piece_poly_.push_back(i);
+      // Penalised against the input faces: the closing box only makes the vertex
+      // enumeration finite, it is no constraint, and its six faces were work at every sample.
       piece_polys_.push_back(polys_[i]);
       if (s + 1 < split[i]) {  // interior waypoint of P_i on the initial path segment
         const double frac = static_cast<double>(s + 1) / split[i];
