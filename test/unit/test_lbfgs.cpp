@@ -140,4 +140,36 @@ TEST(Lbfgs, RelativeCostToleranceStopsEarly) {
   EXPECT_EQ(z(1), y(1));
 }
 
+// The first trial step of the hand-written L-BFGS moves x by 1 (step 1/|g|). On a 1-D
+// quadratic whose minimum is far beyond (or far short of) that, the weak-Wolfe search has to
+// grow (shrink) the step: the cubic fit to the bracket ends reaches an acceptable step in
+// far fewer trials than doubling (1, 2, ..., 128: 8 trials) or bisection (10 trials).
+TEST(Lbfgs, InterpolatingLineSearchNeedsFewTrials) {
+  auto quad = [](double centre, double scale) {
+    return [centre, scale](const Eigen::VectorXd& x, Eigen::VectorXd* g) {
+      (*g)(0) = 2.0 * scale * (x(0) - centre);
+      return scale * (x(0) - centre) * (x(0) - centre);
+    };
+  };
+  MinimizerOptions one;
+  one.max_iterations = 1;  // evaluations = 1 + the first line search's trials
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(1);
+  const auto far = minimizeLbfgs(quad(1000.0, 1.0), &x, one, StopCondition());
+  EXPECT_EQ(far.iterations, 1);
+  EXPECT_LE(far.evaluations, 1 + 4);  // 1, 8, 64, 512
+  EXPECT_GT(x(0), 100.0);             // |g| <= 0.9 |g0| holds beyond x = 100
+  x.setZero();
+  const auto near = minimizeLbfgs(quad(1e-3, 1e6), &x, one, StopCondition());
+  EXPECT_EQ(near.iterations, 1);
+  EXPECT_LE(near.evaluations, 1 + 6);
+  EXPECT_GT(x(0), 1e-4);  // curvature condition
+  EXPECT_LT(x(0), 2e-3);  // sufficient decrease
+  // And the minimiser still converges on both.
+  MinimizerOptions full;
+  full.rel_cost_tol = 1e-14;
+  x.setZero();
+  minimizeLbfgs(quad(1000.0, 1.0), &x, full, StopCondition());
+  EXPECT_NEAR(x(0), 1000.0, 1e-3);
+}
+
 INSTANTIATE_TEST_SUITE_P(Both, MinimizerTest, ::testing::Values(0, 1));

@@ -295,7 +295,8 @@ void MincoS3::propagateGradient(const Eigen::MatrixX3d& partial_c, const Eigen::
     grad_q->col(i) = g.row(r0 + 2).transpose();
     const BasisRows basis(T_(i));
     double s = 0.0;
-    for (int k = 0; k < 6; ++k) s += g.row(r0 + k).dot(basis.rows[kKnotRowDerivative[k] + 1] * ci);
+    for (int k = 0; k < 6; ++k)
+      s += g.row(r0 + k).dot(basis.rows[kKnotRowDerivative[k] + 1] * ci);
     (*grad_t)(i) -= s;
   }
   const int rl = kCoeffs * n_ - 3;
