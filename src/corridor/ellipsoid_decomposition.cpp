@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <vector>
 
@@ -28,6 +29,7 @@ constexpr double kContainTol = 1e-9;       // [m] path containment tolerance
 constexpr double kCollinearTol = 1e-9;     // [m] sampled points this close to a line are on it
 constexpr double kCentreClearance = 1e-6;  // [m] planes pass this far inside obstacle centres
 constexpr double kRadiusCapFactor = 1.0;   // Chebyshev cap: the local box half-size (xy)
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Ellipsoid {
   Vec3 c = Vec3::Zero();
@@ -60,117 +62,240 @@ struct Points {
   Vec3 at(size_t i) const { return Vec3(x[i], y[i], z[i]); }
 };
 
-// n voxels of a row: flags as in classifyOccupied; bit 0 of the result = some surface voxel,
-// bit 1 = some interior voxel. c points at the row (c[-1], c[n] readable), a, b, d, e at its
-// four y/z neighbour rows. With a compile-time n (std::integral_constant) and restrict the
-// loop is one vector without alias checks.
+// n voxels of a row: out[t] = 0 free, 1 surface (occupied with a free 6-neighbour), 2 interior.
+// c points at the row (c[-1], c[n] readable), a, b, d, e at its four y/z neighbour rows. With a
+// compile-time n (std::integral_constant) and restrict the loop is one vector without alias
+// checks.
+// Returns whether some voxel is interior.
 template <typename Len>
 inline uint8_t classifyRun(const uint8_t* __restrict c, const uint8_t* __restrict a,
                            const uint8_t* __restrict b, const uint8_t* __restrict d,
                            const uint8_t* __restrict e, uint8_t* __restrict out, Len n) {
-  uint8_t any_surface = 0, any_interior = 0;
+  uint8_t any_interior = 0;
   for (int t = 0; t < static_cast<int>(n); ++t) {
     const uint8_t o = c[t] != 0;
     const uint8_t all = (c[t - 1] != 0) & (c[t + 1] != 0) & (a[t] != 0) & (b[t] != 0) &
                         (d[t] != 0) & (e[t] != 0);
     out[t] = static_cast<uint8_t>(o * (1 + all));
-    any_surface |= o & (all ^ 1);
     any_interior |= o & all;
   }
-  return static_cast<uint8_t>(any_surface | (any_interior << 1));
+  return any_interior;
 }
 
-// Occupied voxels of `map` in the index range [lo, hi], classified in one pass: flag 1 =
-// surface (some in-map 6-neighbour free), 2 = interior, 0 = free; flags are stored x-fastest
-// for the range; (*interior_rows)[row] says whether that row of the range has an interior
-// voxel. Surface centres are appended to *surface in z, y, x order. The inner loop
-// has no branches so the compiler vectorises it (the scan of a long segment's box visits
-// ~10^5 voxels; the per-voxel branches of a naive scan dominated the corridor's time).
-void classifyOccupied(const VoxelGrid& map, const Vec3i& lo, const Vec3i& hi, Points* surface,
-                      std::vector<uint8_t>* flags, std::vector<uint8_t>* interior_rows) {
-  surface->clear();
-  const Vec3i& dims = map.dims();
-  const int nx = hi.x() - lo.x() + 1, ny = hi.y() - lo.y() + 1, nz = hi.z() - lo.z() + 1;
-  flags->assign(static_cast<size_t>(std::max(nx, 0)) * std::max(ny, 0) * std::max(nz, 0), 0);
-  interior_rows->assign(static_cast<size_t>(std::max(ny, 0)) * std::max(nz, 0), 0);
-  if (nx <= 0 || ny <= 0 || nz <= 0) return;
-  // Surface voxels are a few per cent of the box: one reservation instead of regrowth.
-  surface->reserve(flags->size() / 16 + 64);
-  const uint8_t* occ = map.data().data();
-  const int64_t sy = dims.x(), sz = static_cast<int64_t>(dims.x()) * dims.y();
-  // Neighbours outside the map count as occupied (only an in-map free neighbour makes a
-  // surface voxel): rows beyond the map read this row of ones.
-  const std::vector<uint8_t> ones(dims.x() + 2, 1);
-  // This row's x-range [lo.x - 1, hi.x + 1] (ones beyond the map): only the box's part of
-  // the row is copied, not the whole map row.
-  std::vector<uint8_t> cur(nx + 2);
-  const int copy_lo = std::max(lo.x() - 1, 0), copy_hi = std::min(hi.x() + 1, dims.x() - 1);
-  const double res = map.resolution();
-  const Vec3 c0 = map.origin() + Vec3::Constant(0.5 * res);
-  uint8_t* f = flags->data();
-  uint8_t* has_interior = interior_rows->data();
-  for (int k = lo.z(); k <= hi.z(); ++k)
-    for (int j = lo.y(); j <= hi.y(); ++j, f += nx, ++has_interior) {
-      const int64_t row = k * sz + j * sy;
-      // A row without an occupied voxel in the range has only free flags (already 0).
-      {
-        const uint8_t* __restrict r = occ + row + lo.x();
-        uint8_t any = 0;
-        for (int t = 0; t < nx; ++t) any |= r[t];
-        if (!any) continue;
-      }
-      const uint8_t* ym = j > 0 ? occ + row - sy : ones.data();
-      const uint8_t* yp = j + 1 < dims.y() ? occ + row + sy : ones.data();
-      const uint8_t* zm = k > 0 ? occ + row - sz : ones.data();
-      const uint8_t* zp = k + 1 < dims.z() ? occ + row + sz : ones.data();
-      // cur[t + 1] is voxel lo.x + t of this row, with a one on either side at the map edge.
-      cur.front() = 1;
-      cur.back() = 1;
-      std::copy(occ + row + copy_lo, occ + row + copy_hi + 1, cur.begin() + (copy_lo - lo.x() + 1));
-      // Local restrict pointers and bounds: uint8_t stores alias everything otherwise and
-      // the loop would reload its bounds and not vectorise.
-      const uint8_t* __restrict c = cur.data() + 1;
-      const uint8_t* __restrict a = ym + lo.x();
-      const uint8_t* __restrict b = yp + lo.x();
-      const uint8_t* __restrict d = zm + lo.x();
-      const uint8_t* __restrict e = zp + lo.x();
-      uint8_t* __restrict out = f;
-      uint8_t any_surface = 0, any_interior = 0;
-      // Blocks of 16 voxels (one vector each); the last block is moved back to end at nx
-      // and recomputes a few voxels (same values) instead of a scalar tail, which for box
-      // rows of ~90 voxels cost as much as the vector part.
-      if (nx >= 16) {
-        for (int t0 = 0; t0 < nx; t0 += 16) {
-          const int s0 = std::min(t0, nx - 16);
-          const uint8_t any = classifyRun(c + s0, a + s0, b + s0, d + s0, e + s0, out + s0,
-                                          std::integral_constant<int, 16>());
-          any_surface |= any & 1;
-          any_interior |= any >> 1;
-        }
-      } else {
-        const uint8_t any = classifyRun(c, a, b, d, e, out, nx);
-        any_surface |= any & 1;
-        any_interior |= any >> 1;
-      }
-      *has_interior = any_interior;
-      if (!any_surface) continue;
-      const double y = c0.y() + j * res, z = c0.z() + k * res;
-      // Surface flags are the bytes with bit 0 set (flags are 0, 1, 2): 8 at a time.
-      int t = 0;
-      for (; t + 8 <= nx; t += 8) {
-        uint64_t w;
-        std::memcpy(&w, f + t, 8);
-        w &= 0x0101010101010101ULL;
-        while (w) {
-          const int i = t + __builtin_ctzll(w) / 8;
-          surface->push(c0.x() + (lo.x() + i) * res, y, z);
-          w &= w - 1;
-        }
-      }
-      for (; t < nx; ++t)
-        if (f[t] == 1) surface->push(c0.x() + (lo.x() + t) * res, y, z);
+// Inclusive x-index interval of one box row; empty when lo > hi.
+struct Span {
+  int lo = 1, hi = 0;
+  bool empty() const { return lo > hi; }
+};
+
+// The voxels of a seed's local box, classified lazily row by row: a seed needs the obstacles
+// near its segment and, once the first planes are known, only those the planes still admit
+// (measured on the bench maps: 11 % of the box voxels on mazes, 3 % on obstacle maps lie
+// inside the final planes), so classifying the whole box up front was half of the corridor's
+// time. Each row keeps the hull of its classified x-range; flags are as in classifyRun, stored
+// x-fastest for the box.
+class LocalBox {
+ public:
+  LocalBox(const VoxelGrid& map, const Vec3i& lo, const Vec3i& hi)
+      : map_(map), lo_(lo), hi_(hi), nx_(hi.x() - lo.x() + 1), ny_(hi.y() - lo.y() + 1),
+        nz_(hi.z() - lo.z() + 1) {
+    if (nx_ <= 0 || ny_ <= 0 || nz_ <= 0) nx_ = ny_ = nz_ = 0;
+    // Not initialised: only classified spans are ever read, and classify() writes all of one.
+    flags_.reset(new uint8_t[static_cast<size_t>(nx_) * ny_ * nz_]);
+    done_.assign(static_cast<size_t>(ny_) * nz_, Span());
+    interior_.assign(done_.size(), 0);
+    res_ = map.resolution();
+    c0_ = map.origin() + Vec3::Constant(0.5 * res_);
+    ones_.assign(static_cast<size_t>(map.dims().x()) + 2, 1);
+    cur_.resize(static_cast<size_t>(nx_) + 2 + 16);
+  }
+  bool empty() const { return nx_ == 0; }
+  const Vec3i& lo() const { return lo_; }
+  const Vec3i& hi() const { return hi_; }
+  double res() const { return res_; }
+  const Vec3& firstCentre() const { return c0_; }  // centre of voxel (0, 0, 0)
+
+  // Index interval of the voxel centres x with xlo <= x <= xhi (widened by one voxel against
+  // rounding: callers test the points exactly), clipped to the box.
+  Span span(double xlo, double xhi) const {
+    Span s;
+    if (!(xlo <= xhi)) return s;
+    // Clamped in double before the cast: bounds from near-zero normals are far outside int.
+    s.lo = static_cast<int>(std::clamp(std::floor((xlo - c0_.x()) / res_) - 1.0,
+                                       double(lo_.x()), double(hi_.x()) + 1.0));
+    s.hi = static_cast<int>(std::clamp(std::ceil((xhi - c0_.x()) / res_) + 1.0,
+                                       double(lo_.x()) - 1.0, double(hi_.x())));
+    return s;
+  }
+
+  // Whether the classified part of row (j, k) has an interior voxel.
+  bool hasInterior(int j, int k) const {
+    return interior_[static_cast<size_t>(k - lo_.z()) * ny_ + (j - lo_.y())] != 0;
+  }
+
+  // Calls f(x, y, z) for every voxel of row (j, k) in s with flag `want` (1 surface, 2
+  // interior), x ascending, classifying what is not yet classified.
+  template <class F>
+  void visit(int j, int k, Span s, uint8_t want, F&& f) {
+    if (s.empty()) return;
+    const size_t row = static_cast<size_t>(k - lo_.z()) * ny_ + (j - lo_.y());
+    Span& d = done_[row];
+    if (d.empty()) {
+      classify(j, k, s.lo, s.hi, row);
+      d = s;
+    } else {
+      // Keep one classified hull per row: the gap between two spans is classified too (the
+      // spans of one seed overlap nearly always).
+      if (s.lo < d.lo) classify(j, k, s.lo, d.lo - 1, row);
+      if (s.hi > d.hi) classify(j, k, d.hi + 1, s.hi, row);
+      d.lo = std::min(d.lo, s.lo);
+      d.hi = std::max(d.hi, s.hi);
     }
+    const uint8_t* fl = flags_.get() + row * nx_ - lo_.x();
+    const double y = c0_.y() + j * res_, z = c0_.z() + k * res_;
+    // Flags are 0, 1, 2: bit want - 1 of every byte, 8 bytes at a time.
+    const uint64_t mask = 0x0101010101010101ULL << (want - 1);
+    int i = s.lo;
+    for (; i + 8 <= s.hi + 1; i += 8) {
+      uint64_t w;
+      std::memcpy(&w, fl + i, 8);
+      w &= mask;
+      while (w) {
+        const int t = i + __builtin_ctzll(w) / 8;
+        f(c0_.x() + t * res_, y, z);
+        w &= w - 1;
+      }
+    }
+    for (; i <= s.hi; ++i)
+      if (fl[i] == want) f(c0_.x() + i * res_, y, z);
+  }
+
+ private:
+  // Classifies x indices [u, v] of row (j, k) into the row's flags.
+  void classify(int j, int k, int u, int v, size_t row) {
+    const Vec3i& dims = map_.dims();
+    const uint8_t* occ = map_.data().data();
+    const int64_t sy = dims.x(), sz = static_cast<int64_t>(dims.x()) * dims.y();
+    const int64_t base = k * sz + j * sy;
+    const int n = v - u + 1;
+    uint8_t* __restrict out = flags_.get() + row * nx_ + (u - lo_.x());
+    {
+      // A span without an occupied voxel is free.
+      const uint8_t* __restrict r = occ + base + u;
+      uint8_t any = 0;
+      for (int t = 0; t < n; ++t) any |= r[t];
+      if (!any) {
+        std::memset(out, 0, n);
+        return;
+      }
+    }
+    // Neighbours outside the map count as occupied (only an in-map free neighbour makes a
+    // surface voxel): rows beyond the map read a row of ones.
+    const uint8_t* ym = j > 0 ? occ + base - sy : ones_.data() + 1;
+    const uint8_t* yp = j + 1 < dims.y() ? occ + base + sy : ones_.data() + 1;
+    const uint8_t* zm = k > 0 ? occ + base - sz : ones_.data() + 1;
+    const uint8_t* zp = k + 1 < dims.z() ? occ + base + sz : ones_.data() + 1;
+    // cur_[t + 1] is voxel u + t, with its x neighbours (ones beyond the map).
+    cur_[0] = u > 0 ? occ[base + u - 1] : 1;
+    std::memcpy(cur_.data() + 1, occ + base + u, n);
+    cur_[n + 1] = v + 1 < dims.x() ? occ[base + v + 1] : 1;
+    // Local restrict pointers: uint8_t stores alias everything otherwise and the loop would
+    // reload its bounds and not vectorise.
+    const uint8_t* __restrict c = cur_.data() + 1;
+    const uint8_t* __restrict a = ym + u;
+    const uint8_t* __restrict b = yp + u;
+    const uint8_t* __restrict d = zm + u;
+    const uint8_t* __restrict e = zp + u;
+    // Blocks of 16 voxels (one vector each); the last block is moved back to end at n and
+    // recomputes a few voxels (same values) instead of a scalar tail, which on short rows
+    // cost as much as the vector part.
+    if (n >= 16) {
+      for (int t0 = 0; t0 < n; t0 += 16) {
+        const int s0 = std::min(t0, n - 16);
+        interior_[row] |= classifyRun(c + s0, a + s0, b + s0, d + s0, e + s0, out + s0,
+                                      std::integral_constant<int, 16>());
+      }
+    } else {
+      interior_[row] |= classifyRun(c, a, b, d, e, out, n);
+    }
+  }
+
+  const VoxelGrid& map_;
+  Vec3i lo_, hi_;
+  int nx_, ny_, nz_;
+  double res_ = 1.0;
+  Vec3 c0_;
+  std::unique_ptr<uint8_t[]> flags_;
+  std::vector<uint8_t> ones_, cur_, interior_;
+  std::vector<Span> done_;
+};
+
+// x-interval of the row (y, z) inside the quadric (p - c)^T M (p - c) <= D (M symmetric
+// positive definite); false if the row misses it.
+bool quadricRow(const Eigen::Matrix3d& M, const Vec3& c, double D, double y, double z,
+                double* xlo, double* xhi) {
+  const double dy = y - c.y(), dz = z - c.z();
+  const double a = M(0, 0), b = M(0, 1) * dy + M(0, 2) * dz;
+  const double q = M(1, 1) * dy * dy + 2.0 * M(1, 2) * dy * dz + M(2, 2) * dz * dz - D;
+  const double disc = b * b - a * q;
+  if (!(disc >= 0.0)) return false;
+  const double s = std::sqrt(disc);
+  *xlo = c.x() + (-b - s) / a;
+  *xhi = c.x() + (-b + s) / a;
+  return true;
 }
+
+// Planes n . p < lim, in structure-of-arrays form for the per-point filters.
+struct Planes {
+  std::vector<Vec3> normal;
+  std::vector<double> offset, support, lim;  // lim = offset - kInsideEps + support
+  size_t size() const { return normal.size(); }
+
+  // Row bounds, prepared by prepare() for the planes then present: x < a + b y + c z for the
+  // planes with n.x >= kMinNx (upper), x > a + b y + c z for n.x <= -kMinNx (lower), and the
+  // direct test of row() for the rest (a near-zero n.x would amplify rounding).
+  static constexpr double kMinNx = 1e-6;
+  std::vector<double> ua, ub, uc, la, lb, lc;
+  std::vector<size_t> flat;
+  void prepare() {
+    ua.clear(), ub.clear(), uc.clear(), la.clear(), lb.clear(), lc.clear(), flat.clear();
+    for (size_t pl = 0; pl < normal.size(); ++pl) {
+      const Vec3& n = normal[pl];
+      const double r = lim[pl] + kRowSlack;
+      if (n.x() >= kMinNx) {
+        ua.push_back(r / n.x()), ub.push_back(-n.y() / n.x()), uc.push_back(-n.z() / n.x());
+      } else if (n.x() <= -kMinNx) {
+        la.push_back(r / n.x()), lb.push_back(-n.y() / n.x()), lc.push_back(-n.z() / n.x());
+      } else {
+        flat.push_back(pl);
+      }
+    }
+  }
+  // x-interval of the row (y, z) admitted by every prepared plane, widened by kRowSlack (and
+  // the rounding of the prepared form, < 1e-7 m) so it holds every point the exact test keeps;
+  // false if empty. An interval narrower than its rounding comes back as one point.
+  bool row(double y, double z, double* xlo, double* xhi) const {
+    double lo = -kInf, hi = kInf;
+    for (size_t pl : flat) {
+      const Vec3& n = normal[pl];
+      const double r = lim[pl] + kRowSlack - n.y() * y - n.z() * z;
+      if (n.x() > 0.0)
+        hi = std::min(hi, r / n.x());
+      else if (n.x() < 0.0)
+        lo = std::max(lo, r / n.x());
+      else if (!(r > 0.0))
+        return false;
+    }
+    for (size_t i = 0; i < ua.size(); ++i) hi = std::min(hi, ua[i] + ub[i] * y + uc[i] * z);
+    for (size_t i = 0; i < la.size(); ++i) lo = std::max(lo, la[i] + lb[i] * y + lc[i] * z);
+    if (!(lo <= hi + 1e-6)) return false;
+    if (lo > hi) lo = hi = 0.5 * (lo + hi);
+    *xlo = lo;
+    *xhi = hi;
+    return true;
+  }
+  static constexpr double kRowSlack = 1e-9;  // [m]
+};
 
 // Squared ellipsoid distances of all points, d[i] = |R^T (p_i - c) ./ r|^2 (the same
 // operations as Ellipsoid::dist2, so ties break the same way), written per coordinate so the
@@ -196,37 +321,22 @@ void ellipsoidDist2(const Ellipsoid& E, const Points& P, std::vector<double>* d)
   }
 }
 
-// Liu et al.'s ellipsoid: the ball on [a, b], shrunk until no obstacle is strictly inside.
-Ellipsoid fitEllipsoid(const Vec3& a, const Vec3& b, const Points& obs, double default_radius) {
+// Liu et al.'s ellipsoid for a segment seed [a, b] (|b - a| >= kPointSeed): the ball on
+// [a, b], shrunk until no obstacle is strictly inside. `inside` holds the obstacles strictly
+// inside that ball (a plain distance test, ballRadius2()), in gathering order; the shrinking
+// loop only ever looks at these (E only shrinks: no obstacle re-enters).
+double ballRadius2(double len) { return 0.25 * len * len * (1.0 - kInsideEps); }
+
+Ellipsoid fitSegmentEllipsoid(const Vec3& a, const Vec3& b, Points inside) {
   Ellipsoid E;
   E.c = 0.5 * (a + b);
   const double len = (b - a).norm();
-  const size_t n = obs.size();
-  if (len < kPointSeed) {
-    double r2min = default_radius * default_radius;
-    for (size_t i = 0; i < n; ++i) {
-      const double dx = obs.x[i] - E.c.x(), dy = obs.y[i] - E.c.y(), dz = obs.z[i] - E.c.z();
-      r2min = std::min(r2min, dx * dx + dy * dy + dz * dz);
-    }
-    E.r = Vec3::Constant(std::max(std::sqrt(r2min), kPointSeed));
-    return E;
-  }
   const Vec3 e1 = (b - a) / len;
   Vec3 e2 = e1.unitOrthogonal();
   E.R.col(0) = e1;
   E.R.col(1) = e2;
   E.R.col(2) = e1.cross(e2);
   E.r = Vec3::Constant(0.5 * len);
-  // Obstacles strictly inside the starting ball (a plain distance test), copied out: the
-  // shrinking loop only ever looks at these (E only shrinks: no obstacle re-enters).
-  Points inside;
-  {
-    const double r2 = 0.25 * len * len * (1.0 - kInsideEps);
-    for (size_t i = 0; i < n; ++i) {
-      const double dx = obs.x[i] - E.c.x(), dy = obs.y[i] - E.c.y(), dz = obs.z[i] - E.c.z();
-      if (dx * dx + dy * dy + dz * dz < r2) inside.push(obs.x[i], obs.y[i], obs.z[i]);
-    }
-  }
   std::vector<double> d;
   // The closest point strictly inside E (first on ties) after dropping those on or outside
   // its boundary; -1 if none is left.
@@ -289,6 +399,19 @@ Ellipsoid fitEllipsoid(const Vec3& a, const Vec3& b, const Points& obs, double d
   return E;
 }
 
+// A point seed: the largest obstacle-free ball around it, at most default_radius.
+Ellipsoid fitPointBall(const Vec3& a, const Vec3& b, const Points& obs, double default_radius) {
+  Ellipsoid E;
+  E.c = 0.5 * (a + b);
+  double r2min = default_radius * default_radius;
+  for (size_t i = 0; i < obs.size(); ++i) {
+    const double dx = obs.x[i] - E.c.x(), dy = obs.y[i] - E.c.y(), dz = obs.z[i] - E.c.z();
+    r2min = std::min(r2min, dx * dx + dy * dy + dz * dz);
+  }
+  E.r = Vec3::Constant(std::max(std::sqrt(r2min), kPointSeed));
+  return E;
+}
+
 }  // namespace
 
 std::string EllipsoidDecomposition::paramsYaml() const { return toYaml(params_); }
@@ -299,7 +422,8 @@ std::string EllipsoidDecomposition::configure(const std::string& yaml) {
 }
 
 Polytope EllipsoidDecomposition::decomposeSegment(const Vec3& a, const Vec3& b,
-                                                  const VoxelGrid& map, int* obstacles) const {
+                                                  const VoxelGrid& map, int* obstacles,
+                                                  bool in_shells) const {
   const EllipsoidDecompositionParams& p = params_;
   Box box;
   box.lo = a.cwiseMin(b) - Vec3(p.local_xy_half, p.local_xy_half, p.local_z_down);
@@ -312,131 +436,195 @@ Polytope EllipsoidDecomposition::decomposeSegment(const Vec3& a, const Vec3& b,
   box.hi = box.hi.cwiseMin((mb.hi - m).cwiseMax(a.cwiseMax(b)));
   const Vec3i lo = map.toIndex(box.lo).cwiseMax(Vec3i::Zero());
   const Vec3i hi = map.toIndex(box.hi).cwiseMin(map.dims() - Vec3i::Ones());
-  Points obs;
-  std::vector<uint8_t> flags, interior_rows;
-  classifyOccupied(map, lo, hi, &obs, &flags, &interior_rows);
-  if (obstacles) *obstacles = static_cast<int>(obs.size());
-  const Ellipsoid E = fitEllipsoid(a, b, obs, 0.5 * box.size().minCoeff());
+  LocalBox local(map, lo, hi);
+  const double res = local.res();
+  const Vec3 c0 = local.firstCentre();
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  // f(j, k, y, z) for every row of the box whose centre line has y in [ylo, yhi] and z in
+  // [zlo, zhi] (widened by a voxel).
+  auto forRows = [&](auto&& f, double ylo = -kInf, double yhi = kInf, double zlo = -kInf,
+                     double zhi = kInf) {
+    auto range = [&](double l, double h, double o, int il, int ih, int* a, int* b) {
+      *a = static_cast<int>(std::clamp(std::floor((l - o) / res) - 1.0, double(il), ih + 1.0));
+      *b = static_cast<int>(std::clamp(std::ceil((h - o) / res) + 1.0, il - 1.0, double(ih)));
+    };
+    int j0, j1, k0, k1;
+    range(ylo, yhi, c0.y(), lo.y(), hi.y(), &j0, &j1);
+    range(zlo, zhi, c0.z(), lo.z(), hi.z(), &k0, &k1);
+    for (int k = k0; k <= k1; ++k)
+      for (int j = j0; j <= j1; ++j) f(j, k, c0.y() + j * res, c0.z() + k * res);
+  };
+  Planes planes;
+  // Surface voxel centres of the rows' parts inside the quadric (p - c)^T Q (p - c) <= D
+  // (enlarged against rounding; D = inf: whole rows) and admitted by every plane so far.
+  // Qi: the diagonal of Q's inverse (the quadric's y and z extents are sqrt(D Qi)).
+  auto gather = [&](const Eigen::Matrix3d& Q, const Vec3& Qi, const Vec3& c, double D,
+                    Points* out) {
+    out->clear();
+    planes.prepare();
+    const double Dq = D * (1.0 + 1e-6) + 1e-9;
+    const double ey = std::sqrt(Dq * Qi.y()) * (1.0 + 1e-9), ez = std::sqrt(Dq * Qi.z()) * (1.0 + 1e-9);
+    forRows(
+        [&](int j, int k, double y, double z) {
+          double xlo = -inf, xhi = inf;
+          if (std::isfinite(D) && !quadricRow(Q, c, Dq, y, z, &xlo, &xhi)) return;
+          double plo, phi;
+          if (!planes.row(y, z, &plo, &phi)) return;
+          local.visit(j, k, local.span(std::max(xlo, plo), std::min(xhi, phi)), 1,
+                      [&](double x, double yy, double zz) { out->push(x, yy, zz); });
+        },
+        c.y() - ey, c.y() + ey, c.z() - ez, c.z() + ez);
+  };
+
+  const double len = (b - a).norm();
+  Ellipsoid E;
+  if (len < kPointSeed) {
+    Points all;
+    gather(Eigen::Matrix3d::Identity(), Vec3::Ones(), a, inf, &all);
+    E = fitPointBall(a, b, all, 0.5 * box.size().minCoeff());
+  } else {
+    // The obstacles strictly inside the ball on [a, b] (gathered in its rows only).
+    Points ball, inside;
+    const Vec3 c = 0.5 * (a + b);
+    const double r2 = ballRadius2(len);
+    gather(Eigen::Matrix3d::Identity(), Vec3::Ones(), c, r2, &ball);
+    inside.reserve(ball.size());
+    for (size_t i = 0; i < ball.size(); ++i) {
+      const double dx = ball.x[i] - c.x(), dy = ball.y[i] - c.y(), dz = ball.z[i] - c.z();
+      if (dx * dx + dy * dy + dz * dz < r2) inside.push(ball.x[i], ball.y[i], ball.z[i]);
+    }
+    E = fitSegmentEllipsoid(a, b, std::move(inside));
+  }
 
   const double h = 0.5 * map.resolution();
   const Eigen::Matrix3d M = E.R * E.r.cwiseInverse().cwiseAbs2().asDiagonal() * E.R.transpose();
-  std::vector<Vec3> normals;
-  std::vector<double> offsets, supports;
-  // Repeatedly the closest obstacle (ellipsoid distance) not cut off yet adds a plane; each
-  // plane typically cuts off most of the rest, so this beats sorting. The live points are
-  // compacted in place (points consumed, order kept otherwise).
-  std::vector<double> dist;
-  auto addPlanes = [&](Points& pts) {
-    ellipsoidDist2(E, pts, &dist);
+  // The rows of a very flat ellipsoid's quadric are ill-conditioned: then the shells are
+  // skipped (one pass over what the planes admit, i.e. the whole box).
+  const bool shells = in_shells && E.r.minCoeff() >= 1e-3 * E.r.maxCoeff();
+  const Vec3 Mi = (E.R.array().square().matrix() * E.r.array().square().matrix());  // diag(M^-1)
+  // Repeatedly the closest obstacle (ellipsoid distance, first in gathering order on ties) not
+  // cut off yet adds a plane; each plane typically cuts off most of the rest, so this beats
+  // sorting. The live points are compacted in place, order kept.
+  auto addPlanes = [&](Points& pts, std::vector<double>& dist) {
     size_t n = pts.size();
     double* __restrict px = pts.x.data();
     double* __restrict py = pts.y.data();
     double* __restrict pz = pts.z.data();
     double* __restrict pd = dist.data();
-    auto argmin = [&]() {
-      size_t best = 0;
-      for (size_t i = 1; i < n; ++i)
-        if (pd[i] < pd[best]) best = i;
-      return best;
-    };
-    size_t best = argmin();
+    size_t best = 0;
+    for (size_t i = 1; i < n; ++i)
+      if (pd[i] < pd[best]) best = i;
     while (n > 0) {
       const Vec3 o(px[best], py[best], pz[best]);
-      --n;
-      px[best] = px[n];
-      py[best] = py[n];
-      pz[best] = pz[n];
-      pd[best] = pd[n];
       Vec3 nrm = M * (o - E.c);
       const double nn = nrm.norm();
-      if (!(nn > 0.0)) {
-        if (n > 0) best = argmin();
-        continue;
+      double nx = 0.0, ny = 0.0, nz = 0.0, lim = inf;  // no plane: only o is consumed
+      if (nn > 0.0) {
+        nrm /= nn;
+        // Half-cube support along n (voxel_margin), or a hair so the centre is strictly
+        // outside; never cut the seed segment.
+        const double support = p.voxel_margin ? h * nrm.cwiseAbs().sum() : kCentreClearance;
+        const double off = std::max(nrm.dot(o) - support, std::max(nrm.dot(a), nrm.dot(b)));
+        nx = nrm.x();
+        ny = nrm.y();
+        nz = nrm.z();
+        lim = off - kInsideEps + support;
+        planes.normal.push_back(nrm);
+        planes.offset.push_back(off);
+        planes.support.push_back(support);
+        planes.lim.push_back(lim);
       }
-      nrm /= nn;
-      // Half-cube support along n (voxel_margin), or a hair so the centre is strictly
-      // outside; never cut the seed segment.
-      const double support = p.voxel_margin ? h * nrm.cwiseAbs().sum() : kCentreClearance;
-      const double off = std::max(nrm.dot(o) - support, std::max(nrm.dot(a), nrm.dot(b)));
-      normals.push_back(nrm);
-      offsets.push_back(off);
-      supports.push_back(support);
-      // Keep the obstacles this plane does not cut off (order kept) and find the closest.
-      const double nx = nrm.x(), ny = nrm.y(), nz = nrm.z(), lim = off - kInsideEps + support;
-      size_t k = 0;
-      best = 0;
-      double best_d = std::numeric_limits<double>::infinity();
+      // Keep the obstacles this plane does not cut off except o, and find the closest.
+      size_t k = 0, next = 0;
+      double best_d = inf;
       for (size_t i = 0; i < n; ++i) {
         const double x = px[i], y = py[i], z = pz[i], dd = pd[i];
-        const bool keep = nx * x + ny * y + nz * z < lim;
+        const bool keep = (nx * x + ny * y + nz * z < lim) & (i != best);
         px[k] = x;
         py[k] = y;
         pz[k] = z;
         pd[k] = dd;
         if (keep && dd < best_d) {
           best_d = dd;
-          best = k;
+          next = k;
         }
         k += keep;
       }
       n = k;
+      best = next;
     }
   };
-  addPlanes(obs);
-  // Interior voxels are normally behind the surface planes, but a sliver polytope can reach
-  // one through a staircase edge between two surface voxels: cut those off as well.
-  // Only the x-interval of each row that every plane admits is tested (widened by a voxel
-  // against rounding; the exact test follows), so walls behind the planes cost one interval
-  // per row; rows without an interior voxel (most of the box) are skipped outright.
-  Points reached;
-  {
-    const int nx = hi.x() - lo.x() + 1;
-    const double res = map.resolution();
-    const Vec3 c0 = map.origin() + Vec3::Constant(0.5 * res);
-    const uint8_t* f = flags.data();
-    const uint8_t* has_interior = interior_rows.data();
-    for (int k = lo.z(); k <= hi.z(); ++k)
-      for (int j = lo.y(); j <= hi.y(); ++j, f += nx, ++has_interior) {
-        if (!*has_interior) continue;  // most rows: free space or surface only
-        const double y = c0.y() + j * res, z = c0.z() + k * res;
-        double xlo = -std::numeric_limits<double>::infinity(), xhi = -xlo;
-        for (size_t pl = 0; pl < normals.size() && xlo <= xhi; ++pl) {
-          const Vec3& n = normals[pl];
-          const double r = offsets[pl] - kInsideEps + supports[pl] - n.y() * y - n.z() * z;
-          if (n.x() > 0.0)
-            xhi = std::min(xhi, r / n.x());
-          else if (n.x() < 0.0)
-            xlo = std::max(xlo, r / n.x());
-          else if (!(r > 0.0))
-            xhi = -std::numeric_limits<double>::infinity();
-        }
-        if (!(xlo <= xhi)) continue;
-        // Clamped in double before the cast: a near-zero n.x() gives bounds far outside int.
-        const double ilo = std::clamp(std::floor((xlo - c0.x()) / res) - 1.0, double(lo.x()),
-                                      double(hi.x()) + 1.0);
-        const double ihi = std::clamp(std::ceil((xhi - c0.x()) / res) + 1.0,
-                                      double(lo.x()) - 1.0, double(hi.x()));
-        for (int i = static_cast<int>(ilo); i <= static_cast<int>(ihi); ++i) {
-          if (f[i - lo.x()] != 2) continue;
-          const Vec3 q(c0.x() + i * res, y, z);
-          bool inside = true;
-          for (size_t pl = 0; pl < normals.size() && inside; ++pl)
-            inside = normals[pl].dot(q) - supports[pl] < offsets[pl] - kInsideEps;
-          if (inside && box.contains(q)) reached.push(q.x(), q.y(), q.z());
-        }
+  // The greedy takes obstacles in increasing ellipsoid distance, so it can run shell by shell:
+  // all obstacles with distance^2 <= 4 first, then the rest of the box, gathered only where
+  // the planes so far admit it (the obstacles they cut off could never add a plane). This
+  // gives the planes of one pass over the whole box (test
+  // Corridor.ShellGatheringGivesTheSinglePassPlanes) from a fraction of its voxels.
+  constexpr double kShells[] = {4.0, std::numeric_limits<double>::infinity()};
+  Points pts;
+  std::vector<double> dist;
+  size_t examined = 0;
+  double inner = -inf;
+  for (double D : kShells) {
+    if (!shells) D = inf;
+    gather(M, Mi, E.c, D, &pts);
+    ellipsoidDist2(E, pts, &dist);
+    // Exactly this shell's obstacles that no plane cuts off.
+    size_t k = 0;
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const double x = pts.x[i], y = pts.y[i], z = pts.z[i];
+      bool keep = dist[i] > inner && dist[i] <= D;
+      for (size_t pl = 0; pl < planes.size() && keep; ++pl) {
+        const Vec3& n = planes.normal[pl];
+        keep = n.x() * x + n.y() * y + n.z() * z < planes.lim[pl];
       }
+      pts.x[k] = x;
+      pts.y[k] = y;
+      pts.z[k] = z;
+      dist[k] = dist[i];
+      k += keep;
+    }
+    pts.x.resize(k);
+    pts.y.resize(k);
+    pts.z.resize(k);
+    dist.resize(k);
+    examined += k;
+    addPlanes(pts, dist);
+    if (!std::isfinite(D)) break;
+    inner = D;
   }
-  addPlanes(reached);
+  if (obstacles) *obstacles = static_cast<int>(examined);
+
+  // Interior voxels are normally behind the surface planes, but a sliver polytope can reach
+  // one through a staircase edge between two surface voxels: cut those off as well. Only the
+  // x-interval of each row that every plane admits is looked at (the exact test follows); it
+  // lies inside what the last shell classified (more planes, smaller intervals), so rows
+  // whose classified part has no interior voxel are skipped.
+  Points reached;
+  planes.prepare();
+  forRows([&](int j, int k, double y, double z) {
+    if (!local.hasInterior(j, k)) return;
+    double xlo, xhi;
+    if (!planes.row(y, z, &xlo, &xhi)) return;
+    local.visit(j, k, local.span(xlo, xhi), 2, [&](double x, double yy, double zz) {
+      const Vec3 q(x, yy, zz);
+      bool inside = true;
+      for (size_t pl = 0; pl < planes.size() && inside; ++pl)
+        inside = planes.normal[pl].dot(q) - planes.support[pl] < planes.offset[pl] - kInsideEps;
+      if (inside && box.contains(q)) reached.push(q.x(), q.y(), q.z());
+    });
+  });
+  ellipsoidDist2(E, reached, &dist);
+  addPlanes(reached, dist);
   Polytope poly;
-  for (size_t f = 0; f < normals.size(); ++f) {
+  for (size_t f = 0; f < planes.size(); ++f) {
     // Drop planes that do not cut the local box (every corner satisfies them).
     bool cuts = false;
     for (int c = 0; c < 8 && !cuts; ++c) {
       const Vec3 corner((c & 1) ? box.hi.x() : box.lo.x(), (c & 2) ? box.hi.y() : box.lo.y(),
                         (c & 4) ? box.hi.z() : box.lo.z());
-      cuts = normals[f].dot(corner) > offsets[f];
+      cuts = planes.normal[f].dot(corner) > planes.offset[f];
     }
-    if (cuts) poly.addHalfspace(normals[f], offsets[f]);
+    if (cuts) poly.addHalfspace(planes.normal[f], planes.offset[f]);
   }
   const Polytope bp = Polytope::fromBox(box);
   return intersect(poly, bp);

@@ -319,3 +319,55 @@ TEST(Corridor, GuaranteesOnObstacleMaps) {
   }
   EXPECT_EQ(checked, 4);
 }
+
+// The shell-by-shell gathering of decomposeSegment (ball, obstacles within twice the
+// ellipsoid, then what the planes admit) must give exactly the planes of one pass over the
+// whole local box: random seeds (points, short and long segments, almost axis-parallel ones)
+// on random maps of several densities and on a maze, with and without voxel_margin.
+TEST(Corridor, ShellGatheringGivesTheSinglePassPlanes) {
+  int compared = 0, fewer = 0;
+  auto compare = [&](const EllipsoidDecomposition& gen, const Vec3& a, const Vec3& b,
+                     const VoxelGrid& map) {
+    int n_shells = 0, n_single = 0;
+    const Polytope s = gen.decomposeSegment(a, b, map, &n_shells, true);
+    const Polytope r = gen.decomposeSegment(a, b, map, &n_single, false);
+    ASSERT_EQ(s.numFaces(), r.numFaces()) << a.transpose() << " -> " << b.transpose();
+    EXPECT_TRUE(s.A == r.A && s.b == r.b) << a.transpose() << " -> " << b.transpose();
+    EXPECT_LE(n_shells, n_single);
+    fewer += n_shells < n_single;
+    ++compared;
+  };
+  for (bool voxel_margin : {false, true}) {
+    EllipsoidDecomposition gen;
+    EllipsoidDecompositionParams p;
+    p.voxel_margin = voxel_margin;
+    gen.setParams(p);
+    Rng rng(voxel_margin ? 21 : 20);
+    for (double density : {0.002, 0.02, 0.1}) {
+      VoxelGrid map = emptyMap(Vec3(6, 6, 3));
+      for (int64_t i = 0; i < map.numVoxels(); ++i)
+        if (rng.bernoulli(density)) map.setOccupied(map.unlinear(i));
+      const VoxelGrid infl = map.inflated(density > 0.05 ? 0.0 : 0.2);
+      for (int it = 0, tested = 0; it < 600 && tested < 25; ++it) {
+        const Vec3 a(rng.uniform(0.2, 5.8), rng.uniform(0.2, 5.8), rng.uniform(0.2, 2.8));
+        const int kind = it % 4;
+        const Vec3 d = kind == 0   ? Vec3::Zero()
+                       : kind == 1 ? Vec3(1e-12, rng.uniform(-1.5, 1.5), rng.uniform(-0.5, 0.5))
+                                   : Vec3(rng.uniform(-4, 4), rng.uniform(-4, 4),
+                                          rng.uniform(-1, 1)) * (kind == 2 ? 0.2 : 1.0);
+        const Vec3 b = a + d;
+        if (!infl.inBounds(b) || infl.pointCollides(a) || infl.segmentCollides(a, b)) continue;
+        ++tested;
+        compare(gen, a, b, infl);
+      }
+    }
+    benchmaps::MazeSpec ms;
+    const VoxelGrid maze = benchmaps::buildMaze(ms, 2).inflated(0.5);
+    const Path path = plannedPath(std::make_shared<VoxelGrid>(maze), Vec3(-9, -4, 1),
+                                  Vec3(9, 4, 1));
+    for (size_t i = 0; i + 1 < path.size(); ++i)
+      compare(gen, path.positions[i], path.positions[i + 1], maze);
+  }
+  EXPECT_GE(compared, 150);
+  EXPECT_GE(fewer, compared / 2);  // the shells do skip part of the box
+}

@@ -10,7 +10,8 @@
 //     towards it) until the closest obstacle inside lies on the boundary, then the third axis
 //     (or the second again, whichever keeps the larger cross-section) for every obstacle
 //     still inside. A point seed uses the largest obstacle-free ball.
-//  3. Polytope: take obstacles in increasing ellipsoid distance; each one not yet cut off
+//  3. Polytope: take obstacles in increasing ellipsoid distance (first in z, y, x order on
+//     ties); each one not yet cut off
 //     adds the plane tangent to the ellipsoid scaled through it (moved 1e-6 m inwards so the
 //     centre is strictly outside). With voxel_margin the plane is moved inwards by the voxel's
 //     half-size support (h |n|_1) so the whole voxel stays out, but never past the seed
@@ -34,8 +35,10 @@
 // the timed reference: the time at the arclength where the path passes from one polytope to the
 // next.
 //
+// The local box is classified lazily: the ellipsoid's ball, then obstacles within twice the
+// ellipsoid, then only what those planes still admit (same planes as one pass over the box).
 // Stats: "time" [s], "polytopes", "polytopes_unpruned", "faces" (total), "obstacles" (surface
-// voxel centres used, summed over seeds), "min_overlap_radius" [m].
+// voxel centres the plane step examined, summed over seeds), "min_overlap_radius" [m].
 #pragma once
 
 #include <string>
@@ -84,8 +87,10 @@ class EllipsoidDecomposition : public CorridorGenerator {
                             const StopCondition& stop) override;
 
   // One polytope around the seed segment [a, b] (a == b allowed), exposed for tests.
+  // *obstacles: the surface voxel centres the plane step examined. in_shells = false gathers
+  // the whole local box in one pass (the reference the shell-by-shell gathering must equal).
   Polytope decomposeSegment(const Vec3& a, const Vec3& b, const VoxelGrid& map,
-                            int* obstacles = nullptr) const;
+                            int* obstacles = nullptr, bool in_shells = true) const;
 
   const EllipsoidDecompositionParams& params() const { return params_; }
   void setParams(const EllipsoidDecompositionParams& p) { params_ = p; }
