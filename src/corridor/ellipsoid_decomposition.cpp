@@ -88,30 +88,119 @@ struct Span {
   bool empty() const { return lo > hi; }
 };
 
-// The voxels of a seed's local box, classified lazily row by row: a seed needs the obstacles
-// near its segment and, once the first planes are known, only those the planes still admit
-// (measured on the bench maps: 11 % of the box voxels on mazes, 3 % on obstacle maps lie
-// inside the final planes), so classifying the whole box up front was half of the corridor's
-// time. Each row keeps the hull of its classified x-range; flags are as in classifyRun, stored
-// x-fastest for the box.
+// Classified map rows, shared by the seeds of one generate() call (consecutive seeds' local
+// boxes overlap): flags 0 free, 1 surface, 2 interior for the hull of the x-ranges classified
+// so far in each row, stored per row on first use.
+class RowCache {
+ public:
+  explicit RowCache(const VoxelGrid& map)
+      : map_(map), dims_(map.dims()),
+        slot_(static_cast<size_t>(std::max(dims_.y(), 0)) * std::max(dims_.z(), 0), -1),
+        ones_(static_cast<size_t>(std::max(dims_.x(), 0)) + 2, 1),
+        cur_(static_cast<size_t>(std::max(dims_.x(), 0)) + 2) {}
+
+  // Flags of map row (j, k) with x indices [u, v] classified (and the rest of the hull); a row
+  // whose hull is farther from [u, v] than `keep_gap` voxels restarts at [u, v] instead of
+  // classifying the gap. Returns the flags of x = 0 of the row.
+  const uint8_t* ensure(int j, int k, int u, int v, int keep_gap) {
+    const size_t r = static_cast<size_t>(k) * dims_.y() + j;
+    if (slot_[r] < 0) {
+      slot_[r] = static_cast<int>(done_.size());
+      done_.emplace_back();
+      interior_.push_back(0);
+      pool_.resize(pool_.size() + dims_.x());
+    }
+    const size_t sl = static_cast<size_t>(slot_[r]);
+    Span& d = done_[sl];
+    if (!d.empty() && (u > d.hi + keep_gap || v < d.lo - keep_gap)) {
+      d = Span();
+      interior_[sl] = 0;
+    }
+    if (d.empty()) {
+      classify(j, k, u, v, sl);
+      d.lo = u;
+      d.hi = v;
+    } else {
+      // One hull per row: a gap between spans is classified too.
+      if (u < d.lo) classify(j, k, u, d.lo - 1, sl);
+      if (v > d.hi) classify(j, k, d.hi + 1, v, sl);
+      d.lo = std::min(d.lo, u);
+      d.hi = std::max(d.hi, v);
+    }
+    return pool_.data() + sl * dims_.x();
+  }
+  // Whether the classified part of row (j, k) has an interior voxel.
+  bool hasInterior(int j, int k) const {
+    const int sl = slot_[static_cast<size_t>(k) * dims_.y() + j];
+    return sl >= 0 && interior_[sl] != 0;
+  }
+
+ private:
+  // Classifies x indices [u, v] of row (j, k) into slot sl.
+  void classify(int j, int k, int u, int v, size_t sl) {
+    const uint8_t* occ = map_.data().data();
+    const int64_t sy = dims_.x(), sz = static_cast<int64_t>(dims_.x()) * dims_.y();
+    const int64_t base = k * sz + j * sy;
+    const int n = v - u + 1;
+    uint8_t* __restrict out = pool_.data() + sl * dims_.x() + u;
+    {
+      // A span without an occupied voxel is free.
+      const uint8_t* __restrict r = occ + base + u;
+      uint8_t any = 0;
+      for (int t = 0; t < n; ++t) any |= r[t];
+      if (!any) {
+        std::memset(out, 0, n);
+        return;
+      }
+    }
+    // Neighbours outside the map count as occupied (only an in-map free neighbour makes a
+    // surface voxel): rows beyond the map read a row of ones.
+    const uint8_t* ym = j > 0 ? occ + base - sy : ones_.data() + 1;
+    const uint8_t* yp = j + 1 < dims_.y() ? occ + base + sy : ones_.data() + 1;
+    const uint8_t* zm = k > 0 ? occ + base - sz : ones_.data() + 1;
+    const uint8_t* zp = k + 1 < dims_.z() ? occ + base + sz : ones_.data() + 1;
+    // cur_[t + 1] is voxel u + t, with its x neighbours (ones beyond the map).
+    cur_[0] = u > 0 ? occ[base + u - 1] : 1;
+    std::memcpy(cur_.data() + 1, occ + base + u, n);
+    cur_[n + 1] = v + 1 < dims_.x() ? occ[base + v + 1] : 1;
+    // Local restrict pointers: uint8_t stores alias everything otherwise and the loop would
+    // reload its bounds and not vectorise.
+    const uint8_t* __restrict c = cur_.data() + 1;
+    const uint8_t* __restrict a = ym + u;
+    const uint8_t* __restrict b = yp + u;
+    const uint8_t* __restrict d = zm + u;
+    const uint8_t* __restrict e = zp + u;
+    uint8_t any_interior = 0;
+    // Blocks of 16 voxels (one vector each); the last block is moved back to end at n and
+    // recomputes a few voxels (same values) instead of a scalar tail, which on short rows
+    // cost as much as the vector part.
+    if (n >= 16) {
+      for (int t0 = 0; t0 < n; t0 += 16) {
+        const int s0 = std::min(t0, n - 16);
+        any_interior |= classifyRun(c + s0, a + s0, b + s0, d + s0, e + s0, out + s0,
+                                    std::integral_constant<int, 16>());
+      }
+    } else {
+      any_interior |= classifyRun(c, a, b, d, e, out, n);
+    }
+    interior_[sl] |= any_interior;
+  }
+
+  const VoxelGrid& map_;
+  Vec3i dims_;
+  std::vector<int> slot_;  // per map row: its index in done_ / interior_ / pool_, or -1
+  std::vector<Span> done_;
+  std::vector<uint8_t> interior_, pool_, ones_, cur_;
+};
+
+// One seed's local box [lo, hi] (voxel indices) over a RowCache.
 class LocalBox {
  public:
-  LocalBox(const VoxelGrid& map, const Vec3i& lo, const Vec3i& hi)
-      : map_(map), lo_(lo), hi_(hi), nx_(hi.x() - lo.x() + 1), ny_(hi.y() - lo.y() + 1),
-        nz_(hi.z() - lo.z() + 1) {
-    if (nx_ <= 0 || ny_ <= 0 || nz_ <= 0) nx_ = ny_ = nz_ = 0;
-    // Not initialised: only classified spans are ever read, and classify() writes all of one.
-    flags_.reset(new uint8_t[static_cast<size_t>(nx_) * ny_ * nz_]);
-    done_.assign(static_cast<size_t>(ny_) * nz_, Span());
-    interior_.assign(done_.size(), 0);
+  LocalBox(RowCache* cache, const VoxelGrid& map, const Vec3i& lo, const Vec3i& hi)
+      : cache_(*cache), lo_(lo), hi_(hi) {
     res_ = map.resolution();
     c0_ = map.origin() + Vec3::Constant(0.5 * res_);
-    ones_.assign(static_cast<size_t>(map.dims().x()) + 2, 1);
-    cur_.resize(static_cast<size_t>(nx_) + 2 + 16);
   }
-  bool empty() const { return nx_ == 0; }
-  const Vec3i& lo() const { return lo_; }
-  const Vec3i& hi() const { return hi_; }
   double res() const { return res_; }
   const Vec3& firstCentre() const { return c0_; }  // centre of voxel (0, 0, 0)
 
@@ -127,31 +216,16 @@ class LocalBox {
                                        double(lo_.x()) - 1.0, double(hi_.x())));
     return s;
   }
-
-  // Whether the classified part of row (j, k) has an interior voxel.
-  bool hasInterior(int j, int k) const {
-    return interior_[static_cast<size_t>(k - lo_.z()) * ny_ + (j - lo_.y())] != 0;
-  }
+  bool hasInterior(int j, int k) const { return cache_.hasInterior(j, k); }
 
   // Calls f(x, y, z) for every voxel of row (j, k) in s with flag `want` (1 surface, 2
   // interior), x ascending, classifying what is not yet classified.
   template <class F>
   void visit(int j, int k, Span s, uint8_t want, F&& f) {
     if (s.empty()) return;
-    const size_t row = static_cast<size_t>(k - lo_.z()) * ny_ + (j - lo_.y());
-    Span& d = done_[row];
-    if (d.empty()) {
-      classify(j, k, s.lo, s.hi, row);
-      d = s;
-    } else {
-      // Keep one classified hull per row: the gap between two spans is classified too (the
-      // spans of one seed overlap nearly always).
-      if (s.lo < d.lo) classify(j, k, s.lo, d.lo - 1, row);
-      if (s.hi > d.hi) classify(j, k, d.hi + 1, s.hi, row);
-      d.lo = std::min(d.lo, s.lo);
-      d.hi = std::max(d.hi, s.hi);
-    }
-    const uint8_t* fl = flags_.get() + row * nx_ - lo_.x();
+    // Within one seed every span lies in the box, so no row restarts (the interior pass
+    // relies on the hull holding the last shell's spans).
+    const uint8_t* fl = cache_.ensure(j, k, s.lo, s.hi, hi_.x() - lo_.x() + 1);
     const double y = c0_.y() + j * res_, z = c0_.z() + k * res_;
     // Flags are 0, 1, 2: bit want - 1 of every byte, 8 bytes at a time.
     const uint64_t mask = 0x0101010101010101ULL << (want - 1);
@@ -171,63 +245,10 @@ class LocalBox {
   }
 
  private:
-  // Classifies x indices [u, v] of row (j, k) into the row's flags.
-  void classify(int j, int k, int u, int v, size_t row) {
-    const Vec3i& dims = map_.dims();
-    const uint8_t* occ = map_.data().data();
-    const int64_t sy = dims.x(), sz = static_cast<int64_t>(dims.x()) * dims.y();
-    const int64_t base = k * sz + j * sy;
-    const int n = v - u + 1;
-    uint8_t* __restrict out = flags_.get() + row * nx_ + (u - lo_.x());
-    {
-      // A span without an occupied voxel is free.
-      const uint8_t* __restrict r = occ + base + u;
-      uint8_t any = 0;
-      for (int t = 0; t < n; ++t) any |= r[t];
-      if (!any) {
-        std::memset(out, 0, n);
-        return;
-      }
-    }
-    // Neighbours outside the map count as occupied (only an in-map free neighbour makes a
-    // surface voxel): rows beyond the map read a row of ones.
-    const uint8_t* ym = j > 0 ? occ + base - sy : ones_.data() + 1;
-    const uint8_t* yp = j + 1 < dims.y() ? occ + base + sy : ones_.data() + 1;
-    const uint8_t* zm = k > 0 ? occ + base - sz : ones_.data() + 1;
-    const uint8_t* zp = k + 1 < dims.z() ? occ + base + sz : ones_.data() + 1;
-    // cur_[t + 1] is voxel u + t, with its x neighbours (ones beyond the map).
-    cur_[0] = u > 0 ? occ[base + u - 1] : 1;
-    std::memcpy(cur_.data() + 1, occ + base + u, n);
-    cur_[n + 1] = v + 1 < dims.x() ? occ[base + v + 1] : 1;
-    // Local restrict pointers: uint8_t stores alias everything otherwise and the loop would
-    // reload its bounds and not vectorise.
-    const uint8_t* __restrict c = cur_.data() + 1;
-    const uint8_t* __restrict a = ym + u;
-    const uint8_t* __restrict b = yp + u;
-    const uint8_t* __restrict d = zm + u;
-    const uint8_t* __restrict e = zp + u;
-    // Blocks of 16 voxels (one vector each); the last block is moved back to end at n and
-    // recomputes a few voxels (same values) instead of a scalar tail, which on short rows
-    // cost as much as the vector part.
-    if (n >= 16) {
-      for (int t0 = 0; t0 < n; t0 += 16) {
-        const int s0 = std::min(t0, n - 16);
-        interior_[row] |= classifyRun(c + s0, a + s0, b + s0, d + s0, e + s0, out + s0,
-                                      std::integral_constant<int, 16>());
-      }
-    } else {
-      interior_[row] |= classifyRun(c, a, b, d, e, out, n);
-    }
-  }
-
-  const VoxelGrid& map_;
+  RowCache& cache_;
   Vec3i lo_, hi_;
-  int nx_, ny_, nz_;
   double res_ = 1.0;
   Vec3 c0_;
-  std::unique_ptr<uint8_t[]> flags_;
-  std::vector<uint8_t> ones_, cur_, interior_;
-  std::vector<Span> done_;
 };
 
 // x-interval of the row (y, z) inside the quadric (p - c)^T M (p - c) <= D (M symmetric
@@ -421,10 +442,10 @@ std::string EllipsoidDecomposition::configure(const std::string& yaml) {
   return detail::configureFromYaml(yaml, &params_);
 }
 
-Polytope EllipsoidDecomposition::decomposeSegment(const Vec3& a, const Vec3& b,
-                                                  const VoxelGrid& map, int* obstacles,
-                                                  bool in_shells) const {
-  const EllipsoidDecompositionParams& p = params_;
+// decomposeSegment() over a row cache shared by the seeds of one path.
+static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3& a,
+                               const Vec3& b, const VoxelGrid& map, RowCache* cache,
+                               int* obstacles, bool in_shells) {
   Box box;
   box.lo = a.cwiseMin(b) - Vec3(p.local_xy_half, p.local_xy_half, p.local_z_down);
   box.hi = a.cwiseMax(b) + Vec3(p.local_xy_half, p.local_xy_half, p.local_z_up);
@@ -436,7 +457,7 @@ Polytope EllipsoidDecomposition::decomposeSegment(const Vec3& a, const Vec3& b,
   box.hi = box.hi.cwiseMin((mb.hi - m).cwiseMax(a.cwiseMax(b)));
   const Vec3i lo = map.toIndex(box.lo).cwiseMax(Vec3i::Zero());
   const Vec3i hi = map.toIndex(box.hi).cwiseMin(map.dims() - Vec3i::Ones());
-  LocalBox local(map, lo, hi);
+  LocalBox local(cache, map, lo, hi);
   const double res = local.res();
   const Vec3 c0 = local.firstCentre();
   constexpr double inf = std::numeric_limits<double>::infinity();
@@ -630,6 +651,13 @@ Polytope EllipsoidDecomposition::decomposeSegment(const Vec3& a, const Vec3& b,
   return intersect(poly, bp);
 }
 
+Polytope EllipsoidDecomposition::decomposeSegment(const Vec3& a, const Vec3& b,
+                                                  const VoxelGrid& map, int* obstacles,
+                                                  bool in_shells) const {
+  RowCache cache(map);
+  return decomposeInBox(params_, a, b, map, &cache, obstacles, in_shells);
+}
+
 Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelGrid& map,
                                                   const StopCondition& stop) {
   using R = Result<Corridor>;
@@ -689,9 +717,10 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
   std::vector<Polytope> polys;
   std::vector<double> s_lo, s_hi;
   int total_obstacles = 0;
+  RowCache cache(map);
   if (nseg == 0) {
     int no = 0;
-    polys.push_back(decomposeSegment(pts[0], pts[0], map, &no));
+    polys.push_back(decomposeInBox(params_, pts[0], pts[0], map, &cache, &no, true));
     total_obstacles += no;
     s_lo.push_back(0.0);
     s_hi.push_back(0.0);
@@ -699,7 +728,7 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
   for (int i = 0; i < nseg;) {
     if (stop.shouldStop()) return stopped();
     int no = 0;
-    Polytope P = decomposeSegment(pts[i], pts[i + 1], map, &no);
+    Polytope P = decomposeInBox(params_, pts[i], pts[i + 1], map, &cache, &no, true);
     total_obstacles += no;
     int j = i + 1;
     while (j < nseg && P.contains(pts[j + 1], kContainTol)) ++j;
