@@ -30,6 +30,7 @@ constexpr double kCollinearTol = 1e-9;     // [m] sampled points this close to a
 constexpr double kCentreClearance = 1e-6;  // [m] planes pass this far inside obstacle centres
 constexpr double kRadiusCapFactor = 1.0;   // Chebyshev cap: the local box half-size (xy)
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int64_t kOnePassVoxels = 200000;  // larger local boxes: one streaming pass
 
 struct Ellipsoid {
   Vec3 c = Vec3::Zero();
@@ -498,21 +499,28 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
   };
 
   const double len = (b - a).norm();
+  // Large boxes (long segments in open space, e.g. the real windows) are classified in one
+  // streaming pass: there the ball already covers most of the box and the planes cut little,
+  // and revisiting rows pass after pass cost twice the time of one sweep (measured).
+  const int64_t box_voxels = static_cast<int64_t>(std::max(hi.x() - lo.x() + 1, 0)) *
+                             std::max(hi.y() - lo.y() + 1, 0) * std::max(hi.z() - lo.z() + 1, 0);
+  const bool one_pass = !in_shells || len < kPointSeed || box_voxels > kOnePassVoxels;
+  Points all;  // one_pass: every surface voxel centre of the box, in z, y, x order
   Ellipsoid E;
+  if (one_pass) gather(Eigen::Matrix3d::Identity(), Vec3::Ones(), a, inf, &all);
   if (len < kPointSeed) {
-    Points all;
-    gather(Eigen::Matrix3d::Identity(), Vec3::Ones(), a, inf, &all);
     E = fitPointBall(a, b, all, 0.5 * box.size().minCoeff());
   } else {
-    // The obstacles strictly inside the ball on [a, b] (gathered in its rows only).
+    // The obstacles strictly inside the ball on [a, b] (else gathered in its rows only).
     Points ball, inside;
     const Vec3 c = 0.5 * (a + b);
     const double r2 = ballRadius2(len);
-    gather(Eigen::Matrix3d::Identity(), Vec3::Ones(), c, r2, &ball);
-    inside.reserve(ball.size());
-    for (size_t i = 0; i < ball.size(); ++i) {
-      const double dx = ball.x[i] - c.x(), dy = ball.y[i] - c.y(), dz = ball.z[i] - c.z();
-      if (dx * dx + dy * dy + dz * dz < r2) inside.push(ball.x[i], ball.y[i], ball.z[i]);
+    if (!one_pass) gather(Eigen::Matrix3d::Identity(), Vec3::Ones(), c, r2, &ball);
+    const Points& from = one_pass ? all : ball;
+    inside.reserve(from.size() / 4);
+    for (size_t i = 0; i < from.size(); ++i) {
+      const double dx = from.x[i] - c.x(), dy = from.y[i] - c.y(), dz = from.z[i] - c.z();
+      if (dx * dx + dy * dy + dz * dz < r2) inside.push(from.x[i], from.y[i], from.z[i]);
     }
     E = fitSegmentEllipsoid(a, b, std::move(inside));
   }
@@ -586,8 +594,11 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
   size_t examined = 0;
   double inner = -inf;
   for (double D : kShells) {
-    if (!shells) D = inf;
-    gather(M, Mi, E.c, D, &pts);
+    if (!shells || one_pass) D = inf;
+    if (one_pass)
+      pts = std::move(all);
+    else
+      gather(M, Mi, E.c, D, &pts);
     ellipsoidDist2(E, pts, &dist);
     // Exactly this shell's obstacles that no plane cuts off.
     size_t k = 0;
