@@ -325,7 +325,7 @@ TEST(Corridor, GuaranteesOnObstacleMaps) {
 // whole local box: random seeds (points, short and long segments, almost axis-parallel ones)
 // on random maps of several densities and on a maze, with and without voxel_margin.
 TEST(Corridor, ShellGatheringGivesTheSinglePassPlanes) {
-  int compared = 0, fewer = 0;
+  int compared = 0, segments = 0, fewer = 0;
   auto compare = [&](const EllipsoidDecomposition& gen, const Vec3& a, const Vec3& b,
                      const VoxelGrid& map) {
     int n_shells = 0, n_single = 0;
@@ -334,7 +334,11 @@ TEST(Corridor, ShellGatheringGivesTheSinglePassPlanes) {
     ASSERT_EQ(s.numFaces(), r.numFaces()) << a.transpose() << " -> " << b.transpose();
     EXPECT_TRUE(s.A == r.A && s.b == r.b) << a.transpose() << " -> " << b.transpose();
     EXPECT_LE(n_shells, n_single);
-    fewer += n_shells < n_single;
+    // Point seeds take one pass (their ball is the largest free one, found from all points).
+    if ((b - a).norm() > 1e-9) {
+      ++segments;
+      fewer += n_shells < n_single;
+    }
     ++compared;
   };
   for (bool voxel_margin : {false, true}) {
@@ -369,5 +373,5 @@ TEST(Corridor, ShellGatheringGivesTheSinglePassPlanes) {
       compare(gen, path.positions[i], path.positions[i + 1], maze);
   }
   EXPECT_GE(compared, 150);
-  EXPECT_GE(fewer, compared / 2);  // the shells do skip part of the box
+  EXPECT_GE(fewer, segments / 2);  // the shells do skip part of the box
 }
