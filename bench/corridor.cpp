@@ -7,6 +7,8 @@
 //   bench_corridor [--maps N] [--repeats R] [--types maze,obstacles,real] [--realmaps DIR]
 //                  [--config YAML] [--dump FILE]
 // --dump writes every default-variant corridor (faces at full precision) for A/B equality checks.
+// "obstacles" is the corridor's stat: surface voxel centres its plane step examined (since the
+// shell-by-shell gathering, not every surface voxel of the local boxes).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>

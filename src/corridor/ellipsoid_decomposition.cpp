@@ -98,7 +98,11 @@ class RowCache {
       : map_(map), dims_(map.dims()),
         slot_(static_cast<size_t>(std::max(dims_.y(), 0)) * std::max(dims_.z(), 0), -1),
         ones_(static_cast<size_t>(std::max(dims_.x(), 0)) + 2, 1),
-        cur_(static_cast<size_t>(std::max(dims_.x(), 0)) + 2) {}
+        cur_(static_cast<size_t>(std::max(dims_.x(), 0)) + 2) {
+    // Room for every row: growing the pool reallocated and copied it, and each fresh block
+    // page-faulted again (measured: +0.3 ms on the real windows, whose boxes span the map).
+    pool_.reserve(static_cast<size_t>(std::max<int64_t>(map.numVoxels(), 0)));
+  }
 
   // Flags of map row (j, k) with x indices [u, v] classified (and the rest of the hull); a row
   // whose hull is farther from [u, v] than `keep_gap` voxels restarts at [u, v] instead of
