@@ -36,7 +36,8 @@
 // next.
 //
 // The local box is classified lazily: the ellipsoid's ball, then obstacles within twice the
-// ellipsoid, then only what those planes still admit (same planes as one pass over the box).
+// ellipsoid, then only what those planes still admit (same planes as one pass over the box);
+// boxes above 2e5 voxels take one pass. The seeds of one path share the classified map rows.
 // Stats: "time" [s], "polytopes", "polytopes_unpruned", "faces" (total), "obstacles" (surface
 // voxel centres the plane step examined, summed over seeds), "min_overlap_radius" [m].
 #pragma once
