@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
       prob.goal = m.value.goal;
       prob.map = pm.value.inflated;
       prob.limits = cfg.pipeline.limits;
-      prob.goal_tolerance = cfg.pipeline.goal_tolerance;
+      prob.goal_tolerance = cfg.pipeline.frontEndGoalTolerance();
       prob.seed = s;
       std::map<std::string, PerMap> res;
       for (const std::string& name : planners) {

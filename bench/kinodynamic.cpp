@@ -326,7 +326,7 @@ int main(int argc, char** argv) {
       prob.goal = gm.value.goal;
       prob.map = pm.value.inflated;
       prob.limits = cfg.pipeline.limits;
-      prob.goal_tolerance = cfg.pipeline.goal_tolerance;
+      prob.goal_tolerance = cfg.pipeline.frontEndGoalTolerance();
       for (const std::string& name : planners) {
         auto fe = frontEndRegistry().create(name);
         const std::string err = fe->configure(cfg.plannerYaml(name));

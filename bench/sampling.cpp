@@ -145,7 +145,7 @@ int main(int argc, char** argv) {
         jp.map = c.map.inflated;
         jp.start = c.start;
         jp.goal = c.goal;
-        jp.goal_tolerance = cfg.pipeline.goal_tolerance;
+        jp.goal_tolerance = cfg.pipeline.frontEndGoalTolerance();
         c.feasible = jps && jps->plan(jp, StopCondition()).ok();
       }
       cases.push_back(std::move(c));
@@ -189,7 +189,7 @@ int main(int argc, char** argv) {
         p.start = c.start;
         p.goal = c.goal;
         p.limits = cfg.pipeline.limits;
-        p.goal_tolerance = cfg.pipeline.goal_tolerance;
+        p.goal_tolerance = cfg.pipeline.frontEndGoalTolerance();
         p.seed = c.seed;
         const double c0 = clockSeconds(BudgetClock::kThreadCpu);
         Result<Path> r = fe->plan(p, StopCondition::afterSeconds(budget, clock));

@@ -10,7 +10,8 @@ pipeline:
     size: [20.0, 10.0, 5.0]               # [m] map box extent x, y, z
     resolution: 0.1                       # [m] voxel edge length
   inflation: 0.3                          # [m] extra obstacle inflation beyond the robot radius
-  goal_tolerance: 1.0                     # [m] front-end goal region radius
+  goal_tolerance: 1.0                     # [m] goal region radius: the trajectory's end (verify) and the flight must end inside it
+  goal_margin: 0.05                       # [m] front-ends aim for the goal region shrunk by this (goal_tolerance - goal_margin, >= 0)
   frontend_timeout: 0.2                   # [s] front-end budget
   budget_clock: "cpu"                     # clock of the front-end budget: cpu (planning thread CPU time) or wall
   corridor_timeout: 1.0                   # [s] corridor budget
@@ -211,7 +212,7 @@ rrt_star:
   rewire_factor: 1.5                      # RRT* rewiring factor (> 1 for asymptotic optimality) ([1, 100])
   k_nearest: false                        # k-nearest rewiring instead of a radius
   delay_collision_checking: true          # check collisions of rewiring candidates lazily
-  goal_threshold: 0.98                    # [m] distance to the goal that counts as reached (0 = Problem::goal_tolerance; clamped to it) ([0, 1000])
+  goal_threshold: 0.0                     # [m] distance to the goal that counts as reached (0 = Problem::goal_tolerance; clamped to it) ([0, 1000])
   simplify: true                          # drop collinear points and shortcut by line of sight
   connect_goal: true                      # append the exact goal if the last segment is free
   sample_free_space: true                 # sample uniformly in the free voxels of the map instead of the whole box

@@ -18,6 +18,7 @@ std::string PipelineParams::validate() const {
   if (!e.empty()) return e;
   if (!(inflation >= 0.0)) return "inflation must be >= 0";
   if (!(goal_tolerance >= 0.0)) return "goal_tolerance must be >= 0";
+  if (!(goal_margin >= 0.0) || !std::isfinite(goal_margin)) return "goal_margin must be >= 0";
   if (!(frontend_timeout > 0.0) || !(corridor_timeout > 0.0) || !(backend_timeout > 0.0))
     return "stage timeouts must be positive";
   if (corridor.empty()) return "corridor generator name is empty";
@@ -147,7 +148,7 @@ Result<Path> runFrontEndStage(FrontEnd& frontend, const PlanningMap& map, const 
   prob.goal = goal;
   prob.map = map.inflated;
   prob.limits = cfg.pipeline.limits;
-  prob.goal_tolerance = cfg.pipeline.goal_tolerance;
+  prob.goal_tolerance = cfg.pipeline.frontEndGoalTolerance();
   prob.seed = seed;
   BudgetClock clock = BudgetClock::kThreadCpu;
   parseBudgetClock(cfg.pipeline.budget_clock, &clock);  // validated with the config

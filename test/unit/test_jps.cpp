@@ -472,7 +472,7 @@ TEST(Jps, FreshInstancesOnGeneratedMapsMatchAStar) {
       p.map = pm.value.inflated;
       p.start = m.value.start;
       p.goal = m.value.goal;
-      p.goal_tolerance = cfg.pipeline.goal_tolerance;
+      p.goal_tolerance = cfg.pipeline.frontEndGoalTolerance();
       alive.push_back(std::make_unique<JpsFrontEnd>());
       auto rj = alive.back()->plan(p, StopCondition());
       AStarFrontEnd astar;

@@ -71,7 +71,7 @@ TEST_P(KinoRegression, DefaultParametersSucceed) {
   p.goal = gm.goal;
   p.map = pm.value.inflated;
   p.limits = cfg.pipeline.limits;
-  p.goal_tolerance = cfg.pipeline.goal_tolerance;
+  p.goal_tolerance = cfg.pipeline.frontEndGoalTolerance();
   p.seed = 11;
   auto plan = [&]() {
     auto fe = frontEndRegistry().create(name);
@@ -299,7 +299,7 @@ TEST(KinoRegressionNarrow, MplRouteStageReachesTheGoalThroughObstacleMapShells) 
   p.goal = b.gen.goal;
   p.map = b.planning.inflated;
   p.limits = cfg.pipeline.limits;
-  p.goal_tolerance = cfg.pipeline.goal_tolerance;
+  p.goal_tolerance = cfg.pipeline.frontEndGoalTolerance();
   auto plan = [&](const std::string& yaml) { return kino_test::planWith("mpl", p, yaml); };
   const auto lattice_only = plan("{route_hops: 0, max_expansions: 8000, primary_expansions: 0}");
   ASSERT_FALSE(lattice_only.ok());
@@ -348,6 +348,7 @@ namespace {
 TEST(KinoRegressionNarrow, RrtStarRouteSamplesFavourPassages) {
   PipelineConfig cfg;
   cfg.pipeline.frontend_timeout = 600;  // the iteration cap ends the runs
+  cfg.pipeline.goal_margin = 0.0;       // the full 1 m region of the runs that showed it
   const BenchObstacleMap b = benchObstacleMap(33, cfg);
   ASSERT_TRUE(b.planning.inflated);
   const GeneratedMap& gm = b.gen;

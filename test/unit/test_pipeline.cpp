@@ -400,3 +400,13 @@ TEST(Pipeline, EveryGeneratedMapIsSolvableOnThePlanningMap) {
     }
   }
 }
+
+TEST(Pipeline, FrontEndsAimInsideTheGoalRegionByTheMargin) {
+  PipelineConfig cfg;
+  EXPECT_DOUBLE_EQ(cfg.pipeline.frontEndGoalTolerance(),
+                   cfg.pipeline.goal_tolerance - cfg.pipeline.goal_margin);
+  cfg.pipeline.goal_tolerance = 0.02;  // smaller than the margin: the exact goal
+  EXPECT_EQ(cfg.pipeline.frontEndGoalTolerance(), 0.0);
+  cfg.pipeline.goal_margin = -0.1;
+  EXPECT_NE(cfg.pipeline.validate(), "");
+}

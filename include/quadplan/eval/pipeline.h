@@ -4,6 +4,8 @@
 // the in-process runner give the same results on the same seeds.
 #pragma once
 
+#include <algorithm>
+
 #include <map>
 #include <memory>
 #include <optional>
@@ -28,7 +30,11 @@ namespace quadplan {
 struct PipelineParams {
   GridSpec grid;                  // planning map box and voxel size (0.1 m)
   double inflation = kDefaultInflation;           // [m] margin added to the vehicle radius
-  double goal_tolerance = kDefaultGoalTolerance;  // [m] goal region (front-end and flight)
+  double goal_tolerance = kDefaultGoalTolerance;  // [m] goal region (verify and flight)
+  // [m] the front-ends aim for the region shrunk by this much (goal_tolerance - goal_margin,
+  // at least 0): a back-end's terminal tolerance (ALTRO's 2 cm box) and the flight's tracking
+  // error must not carry the end of a path that reached the region's edge out of it.
+  double goal_margin = 0.05;
   double frontend_timeout = 0.2;  // [s]
   // Clock of the front-end budget: "cpu" (CPU time of the planning thread: independent of
   // machine load) or "wall".
@@ -42,7 +48,10 @@ struct PipelineParams {
   void visit(V& v) {
     v("grid", grid, "", "planning voxel grid (box and resolution)");
     v("inflation", inflation, "m", "extra obstacle inflation beyond the robot radius");
-    v("goal_tolerance", goal_tolerance, "m", "front-end goal region radius");
+    v("goal_tolerance", goal_tolerance, "m",
+      "goal region radius: the trajectory's end (verify) and the flight must end inside it");
+    v("goal_margin", goal_margin, "m",
+      "front-ends aim for the goal region shrunk by this (goal_tolerance - goal_margin, >= 0)");
     v("frontend_timeout", frontend_timeout, "s", "front-end budget");
     v("budget_clock", budget_clock, "",
       "clock of the front-end budget: cpu (planning thread CPU time) or wall");
@@ -52,6 +61,8 @@ struct PipelineParams {
     v("corridor", corridor, "", "corridor generator name");
   }
   std::string validate() const;
+  // [m] the goal region the front-ends are given (Problem::goal_tolerance).
+  double frontEndGoalTolerance() const { return std::max(0.0, goal_tolerance - goal_margin); }
 };
 
 // Everything configurable for an episode, read from one YAML document whose top-level keys

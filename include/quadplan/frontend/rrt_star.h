@@ -50,10 +50,9 @@ struct RrtStarParams {
   // 0.2 s on mazes), 100 % vs 92 % of 50 generated mazes (docs/sampling_planners.md).
   bool k_nearest = false;      // k-nearest (true) or radius rewiring
   bool delay_collision_checking = true;
-  // [m] OMPL goal threshold (clamped to Problem::goal_tolerance; 0 = the tolerance). 0.98: a
-  // margin inside the 1 m tolerance, since a back-end ends a few mm off the reference (ALTRO
-  // after an RRT* path ending 0.997 m from the goal: 1.001 m); 0.9 cost 2 of 100 maps.
-  double goal_threshold = 0.98;
+  // [m] OMPL goal threshold (clamped to Problem::goal_tolerance; 0 = the tolerance). The
+  // pipeline's Problem already keeps a margin inside the goal region (pipeline.goal_margin).
+  double goal_threshold = 0.0;
   bool simplify = true;         // drop collinear points + line-of-sight shortcut
   bool connect_goal = true;     // append the exact goal when visible from the path end
   bool sample_free_space = true;  // sample uniformly in the free voxels instead of the box
