@@ -14,6 +14,7 @@
 #include "quadplan/eval/pipeline.h"
 #include "quadplan/eval/flight.h"
 #include "quadplan/mapgen/mapgen.h"
+#include "altro_test_util.h"
 #include "test_util.h"
 
 using namespace quadplan;
@@ -52,15 +53,9 @@ AltroProblem straightProblem(const AltroParams& params, const Vec3& a, const Vec
                              const Box& box, const VehicleModel& vehicle = VehicleModel(),
                              const Vec3& bulge = Vec3::Zero()) {
   const QuadModel model(vehicle);
-  const int N = static_cast<int>(std::ceil(T / params.dt));
-  std::vector<StateVec> ref(N + 1);
-  for (int k = 0; k <= N; ++k) {
-    const double s = std::min(1.0, k * params.dt / T);
-    const double h = s * s * s * (10 - 15 * s + 6 * s * s);
-    const double hd = 30 * s * s * (1 - s) * (1 - s) / T;
-    ref[k] = model.hoverState(a + h * (b - a) + 4 * s * (1 - s) * bulge);
-    ref[k].segment<3>(kV) = hd * (b - a);
-  }
+  const std::vector<StateVec> ref =
+      testing_util::minimumJerkReference(model, params, a, b, T, bulge);
+  const int N = static_cast<int>(ref.size()) - 1;
   AltroProblem p;
   EXPECT_EQ(p.setupDirect(vehicle, params, model.hoverState(a), b, ref,
                           std::vector<Polytope>(N + 1, Polytope::fromBox(box)), 3.0),

@@ -10,29 +10,12 @@
 #include "quadplan/eval/map_feasibility.h"
 #include "quadplan/eval/pipeline.h"
 #include "quadplan/mapgen/mapgen.h"
+#include "altro_test_util.h"
+#include "episode_test_util.h"
 #include "test_util.h"
 
 using namespace quadplan;
 using namespace quadplan::altro;
-
-namespace {
-
-// Minimum-jerk rest-to-rest reference from a to b over T, knots every dt.
-std::vector<StateVec> straightReference(const QuadModel& model, const AltroParams& params,
-                                        const Vec3& a, const Vec3& b, double T) {
-  const int N = static_cast<int>(std::ceil(T / params.dt));
-  std::vector<StateVec> ref(N + 1);
-  for (int k = 0; k <= N; ++k) {
-    const double s = std::min(1.0, k * params.dt / T);
-    const double h = s * s * s * (10 - 15 * s + 6 * s * s);
-    const double hd = 30 * s * s * (1 - s) * (1 - s) / T;
-    ref[k] = model.hoverState(a + h * (b - a));
-    ref[k].segment<3>(kV) = hd * (b - a);
-  }
-  return ref;
-}
-
-}  // namespace
 
 TEST(AltroMargins, CorridorMarginKeepsTheReferenceInsideAThinOverlap) {
   // Two boxes that overlap by 2 cm around the reference position of knot j, which lies in
@@ -44,7 +27,7 @@ TEST(AltroMargins, CorridorMarginKeepsTheReferenceInsideAThinOverlap) {
   const VehicleModel vehicle;
   const QuadModel model(vehicle);
   const Vec3 a(0, 0, 1), b(3, 0, 1);
-  const std::vector<StateVec> ref = straightReference(model, params, a, b, 3.0);
+  const std::vector<StateVec> ref = testing_util::minimumJerkReference(model, params, a, b, 3.0);
   const int N = static_cast<int>(ref.size()) - 1;
   const int j = N / 2;
   const double xj = ref[j](kP);
@@ -101,20 +84,8 @@ TEST(AltroMargins, SstReferencesOnObstacleMapsConvergeAndPassTheChecks) {
   cfg.pipeline.corridor_timeout = 5.0;
   int reached = 0;
   for (uint64_t seed : {2, 3}) {
-    auto gm = generateMap("obstacles", seed, MapGenParams(), nullptr,
-                          productMapGenHooks(MapGenParams()));
-    testing_util::requireOk(gm);
-    PipelineParams pp;
-    pp.grid = gm.value.box;
-    auto pm = buildPlanningMap(gm.value.points, pp, cfg.vehicle.radius);
-    testing_util::requireOk(pm);
-    EpisodeRequest req;
-    req.start.pos = gm.value.start.pos;
-    req.goal.pos = gm.value.goal.pos;
-    req.frontend = "sst";
-    req.backend = "altro";
-    req.seed = seed;
-    const EpisodeResult e = runEpisode(pm.value, req, cfg);
+    const EpisodeResult e =
+        testing_util::episodeOnGeneratedMap("obstacles", seed, "sst", "altro", cfg);
     if (e.stages.count("backend") == 0) continue;  // front-end or corridor failed
     ++reached;
     EXPECT_TRUE(e.success()) << "seed " << seed << ": " << e.status;

@@ -1,0 +1,36 @@
+// One product episode on a generated map, as the tests of several stages run it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "quadplan/eval/pipeline.h"
+#include "quadplan/mapgen/mapgen.h"
+#include "test_util.h"
+
+namespace quadplan {
+namespace testing_util {
+
+// Generator (with the product's hooks: JPS feasibility), planning map on the generated box,
+// and runEpisode from its start to its goal with `frontend` + `backend`, seeded by `seed`.
+inline EpisodeResult episodeOnGeneratedMap(const std::string& type, uint64_t seed,
+                                           const std::string& frontend,
+                                           const std::string& backend,
+                                           const PipelineConfig& cfg) {
+  auto gm = generateMap(type, seed, MapGenParams(), nullptr, productMapGenHooks(MapGenParams()));
+  requireOk(gm);
+  PipelineParams pp;
+  pp.grid = gm.value.box;
+  auto pm = buildPlanningMap(gm.value.points, pp, cfg.vehicle.radius);
+  requireOk(pm);
+  EpisodeRequest req;
+  req.start.pos = gm.value.start.pos;
+  req.goal.pos = gm.value.goal.pos;
+  req.frontend = frontend;
+  req.backend = backend;
+  req.seed = seed;
+  return runEpisode(pm.value, req, cfg);
+}
+
+}  // namespace testing_util
+}  // namespace quadplan
