@@ -121,13 +121,7 @@ int main(int argc, char** argv) {
       }
       auto pm = buildPlanningMap(m.value.points, cfg.pipeline, cfg.vehicle.radius);
       if (!pm.ok()) usageError("planning map: " + pm.message);
-      Problem prob;
-      prob.start = m.value.start;
-      prob.goal = m.value.goal;
-      prob.map = pm.value.inflated;
-      prob.limits = cfg.pipeline.limits;
-      prob.goal_tolerance = cfg.pipeline.frontEndGoalTolerance();
-      prob.seed = s;
+      const Problem prob = frontEndProblem(pm.value, m.value.start, m.value.goal, s, cfg);
       std::map<std::string, PerMap> res;
       for (const std::string& name : planners) {
         std::vector<double> cold, cold_cpu, warm, setup;

@@ -321,12 +321,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "%s %d: %s (skipped)\n", type.c_str(), i, pm.message.c_str());
         continue;
       }
-      Problem prob;
-      prob.start = gm.value.start;
-      prob.goal = gm.value.goal;
-      prob.map = pm.value.inflated;
-      prob.limits = cfg.pipeline.limits;
-      prob.goal_tolerance = cfg.pipeline.frontEndGoalTolerance();
+      Problem prob = frontEndProblem(pm.value, gm.value.start, gm.value.goal, 0, cfg);
       for (const std::string& name : planners) {
         auto fe = frontEndRegistry().create(name);
         const std::string err = fe->configure(cfg.plannerYaml(name));
@@ -370,10 +365,12 @@ int main(int argc, char** argv) {
   }
   double load1[3] = {NAN, NAN, NAN};
   getloadavg(load1, 3);
-  std::printf("front-end budget %.3f s (%s clock), goal tolerance %.2f m, %d maze + %d obstacle "
+  std::printf("front-end budget %.3f s (%s clock), goal region %.2f m (pipeline.goal_tolerance "
+              "%.2f - goal_margin %.2f), %d maze + %d obstacle "
               "+ %d real maps (seed base %d), %d rep(s); load average before %.2f, after %.2f (1 min)\n",
               cfg.pipeline.frontend_timeout, cfg.pipeline.budget_clock.c_str(),
-              cfg.pipeline.goal_tolerance, maps, maps, real, seed_base, reps, load0[0], load1[0]);
+              cfg.pipeline.frontEndGoalTolerance(), cfg.pipeline.goal_tolerance,
+              cfg.pipeline.goal_margin, maps, maps, real, seed_base, reps, load0[0], load1[0]);
   std::printf("%-10s %-10s %5s %8s %10s %10s %8s | %-32s\n", "map", "planner", "maps", "success",
               "med ms", "med ok ms", "traj s", "PAPER Table I success / II ms");
   for (const std::string type : {"maze", "obstacles", "real"}) {

@@ -141,19 +141,16 @@ int main(int argc, char** argv) {
       if (g.value.info.count("occupancy")) c.occupancy = g.value.info.at("occupancy");
       {
         auto jps = frontEndRegistry().create("jps");
-        Problem jp;
-        jp.map = c.map.inflated;
-        jp.start = c.start;
-        jp.goal = c.goal;
-        jp.goal_tolerance = cfg.pipeline.frontEndGoalTolerance();
-        c.feasible = jps && jps->plan(jp, StopCondition()).ok();
+        c.feasible =
+            jps && jps->plan(frontEndProblem(c.map, c.start, c.goal, 0, cfg), StopCondition()).ok();
       }
       cases.push_back(std::move(c));
     }
   }
 
-  std::printf("budget %.3f s on the %s clock; goal tolerance %.2f m; %zu maps\n", budget,
-              toString(clock), cfg.pipeline.goal_tolerance, cases.size());
+  std::printf("budget %.3f s on the %s clock; goal region %.2f m (goal_tolerance - goal_margin); "
+              "%zu maps\n",
+              budget, toString(clock), cfg.pipeline.frontEndGoalTolerance(), cases.size());
   std::printf("%-9s %-10s %7s %8s %8s %9s %9s %10s %10s %9s | %s\n", "planner", "maps", "ok",
               "ok[%]", "feas[%]", "time[ms]", "cpu[ms]", "samples", "vertices", "first[ms]",
               "paper: success %, front-end ms");
@@ -184,13 +181,7 @@ int main(int argc, char** argv) {
       std::string failed;
       for (const Case& c : cases) {
         if (c.type != type) continue;
-        Problem p;
-        p.map = c.map.inflated;
-        p.start = c.start;
-        p.goal = c.goal;
-        p.limits = cfg.pipeline.limits;
-        p.goal_tolerance = cfg.pipeline.frontEndGoalTolerance();
-        p.seed = c.seed;
+        const Problem p = frontEndProblem(c.map, c.start, c.goal, c.seed, cfg);
         const double c0 = clockSeconds(BudgetClock::kThreadCpu);
         Result<Path> r = fe->plan(p, StopCondition::afterSeconds(budget, clock));
         const double used = clockSeconds(BudgetClock::kThreadCpu) - c0;

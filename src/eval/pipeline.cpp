@@ -141,8 +141,8 @@ Result<PlanningMap> buildPlanningMap(const std::vector<Vec3>& points, const Pipe
   return Result<PlanningMap>::success(m);
 }
 
-Result<Path> runFrontEndStage(FrontEnd& frontend, const PlanningMap& map, const State& start,
-                              const State& goal, uint64_t seed, const PipelineConfig& cfg) {
+Problem frontEndProblem(const PlanningMap& map, const State& start, const State& goal,
+                        uint64_t seed, const PipelineConfig& cfg) {
   Problem prob;
   prob.start = start;
   prob.goal = goal;
@@ -150,6 +150,12 @@ Result<Path> runFrontEndStage(FrontEnd& frontend, const PlanningMap& map, const 
   prob.limits = cfg.pipeline.limits;
   prob.goal_tolerance = cfg.pipeline.frontEndGoalTolerance();
   prob.seed = seed;
+  return prob;
+}
+
+Result<Path> runFrontEndStage(FrontEnd& frontend, const PlanningMap& map, const State& start,
+                              const State& goal, uint64_t seed, const PipelineConfig& cfg) {
+  const Problem prob = frontEndProblem(map, start, goal, seed, cfg);
   BudgetClock clock = BudgetClock::kThreadCpu;
   parseBudgetClock(cfg.pipeline.budget_clock, &clock);  // validated with the config
   Stopwatch sw;

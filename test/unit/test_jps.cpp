@@ -468,11 +468,7 @@ TEST(Jps, FreshInstancesOnGeneratedMapsMatchAStar) {
       ASSERT_TRUE(m.ok()) << m.message;
       auto pm = buildPlanningMap(m.value.points, cfg.pipeline, cfg.vehicle.radius);
       ASSERT_TRUE(pm.ok()) << pm.message;
-      Problem p;
-      p.map = pm.value.inflated;
-      p.start = m.value.start;
-      p.goal = m.value.goal;
-      p.goal_tolerance = cfg.pipeline.frontEndGoalTolerance();
+      const Problem p = frontEndProblem(pm.value, m.value.start, m.value.goal, 0, cfg);
       alive.push_back(std::make_unique<JpsFrontEnd>());
       auto rj = alive.back()->plan(p, StopCondition());
       AStarFrontEnd astar;

@@ -66,13 +66,7 @@ TEST_P(KinoRegression, DefaultParametersSucceed) {
   PipelineConfig cfg;
   auto pm = buildPlanningMap(gm.points, cfg.pipeline, cfg.vehicle.radius);
   ASSERT_TRUE(pm.ok()) << pm.message;
-  Problem p;
-  p.start = gm.start;
-  p.goal = gm.goal;
-  p.map = pm.value.inflated;
-  p.limits = cfg.pipeline.limits;
-  p.goal_tolerance = cfg.pipeline.frontEndGoalTolerance();
-  p.seed = 11;
+  const Problem p = frontEndProblem(pm.value, gm.start, gm.goal, 11, cfg);
   auto plan = [&]() {
     auto fe = frontEndRegistry().create(name);
     // Iteration caps instead of the time budget (reproducible); defaults otherwise.
@@ -294,12 +288,7 @@ TEST(KinoRegressionNarrow, MplRouteStageReachesTheGoalThroughObstacleMapShells) 
   PipelineConfig cfg;
   const BenchObstacleMap b = benchObstacleMap(1, cfg);
   ASSERT_TRUE(b.planning.inflated);
-  Problem p;
-  p.start = b.gen.start;
-  p.goal = b.gen.goal;
-  p.map = b.planning.inflated;
-  p.limits = cfg.pipeline.limits;
-  p.goal_tolerance = cfg.pipeline.frontEndGoalTolerance();
+  const Problem p = frontEndProblem(b.planning, b.gen.start, b.gen.goal, 0, cfg);
   auto plan = [&](const std::string& yaml) { return kino_test::planWith("mpl", p, yaml); };
   const auto lattice_only = plan("{route_hops: 0, max_expansions: 8000, primary_expansions: 0}");
   ASSERT_FALSE(lattice_only.ok());

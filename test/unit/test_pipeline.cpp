@@ -405,6 +405,9 @@ TEST(Pipeline, FrontEndsAimInsideTheGoalRegionByTheMargin) {
   PipelineConfig cfg;
   EXPECT_DOUBLE_EQ(cfg.pipeline.frontEndGoalTolerance(),
                    cfg.pipeline.goal_tolerance - cfg.pipeline.goal_margin);
+  // The stage's Problem carries the shrunk region.
+  EXPECT_DOUBLE_EQ(frontEndProblem(PlanningMap(), State(), State(), 0, cfg).goal_tolerance,
+                   cfg.pipeline.goal_tolerance - cfg.pipeline.goal_margin);
   cfg.pipeline.goal_tolerance = 0.02;  // smaller than the margin: the exact goal
   EXPECT_EQ(cfg.pipeline.frontEndGoalTolerance(), 0.0);
   cfg.pipeline.goal_margin = -0.1;

@@ -132,6 +132,11 @@ StageRecord toRecord(const Result<T>& r, double time) {
 // Front-end by name + time parametrisation of geometric paths (a kinodynamic front-end's own
 // timing is kept). The timed path's first knot carries the start state and its last the goal
 // velocity/acceleration: the later stages read the boundary states from it.
+// The front-end's Problem of an episode: the planning map's inflated grid, the dynamic limits
+// and the goal region shrunk by pipeline.goal_margin; runFrontEndStage plans it, and the
+// benches that call a front-end directly build theirs here too.
+Problem frontEndProblem(const PlanningMap& map, const State& start, const State& goal,
+                        uint64_t seed, const PipelineConfig& cfg);
 Result<Path> runFrontEndStage(FrontEnd& frontend, const PlanningMap& map, const State& start,
                               const State& goal, uint64_t seed, const PipelineConfig& cfg);
 Result<Corridor> runCorridorStage(CorridorGenerator& gen, const Path& timed_path,
