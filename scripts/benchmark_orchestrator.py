@@ -60,24 +60,26 @@ def stats_of(msg):
     return out
 
 
-def energy_between(samples, t0, t1):
-    """Electrical energy [J] over [t0, t1] from rotor_speeds samples (stamp, rpm3, power,
-    running energy). The simulator's running sum makes this exact at the samples, however many
-    messages the subscriber missed (callbacks lag and queues drop on a loaded machine; summing
-    the power of the samples that arrived was off by up to 5 %); between samples the power of
-    the sample before is held, or of the first one after when there is none before."""
+def running_between(samples, t0, t1, rate=2, total=3):
+    """Integral over [t0, t1] of a rotor_speeds quantity from the simulator's running sum of it:
+    samples are (stamp, mean rpm^3, power, running energy, running rpm^3 integral); `rate` and
+    `total` index the quantity and its running sum (default: power and energy [J]). The running
+    sum makes this exact at the samples however many messages the subscriber missed (callbacks
+    lag and queues drop on a loaded machine; summing what arrived was off by up to 5 %);
+    between samples the rate of the sample before is held, or of the first one after when there
+    is none before."""
     if not samples:
         return None
 
-    def energy_at(t):
+    def total_at(t):
         before = [r for r in samples if r[0] <= t]
         if before:
             r = before[-1]
-            return r[3] + r[2] * (t - r[0])
+            return r[total] + r[rate] * (t - r[0])
         r = samples[0]
-        return r[3] - r[2] * (r[0] - t)
+        return r[total] - r[rate] * (r[0] - t)
 
-    return energy_at(t1) - energy_at(t0)
+    return total_at(t1) - total_at(t0)
 
 
 def poly_eval(traj, t, deriv=0):
@@ -114,13 +116,12 @@ class Collector:
     def __init__(self):
         self.cv = threading.Condition()
         self.msgs = {}
-        self.arrived = {}  # (kind, request_id) -> time.monotonic() at arrival
+        self.arrived = {}  # (kind, request_id) -> time.time() at arrival (the nodes' wall clock)
 
     def put(self, kind, msg, arrived=None):
         with self.cv:
             self.msgs[(kind, msg.request_id)] = msg
-            self.arrived[(kind, msg.request_id)] = (time.monotonic() if arrived is None
-                                                    else arrived)
+            self.arrived[(kind, msg.request_id)] = time.time() if arrived is None else arrived
             self.cv.notify_all()
 
     def wait(self, kind, rid, timeout):
@@ -159,7 +160,7 @@ class Orchestrator:
         # Tracker commands seen (it answers every odometry message), on whichever command path
         # the profile uses: rotor speeds (ideal) or attitude + thrust (mocap).
         self.n_cmd = 0
-        self.rpm3 = []  # (stamp, mean rpm^3) samples while flying
+        self.rpm3 = []  # rotor_speeds samples while flying, as running_between reads them
         for topic, cls in (("path", PlannedPath), ("corridor", SafeCorridor),
                            ("trajectory", PolynomialTrajectory)):
             self._subscribe_timed(topic, cls)
@@ -186,7 +187,7 @@ class Orchestrator:
         points) is this measuring client's cost, not the node graph's (the back-end node reads
         the same message in C++), and it was counted in the stage latencies."""
         def on_raw(raw):
-            arrived = time.monotonic()
+            arrived = time.time()
             self.col.put(kind, cls().deserialize(raw._buff), arrived)
         rospy.Subscriber(kind, rospy.AnyMsg, on_raw, queue_size=50)
 
@@ -209,7 +210,7 @@ class Orchestrator:
     def _on_rpm(self, msg):
         if self.recording and msg.rpm:
             self.rpm3.append((msg.header.stamp.to_sec(), float(np.mean(np.asarray(msg.rpm) ** 3)),
-                              msg.electrical_power, msg.energy))
+                              msg.electrical_power, msg.energy, msg.rpm3_integral))
 
     def _on_cmd(self, msg):
         self.n_cmd += 1
@@ -357,34 +358,40 @@ class Orchestrator:
 
     def _record_latencies(self, doc, rid, t0):
         """Request-to-answer latency of each node stage [s] in its stats (stored in the runs'
-        stats JSON): from the request (front-end) or the previous stage's answer (corridor,
-        back-end: its input reaches that node on the same topic) to this stage's answer, and
-        `node_overhead` = latency - the stage's own compute time (transport, serialisation and
-        map lookups of the node graph), split into `node_in_node` and `node_transport`. The
-        back-end node also runs the validation and verify stages before it answers: their
-        times are compute, not overhead."""
-        previous = t0
+        stats JSON): from the request (front-end, sent at wall time t0) or from the previous
+        stage's publish (corridor, back-end: its input leaves that node on the same topic; the
+        node stamps `node_published_wall`) to this stage's answer reaching the orchestrator,
+        and `node_overhead` = latency - the stage's own compute time (transport, serialisation
+        and map lookups of the node graph), split into `node_in_node` and `node_transport`.
+        Taking the previous stage's arrival here instead made the back-end's overhead
+        negative when its node heard the corridor before the orchestrator did. The back-end
+        node also runs the validation and verify stages before it answers: their times are
+        compute, not overhead."""
+        sent = t0
         for stage, kind in (("frontend", "path"), ("corridor", "corridor"),
                             ("backend", "trajectory")):
             arrived = self.col.arrived.get((kind, rid))
             if arrived is None:
                 break
-            latency = arrived - previous
-            previous = arrived
+            latency = arrived - sent
             st = doc["stages"].get(stage)
-            if st is not None:
-                st.setdefault("stats", {})["latency"] = latency
-                own = float(st.get("time") or 0.0)
-                if stage == "backend":
-                    own += sum(float((doc["stages"].get(s) or {}).get("time") or 0.0)
-                               for s in ("validation", "verify"))
-                st["stats"]["node_overhead"] = latency - own
-                # The node's `node_handling` (callback entry to publish) splits the overhead
-                # into the node's own work besides the stage and the transport around it.
-                handling = st["stats"].get("node_handling")
-                if handling is not None:
-                    st["stats"]["node_in_node"] = float(handling) - own
-                    st["stats"]["node_transport"] = latency - float(handling)
+            stats = st.setdefault("stats", {}) if st is not None else {}
+            published = stats.pop("node_published_wall", None)
+            sent = float(published) if published is not None else arrived
+            if st is None:
+                continue
+            stats["latency"] = latency
+            own = float(st.get("time") or 0.0)
+            if stage == "backend":
+                own += sum(float((doc["stages"].get(s) or {}).get("time") or 0.0)
+                           for s in ("validation", "verify"))
+            stats["node_overhead"] = latency - own
+            # The node's `node_handling` (callback entry to publish) splits the overhead
+            # into the node's own work besides the stage and the transport around it.
+            handling = stats.get("node_handling")
+            if handling is not None:
+                stats["node_in_node"] = float(handling) - own
+                stats["node_transport"] = latency - float(handling)
 
     def _episode(self, rid, combo, seed, start, goal):
         msg = PlanRequest()
@@ -395,10 +402,10 @@ class Orchestrator:
         msg.seed = seed
         msg.frontend = combo.frontend
         msg.backend = combo.backend
-        t0 = time.monotonic()
+        t0 = time.time()  # the wall clock the nodes stamp their answers with
         self.req_pub.publish(msg)
         traj = self.col.wait("trajectory", rid, self.plan_timeout)
-        wall = time.monotonic() - t0
+        wall = time.time() - t0
         base = {"frontend": combo.frontend, "backend": combo.backend, "seed": seed,
                 "params": {"combo_params": combo.params}, "mode": "ros",
                 "worker": runner.worker_name(), "created": db.now_iso(), "wall_s": wall}
@@ -549,13 +556,13 @@ class Orchestrator:
             goal_tol = rospy.get_param("frontend/pipeline/goal_tolerance")
             pos = self.odom.pose.pose.position if self.odom else None
             end_dist = (math.dist([pos.x, pos.y, pos.z], goal) if pos else float("inf"))
-            window = [r for r in self.rpm3 if t_start <= r[0] <= t_start + T]
-            joules = energy_between(self.rpm3, t_start, t_start + T)
+            joules = running_between(self.rpm3, t_start, t_start + T)
+            rpm3_s = running_between(self.rpm3, t_start, t_start + T, rate=1, total=4)
             errors = [float(np.linalg.norm(np.asarray(p) - poly_eval(traj, t - t_start)))
                       for t, p in self.truth if t_start <= t <= t_start + T]
             return {"tracking_error_mean": float(np.mean(errors)) if errors else None,
                     "tracking_error_max": max(errors) if errors else None,
-                    "energy_rpm3": float(np.mean([r[1] for r in window])) if window else None,
+                    "energy_rpm3": rpm3_s / T if rpm3_s is not None and T > 0 else None,
                     "energy_wh": joules / 3600.0 if joules is not None else None,
                     "mean_power_w": joules / T if joules is not None and T > 0 else None,
                     "profile": self.flight_profile,

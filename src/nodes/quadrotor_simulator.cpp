@@ -178,6 +178,7 @@ class SimulatorNode {
       return;
     }
     energy_j_ += electricalPower(vp_, sim_->state().rpm, powertrain_efficiency_) * sim_->dt();
+    rpm3_integral_ += sim_->state().rpm.array().cube().mean() * sim_->dt();
     sim_->step();
     sensor_->observe(sim_->time(), sim_->state());
     const SimState& s = sim_->state();
@@ -250,6 +251,7 @@ class SimulatorNode {
     r.rpm.assign(s.rpm.data(), s.rpm.data() + 4);
     r.electrical_power = electricalPower(vp_, s.rpm, powertrain_efficiency_);
     r.energy = energy_j_;
+    r.rpm3_integral = rpm3_integral_;
     rotor_pub_.publish(r);
     if (publish_tf_) {
       geometry_msgs::TransformStamped tf;
@@ -364,6 +366,7 @@ class SimulatorNode {
     sim_->setCommand(s.rpm, req.hover_rotors);
     sensor_->reset(t, sim_->state());  // a teleport: the estimator restarts there
     energy_j_ = 0.0;
+    rpm3_integral_ = 0.0;
     crashed_ = false;
     ground_reported_ = false;
     airborne_ = false;
@@ -385,6 +388,7 @@ class SimulatorNode {
   uint64_t seed_ = 0;
   double powertrain_efficiency_ = 0.7;  // [-] FlightOptions::powertrain_efficiency
   double energy_j_ = 0.0;               // [J] electrical energy since the last set_state
+  double rpm3_integral_ = 0.0;          // [RPM^3 s] integral of mean rpm^3 since then
   std::unique_ptr<Simulator> sim_;
   std::unique_ptr<OdometrySensor> sensor_;
   std::unique_ptr<VoxelGrid> map_;

@@ -202,8 +202,8 @@ void PlanningMapHolder::commit(const sensor_msgs::PointCloud2& msg,
             (b.built_here ? "built in " + std::to_string(b.seconds) + " s" : "shared") +
             " (map_builds " + std::to_string(SharedMapCache::instance().builds()) + ")";
   status_pub_.publish(st);
-  ready_pub_.publish(msg.header);
   if (on_map_) on_map_(b.map, msg.header);
+  ready_pub_.publish(msg.header);
 }
 
 void PlanningMapHolder::reject(const sensor_msgs::PointCloud2& msg, const std::string& reason) {
@@ -288,18 +288,32 @@ FrontEndServer::FrontEndServer(ros::NodeHandle nh, ros::NodeHandle pnh) {
   pub_ = nh.advertise<quadplan::PlannedPath>("path", 10);
   markers_ = nh.advertise<visualization_msgs::MarkerArray>("path_markers", 1, true);
   path_viz_ = nh.advertise<nav_msgs::Path>("path_viz", 1, true);
-  inflated_ = nh.advertise<sensor_msgs::PointCloud2>("inflated_map", 1, true);
+  inflated_ = nh.advertise<sensor_msgs::PointCloud2>(
+      "inflated_map", 1, [this](const ros::SingleSubscriberPublisher&) { publishInflatedIfWanted(); },
+      ros::SubscriberStatusCallback(), ros::VoidConstPtr(), true);
   map_.setMapCallback([this](const std::shared_ptr<const PlanningMap>& m,
-                             const std_msgs::Header& h) { publishInflated(m, h); });
+                             const std_msgs::Header& h) { onMapInstalled(m, h); });
   if (!map_.init(nh, pnh, "frontend", {"frontend", "backend"})) return;
   sub_ = nh.subscribe("plan_request", 10, &FrontEndServer::onRequest, this);
   selection_sub_ = nh.subscribe("planner_selection", 1, &FrontEndServer::onSelection, this);
   ok_ = true;
 }
 
-void FrontEndServer::publishInflated(const std::shared_ptr<const PlanningMap>& map,
-                                     const std_msgs::Header& header) {
-  const VoxelGrid& g = *map->inflated;
+void FrontEndServer::onMapInstalled(const std::shared_ptr<const PlanningMap>& map,
+                                    const std_msgs::Header& header) {
+  {
+    std::lock_guard<std::mutex> lock(inflated_mutex_);
+    inflated_map_ = map;
+    inflated_header_ = header;
+    inflated_sent_ = false;
+  }
+  publishInflatedIfWanted();
+}
+
+void FrontEndServer::publishInflatedIfWanted() {
+  std::lock_guard<std::mutex> lock(inflated_mutex_);
+  if (inflated_sent_ || !inflated_map_ || inflated_.getNumSubscribers() == 0) return;
+  const VoxelGrid& g = *inflated_map_->inflated;
   std::vector<Vec3> pts;
   const Vec3i d = g.dims();
   for (int z = 0; z < d.z(); ++z)
@@ -307,8 +321,9 @@ void FrontEndServer::publishInflated(const std::shared_ptr<const PlanningMap>& m
       for (int x = 0; x < d.x(); ++x)
         if (g.occupied(Vec3i(x, y, z))) pts.push_back(g.center(Vec3i(x, y, z)));
   sensor_msgs::PointCloud2 msg = ros_conv::toCloudMsg(pts, map_.frame());
-  msg.header.stamp = header.stamp;
+  msg.header.stamp = inflated_header_.stamp;
   inflated_.publish(msg);
+  inflated_sent_ = true;
 }
 
 void FrontEndServer::onSelection(const PlannerSelectionConstPtr& sel) {
@@ -331,9 +346,13 @@ void FrontEndServer::onSelection(const PlannerSelectionConstPtr& sel) {
 namespace {
 // The node's own share of a stage's latency: from the callback's entry to the publish call
 // (decoding done by roscpp before it, and the wire after it, are not in it). The orchestrator
-// splits a stage's node overhead into this part minus the stage's compute and the transport.
+// splits a stage's node overhead into this part minus the stage's compute and the transport,
+// and times the next stage from `node_published_wall` (s since the epoch: the wall clock is
+// the one all nodes of a machine share; ROS time is the simulator's paused clock).
 void appendHandlingTime(std::vector<diagnostic_msgs::KeyValue>* stats, const Stopwatch& sw) {
-  stats->push_back(ros_conv::statsToMsg({{"node_handling", sw.seconds()}}).front());
+  for (auto& kv : ros_conv::statsToMsg({{"node_handling", sw.seconds()},
+                                        {"node_published_wall", ros::WallTime::now().toSec()}}))
+    stats->push_back(std::move(kv));
 }
 }  // namespace
 

@@ -121,24 +121,34 @@ def test_refused_parameters_fail_the_runs_and_are_set_again(orch):
     assert len(orch.reloads) == 6
 
 
-def test_flight_energy_is_exact_at_the_samples_however_many_are_missed():
-    """The simulator's running energy makes the integral independent of which rotor_speeds
-    messages reached the orchestrator: with every other one and whole stretches dropped it
-    is the same, where summing the arrived powers (held) is off."""
+def test_flight_energy_and_rpm3_are_exact_at_the_samples_however_many_are_missed():
+    """The simulator's running energy and rpm^3 integral make the flight's energy and mean
+    rpm^3 independent of which rotor_speeds messages reached the orchestrator: with every
+    other one and whole stretches dropped they are the same, where averaging what arrived is
+    off."""
     mod = load_orchestrator()
     dt, power = 0.01, [200.0 + 80.0 * ((k // 25) % 2) for k in range(400)]
-    samples, energy = [], 0.0
+    rpm3 = [1e10 * (1.0 + 0.5 * ((k // 25) % 2)) for k in range(400)]
+    samples, energy, rpm3_s = [], 0.0, 0.0
     for k, p in enumerate(power):
-        samples.append((10.0 + k * dt, 0.0, p, energy))  # stamp, rpm3, power, running energy
+        # stamp, mean rpm^3, power, running energy, running rpm^3 integral
+        samples.append((10.0 + k * dt, rpm3[k], p, energy, rpm3_s))
         energy += p * dt
+        rpm3_s += rpm3[k] * dt
     exact = sum(power[100:300]) * dt  # [11.0, 13.0)
-    assert mod.energy_between(samples, 11.0, 13.0) == pytest.approx(exact, rel=1e-12)
+    exact_rpm3 = sum(rpm3[100:300]) * dt
     sparse = samples[::2][:40] + samples[130:160] + samples[250:]  # drops, bursts of them
-    assert mod.energy_between(sparse, 11.0, 13.0) == pytest.approx(exact, rel=1e-12)
+    for s in (samples, sparse):
+        assert mod.running_between(s, 11.0, 13.0) == pytest.approx(exact, rel=1e-12)
+        assert mod.running_between(s, 11.0, 13.0, rate=1, total=4) == \
+            pytest.approx(exact_rpm3, rel=1e-12)
     held = sum(a[2] * (b[0] - a[0]) for a, b in zip(sparse, sparse[1:])
                if 11.0 <= a[0] < 13.0)
-    assert abs(held - exact) > 0.01 * exact  # what the old integral would have measured
+    assert abs(held - exact) > 0.01 * exact  # what the old energy integral would have measured
+    arrived = [r[1] for r in sparse if 11.0 <= r[0] <= 13.0]
+    mean_arrived = sum(arrived) / len(arrived)  # what the old mean rpm^3 measured
+    assert abs(mean_arrived - exact_rpm3 / 2.0) > 0.01 * exact_rpm3 / 2.0
     # Between samples the power before is held; before the first one the first is used.
-    assert mod.energy_between(samples, 10.005, 10.015) == pytest.approx(2.0, rel=1e-9)
-    assert mod.energy_between(samples[5:], 10.0, 10.05) == pytest.approx(10.0, rel=1e-9)
-    assert mod.energy_between([], 0.0, 1.0) is None
+    assert mod.running_between(samples, 10.005, 10.015) == pytest.approx(2.0, rel=1e-9)
+    assert mod.running_between(samples[5:], 10.0, 10.05) == pytest.approx(10.0, rel=1e-9)
+    assert mod.running_between([], 0.0, 1.0) is None

@@ -87,10 +87,11 @@ def test_node_graph_equals_batch(tmp_path):
         assert set(params["config_hash"]) == {"frontend", "corridor", "backend"}
         assert "jps" in params and isinstance(params["jps"], dict)
         # Every node stage records its request-to-answer latency (issue #11: the node graph's
-        # overhead stays visible). The front-end's runs from the request, so it cannot be
-        # below its compute time; the later stages' start when the orchestrator hears the
-        # previous answer, which their node may have heard a little earlier.
+        # overhead stays visible). The front-end's runs from the request, the later stages'
+        # from the previous node's publish, so none can be below its compute time (1 ms for
+        # clock reads around the stage).
         stats = json.loads(rr["stats"])
         for stage in ("frontend", "corridor", "backend"):
             assert stats[stage]["latency"] > 0, (key, stage, stats[stage])
-        assert stats["frontend"]["node_overhead"] > -1e-3, (key, stats["frontend"])
+            assert stats[stage]["node_overhead"] > -1e-3, (key, stage, stats[stage])
+            assert "node_published_wall" not in stats[stage], (key, stage)

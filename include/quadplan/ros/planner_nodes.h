@@ -34,8 +34,10 @@
 // (SharedMapCache); ~map_status says "built in T s" or "shared" and the process's
 // "map_builds N".
 // The front-end also publishes the inflated occupancy of each map (`inflated_map`,
-// PointCloud2 of occupied voxel centres, latched) and its path as nav_msgs/Path (`path_viz`,
-// latched), both in the planning frame.
+// PointCloud2 of occupied voxel centres, latched; built only once somebody subscribes, e.g.
+// rviz, since it costs 15-70 ms per map) and its path as nav_msgs/Path (`path_viz`, latched),
+// both in the planning frame. ~map_ready is published after the map callback, so that a
+// request sent on it does not queue behind the node's own map work.
 #pragma once
 
 #include <functional>
@@ -139,8 +141,9 @@ class FrontEndServer {
 
  private:
   void onRequest(const PlanRequestConstPtr& req);
-  void publishInflated(const std::shared_ptr<const PlanningMap>& map,
-                       const std_msgs::Header& header);
+  void onMapInstalled(const std::shared_ptr<const PlanningMap>& map,
+                      const std_msgs::Header& header);
+  void publishInflatedIfWanted();  // from the map callback and on a new subscriber
   // `planner_selection` (scripts/planner_selector.py): replaces the default front-end and
   // back-end when both names are registered; a request naming its planners still wins.
   void onSelection(const PlannerSelectionConstPtr& sel);
@@ -148,6 +151,10 @@ class FrontEndServer {
   ros::Subscriber sub_, selection_sub_;
   ros::Publisher pub_, markers_, path_viz_, inflated_;
   ros_conv::MarkerAccumulator marker_set_;  // every planner's latest markers, latched together
+  std::mutex inflated_mutex_;  // guards the three below
+  std::shared_ptr<const PlanningMap> inflated_map_;  // the installed map, for inflated_map
+  std_msgs::Header inflated_header_;
+  bool inflated_sent_ = true;  // inflated_map carries the installed map
   std::mutex defaults_mutex_;  // the defaults change from the selection callback
   std::string default_frontend_, default_backend_;
   ConfiguredPlanners<FrontEnd> planners_;
