@@ -313,8 +313,8 @@ def node_graph_table(runs):
                   "node overhead median (ms)", "overhead p90 (ms)", "of which in the node (ms)",
                   "of which transport (ms)"], rows,
                  "Node graph: request-to-answer latency per stage",
-                 "Latency from the request (front-end) or the previous stage's answer to this "
-                 "stage's answer, as the orchestrator hears it; overhead = latency - compute "
+                 "Latency from the request (front-end) or the previous node's publish of this "
+                 "stage's input to this stage's answer reaching the orchestrator; overhead = latency - compute "
                  "(the back-end's validation and verify count as compute); in the node = the "
                  "node's callback (entry to publish) minus compute, transport = the rest "
                  "(serialisation, the wire, the subscriber's wake-up).")
