@@ -134,10 +134,13 @@ class RowCache {
     }
     return pool_.data() + sl * dims_.x();
   }
-  // Whether the classified part of row (j, k) has an interior voxel.
-  bool hasInterior(int j, int k) const {
+  // Whether row (j, k) may have an interior voxel in x indices s: false only if the classified
+  // part of the row covers s and has no interior voxel.
+  bool mayHaveInterior(int j, int k, Span s) const {
     const int sl = slot_[static_cast<size_t>(k) * dims_.y() + j];
-    return sl >= 0 && interior_[sl] != 0;
+    if (sl < 0) return true;
+    const Span& d = done_[sl];
+    return interior_[sl] != 0 || d.empty() || s.lo < d.lo || s.hi > d.hi;
   }
 
  private:
@@ -221,7 +224,7 @@ class LocalBox {
                                        double(lo_.x()) - 1.0, double(hi_.x())));
     return s;
   }
-  bool hasInterior(int j, int k) const { return cache_.hasInterior(j, k); }
+  bool mayHaveInterior(int j, int k, Span s) const { return cache_.mayHaveInterior(j, k, s); }
 
   // Calls f(x, y, z) for every voxel of row (j, k) in s with flag `want` (1 surface, 2
   // interior), x ascending, classifying what is not yet classified.
@@ -538,7 +541,9 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
   // Repeatedly the closest obstacle (ellipsoid distance, first in gathering order on ties) not
   // cut off yet adds a plane; each plane typically cuts off most of the rest, so this beats
   // sorting. The live points are compacted in place, order kept.
-  auto addPlanes = [&](Points& pts, std::vector<double>& dist) {
+  // whole_voxels: the points are voxel centres to keep out with their whole cube (the
+  // half-cube support along n), as voxel_margin does for every obstacle.
+  auto addPlanes = [&](Points& pts, std::vector<double>& dist, bool whole_voxels) {
     size_t n = pts.size();
     double* __restrict px = pts.x.data();
     double* __restrict py = pts.y.data();
@@ -556,7 +561,8 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
         nrm /= nn;
         // Half-cube support along n (voxel_margin), or a hair so the centre is strictly
         // outside; never cut the seed segment.
-        const double support = p.voxel_margin ? h * nrm.cwiseAbs().sum() : kCentreClearance;
+        const double support =
+            p.voxel_margin || whole_voxels ? h * nrm.cwiseAbs().sum() : kCentreClearance;
         const double off = std::max(nrm.dot(o) - support, std::max(nrm.dot(a), nrm.dot(b)));
         nx = nrm.x();
         ny = nrm.y();
@@ -624,33 +630,47 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
     pts.z.resize(k);
     dist.resize(k);
     examined += k;
-    addPlanes(pts, dist);
+    addPlanes(pts, dist, false);
     if (!std::isfinite(D)) break;
     inner = D;
   }
   if (obstacles) *obstacles = static_cast<int>(examined);
 
-  // Interior voxels are normally behind the surface planes, but a sliver polytope can reach
-  // one through a staircase edge between two surface voxels: cut those off as well. Only the
-  // x-interval of each row that every plane admits is looked at (the exact test follows); it
-  // lies inside what the last shell classified (more planes, smaller intervals), so rows
-  // whose classified part has no interior voxel are skipped.
+  // Interior voxels (all six neighbours occupied) are kept out whole, not only their centres.
+  // They are normally behind the surface planes, but a polytope can reach into one: through a
+  // staircase edge between two surface voxels, or, since the surface planes only keep voxel
+  // centres out, past a convex corner of the inflated obstacle (measured: 8 mm into a voxel two
+  // diagonal steps from a raw voxel, rrt_star on an obstacle map). The check's collision grid
+  // (clearanceGrid of the robot radius) marks such voxels, so a back-end trajectory inside the
+  // corridor failed it. Every voxel the collision grid marks is interior in the inflated map
+  // whenever inflation >= (1 + sqrt(3)) resolution (its neighbours' centres lie within
+  // radius + (1 + sqrt(3)) resolution of a raw voxel centre), e.g. 0.3 m >= 0.27 m at the
+  // paper's 0.1 m; keeping interior cubes out thus keeps the corridor (up to the seed clamp)
+  // in the voxels the check calls free. Unlike voxel_margin on the surface voxels, which the
+  // path grazes, interior cubes touch free voxels at most at edges and corners, so the
+  // overlaps of consecutive polytopes stay thick. Rows are bounded by the planes grown by the
+  // half-cube support (every cube that meets the polytope), and rows whose classified part
+  // has no interior voxel but covers that bound are skipped.
   Points reached;
-  planes.prepare();
+  Planes grown = planes;
+  for (size_t pl = 0; pl < grown.size(); ++pl)
+    grown.lim[pl] = grown.offset[pl] - kInsideEps + h * grown.normal[pl].cwiseAbs().sum();
+  grown.prepare();
   forRows([&](int j, int k, double y, double z) {
-    if (!local.hasInterior(j, k)) return;
     double xlo, xhi;
-    if (!planes.row(y, z, &xlo, &xhi)) return;
-    local.visit(j, k, local.span(xlo, xhi), 2, [&](double x, double yy, double zz) {
+    if (!grown.row(y, z, &xlo, &xhi)) return;
+    const Span s = local.span(xlo, xhi);
+    if (!local.mayHaveInterior(j, k, s)) return;
+    local.visit(j, k, s, 2, [&](double x, double yy, double zz) {
       const Vec3 q(x, yy, zz);
-      bool inside = true;
-      for (size_t pl = 0; pl < planes.size() && inside; ++pl)
-        inside = planes.normal[pl].dot(q) - planes.support[pl] < planes.offset[pl] - kInsideEps;
-      if (inside && box.contains(q)) reached.push(q.x(), q.y(), q.z());
+      bool meets = true;
+      for (size_t pl = 0; pl < grown.size() && meets; ++pl)
+        meets = grown.normal[pl].dot(q) < grown.lim[pl];
+      if (meets && box.contains(q, h)) reached.push(q.x(), q.y(), q.z());
     });
   });
   ellipsoidDist2(E, reached, &dist);
-  addPlanes(reached, dist);
+  addPlanes(reached, dist, true);
   Polytope poly;
   for (size_t f = 0; f < planes.size(); ++f) {
     // Drop planes that do not cut the local box (every corner satisfies them).
