@@ -89,6 +89,31 @@ const Fixture& fixture() {
 
 }  // namespace
 
+// The premise of the corridor's rule: at the default inflation (0.3 m >= (1 + sqrt 3) x 0.1 m)
+// every voxel of the collision grid is an interior voxel of the planning grid (itself and its
+// six neighbours occupied; neighbours beyond the box count as occupied, as in the corridor).
+TEST(CorridorCollisionGrid, CollisionVoxelsAreInteriorInThePlanningGrid) {
+  const Fixture& f = fixture();
+  const VoxelGrid& C = *f.map.collision;
+  const VoxelGrid& I = *f.map.inflated;
+  ASSERT_EQ(C.dims(), I.dims());
+  const Vec3i steps[] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  int64_t marked = 0, not_interior = 0;
+  for (int64_t i = 0; i < C.numVoxels(); ++i) {
+    if (!C.occupiedLinear(i)) continue;
+    ++marked;
+    const Vec3i v = C.unlinear(i);
+    bool interior = I.occupied(v);
+    for (const Vec3i& d : steps) {
+      const Vec3i w = v + d;
+      interior = interior && (!I.inBounds(w) || I.occupied(w));
+    }
+    not_interior += !interior;
+  }
+  EXPECT_GT(marked, 0);
+  EXPECT_EQ(not_interior, 0);
+}
+
 TEST(CorridorCollisionGrid, NoPolytopeMeetsAVoxelTheCheckCallsOccupied) {
   const Fixture& f = fixture();
   const VoxelGrid& C = *f.map.collision;

@@ -21,6 +21,10 @@
 //     (measured: inscribed radius down to 4e-5 m on obstacle maps, vs >= 4 cm with centres).
 //     Without it a polytope may contain up to half a boundary voxel of the *inflated* map,
 //     i.e. it keeps >= inflation - sqrt(3)/2 resolution from real obstacle centres.
+//     Interior voxels (all six neighbours occupied) are always kept out whole (planes moved
+//     by the half-cube support, up to the seed clamp): they hold every voxel the check's
+//     collision grid marks when inflation >= (1 + sqrt(3)) resolution, so a trajectory in
+//     the corridor is in voxels the check calls free (test CorridorCollisionGrid.*).
 //
 // Along the path: greedy seeding (a polytope is grown for the first segment not contained in
 // the previous polytope, so each polytope covers a maximal run of the path), then pruning:
