@@ -648,7 +648,10 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
   // paper's 0.1 m; keeping interior cubes out thus keeps the corridor (up to the seed clamp)
   // in the voxels the check calls free. Unlike voxel_margin on the surface voxels, which the
   // path grazes, interior cubes touch free voxels at most at edges and corners, so the
-  // overlaps of consecutive polytopes stay thick. Rows are bounded by the planes grown by the
+  // overlaps of consecutive polytopes stay thick (measured, 40 JPS / RRT* corridors on maze
+  // and obstacle maps: 33 reached a collision voxel before, none after; mean overlap radius
+  // 0.083 -> 0.080 m, minimum 0.020 -> 0.021 m; the cost is more faces, +24 % on obstacle maps
+  // and +36 % on mazes in bench_corridor). Rows are bounded by the planes grown by the
   // half-cube support (every cube that meets the polytope), and rows whose classified part
   // has no interior voxel but covers that bound are skipped.
   Points reached;
