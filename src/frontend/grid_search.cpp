@@ -289,8 +289,8 @@ uint64_t GridSearch::buildBits(const VoxelGrid& map) {
     cand_ready_[a].assign(static_cast<size_t>((rows * 2 * words_[a] + 63) / 64), 0ull);
   }
   const int wx = words_[0], sx = row_stride_[0];
-  for (int dz = -1, r = 0; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy, ++r) gather_row_off_[r] = (dz * py + dy) * sx;
+  row_bytes_x_ = static_cast<int64_t>(sx) * 8;
+  plane_bytes_x_ = row_bytes_x_ * py;
   uint64_t* bx = bits_[0].data();
   // x-rows: pack the occupancy bytes (0/1 by VoxelGrid's invariant) 8 at a time, shifted by
   // one voxel for the padding; border rows and the two end voxels blocked.
@@ -581,6 +581,9 @@ int GridSearch::jumpPlanar(int64_t x, Vec3i c, int d_bit, uint32_t m) {
   const bool has_rules = dm.has_rules;
   const int64_t step = off_[d_bit];
   const Vec3i d = offset_[d_bit];
+  // The x-row through c advances by a constant per step.
+  const unsigned char* xrow = xRowBytes(c);
+  const int64_t xrow_step = (d.z() * static_cast<int64_t>(pdims_.y()) + d.y()) * row_bytes_x_;
   int k = 1;
   for (;; ++k) {
     if (m & req) {
@@ -589,8 +592,9 @@ int GridSearch::jumpPlanar(int64_t x, Vec3i c, int d_bit, uint32_t m) {
     }
     x += step;
     c += d;
+    xrow += xrow_step;
     if (isGoal(x, c)) break;
-    m = gatherMaskBits(c);
+    m = gatherAt(xrow, c.x());
     if (has_rules) {
       const uint32_t lo = m & layer_lo, hi = m & layer_hi;
       const bool quiet = (lo == 0 || lo == layer_lo) && (hi == 0 || hi == layer_hi);
@@ -632,13 +636,16 @@ int GridSearch::jumpDiagonal(int64_t x, const Vec3i& c0, int d_bit, uint32_t m) 
   const int64_t step = off_[d_bit];
   const Vec3i d = offset_[d_bit];
   Vec3i c = c0;
+  const unsigned char* xrow = xRowBytes(c);
+  const int64_t xrow_step = (d.z() * static_cast<int64_t>(pdims_.y()) + d.y()) * row_bytes_x_;
   for (int k = 1;; ++k) {
     if (m & dm.req) return 0;
     x += step;
     c += d;
+    xrow += xrow_step;
     ++jump_steps_;
     if (isGoal(x, c)) return k;
-    m = gatherMaskBits(c);
+    m = gatherAt(xrow, c.x());
     if (dm.has_rules && !tables_.quickNoForced(d_bit, m) && tables_.forced(d_bit, m)) return k;
     for (int i = 0; i < dm.n_sub; ++i) {
       if (m & dm.sub_req[i]) continue;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <utility>
 #include <vector>
 
@@ -42,21 +43,32 @@ class __attribute__((visibility("hidden"))) GridSearch {
       m |= static_cast<uint32_t>(blocked_[idx + off_[b]]) << b;
     return m & ~(1u << kCentreBit);
   }
+  // One unaligned 8-byte load per row from the byte holding voxel x - 1: its 3 bits sit at
+  // bit offsets 0..9 of the load, so there is no word-straddling case and no branch (the x-rows'
+  // candidate words follow their blocked words, so the load stays inside the buffer). The 9
+  // rows are addressed from two strides (row, plane) rather than a table of offsets.
+  // `row`: the x-row (in bytes) through c; x: c's x coordinate.
+  __attribute__((always_inline)) uint32_t gatherAt(const unsigned char* row, int x) const {
+    const unsigned char* p = row + ((x - 1) >> 3);
+    const int o = (x - 1) & 7;
+    const uint64_t keep = 7ull << o;
+    const int64_t R = row_bytes_x_, Z = plane_bytes_x_;
+    auto ld = [keep](const unsigned char* q) {
+      uint64_t w;
+      std::memcpy(&w, q, sizeof w);
+      return w & keep;
+    };
+    const uint64_t m = ld(p - Z - R) | ld(p - Z) << 3 | ld(p - Z + R) << 6 |  //
+                       ld(p - R) << 9 | ld(p) << 12 | ld(p + R) << 15 |       //
+                       ld(p + Z - R) << 18 | ld(p + Z) << 21 | ld(p + Z + R) << 24;
+    return static_cast<uint32_t>(m >> o) & ~(1u << kCentreBit);
+  }
+  const unsigned char* xRowBytes(const Vec3i& c) const {
+    return reinterpret_cast<const unsigned char*>(bits_[0].data()) +
+           (static_cast<int64_t>(c.z()) * pdims_.y() + c.y()) * row_bytes_x_;
+  }
   __attribute__((always_inline)) uint32_t gatherMaskBits(const Vec3i& c) const {
-    const int w = (c.x() - 1) >> 6, o = (c.x() - 1) & 63;
-    const uint64_t* centre =
-        &bits_[0][(static_cast<int64_t>(c.z()) * pdims_.y() + c.y()) * row_stride_[0] + w];
-    uint32_t m = 0;
-    if (o <= 61) {
-      for (int r = 0; r < 9; ++r)
-        m |= static_cast<uint32_t>((centre[gather_row_off_[r]] >> o) & 7u) << (3 * r);
-    } else {
-      for (int r = 0; r < 9; ++r) {
-        const uint64_t* row = centre + gather_row_off_[r];
-        m |= static_cast<uint32_t>(((row[0] >> o) | (row[1] << (64 - o))) & 7u) << (3 * r);
-      }
-    }
-    return m & ~(1u << kCentreBit);
+    return gatherAt(xRowBytes(c), c.x());
   }
 
   // --- goal and heuristic (identical for A* and JPS) ---
@@ -164,7 +176,8 @@ class __attribute__((visibility("hidden"))) GridSearch {
   __attribute__((always_inline)) inline int straightQuick(const Vec3i& c, int d_bit);
   int words_[3] = {0, 0, 0};
   int row_stride_[3] = {0, 0, 0};
-  int64_t gather_row_off_[9] = {};  // x-row offsets (words) of the 9 rows of a 3x3x3 block
+  int64_t row_bytes_x_ = 0;    // bytes per x-row (row_stride_[0] words)
+  int64_t plane_bytes_x_ = 0;  // bytes per plane of x-rows (pdims_.y() rows)
   struct AxisMove {
     int axis = 0, sign = 0, p1 = 0, p2 = 0;
   };
