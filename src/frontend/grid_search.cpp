@@ -535,26 +535,36 @@ int GridSearch::jumpStraight(const Vec3i& c, int d_bit) {
 template <int A, int S>
 inline int GridSearch::straightQuickT(const Vec3i& c) {
   constexpr int P1 = A == 0 ? 1 : 0, P2 = A == 2 ? 1 : 2;
+  const int64_t row = static_cast<int64_t>(c(P2)) * pdims_(P1) + c(P1);
+  return straightQuickRowT<A, S>(c, &bits_[A][row * row_stride_[A]],
+                                 (2 * row + (S > 0 ? 0 : 1)) * words_[A]);
+}
+
+template <int A, int S>
+inline int GridSearch::straightQuickRowT(const Vec3i& c, const uint64_t* axis, int64_t ready) {
+  constexpr int P1 = A == 0 ? 1 : 0, P2 = A == 2 ? 1 : 2;
   if (heuristic_ == HeuristicKind::kBall) {
     const double du = c(P1) - target_(P1), dv = c(P2) - target_(P2);
     if (du * du + dv * dv <= tol_vox_ * tol_vox_ + 1e-9) return -1;  // row may cross the ball
   } else if (goal_pad_(P1) == c(P1) && goal_pad_(P2) == c(P2)) {
     return -1;
   }
-  const int64_t row = static_cast<int64_t>(c(P2)) * pdims_(P1) + c(P1);
-  const uint64_t* axis = &bits_[A][row * row_stride_[A]];
-  const uint64_t* cand = candRow(A, S > 0 ? 0 : 1, row);
   const int first = c(A) + S, w = first >> 6, o = first & 63;
-  ensureCand(A, S > 0 ? 0 : 1, row, w);
-  uint64_t bits = axis[w] | cand[w];
+  const int64_t i = ready + w;  // this word's index among the row's (direction's) words
+  if (!((cand_ready_[A][i >> 6] >> (i & 63)) & 1u)) {
+    const int64_t row = static_cast<int64_t>(c(P2)) * pdims_(P1) + c(P1);
+    computeCandWord(A, S > 0 ? 0 : 1, row, w, i);
+  }
+  const uint64_t blocked = axis[w];
+  uint64_t bits = blocked | axis[words_[A] * (S > 0 ? 1 : 2) + w];
   if constexpr (S > 0)
     bits &= ~0ull << o;
   else
     bits &= o == 63 ? ~0ull : ((1ull << (o + 1)) - 1);
   if (!bits) return -1;
   const int t = S > 0 ? __builtin_ctzll(bits) : 63 - __builtin_clzll(bits);
-  if ((axis[w] >> t) & 1u) return 0;
-  return (knownRow(A, S > 0 ? 0 : 1, row)[w] >> t) & 1u ? 1 : -1;  // verified forced: succeeds
+  if ((blocked >> t) & 1u) return 0;
+  return (known_[A][i] >> t) & 1u ? 1 : -1;  // verified forced: succeeds
 }
 
 inline int GridSearch::straightQuick(const Vec3i& c, int d_bit) {
@@ -581,9 +591,22 @@ int GridSearch::jumpPlanar(int64_t x, Vec3i c, int d_bit, uint32_t m) {
   const bool has_rules = dm.has_rules;
   const int64_t step = off_[d_bit];
   const Vec3i d = offset_[d_bit];
-  // The x-row through c advances by a constant per step.
+  // The x-row through c, and the rows of the two sub-jumps (their words and the index of
+  // their candidate / readiness words), advance by a constant per step.
   const unsigned char* xrow = xRowBytes(c);
   const int64_t xrow_step = (d.z() * static_cast<int64_t>(pdims_.y()) + d.y()) * row_bytes_x_;
+  constexpr int Q0 = A0 == 0 ? 1 : 0, R0 = A0 == 2 ? 1 : 2;  // the other axes of A0's rows
+  constexpr int Q1 = A1 == 0 ? 1 : 0, R1 = A1 == 2 ? 1 : 2;
+  const int64_t row0 = static_cast<int64_t>(c(R0)) * pdims_(Q0) + c(Q0);
+  const int64_t row1 = static_cast<int64_t>(c(R1)) * pdims_(Q1) + c(Q1);
+  const int64_t drow0 = static_cast<int64_t>(d(R0)) * pdims_(Q0) + d(Q0);
+  const int64_t drow1 = static_cast<int64_t>(d(R1)) * pdims_(Q1) + d(Q1);
+  const uint64_t* axis0 = bits_[A0].data() + row0 * row_stride_[A0];
+  const uint64_t* axis1 = bits_[A1].data() + row1 * row_stride_[A1];
+  const int64_t daxis0 = drow0 * row_stride_[A0], daxis1 = drow1 * row_stride_[A1];
+  int64_t ready0 = (2 * row0 + (S0 > 0 ? 0 : 1)) * words_[A0];
+  int64_t ready1 = (2 * row1 + (S1 > 0 ? 0 : 1)) * words_[A1];
+  const int64_t dready0 = 2 * drow0 * words_[A0], dready1 = 2 * drow1 * words_[A1];
   int k = 1;
   for (;; ++k) {
     if (m & req) {
@@ -593,6 +616,10 @@ int GridSearch::jumpPlanar(int64_t x, Vec3i c, int d_bit, uint32_t m) {
     x += step;
     c += d;
     xrow += xrow_step;
+    axis0 += daxis0;
+    axis1 += daxis1;
+    ready0 += dready0;
+    ready1 += dready1;
     if (isGoal(x, c)) break;
     m = gatherAt(xrow, c.x());
     if (has_rules) {
@@ -601,11 +628,11 @@ int GridSearch::jumpPlanar(int64_t x, Vec3i c, int d_bit, uint32_t m) {
       if (!quiet && tables_.forced(d_bit, m)) break;
     }
     if (!(m & sub0)) {
-      const int q = straightQuickT<A0, S0>(c);
+      const int q = straightQuickRowT<A0, S0>(c, axis0, ready0);
       if (q > 0 || (q < 0 && jumpStraightT<A0, S0>(c))) break;
     }
     if (!(m & sub1)) {
-      const int q = straightQuickT<A1, S1>(c);
+      const int q = straightQuickRowT<A1, S1>(c, axis1, ready1);
       if (q > 0 || (q < 0 && jumpStraightT<A1, S1>(c))) break;
     }
   }

@@ -109,6 +109,12 @@ class __attribute__((visibility("hidden"))) GridSearch {
   static std::array<PlanarFn, 36> planarTable(std::index_sequence<I...>);
   template <int A, int S>
   __attribute__((always_inline)) inline int straightQuickT(const Vec3i& c);
+  // The same with the row located by the caller: its words `axis` (&bits_[A][row * stride])
+  // and `ready` = (2 row + sign index) * words_[A] (the planar loop advances both per step).
+  template <int A, int S>
+  __attribute__((always_inline)) inline int straightQuickRowT(const Vec3i& c,
+                                                              const uint64_t* axis,
+                                                              int64_t ready);
   // A diagonal direction's table entries in one place (the jump loops' per-step constants).
   struct DiagMove {
     uint32_t req = 0;                 // move requirement of the direction
