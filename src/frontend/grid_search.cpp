@@ -276,6 +276,40 @@ bool hasAvx2() {
 }  // namespace
 #endif
 
+namespace {
+#ifndef QP_PACK_AVX2
+bool hasAvx2() { return false; }
+#endif
+// Ors the bits of n occupancy bytes (0 / 1) into out (zeroed by the caller): 32 bytes per
+// AVX2 compare if use_avx2, then 16 per SSE2 compare if use_sse2 (baseline on x86-64), then 8
+// per multiply, then one by one. jps::packOccupancyRow() lets the tests force each path.
+inline void packRow(const uint8_t* src, int n, uint64_t* out, bool use_avx2, bool use_sse2) {
+  int i = 0;
+#ifdef QP_PACK_AVX2
+  if (use_avx2) i = packAvx2(src, n, out);
+#else
+  (void)use_avx2;
+#endif
+#ifdef __SSE2__
+  if (use_sse2)
+    for (; i + 16 <= n; i += 16) {
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + i));
+      const uint32_t free16 =
+          static_cast<uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, _mm_setzero_si128())));
+      out[i >> 6] |= static_cast<uint64_t>(~free16 & 0xFFFFu) << (i & 63);
+    }
+#else
+  (void)use_sse2;
+#endif
+  for (; i + 8 <= n; i += 8) {
+    uint64_t w;
+    std::memcpy(&w, src + i, sizeof w);
+    out[i >> 6] |= pack8(w) << (i & 63);
+  }
+  for (; i < n; ++i) out[i >> 6] |= static_cast<uint64_t>(src[i] != 0) << (i & 63);
+}
+}  // namespace
+
 uint64_t GridSearch::buildBits(const VoxelGrid& map) {
   const int px = pdims_.x(), py = pdims_.y(), pz = pdims_.z();
   for (int a = 0; a < 3; ++a) {
@@ -298,9 +332,7 @@ uint64_t GridSearch::buildBits(const VoxelGrid& map) {
   const int nx = dims_.x();
   const uint64_t geometry = geometryHash(map);
   RowHash rh(geometry);
-#ifdef QP_PACK_AVX2
   const bool has_avx2 = hasAvx2();
-#endif
   std::vector<uint64_t> tmp(static_cast<size_t>(wx), 0ull);
   for (int k = 0; k < pz; ++k)
     for (int j = 0; j < py; ++j) {
@@ -312,25 +344,7 @@ uint64_t GridSearch::buildBits(const VoxelGrid& map) {
       }
       const uint8_t* src = &occ[(static_cast<int64_t>(k - 1) * dims_.y() + (j - 1)) * nx];
       std::fill(tmp.begin(), tmp.end(), 0ull);
-      int i = 0;
-#ifdef QP_PACK_AVX2
-      if (has_avx2) i = packAvx2(src, nx, tmp.data());
-#endif
-#ifdef __SSE2__
-      // 16 voxels per compare + movemask (SSE2 is baseline on x86-64).
-      for (; i + 16 <= nx; i += 16) {
-        const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + i));
-        const uint32_t free16 =
-            static_cast<uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, _mm_setzero_si128())));
-        tmp[i >> 6] |= static_cast<uint64_t>(~free16 & 0xFFFFu) << (i & 63);
-      }
-#endif
-      for (; i + 8 <= nx; i += 8) {
-        uint64_t w;
-        std::memcpy(&w, src + i, sizeof w);
-        tmp[i >> 6] |= pack8(w) << (i & 63);
-      }
-      for (; i < nx; ++i) tmp[i >> 6] |= static_cast<uint64_t>(src[i] != 0) << (i & 63);
+      packRow(src, nx, tmp.data(), has_avx2, true);
       rh.row(src, nx);  // in L1 now
       for (int w = 0; w < wx; ++w) row[w] = (tmp[w] << 1) | (w > 0 ? tmp[w - 1] >> 63 : 0ull);
       row[0] |= 1ull;
@@ -850,4 +864,34 @@ Result<Path> GridSearch::plan(const Problem& problem, const StopCondition& stop,
 }
 
 }  // namespace detail
+
+namespace jps {
+bool packOccupancyRow(const uint8_t* src, int n, uint64_t* out, PackPath path) {
+  bool avx2 = false, sse2 = false;
+  switch (path) {
+    case PackPath::kAuto:
+      avx2 = detail::hasAvx2();
+#ifdef __SSE2__
+      sse2 = true;
+#endif
+      break;
+    case PackPath::kAvx2:
+      if (!detail::hasAvx2()) return false;
+      avx2 = true;
+      break;
+    case PackPath::kSse2:
+#ifndef __SSE2__
+      return false;
+#endif
+      sse2 = true;
+      break;
+    case PackPath::kScalar:
+      break;
+  }
+  std::fill(out, out + (n + 63) / 64, 0ull);
+  detail::packRow(src, n, out, avx2, sse2);
+  return true;
+}
+}  // namespace jps
+
 }  // namespace quadplan

@@ -546,3 +546,27 @@ TEST(Jps, LazyRowBlocksFollowMapChanges) {
   }
   EXPECT_GT(solved, 6);
 }
+
+// The grid build packs occupancy rows 32 bytes per AVX2 compare where the CPU has it, else 16
+// per SSE2 compare, then 8 per multiply and one by one: each path forced, against the bytes,
+// on lengths around every block boundary (this machine runs only one path in the searches).
+TEST(Jps, RowPackingPathsAgree) {
+  Rng rng(5);
+  int paths_run = 0;
+  for (int n = 1; n <= 260; ++n) {
+    std::vector<uint8_t> row(static_cast<size_t>(n));
+    const double density = rng.uniform(0.0, 1.0);
+    for (auto& b : row) b = rng.bernoulli(density) ? 1 : 0;
+    std::vector<uint64_t> expected(static_cast<size_t>((n + 63) / 64), 0ull);
+    for (int i = 0; i < n; ++i)
+      if (row[i]) expected[i / 64] |= 1ull << (i % 64);
+    for (jps::PackPath path : {jps::PackPath::kAuto, jps::PackPath::kAvx2, jps::PackPath::kSse2,
+                               jps::PackPath::kScalar}) {
+      std::vector<uint64_t> out(expected.size(), ~0ull);  // the call must clear it
+      if (!jps::packOccupancyRow(row.data(), n, out.data(), path)) continue;
+      ++paths_run;
+      ASSERT_EQ(out, expected) << "n " << n << " path " << static_cast<int>(path);
+    }
+  }
+  EXPECT_GE(paths_run, 3 * 260);  // auto, SSE2 and scalar exist on every x86-64 build
+}

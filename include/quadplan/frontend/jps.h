@@ -53,6 +53,12 @@ uint32_t naturalSuccessors(const Vec3i& d);
 uint32_t forcedSuccessors(const Vec3i& d, uint32_t blocked);
 // Sound shortcut: true only if forcedSuccessors(d, blocked) is empty.
 bool quickNoForced(const Vec3i& d, uint32_t blocked);
+// The JPS grid build's row packing: bit i of out[i / 64] = (src[i] != 0) for n occupancy
+// bytes of 0 / 1 (VoxelGrid's invariant); out holds (n + 63) / 64 words. kAuto is the build's
+// choice (AVX2 where the CPU has it, then SSE2); the others force one path so the tests can
+// compare them. Returns false if the forced path is not available here.
+enum class PackPath { kAuto, kAvx2, kSse2, kScalar };
+bool packOccupancyRow(const uint8_t* src, int n, uint64_t* out, PackPath path);
 }  // namespace jps
 
 class JpsFrontEnd : public FrontEnd {
