@@ -710,12 +710,27 @@ void GridSearch::expandJps(int64_t v, const Vec3i& c, double g, int d) {
     succ = tables_.dir[d].natural;
     if (!tables_.quickNoForced(d, m)) succ |= tables_.forced(d, m);
   }
+  // The jumps first, then the relaxations in the same order (the pushes are unchanged): each
+  // jump point's table slot is prefetched while the following jumps run, since that probe
+  // was the largest single stall of the search (perf, generated mazes).
+  struct Found {
+    int64_t to;
+    int b, steps;
+  };
+  Found found[kNumBlockBits];
+  int n_found = 0;
   for (; succ; succ &= succ - 1) {  // ascending bits: the order of the pushes is kept
     const int b = __builtin_ctz(succ);
     if (m & tables_.move_req[b]) continue;
     const int steps = jump(v, c, b, m);
     if (steps == 0) continue;
-    relax(v, v + steps * off_[b], g + steps * step_len_[b], b, c + steps * offset_[b]);
+    const int64_t to = v + steps * off_[b];
+    table_.prefetch(static_cast<uint32_t>(to));
+    found[n_found++] = {to, b, steps};
+  }
+  for (int i = 0; i < n_found; ++i) {
+    const Found& f = found[i];
+    relax(v, f.to, g + f.steps * step_len_[f.b], f.b, c + f.steps * offset_[f.b]);
   }
 }
 
@@ -747,6 +762,7 @@ GridSearch::Outcome GridSearch::search(int64_t start, const StopCondition& stop,
     n.tag = ((run_ + 1) << 8) | (n.tag & 0xff);
     ++expansions_;
     ++local;
+    if (use_jps_ && !heap_.empty()) table_.prefetch(heap_.front().idx);  // a likely next pop
     const Vec3i c(top.x, top.y, top.z);
     if (isGoal(v, c)) {
       *reached = v;

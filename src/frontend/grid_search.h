@@ -227,6 +227,12 @@ class __attribute__((visibility("hidden"))) GridSearch {
       }
     }
 
+    // The table is larger than the L2 cache share it gets, and a probe of a voxel relaxed
+    // much earlier misses: the search announces the keys it will probe next.
+    void prefetch(uint32_t key) const {
+      if (!slots_.empty()) __builtin_prefetch(&slots_[slot(key)]);
+    }
+
    private:
     // Generation, key and value in one 24-byte slot: a probe touches one cache line.
     struct Slot {
