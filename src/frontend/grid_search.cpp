@@ -563,31 +563,42 @@ inline int GridSearch::straightQuickRowT(const Vec3i& c, const uint64_t* axis, i
   } else if (goal_pad_(P1) == c(P1) && goal_pad_(P2) == c(P2)) {
     return -1;
   }
-  // Word by word to the row's first stop (the row's border voxel is blocked, so there is
-  // one): only an unverified candidate needs the full jump.
-  const int first = c(A) + S, o = first & 63;
-  int w = first >> 6;
-  int64_t i = ready + w;  // this word's index among the row's (direction's) words
+  const int first = c(A) + S, w = first >> 6, o = first & 63;
+  const int64_t i = ready + w;  // this word's index among the row's (direction's) words
+  if (!((cand_ready_[A][i >> 6] >> (i & 63)) & 1u)) {
+    const int64_t row = static_cast<int64_t>(c(P2)) * pdims_(P1) + c(P1);
+    computeCandWord(A, S > 0 ? 0 : 1, row, w, i);
+  }
+  const uint64_t blocked = axis[w];
+  uint64_t bits = blocked | axis[words_[A] * (S > 0 ? 1 : 2) + w];
+  if constexpr (S > 0)
+    bits &= ~0ull << o;
+  else
+    bits &= o == 63 ? ~0ull : ((1ull << (o + 1)) - 1);
+  if (!bits) return quickRestT<A, S>(c, axis, ready, w + S);
+  const int t = S > 0 ? __builtin_ctzll(bits) : 63 - __builtin_clzll(bits);
+  if ((blocked >> t) & 1u) return 0;
+  return (known_[A][i] >> t) & 1u ? 1 : -1;  // verified forced: succeeds
+}
+
+// The quick test past its first word, word by word to the row's first stop (the row's border
+// voxel is blocked, so there is one): only an unverified candidate needs the full jump.
+template <int A, int S>
+int GridSearch::quickRestT(const Vec3i& c, const uint64_t* axis, int64_t ready, int w) {
+  constexpr int P1 = A == 0 ? 1 : 0, P2 = A == 2 ? 1 : 2;
   const uint64_t* cand = axis + words_[A] * (S > 0 ? 1 : 2);
-  uint64_t blocked, bits;
-  for (bool first_word = true;; first_word = false, w += S, i += S) {
+  for (;; w += S) {
+    const int64_t i = ready + w;
     if (!((cand_ready_[A][i >> 6] >> (i & 63)) & 1u)) {
       const int64_t row = static_cast<int64_t>(c(P2)) * pdims_(P1) + c(P1);
       computeCandWord(A, S > 0 ? 0 : 1, row, w, i);
     }
-    blocked = axis[w];
-    bits = blocked | cand[w];
-    if (first_word) {
-      if constexpr (S > 0)
-        bits &= ~0ull << o;
-      else
-        bits &= o == 63 ? ~0ull : ((1ull << (o + 1)) - 1);
-    }
-    if (bits) break;
+    const uint64_t blocked = axis[w], bits = blocked | cand[w];
+    if (!bits) continue;
+    const int t = S > 0 ? __builtin_ctzll(bits) : 63 - __builtin_clzll(bits);
+    if ((blocked >> t) & 1u) return 0;
+    return (known_[A][i] >> t) & 1u ? 1 : -1;
   }
-  const int t = S > 0 ? __builtin_ctzll(bits) : 63 - __builtin_clzll(bits);
-  if ((blocked >> t) & 1u) return 0;
-  return (known_[A][i] >> t) & 1u ? 1 : -1;  // verified forced: succeeds
 }
 
 inline int GridSearch::straightQuick(const Vec3i& c, int d_bit) {

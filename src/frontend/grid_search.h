@@ -115,6 +115,9 @@ class __attribute__((visibility("hidden"))) GridSearch {
   __attribute__((always_inline)) inline int straightQuickRowT(const Vec3i& c,
                                                               const uint64_t* axis,
                                                               int64_t ready);
+  template <int A, int S>
+  __attribute__((noinline)) int quickRestT(const Vec3i& c, const uint64_t* axis, int64_t ready,
+                                           int w);
   // A diagonal direction's table entries in one place (the jump loops' per-step constants).
   struct DiagMove {
     uint32_t req = 0;                 // move requirement of the direction

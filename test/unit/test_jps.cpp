@@ -570,3 +570,49 @@ TEST(Jps, RowPackingPathsAgree) {
   }
   EXPECT_GE(paths_run, 3 * 260);  // auto, SSE2 and scalar exist on every x86-64 build
 }
+
+// Sparse maps with rows of 2-4 words along every axis: the diagonals' sub-jump tests then
+// decide most axis jumps over several words without the full jump (and the planar loops
+// advance their row pointers across word boundaries); JPS must still find A*'s cost.
+TEST(Jps, MatchesAStarOnSparseMultiWordMaps) {
+  Rng rng(31);
+  JpsFrontEnd jps;
+  AStarFrontEnd astar;
+  int solved = 0;
+  for (int it = 0; it < 12; ++it) {
+    const int ax = it % 3;  // the long axis
+    Vec3 size(rng.integer(10, 24), rng.integer(10, 24), rng.integer(6, 12));
+    size(ax) = static_cast<double>(rng.integer(130, 250));
+    VoxelGrid g = makeGrid(size, 1.0);
+    const double density = rng.uniform(0.002, 0.03);
+    for (int64_t i = 0; i < g.numVoxels(); ++i)
+      if (rng.bernoulli(density)) g.setOccupied(g.unlinear(i));
+    // Two walls across the long axis with a few holes: forced neighbours far along a row.
+    for (int wall = 0; wall < 2; ++wall) {
+      const int pos = static_cast<int>(rng.integer(20, g.dims()(ax) - 20));
+      for (int64_t i = 0; i < g.numVoxels(); ++i) {
+        const Vec3i q = g.unlinear(i);
+        if (q(ax) == pos && !rng.bernoulli(0.03)) g.setOccupied(q);
+      }
+    }
+    std::vector<Vec3> free;
+    for (int64_t i = 0; i < g.numVoxels(); ++i)
+      if (!g.occupiedLinear(i)) free.push_back(g.center(g.unlinear(i)));
+    const Problem p = makeProblem(g, free[rng.integer(0, static_cast<int64_t>(free.size()) - 1)],
+                                  free[rng.integer(0, static_cast<int64_t>(free.size()) - 1)],
+                                  it % 4 == 3 ? 2.0 : 0.0);
+    GridSearchParams params;
+    params.heuristic = it % 2 ? "octile" : "euclidean";
+    jps.setParams(params);
+    astar.setParams(params);
+    auto rj = jps.plan(p, StopCondition());
+    auto ra = astar.plan(p, StopCondition());
+    ASSERT_EQ(rj.status, ra.status) << "map " << it << ": " << rj.message << " | " << ra.message;
+    if (!ra.ok()) continue;
+    ++solved;
+    ASSERT_NEAR(rj.stats["grid_cost"], ra.stats["grid_cost"], 1e-9 * ra.stats["grid_cost"])
+        << "map " << it;
+    ASSERT_EQ(firstCollidingSegmentDense(rj.value, g, 0.1), -1) << "map " << it;
+  }
+  EXPECT_GE(solved, 8);
+}
