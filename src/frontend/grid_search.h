@@ -49,6 +49,7 @@ class __attribute__((visibility("hidden"))) GridSearch {
   // rows are addressed from two strides (row, plane) rather than a table of offsets.
   // `row`: the x-row (in bytes) through c; x: c's x coordinate.
   __attribute__((always_inline)) uint32_t gatherAt(const unsigned char* row, int x) const {
+    static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "bit t of a word is in byte t / 8");
     const unsigned char* p = row + ((x - 1) >> 3);
     const int o = (x - 1) & 7;
     const uint64_t keep = 7ull << o;
