@@ -276,6 +276,40 @@ bool hasAvx2() {
 }  // namespace
 #endif
 
+namespace {
+#ifndef QP_PACK_AVX2
+bool hasAvx2() { return false; }
+#endif
+// Ors the bits of n occupancy bytes (0 / 1) into out (zeroed by the caller): 32 bytes per
+// AVX2 compare if use_avx2, then 16 per SSE2 compare if use_sse2 (baseline on x86-64), then 8
+// per multiply, then one by one. jps::packOccupancyRow() lets the tests force each path.
+inline void packRow(const uint8_t* src, int n, uint64_t* out, bool use_avx2, bool use_sse2) {
+  int i = 0;
+#ifdef QP_PACK_AVX2
+  if (use_avx2) i = packAvx2(src, n, out);
+#else
+  (void)use_avx2;
+#endif
+#ifdef __SSE2__
+  if (use_sse2)
+    for (; i + 16 <= n; i += 16) {
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + i));
+      const uint32_t free16 =
+          static_cast<uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, _mm_setzero_si128())));
+      out[i >> 6] |= static_cast<uint64_t>(~free16 & 0xFFFFu) << (i & 63);
+    }
+#else
+  (void)use_sse2;
+#endif
+  for (; i + 8 <= n; i += 8) {
+    uint64_t w;
+    std::memcpy(&w, src + i, sizeof w);
+    out[i >> 6] |= pack8(w) << (i & 63);
+  }
+  for (; i < n; ++i) out[i >> 6] |= static_cast<uint64_t>(src[i] != 0) << (i & 63);
+}
+}  // namespace
+
 uint64_t GridSearch::buildBits(const VoxelGrid& map) {
   const int px = pdims_.x(), py = pdims_.y(), pz = pdims_.z();
   for (int a = 0; a < 3; ++a) {
@@ -289,8 +323,8 @@ uint64_t GridSearch::buildBits(const VoxelGrid& map) {
     cand_ready_[a].assign(static_cast<size_t>((rows * 2 * words_[a] + 63) / 64), 0ull);
   }
   const int wx = words_[0], sx = row_stride_[0];
-  for (int dz = -1, r = 0; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy, ++r) gather_row_off_[r] = (dz * py + dy) * sx;
+  row_bytes_x_ = static_cast<int64_t>(sx) * 8;
+  plane_bytes_x_ = row_bytes_x_ * py;
   uint64_t* bx = bits_[0].data();
   // x-rows: pack the occupancy bytes (0/1 by VoxelGrid's invariant) 8 at a time, shifted by
   // one voxel for the padding; border rows and the two end voxels blocked.
@@ -298,9 +332,7 @@ uint64_t GridSearch::buildBits(const VoxelGrid& map) {
   const int nx = dims_.x();
   const uint64_t geometry = geometryHash(map);
   RowHash rh(geometry);
-#ifdef QP_PACK_AVX2
   const bool has_avx2 = hasAvx2();
-#endif
   std::vector<uint64_t> tmp(static_cast<size_t>(wx), 0ull);
   for (int k = 0; k < pz; ++k)
     for (int j = 0; j < py; ++j) {
@@ -312,25 +344,7 @@ uint64_t GridSearch::buildBits(const VoxelGrid& map) {
       }
       const uint8_t* src = &occ[(static_cast<int64_t>(k - 1) * dims_.y() + (j - 1)) * nx];
       std::fill(tmp.begin(), tmp.end(), 0ull);
-      int i = 0;
-#ifdef QP_PACK_AVX2
-      if (has_avx2) i = packAvx2(src, nx, tmp.data());
-#endif
-#ifdef __SSE2__
-      // 16 voxels per compare + movemask (SSE2 is baseline on x86-64).
-      for (; i + 16 <= nx; i += 16) {
-        const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + i));
-        const uint32_t free16 =
-            static_cast<uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, _mm_setzero_si128())));
-        tmp[i >> 6] |= static_cast<uint64_t>(~free16 & 0xFFFFu) << (i & 63);
-      }
-#endif
-      for (; i + 8 <= nx; i += 8) {
-        uint64_t w;
-        std::memcpy(&w, src + i, sizeof w);
-        tmp[i >> 6] |= pack8(w) << (i & 63);
-      }
-      for (; i < nx; ++i) tmp[i >> 6] |= static_cast<uint64_t>(src[i] != 0) << (i & 63);
+      packRow(src, nx, tmp.data(), has_avx2, true);
       rh.row(src, nx);  // in L1 now
       for (int w = 0; w < wx; ++w) row[w] = (tmp[w] << 1) | (w > 0 ? tmp[w - 1] >> 63 : 0ull);
       row[0] |= 1ull;
@@ -535,26 +549,56 @@ int GridSearch::jumpStraight(const Vec3i& c, int d_bit) {
 template <int A, int S>
 inline int GridSearch::straightQuickT(const Vec3i& c) {
   constexpr int P1 = A == 0 ? 1 : 0, P2 = A == 2 ? 1 : 2;
+  const int64_t row = static_cast<int64_t>(c(P2)) * pdims_(P1) + c(P1);
+  return straightQuickRowT<A, S>(c, &bits_[A][row * row_stride_[A]],
+                                 (2 * row + (S > 0 ? 0 : 1)) * words_[A]);
+}
+
+template <int A, int S>
+inline int GridSearch::straightQuickRowT(const Vec3i& c, const uint64_t* axis, int64_t ready) {
+  constexpr int P1 = A == 0 ? 1 : 0, P2 = A == 2 ? 1 : 2;
   if (heuristic_ == HeuristicKind::kBall) {
     const double du = c(P1) - target_(P1), dv = c(P2) - target_(P2);
     if (du * du + dv * dv <= tol_vox_ * tol_vox_ + 1e-9) return -1;  // row may cross the ball
   } else if (goal_pad_(P1) == c(P1) && goal_pad_(P2) == c(P2)) {
     return -1;
   }
-  const int64_t row = static_cast<int64_t>(c(P2)) * pdims_(P1) + c(P1);
-  const uint64_t* axis = &bits_[A][row * row_stride_[A]];
-  const uint64_t* cand = candRow(A, S > 0 ? 0 : 1, row);
   const int first = c(A) + S, w = first >> 6, o = first & 63;
-  ensureCand(A, S > 0 ? 0 : 1, row, w);
-  uint64_t bits = axis[w] | cand[w];
+  const int64_t i = ready + w;  // this word's index among the row's (direction's) words
+  if (!((cand_ready_[A][i >> 6] >> (i & 63)) & 1u)) {
+    const int64_t row = static_cast<int64_t>(c(P2)) * pdims_(P1) + c(P1);
+    computeCandWord(A, S > 0 ? 0 : 1, row, w, i);
+  }
+  const uint64_t blocked = axis[w];
+  uint64_t bits = blocked | axis[words_[A] * (S > 0 ? 1 : 2) + w];
   if constexpr (S > 0)
     bits &= ~0ull << o;
   else
     bits &= o == 63 ? ~0ull : ((1ull << (o + 1)) - 1);
-  if (!bits) return -1;
+  if (!bits) return quickRestT<A, S>(c, axis, ready, w + S);
   const int t = S > 0 ? __builtin_ctzll(bits) : 63 - __builtin_clzll(bits);
-  if ((axis[w] >> t) & 1u) return 0;
-  return (knownRow(A, S > 0 ? 0 : 1, row)[w] >> t) & 1u ? 1 : -1;  // verified forced: succeeds
+  if ((blocked >> t) & 1u) return 0;
+  return (known_[A][i] >> t) & 1u ? 1 : -1;  // verified forced: succeeds
+}
+
+// The quick test past its first word, word by word to the row's first stop (the row's border
+// voxel is blocked, so there is one): only an unverified candidate needs the full jump.
+template <int A, int S>
+int GridSearch::quickRestT(const Vec3i& c, const uint64_t* axis, int64_t ready, int w) {
+  constexpr int P1 = A == 0 ? 1 : 0, P2 = A == 2 ? 1 : 2;
+  const uint64_t* cand = axis + words_[A] * (S > 0 ? 1 : 2);
+  for (;; w += S) {
+    const int64_t i = ready + w;
+    if (!((cand_ready_[A][i >> 6] >> (i & 63)) & 1u)) {
+      const int64_t row = static_cast<int64_t>(c(P2)) * pdims_(P1) + c(P1);
+      computeCandWord(A, S > 0 ? 0 : 1, row, w, i);
+    }
+    const uint64_t blocked = axis[w], bits = blocked | cand[w];
+    if (!bits) continue;
+    const int t = S > 0 ? __builtin_ctzll(bits) : 63 - __builtin_clzll(bits);
+    if ((blocked >> t) & 1u) return 0;
+    return (known_[A][i] >> t) & 1u ? 1 : -1;
+  }
 }
 
 inline int GridSearch::straightQuick(const Vec3i& c, int d_bit) {
@@ -581,6 +625,22 @@ int GridSearch::jumpPlanar(int64_t x, Vec3i c, int d_bit, uint32_t m) {
   const bool has_rules = dm.has_rules;
   const int64_t step = off_[d_bit];
   const Vec3i d = offset_[d_bit];
+  // The x-row through c, and the rows of the two sub-jumps (their words and the index of
+  // their candidate / readiness words), advance by a constant per step.
+  const unsigned char* xrow = xRowBytes(c);
+  const int64_t xrow_step = (d.z() * static_cast<int64_t>(pdims_.y()) + d.y()) * row_bytes_x_;
+  constexpr int Q0 = A0 == 0 ? 1 : 0, R0 = A0 == 2 ? 1 : 2;  // the other axes of A0's rows
+  constexpr int Q1 = A1 == 0 ? 1 : 0, R1 = A1 == 2 ? 1 : 2;
+  const int64_t row0 = static_cast<int64_t>(c(R0)) * pdims_(Q0) + c(Q0);
+  const int64_t row1 = static_cast<int64_t>(c(R1)) * pdims_(Q1) + c(Q1);
+  const int64_t drow0 = static_cast<int64_t>(d(R0)) * pdims_(Q0) + d(Q0);
+  const int64_t drow1 = static_cast<int64_t>(d(R1)) * pdims_(Q1) + d(Q1);
+  const uint64_t* axis0 = bits_[A0].data() + row0 * row_stride_[A0];
+  const uint64_t* axis1 = bits_[A1].data() + row1 * row_stride_[A1];
+  const int64_t daxis0 = drow0 * row_stride_[A0], daxis1 = drow1 * row_stride_[A1];
+  int64_t ready0 = (2 * row0 + (S0 > 0 ? 0 : 1)) * words_[A0];
+  int64_t ready1 = (2 * row1 + (S1 > 0 ? 0 : 1)) * words_[A1];
+  const int64_t dready0 = 2 * drow0 * words_[A0], dready1 = 2 * drow1 * words_[A1];
   int k = 1;
   for (;; ++k) {
     if (m & req) {
@@ -589,19 +649,24 @@ int GridSearch::jumpPlanar(int64_t x, Vec3i c, int d_bit, uint32_t m) {
     }
     x += step;
     c += d;
+    xrow += xrow_step;
+    axis0 += daxis0;
+    axis1 += daxis1;
+    ready0 += dready0;
+    ready1 += dready1;
     if (isGoal(x, c)) break;
-    m = gatherMaskBits(c);
+    m = gatherAt(xrow, c.x());
     if (has_rules) {
       const uint32_t lo = m & layer_lo, hi = m & layer_hi;
       const bool quiet = (lo == 0 || lo == layer_lo) && (hi == 0 || hi == layer_hi);
       if (!quiet && tables_.forced(d_bit, m)) break;
     }
     if (!(m & sub0)) {
-      const int q = straightQuickT<A0, S0>(c);
+      const int q = straightQuickRowT<A0, S0>(c, axis0, ready0);
       if (q > 0 || (q < 0 && jumpStraightT<A0, S0>(c))) break;
     }
     if (!(m & sub1)) {
-      const int q = straightQuickT<A1, S1>(c);
+      const int q = straightQuickRowT<A1, S1>(c, axis1, ready1);
       if (q > 0 || (q < 0 && jumpStraightT<A1, S1>(c))) break;
     }
   }
@@ -632,13 +697,16 @@ int GridSearch::jumpDiagonal(int64_t x, const Vec3i& c0, int d_bit, uint32_t m) 
   const int64_t step = off_[d_bit];
   const Vec3i d = offset_[d_bit];
   Vec3i c = c0;
+  const unsigned char* xrow = xRowBytes(c);
+  const int64_t xrow_step = (d.z() * static_cast<int64_t>(pdims_.y()) + d.y()) * row_bytes_x_;
   for (int k = 1;; ++k) {
     if (m & dm.req) return 0;
     x += step;
     c += d;
+    xrow += xrow_step;
     ++jump_steps_;
     if (isGoal(x, c)) return k;
-    m = gatherMaskBits(c);
+    m = gatherAt(xrow, c.x());
     if (dm.has_rules && !tables_.quickNoForced(d_bit, m) && tables_.forced(d_bit, m)) return k;
     for (int i = 0; i < dm.n_sub; ++i) {
       if (m & dm.sub_req[i]) continue;
@@ -662,12 +730,27 @@ void GridSearch::expandJps(int64_t v, const Vec3i& c, double g, int d) {
     succ = tables_.dir[d].natural;
     if (!tables_.quickNoForced(d, m)) succ |= tables_.forced(d, m);
   }
+  // The jumps first, then the relaxations in the same order (the pushes are unchanged): each
+  // jump point's table slot is prefetched while the following jumps run, since that probe
+  // was the largest single stall of the search (perf, generated mazes).
+  struct Found {
+    int64_t to;
+    int b, steps;
+  };
+  Found found[kNumBlockBits];
+  int n_found = 0;
   for (; succ; succ &= succ - 1) {  // ascending bits: the order of the pushes is kept
     const int b = __builtin_ctz(succ);
     if (m & tables_.move_req[b]) continue;
     const int steps = jump(v, c, b, m);
     if (steps == 0) continue;
-    relax(v, v + steps * off_[b], g + steps * step_len_[b], b, c + steps * offset_[b]);
+    const int64_t to = v + steps * off_[b];
+    table_.prefetch(static_cast<uint32_t>(to));
+    found[n_found++] = {to, b, steps};
+  }
+  for (int i = 0; i < n_found; ++i) {
+    const Found& f = found[i];
+    relax(v, f.to, g + f.steps * step_len_[f.b], f.b, c + f.steps * offset_[f.b]);
   }
 }
 
@@ -699,6 +782,7 @@ GridSearch::Outcome GridSearch::search(int64_t start, const StopCondition& stop,
     n.tag = ((run_ + 1) << 8) | (n.tag & 0xff);
     ++expansions_;
     ++local;
+    if (use_jps_ && !heap_.empty()) table_.prefetch(heap_.front().idx);  // a likely next pop
     const Vec3i c(top.x, top.y, top.z);
     if (isGoal(v, c)) {
       *reached = v;
@@ -816,4 +900,34 @@ Result<Path> GridSearch::plan(const Problem& problem, const StopCondition& stop,
 }
 
 }  // namespace detail
+
+namespace jps {
+bool packOccupancyRow(const uint8_t* src, int n, uint64_t* out, PackPath path) {
+  bool avx2 = false, sse2 = false;
+  switch (path) {
+    case PackPath::kAuto:
+      avx2 = detail::hasAvx2();
+#ifdef __SSE2__
+      sse2 = true;
+#endif
+      break;
+    case PackPath::kAvx2:
+      if (!detail::hasAvx2()) return false;
+      avx2 = true;
+      break;
+    case PackPath::kSse2:
+#ifndef __SSE2__
+      return false;
+#endif
+      sse2 = true;
+      break;
+    case PackPath::kScalar:
+      break;
+  }
+  std::fill(out, out + (n + 63) / 64, 0ull);
+  detail::packRow(src, n, out, avx2, sse2);
+  return true;
+}
+}  // namespace jps
+
 }  // namespace quadplan

@@ -546,3 +546,73 @@ TEST(Jps, LazyRowBlocksFollowMapChanges) {
   }
   EXPECT_GT(solved, 6);
 }
+
+// The grid build packs occupancy rows 32 bytes per AVX2 compare where the CPU has it, else 16
+// per SSE2 compare, then 8 per multiply and one by one: each path forced, against the bytes,
+// on lengths around every block boundary (this machine runs only one path in the searches).
+TEST(Jps, RowPackingPathsAgree) {
+  Rng rng(5);
+  int paths_run = 0;
+  for (int n = 1; n <= 260; ++n) {
+    std::vector<uint8_t> row(static_cast<size_t>(n));
+    const double density = rng.uniform(0.0, 1.0);
+    for (auto& b : row) b = rng.bernoulli(density) ? 1 : 0;
+    std::vector<uint64_t> expected(static_cast<size_t>((n + 63) / 64), 0ull);
+    for (int i = 0; i < n; ++i)
+      if (row[i]) expected[i / 64] |= 1ull << (i % 64);
+    for (jps::PackPath path : {jps::PackPath::kAuto, jps::PackPath::kAvx2, jps::PackPath::kSse2,
+                               jps::PackPath::kScalar}) {
+      std::vector<uint64_t> out(expected.size(), ~0ull);  // the call must clear it
+      if (!jps::packOccupancyRow(row.data(), n, out.data(), path)) continue;
+      ++paths_run;
+      ASSERT_EQ(out, expected) << "n " << n << " path " << static_cast<int>(path);
+    }
+  }
+  EXPECT_GE(paths_run, 3 * 260);  // auto, SSE2 and scalar exist on every x86-64 build
+}
+
+// Sparse maps with rows of 2-4 words along every axis: the diagonals' sub-jump tests then
+// decide most axis jumps over several words without the full jump (and the planar loops
+// advance their row pointers across word boundaries); JPS must still find A*'s cost.
+TEST(Jps, MatchesAStarOnSparseMultiWordMaps) {
+  Rng rng(31);
+  JpsFrontEnd jps;
+  AStarFrontEnd astar;
+  int solved = 0;
+  for (int it = 0; it < 12; ++it) {
+    const int ax = it % 3;  // the long axis
+    Vec3 size(rng.integer(10, 24), rng.integer(10, 24), rng.integer(6, 12));
+    size(ax) = static_cast<double>(rng.integer(130, 250));
+    VoxelGrid g = makeGrid(size, 1.0);
+    const double density = rng.uniform(0.002, 0.03);
+    for (int64_t i = 0; i < g.numVoxels(); ++i)
+      if (rng.bernoulli(density)) g.setOccupied(g.unlinear(i));
+    // Two walls across the long axis with a few holes: forced neighbours far along a row.
+    for (int wall = 0; wall < 2; ++wall) {
+      const int pos = static_cast<int>(rng.integer(20, g.dims()(ax) - 20));
+      for (int64_t i = 0; i < g.numVoxels(); ++i) {
+        const Vec3i q = g.unlinear(i);
+        if (q(ax) == pos && !rng.bernoulli(0.03)) g.setOccupied(q);
+      }
+    }
+    std::vector<Vec3> free;
+    for (int64_t i = 0; i < g.numVoxels(); ++i)
+      if (!g.occupiedLinear(i)) free.push_back(g.center(g.unlinear(i)));
+    const Problem p = makeProblem(g, free[rng.integer(0, static_cast<int64_t>(free.size()) - 1)],
+                                  free[rng.integer(0, static_cast<int64_t>(free.size()) - 1)],
+                                  it % 4 == 3 ? 2.0 : 0.0);
+    GridSearchParams params;
+    params.heuristic = it % 2 ? "octile" : "euclidean";
+    jps.setParams(params);
+    astar.setParams(params);
+    auto rj = jps.plan(p, StopCondition());
+    auto ra = astar.plan(p, StopCondition());
+    ASSERT_EQ(rj.status, ra.status) << "map " << it << ": " << rj.message << " | " << ra.message;
+    if (!ra.ok()) continue;
+    ++solved;
+    ASSERT_NEAR(rj.stats["grid_cost"], ra.stats["grid_cost"], 1e-9 * ra.stats["grid_cost"])
+        << "map " << it;
+    ASSERT_EQ(firstCollidingSegmentDense(rj.value, g, 0.1), -1) << "map " << it;
+  }
+  EXPECT_GE(solved, 8);
+}
