@@ -1,6 +1,7 @@
 // ECS on the product's maps, one core: computeEcs from the map's points as `ecs` and the
-// pipeline run it (voxelisation + density/structure pass + the exact maximum free distance:
-// coarse bound, then the truncated transform with its pruned last pass). Maps as bench_stages
+// pipeline run it (voxelisation into a bit grid + density/structure counts + the exact maximum
+// free distance: coarse bound, then the truncated transform, planes reusing equal rows of the
+// plane below, with its pruned last pass). Maps as bench_stages
 // makes them (same generators, seeds and maze p spread; real windows from --realmaps). Per map
 // type: median of per-map medians of wall and thread CPU time, ms per 10^6 voxels, and the
 // split voxelise / max free distance (the rest is the density/structure pass). --dump prints
@@ -20,6 +21,7 @@
 #include "bench_util.h"
 #include "quadplan/core/stop_condition.h"
 #include "quadplan/ecs/ecs.h"
+#include "quadplan/ecs/ecs_bits.h"
 #include "quadplan/eval/map_feasibility.h"
 #include "quadplan/map/cloud_io.h"
 #include "quadplan/mapgen/mapgen.h"
@@ -134,6 +136,7 @@ int main(int argc, char** argv) {
       ep.grid = map.value.box;
       ep.robot_radius = vehicle.radius;
       std::vector<double> wall, cpu, vox, mfd, edt;
+      ecs_detail::BitGrid bits;
       Ecs e;
       for (int r = 0; r < opt.reps; ++r) {
         const Stopwatch w;
@@ -143,16 +146,17 @@ int main(int argc, char** argv) {
         wall.push_back(w.seconds());
         if (!res.ok()) usageError(res.message);
         e = res.value;
-        // The phases separately, on a grid of their own.
+        // The phases separately, as computeEcs runs them (bit grid, maximum free distance).
         double t0 = bench::cpuSeconds();
-        auto g = VoxelGrid::create(ep.grid);
-        g.value.insertPoints(map.value.points);
+        ecs_detail::voxelise(map.value.points, ep.grid, &bits, nullptr);
         double t1 = bench::cpuSeconds();
         vox.push_back(t1 - t0);
-        volatile double sink = maxFreeDistance(g.value);
+        volatile int64_t sink = ecs_detail::maxFreeSquared(bits);
         (void)sink;
         mfd.push_back(bench::cpuSeconds() - t1);
         if (opt.edt) {
+          auto g = VoxelGrid::create(ep.grid);
+          g.value.insertPoints(map.value.points);
           t0 = bench::cpuSeconds();
           volatile float s2 = g.value.distanceField()[0];
           (void)s2;

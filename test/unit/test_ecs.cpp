@@ -5,6 +5,7 @@
 
 #include "quadplan/core/rng.h"
 #include "quadplan/ecs/ecs.h"
+#include "quadplan/ecs/ecs_bits.h"
 #include "quadplan/eval/map_feasibility.h"
 #include "quadplan/mapgen/mapgen.h"
 
@@ -109,7 +110,10 @@ TEST(Ecs, MaxFreeDistanceEqualsTheFullTransform) {
     const int n = static_cast<int>(rng.integer(1, 12));
     for (int i = 0; i < n; ++i) r.setOccupied(r.unlinear(rng.integer(0, r.numVoxels() - 1)));
     EXPECT_NEAR(maxFreeDistance(r), full_max(r), 1e-5) << trial;
+    EXPECT_NEAR(computeEcs(r, 0.2).max_free_distance, full_max(r), 1e-5) << trial;
   }
+  EXPECT_NEAR(computeEcs(far, 0.2).max_free_distance, full_max(far), 1e-5);
+  EXPECT_NEAR(computeEcs(big, 0.2).max_free_distance, std::sqrt(3.0) * 3.8, 1e-5);
   VoxelGrid empty = grid(Vec3(1, 1, 1));
   EXPECT_TRUE(std::isinf(maxFreeDistance(empty)));
   VoxelGrid full = grid(Vec3(0.4, 0.4, 0.4));
@@ -139,6 +143,7 @@ TEST(Ecs, MaxFreeDistanceOnOpenRealLikeWindows) {
     const std::vector<float> d = g.distanceField();
     const double want = *std::max_element(d.begin(), d.end());
     EXPECT_NEAR(maxFreeDistance(g), want, 1e-5) << trial;
+    EXPECT_NEAR(computeEcs(g, 0.2).max_free_distance, want, 1e-5) << trial;
     EXPECT_GT(want, 2.0) << trial;  // the open-space regime, not a cluttered map
   }
 }
@@ -247,4 +252,109 @@ TEST(Ecs, BoxNotAMultipleOfTheResolutionIsRoundedUp) {
   GridSpec g;
   g.size = Vec3(20.0, 10.0, 0.3);
   EXPECT_EQ(g.wholeVoxels().size, g.size);
+}
+
+// Issue 11 (ECS round ecsgc7): computeEcs works on its own bit grid. Its voxelisation marks the
+// voxels VoxelGrid::insertPoints marks, with the same counts, on clouds with points on, next to
+// and outside the voxel faces and the box faces (non-finite ones too), in boxes that are not a
+// whole number of voxels; and the grid's bits are the grid's bytes.
+TEST(Ecs, BitGridEqualsTheVoxelGrid) {
+  Rng rng(23);
+  for (int trial = 0; trial < 12; ++trial) {
+    GridSpec spec;
+    spec.origin = Vec3(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-1, 1));
+    spec.resolution = trial % 3 == 0 ? 0.1 : rng.uniform(0.05, 0.3);
+    spec.size = Vec3(rng.uniform(0.3, 9.0), rng.uniform(0.3, 4.0), rng.uniform(0.2, 2.0));
+    VoxelGrid g = VoxelGrid::create(spec).value;
+    std::vector<Vec3> pts;
+    for (int i = 0; i < 3000; ++i) {
+      Vec3 p = spec.origin + Vec3(rng.uniform(-0.1, 1.1) * spec.size.x(),
+                                  rng.uniform(-0.1, 1.1) * spec.size.y(),
+                                  rng.uniform(-0.1, 1.1) * spec.size.z());
+      if (i % 3 == 0)  // on a voxel face (up to rounding) of each axis, box faces included
+        for (int a = 0; a < 3; ++a)
+          p(a) = spec.origin(a) + spec.resolution * static_cast<double>(rng.integer(0, g.dims()(a)));
+      if (i % 7 == 0) p.x() = std::nextafter(p.x(), i % 2 ? 1e9 : -1e9);
+      pts.push_back(p);
+    }
+    pts.push_back(Vec3(NAN, 0, 0));
+    pts.push_back(Vec3(0, INFINITY, 0));
+    pts.push_back(Vec3(1e300, 0, 0));
+    const InsertStats want = g.insertPoints(pts);
+    ecs_detail::BitGrid bits;
+    InsertStats got;
+    ecs_detail::voxelise(pts, spec, &bits, &got);
+    ASSERT_EQ(bits.dims, g.dims()) << trial;
+    EXPECT_EQ(got.inserted, want.inserted) << trial;
+    EXPECT_EQ(got.outside, want.outside) << trial;
+    EXPECT_EQ(got.non_finite, want.non_finite) << trial;
+    int64_t differ = 0;
+    for (int k = 0; k < g.dims().z(); ++k)
+      for (int j = 0; j < g.dims().y(); ++j)
+        for (int i = 0; i < g.dims().x(); ++i)
+          differ += bits.occupied(i, j, k) != g.occupied(Vec3i(i, j, k));
+    EXPECT_EQ(differ, 0) << trial;
+    ecs_detail::BitGrid packed;
+    ecs_detail::fromVoxelGrid(g, &packed);
+    EXPECT_EQ(packed.bits, bits.bits) << trial;
+    EcsParams ep;
+    ep.grid = spec;
+    const Ecs from_points = computeEcs(pts, ep).value, from_grid = computeEcs(g, ep.robot_radius);
+    EXPECT_EQ(from_points.occupied, from_grid.occupied) << trial;
+    EXPECT_EQ(from_points.voxels, from_grid.voxels) << trial;
+    EXPECT_EQ(from_points.density, from_grid.density) << trial;
+    EXPECT_EQ(from_points.structure, from_grid.structure) << trial;
+    EXPECT_EQ(from_points.max_free_distance, from_grid.max_free_distance) << trial;
+  }
+}
+
+// The maximum free distance reuses plane k - 1 where its rows are equal: a 2-D row is kept when
+// no row within floor(sqrt(its largest value)) changed. Extruded random plans with a few
+// changed rows (near and far from the open areas, and whole changed planes) must give the
+// maximum of the full transform; the map's own maxFreeDistance (no reuse) must agree too.
+TEST(Ecs, MaxFreeDistanceReusingEqualPlanesEqualsTheFullTransform) {
+  auto full_max_sq = [](const VoxelGrid& g) {
+    const std::vector<float> d = g.squaredDistanceField();
+    return static_cast<int64_t>(*std::max_element(d.begin(), d.end()));
+  };
+  Rng rng(5);
+  for (int trial = 0; trial < 30; ++trial) {
+    VoxelGrid g = grid(Vec3(0.1 * rng.integer(8, 70), 0.1 * rng.integer(8, 50),
+                            0.1 * rng.integer(3, 25)));
+    const Vec3i n = g.dims();
+    std::vector<uint8_t> plan(static_cast<size_t>(n.x()) * n.y());
+    const double fill = rng.uniform(0.0, 0.08);
+    for (auto& c : plan) c = rng.uniform(0.0, 1.0) < fill;
+    plan[static_cast<size_t>(rng.integer(0, static_cast<int64_t>(plan.size()) - 1))] = 1;
+    for (int k = 0; k < n.z(); ++k) {
+      if (rng.bernoulli(0.3)) {  // change a few rows of the plan from this plane on
+        const int rows = static_cast<int>(rng.integer(1, 3));
+        for (int r = 0; r < rows; ++r) {
+          const int j = static_cast<int>(rng.integer(0, n.y() - 1));
+          const int i = static_cast<int>(rng.integer(0, n.x() - 1));
+          plan[static_cast<size_t>(j) * n.x() + i] ^= 1;
+        }
+      }
+      const bool odd_plane = rng.bernoulli(0.1);  // a plane of its own, then back to the plan
+      for (int j = 0; j < n.y(); ++j)
+        for (int i = 0; i < n.x(); ++i)
+          if (odd_plane ? rng.bernoulli(0.02) : plan[static_cast<size_t>(j) * n.x() + i])
+            g.setOccupied(Vec3i(i, j, k));
+    }
+    if (g.countOccupied() == 0) g.setOccupied(Vec3i(0, 0, 0));
+    ecs_detail::BitGrid bits;
+    ecs_detail::fromVoxelGrid(g, &bits);
+    const int64_t want = full_max_sq(g);
+    EXPECT_EQ(ecs_detail::maxFreeSquared(bits), want) << trial;
+    EXPECT_DOUBLE_EQ(computeEcs(g, 0.2).max_free_distance, maxFreeDistance(g)) << trial;
+  }
+  // Mazes: walls through the whole height, every plane the same.
+  const MapGenParams mp;
+  auto m = generateMap("maze", 9, mp, nullptr, productMapGenHooks(mp));
+  ASSERT_TRUE(m.ok()) << m.message;
+  VoxelGrid g = VoxelGrid::create(m.value.box).value;
+  g.insertPoints(m.value.points);
+  ecs_detail::BitGrid bits;
+  ecs_detail::fromVoxelGrid(g, &bits);
+  EXPECT_EQ(ecs_detail::maxFreeSquared(bits), full_max_sq(g));
 }
