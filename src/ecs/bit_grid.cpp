@@ -29,22 +29,22 @@ void voxelise(const std::vector<Vec3>& points, const GridSpec& spec, BitGrid* ou
   out->reset(dims);
   InsertStats st;
   // VoxelGrid::insertPoints' arithmetic (floor((p - origin) / resolution), the bounds test on
-  // the quotient), so the same voxels and counts.
+  // the quotient), so the same voxels and counts. A point that passes the bounds test is
+  // finite (a NaN fails every comparison, an infinite coordinate one of them), so finiteness
+  // is only asked of the points outside.
   const Vec3 n = dims.cast<double>();
   for (const Vec3& p : points) {
-    if (!p.allFinite()) {
-      ++st.non_finite;
-      continue;
-    }
     const Vec3 q = (p - s.origin) / s.resolution;
-    if (!(q.x() >= 0 && q.y() >= 0 && q.z() >= 0 && q.x() < n.x() && q.y() < n.y() &&
-          q.z() < n.z())) {
+    if (q.x() >= 0 && q.y() >= 0 && q.z() >= 0 && q.x() < n.x() && q.y() < n.y() &&
+        q.z() < n.z()) {
+      // truncation = floor for q >= 0
+      out->set(static_cast<int>(q.x()), static_cast<int>(q.y()), static_cast<int>(q.z()));
+      ++st.inserted;
+    } else if (!p.allFinite()) {
+      ++st.non_finite;
+    } else {
       ++st.outside;
-      continue;
     }
-    // truncation = floor for q >= 0
-    out->set(static_cast<int>(q.x()), static_cast<int>(q.y()), static_cast<int>(q.z()));
-    ++st.inserted;
   }
   if (stats) *stats = st;
 }
