@@ -35,10 +35,11 @@ struct GcopterParams {
   double max_tilt = 1.05;      // [rad]
   // --- optimiser --------------------------------------------------------------------------
   std::string optimizer = "lbfgs";  // "lbfgs" (hand-written, Lewis-Overton) or "ceres"
-  // 1e-4 (was 5e-5, 1e-5 before that): with the interpolating line search, on the generated
-  // maps (bench_gcopter --maps 10) 6 % (mazes) / 20 % (obstacle maps) fewer evaluations than
-  // 5e-5; median per-map cost and duration within 0.2 % of main's (10ce939, 5e-5).
-  double rel_cost_tol = 1e-4;       // relative cost decrease that counts as converged
+  // 2e-4 (was 1e-4, 5e-5, 1e-5 before that): with the interpolating line search, on the
+  // generated maps (bench_gcopter --maps 10 --repeats 2) 12 % (mazes) / 3 % (obstacle maps)
+  // fewer evaluations than 1e-4, median cost +0.08 % / +0.11 %, duration +0.01 %, every success
+  // valid (branch ecsgc7's measurement; 1e-4 against 5e-5 had saved 6 % / 20 %).
+  double rel_cost_tol = 2e-4;       // relative cost decrease that counts as converged
   int max_iterations = 5000;        // per optimisation attempt
   // 16 (was 32): the two-loop recursion was a sixth to a quarter of the back-end's time; on
   // the generated maps 8 % more evaluations on mazes, 9 % fewer on obstacle maps
