@@ -111,8 +111,8 @@ int main(int argc, char** argv) {
   std::printf("bench_corridor: %zu generated maps (JPS stage paths), %d runs each; load average "
               "%.2f %.2f %.2f\n",
               cases.size(), repeats, load[0], load[1], load[2]);
-  std::printf("%-10s %-8s %5s %9s %8s %8s %8s %10s %9s %7s %9s %10s\n", "map", "variant", "ok",
-              "wall[ms]", "cpu[ms]", "p90[ms]", "max[ms]", "polytopes", "unpruned", "faces",
+  std::printf("%-10s %-8s %5s %9s %8s %8s %8s %10s %9s %6s %7s %9s %10s\n", "map", "variant", "ok",
+              "wall[ms]", "cpu[ms]", "p90[ms]", "max[ms]", "polytopes", "unpruned", "grown", "faces",
               "obstacles", "overlap[m]");
   struct Variant {
     const char* name;
@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
       auto gen = corridorRegistry().create(cfg.pipeline.corridor);
       std::string yaml = config.empty() ? cfg.plannerYaml(cfg.pipeline.corridor) : config;
       if (!gen->configure(yaml).empty() || !gen->configure(v.yaml).empty()) continue;
-      std::vector<double> wall, cpu, polys, unpruned, faces, obstacles, overlap;
+      std::vector<double> wall, cpu, polys, unpruned, grown, faces, obstacles, overlap;
       int ok = 0, n = 0;
       for (const bench::ProductCase& c : cases) {
         if (c.type != type) continue;
@@ -162,14 +162,15 @@ int main(int argc, char** argv) {
         cpu.push_back(median(u) * 1e3);
         polys.push_back(r.stats["polytopes"]);
         unpruned.push_back(r.stats["polytopes_unpruned"]);
+        grown.push_back(r.stats["seeds_grown"]);
         faces.push_back(r.stats["faces"]);
         obstacles.push_back(r.stats["obstacles"]);
         overlap.push_back(r.stats["min_overlap_radius"]);
       }
-      std::printf("%-10s %-8s %2d/%-2d %9.2f %8.2f %8.2f %8.2f %10.1f %9.1f %7.0f %9.0f %10.3f\n",
+      std::printf("%-10s %-8s %2d/%-2d %9.2f %8.2f %8.2f %8.2f %10.1f %9.1f %6.1f %7.0f %9.0f %10.3f\n",
                   type.c_str(), v.name, ok, n, median(wall), median(cpu), quantile(wall, 0.9),
                   wall.empty() ? NAN : *std::max_element(wall.begin(), wall.end()), median(polys),
-                  median(unpruned), median(faces), median(obstacles), median(overlap));
+                  median(unpruned), median(grown), median(faces), median(obstacles), median(overlap));
       if (!config.empty()) break;
     }
   }

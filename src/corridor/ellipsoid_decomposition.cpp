@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <vector>
@@ -728,32 +729,6 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
     return r;
   };
 
-  // Greedy seeding: polytope k covers the path on [s_lo[k], s_hi[k]].
-  std::vector<Polytope> polys;
-  std::vector<double> s_lo, s_hi;
-  int total_obstacles = 0;
-  RowCache cache(map);
-  if (nseg == 0) {
-    int no = 0;
-    polys.push_back(decomposeInBox(params_, pts[0], pts[0], map, &cache, &no, true));
-    total_obstacles += no;
-    s_lo.push_back(0.0);
-    s_hi.push_back(0.0);
-  }
-  for (int i = 0; i < nseg;) {
-    if (stop.shouldStop()) return stopped();
-    int no = 0;
-    Polytope P = decomposeInBox(params_, pts[i], pts[i + 1], map, &cache, &no, true);
-    total_obstacles += no;
-    int j = i + 1;
-    while (j < nseg && P.contains(pts[j + 1], kContainTol)) ++j;
-    polys.push_back(std::move(P));
-    s_lo.push_back(cum[i]);
-    s_hi.push_back(cum[j]);
-    i = j;
-  }
-  const int unpruned = static_cast<int>(polys.size());
-
   // How far the path stays inside P going forward from s (inside) / backward from s.
   auto reach = [&](const Polytope& P, double s, bool forward) {
     if (nseg <= 0) return s;
@@ -780,6 +755,81 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
     return cur;
   };
   const double cap = kRadiusCapFactor * params_.local_xy_half;
+  // Greedy seeding: polytope k covers the path on [s_lo[k], s_hi[k]]. A seed's polytope, and
+  // the last segment j it covers from its seed segment i on (every vertex up to j inside), are
+  // computed once (the look-ahead below may ask for one twice).
+  std::vector<Polytope> polys;
+  std::vector<double> s_lo, s_hi;
+  int total_obstacles = 0, seeds_grown = 0, seeds_skipped = 0;
+  RowCache cache(map);
+  struct Grown {
+    Polytope P;
+    int j = 0;
+  };
+  std::map<int, Grown> grown;
+  auto grow = [&](int i) -> Grown& {
+    auto it = grown.find(i);
+    if (it != grown.end()) return it->second;
+    int no = 0;
+    Grown g;
+    g.P = decomposeInBox(params_, pts[i], pts[i + 1], map, &cache, &no, true);
+    total_obstacles += no;
+    ++seeds_grown;
+    g.j = i + 1;
+    while (g.j < nseg && g.P.contains(pts[g.j + 1], kContainTol)) ++g.j;
+    return grown.emplace(i, std::move(g)).first->second;
+  };
+  if (nseg == 0) {
+    int no = 0;
+    polys.push_back(decomposeInBox(params_, pts[0], pts[0], map, &cache, &no, true));
+    total_obstacles += no;
+    ++seeds_grown;
+    s_lo.push_back(0.0);
+    s_hi.push_back(0.0);
+  }
+  for (int i = 0; i < nseg;) {
+    if (stop.shouldStop()) return stopped();
+    // Look-ahead (with prune): segment i leaves the previous polytope. If that polytope and
+    // the next segment's together cover segment i and overlap, segment i's own polytope would
+    // likely be pruned later, so it is not grown. On mazes nearly every segment (a turn)
+    // seeded a polytope and ~30 % of them were pruned. Tried only where segment i is shorter
+    // than the next (a corner piece between two legs: 30 of 33 successful look-aheads on the
+    // maze and obstacle benches), since a failed look-ahead grows the next polytope early,
+    // wasted if segment i's polytope reaches past it, and a segment grown ahead is used as it
+    // is (skipping it would save nothing; prune decides).
+    if (look_ahead_ && params_.prune && !polys.empty() && i + 1 < nseg && !grown.count(i) &&
+        cum[i + 1] - cum[i] < cum[i + 2] - cum[i + 1]) {
+      Grown& next = grow(i + 1);
+      const double r = reach(polys.back(), s_hi.back(), true);
+      const double l = reach(next.P, cum[i + 1], false);
+      if (l <= r) {
+        const double lo = std::max(l, s_lo.back()), hi = std::min(r, cum[next.j]);
+        const double split = 0.5 * (lo + hi);
+        const ChebyshevBall ball =
+            chebyshevCenter(intersect(polys.back(), next.P), cap, pointAt(split));
+        if (ball.ok && ball.radius >= params_.min_overlap_radius) {
+          ++seeds_skipped;
+          s_hi.back() = split;
+          polys.push_back(std::move(next.P));
+          s_lo.push_back(split);
+          s_hi.push_back(cum[next.j]);
+          const int j = next.j;
+          grown.erase(i + 1);
+          i = j;
+          continue;
+        }
+      }
+    }
+    Grown& g = grow(i);
+    polys.push_back(std::move(g.P));
+    s_lo.push_back(cum[i]);
+    s_hi.push_back(cum[g.j]);
+    const int j = g.j;
+    grown.erase(i);
+    i = j;
+  }
+  const int unpruned = static_cast<int>(polys.size()) + seeds_skipped;
+
   if (params_.prune) {
     for (size_t k = 1; k + 1 < polys.size();) {
       if (stop.shouldStop()) return stopped();
@@ -815,6 +865,7 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
   for (const Polytope& P : polys) faces += P.numFaces();
   stats["polytopes"] = static_cast<double>(polys.size());
   stats["polytopes_unpruned"] = unpruned;
+  stats["seeds_grown"] = seeds_grown;
   stats["faces"] = faces;
   stats["obstacles"] = total_obstacles;
   stats["min_overlap_radius"] = std::isfinite(min_overlap) ? min_overlap : 0.0;

@@ -291,15 +291,47 @@ TEST(Corridor, GuaranteesOnMazeMaps) {
     ASSERT_TRUE(r.ok()) << r.message;
     checkCorridor(r.value, t, *map, gen.params().min_overlap_radius);
     EXPECT_LT(r.stats["polytopes"], r.stats["polytopes_unpruned"]);
-    // Unpruned corridor: same guarantees, more polytopes.
+    // Unpruned corridor (no look-ahead either): same guarantees, more polytopes.
     EllipsoidDecomposition raw;
     EllipsoidDecompositionParams p;
     p.prune = false;
     raw.setParams(p);
     auto u = raw.generate(t, *map, StopCondition());
     ASSERT_TRUE(u.ok()) << u.message;
-    EXPECT_EQ(u.value.size(), static_cast<size_t>(r.stats["polytopes_unpruned"]));
+    checkCorridor(u.value, t, *map, gen.params().min_overlap_radius);
+    EXPECT_GT(u.value.size(), r.value.size());
+    EXPECT_EQ(u.stats["seeds_grown"], static_cast<double>(u.value.size()));
   }
+}
+
+// The look-ahead (a corner segment's polytope is not grown when its neighbours' polytopes
+// already cover it and overlap) grows fewer polytopes than greedy seeding + pruning and, on
+// these maze paths (as on bench_corridor's 26 product maps), ends with the same corridor.
+TEST(Corridor, LookAheadGrowsFewerPolytopesForTheSameCorridor) {
+  int fewer = 0;
+  for (uint64_t seed : {1u, 2u, 3u, 4u}) {
+    benchmaps::MazeSpec ms;
+    auto map = std::make_shared<VoxelGrid>(benchmaps::buildMaze(ms, seed).inflated(0.5));
+    const Path t = timed(plannedPath(map, Vec3(-9, -4, 1), Vec3(9, 4, 1)));
+    EllipsoidDecomposition ahead, greedy;
+    greedy.setLookAhead(false);
+    auto a = ahead.generate(t, *map, StopCondition());
+    auto g = greedy.generate(t, *map, StopCondition());
+    ASSERT_TRUE(a.ok()) << a.message;
+    ASSERT_TRUE(g.ok()) << g.message;
+    checkCorridor(a.value, t, *map, ahead.params().min_overlap_radius);
+    EXPECT_EQ(g.stats["seeds_grown"], g.stats["polytopes_unpruned"]);
+    EXPECT_LE(a.stats["seeds_grown"], g.stats["seeds_grown"]);
+    fewer += a.stats["seeds_grown"] < g.stats["seeds_grown"];
+    ASSERT_EQ(a.value.size(), g.value.size()) << "maze " << seed;
+    for (size_t k = 0; k < a.value.size(); ++k) {
+      EXPECT_TRUE(a.value.polytopes[k].A == g.value.polytopes[k].A &&
+                  a.value.polytopes[k].b == g.value.polytopes[k].b)
+          << "maze " << seed << " polytope " << k;
+    }
+    EXPECT_EQ(a.value.time_windows, g.value.time_windows) << "maze " << seed;
+  }
+  EXPECT_GE(fewer, 3);
 }
 
 TEST(Corridor, GuaranteesOnObstacleMaps) {

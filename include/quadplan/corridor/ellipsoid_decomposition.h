@@ -25,7 +25,10 @@
 // Along the path: greedy seeding (a polytope is grown for the first segment not contained in
 // the previous polytope, so each polytope covers a maximal run of the path), then pruning:
 // polytope k is removed when its neighbours overlap (Chebyshev radius >= min_overlap_radius)
-// and together cover its part of the path. Guarantees (tested): every path point/segment lies
+// and together cover its part of the path. With prune, a segment shorter than the next one
+// (a corner piece) that leaves the previous polytope first tries the look-ahead: the next
+// segment's polytope is grown, and if it and the previous one pass that same test for the
+// corner piece, the corner piece's own polytope is never grown. Guarantees (tested): every path point/segment lies
 // in its polytope, consecutive polytopes share an interior ball of radius
 // >= min_overlap_radius (else the result is kInfeasible), no polytope contains an occupied
 // voxel centre of the inflated map (with voxel_margin no occupied voxel at all meets one's
@@ -38,8 +41,9 @@
 // The local box is classified lazily: the ellipsoid's ball, then obstacles within twice the
 // ellipsoid, then only what those planes still admit (same planes as one pass over the box);
 // boxes above 2e5 voxels take one pass. The seeds of one path share the classified map rows.
-// Stats: "time" [s], "polytopes", "polytopes_unpruned", "faces" (total), "obstacles" (surface
-// voxel centres the plane step examined, summed over seeds), "min_overlap_radius" [m].
+// Stats: "time" [s], "polytopes", "polytopes_unpruned" (before pruning, look-ahead skips
+// counted), "seeds_grown" (polytopes computed), "faces" (total), "obstacles" (surface voxel
+// centres the plane step examined, summed over seeds), "min_overlap_radius" [m].
 #pragma once
 
 #include <string>
@@ -95,9 +99,13 @@ class EllipsoidDecomposition : public CorridorGenerator {
 
   const EllipsoidDecompositionParams& params() const { return params_; }
   void setParams(const EllipsoidDecompositionParams& p) { params_ = p; }
+  // The look-ahead of generate() (on by default; off: every greedy seed is grown, then
+  // pruned), switchable for the tests that compare the two.
+  void setLookAhead(bool on) { look_ahead_ = on; }
 
  private:
   EllipsoidDecompositionParams params_;
+  bool look_ahead_ = true;
 };
 
 }  // namespace quadplan
