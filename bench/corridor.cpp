@@ -5,8 +5,10 @@
 // corridor statistics; every corridor is re-checked (path inside, no occupied voxel centre of
 // the inflated map inside any polytope, consecutive overlaps >= min_overlap_radius).
 //   bench_corridor [--maps N] [--repeats R] [--types maze,obstacles,real] [--realmaps DIR]
-//                  [--config YAML] [--dump FILE]
+//                  [--config YAML] [--dump FILE] [--frontend-timeout S]
 // --dump writes every default-variant corridor (faces at full precision) for A/B equality checks.
+// --frontend-timeout lifts the JPS budget (pipeline.frontend_timeout) so that the same paths are
+// planned under valgrind, where the default budget fails some mazes.
 // "obstacles" is the corridor's stat: surface voxel centres its plane step examined (since the
 // shell-by-shell gathering, not every surface voxel of the local boxes).
 #include <algorithm>
@@ -80,6 +82,7 @@ std::string recheck(const Corridor& c, const Path& path, const VoxelGrid& map, d
 int main(int argc, char** argv) {
   int maps = 10, repeats = 3;
   std::string config, types = "maze,obstacles", realmaps = "../shared/realmaps", dump;
+  double frontend_timeout = 0.0;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--maps")) maps = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--repeats")) repeats = std::atoi(argv[i + 1]);
@@ -87,13 +90,14 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--types")) types = argv[i + 1];
     else if (!std::strcmp(argv[i], "--realmaps")) realmaps = argv[i + 1];
     else if (!std::strcmp(argv[i], "--dump")) dump = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--frontend-timeout")) frontend_timeout = std::atof(argv[i + 1]);
     else {
       std::fprintf(stderr, "bench_corridor: error: unknown option %s\n", argv[i]);
       return 2;
     }
   }
-  if (maps < 1 || repeats < 1) {
-    std::fprintf(stderr, "bench_corridor: error: --maps and --repeats must be >= 1\n");
+  if (maps < 1 || repeats < 1 || frontend_timeout < 0.0) {
+    std::fprintf(stderr, "bench_corridor: error: --maps and --repeats must be >= 1, --frontend-timeout >= 0\n");
     return 2;
   }
   setLogLevel(LogLevel::kWarn);
@@ -105,7 +109,8 @@ int main(int argc, char** argv) {
   }
   double load[3] = {0, 0, 0};
   getloadavg(load, 3);
-  const PipelineConfig cfg;
+  PipelineConfig cfg;
+  if (frontend_timeout > 0.0) cfg.pipeline.frontend_timeout = frontend_timeout;
   const std::vector<bench::ProductCase> cases =
       bench::productCases(type_list, maps, realmaps, cfg);
   std::printf("bench_corridor: %zu generated maps (JPS stage paths), %d runs each; load average "

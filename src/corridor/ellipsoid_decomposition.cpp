@@ -277,6 +277,9 @@ struct Planes {
   std::vector<Vec3> normal;
   std::vector<double> offset, support, lim;  // lim = offset - kInsideEps + support
   size_t size() const { return normal.size(); }
+  void clear() {
+    normal.clear(), offset.clear(), support.clear(), lim.clear();
+  }
 
   // Row bounds, prepared by prepare() for the planes then present: x < a + b y + c z for the
   // planes with n.x >= kMinNx (upper), x > a + b y + c z for n.x <= -kMinNx (lower), and the
@@ -324,6 +327,14 @@ struct Planes {
   static constexpr double kRowSlack = 1e-9;  // [m]
 };
 
+// Per-seed buffers, kept across the seeds of one generate() call: fresh vectors per seed
+// regrew (and page-faulted) the same few thousand points each time.
+struct Scratch {
+  Points all, ball, inside, pts, reached;
+  std::vector<double> dist, fit_dist;
+  Planes planes;
+};
+
 // Squared ellipsoid distances of all points, d[i] = |R^T (p_i - c) ./ r|^2 (the same
 // operations as Ellipsoid::dist2, so ties break the same way), written per coordinate so the
 // loop vectorises.
@@ -354,7 +365,8 @@ void ellipsoidDist2(const Ellipsoid& E, const Points& P, std::vector<double>* d)
 // loop only ever looks at these (E only shrinks: no obstacle re-enters).
 double ballRadius2(double len) { return 0.25 * len * len * (1.0 - kInsideEps); }
 
-Ellipsoid fitSegmentEllipsoid(const Vec3& a, const Vec3& b, Points inside) {
+Ellipsoid fitSegmentEllipsoid(const Vec3& a, const Vec3& b, Points& inside,
+                               std::vector<double>& d) {
   Ellipsoid E;
   E.c = 0.5 * (a + b);
   const double len = (b - a).norm();
@@ -364,7 +376,6 @@ Ellipsoid fitSegmentEllipsoid(const Vec3& a, const Vec3& b, Points inside) {
   E.R.col(1) = e2;
   E.R.col(2) = e1.cross(e2);
   E.r = Vec3::Constant(0.5 * len);
-  std::vector<double> d;
   // The closest point strictly inside E (first on ties) after dropping those on or outside
   // its boundary; -1 if none is left.
   auto refilter = [&]() {
@@ -451,7 +462,7 @@ std::string EllipsoidDecomposition::configure(const std::string& yaml) {
 // decomposeSegment() over a row cache shared by the seeds of one path.
 static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3& a,
                                const Vec3& b, const VoxelGrid& map, RowCache* cache,
-                               int* obstacles, bool in_shells) {
+                               Scratch* ws, int* obstacles, bool in_shells) {
   Box box;
   box.lo = a.cwiseMin(b) - Vec3(p.local_xy_half, p.local_xy_half, p.local_z_down);
   box.hi = a.cwiseMax(b) + Vec3(p.local_xy_half, p.local_xy_half, p.local_z_up);
@@ -481,7 +492,8 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
     for (int k = k0; k <= k1; ++k)
       for (int j = j0; j <= j1; ++j) f(j, k, c0.y() + j * res, c0.z() + k * res);
   };
-  Planes planes;
+  Planes& planes = ws->planes;
+  planes.clear();
   // Surface voxel centres of the rows' parts inside the quadric (p - c)^T Q (p - c) <= D
   // (enlarged against rounding; D = inf: whole rows) and admitted by every plane so far.
   // Qi: the diagonal of Q's inverse (the quadric's y and z extents are sqrt(D Qi)).
@@ -510,14 +522,17 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
   const int64_t box_voxels = static_cast<int64_t>(std::max(hi.x() - lo.x() + 1, 0)) *
                              std::max(hi.y() - lo.y() + 1, 0) * std::max(hi.z() - lo.z() + 1, 0);
   const bool one_pass = !in_shells || len < kPointSeed || box_voxels > kOnePassVoxels;
-  Points all;  // one_pass: every surface voxel centre of the box, in z, y, x order
+  Points& all = ws->all;  // one_pass: every surface voxel centre of the box, in z, y, x order
+  all.clear();
   Ellipsoid E;
   if (one_pass) gather(Eigen::Matrix3d::Identity(), Vec3::Ones(), a, inf, &all);
   if (len < kPointSeed) {
     E = fitPointBall(a, b, all, 0.5 * box.size().minCoeff());
   } else {
     // The obstacles strictly inside the ball on [a, b] (else gathered in its rows only).
-    Points ball, inside;
+    Points &ball = ws->ball, &inside = ws->inside;
+    ball.clear();
+    inside.clear();
     const Vec3 c = 0.5 * (a + b);
     const double r2 = ballRadius2(len);
     if (!one_pass) gather(Eigen::Matrix3d::Identity(), Vec3::Ones(), c, r2, &ball);
@@ -527,7 +542,7 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
       const double dx = from.x[i] - c.x(), dy = from.y[i] - c.y(), dz = from.z[i] - c.z();
       if (dx * dx + dy * dy + dz * dz < r2) inside.push(from.x[i], from.y[i], from.z[i]);
     }
-    E = fitSegmentEllipsoid(a, b, std::move(inside));
+    E = fitSegmentEllipsoid(a, b, inside, ws->fit_dist);
   }
 
   const double h = 0.5 * map.resolution();
@@ -594,14 +609,14 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
   // gives the planes of one pass over the whole box (test
   // Corridor.ShellGatheringGivesTheSinglePassPlanes) from a fraction of its voxels.
   constexpr double kShells[] = {4.0, std::numeric_limits<double>::infinity()};
-  Points pts;
-  std::vector<double> dist;
+  Points& pts = ws->pts;
+  std::vector<double>& dist = ws->dist;
   size_t examined = 0;
   double inner = -inf;
   for (double D : kShells) {
     if (!shells || one_pass) D = inf;
     if (one_pass)
-      pts = std::move(all);
+      std::swap(pts, all);
     else
       gather(M, Mi, E.c, D, &pts);
     ellipsoidDist2(E, pts, &dist);
@@ -636,7 +651,8 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
   // x-interval of each row that every plane admits is looked at (the exact test follows); it
   // lies inside what the last shell classified (more planes, smaller intervals), so rows
   // whose classified part has no interior voxel are skipped.
-  Points reached;
+  Points& reached = ws->reached;
+  reached.clear();
   planes.prepare();
   forRows([&](int j, int k, double y, double z) {
     if (!local.hasInterior(j, k)) return;
@@ -671,7 +687,8 @@ Polytope EllipsoidDecomposition::decomposeSegment(const Vec3& a, const Vec3& b,
                                                   const VoxelGrid& map, int* obstacles,
                                                   bool in_shells) const {
   RowCache cache(map);
-  return decomposeInBox(params_, a, b, map, &cache, obstacles, in_shells);
+  Scratch ws;
+  return decomposeInBox(params_, a, b, map, &cache, &ws, obstacles, in_shells);
 }
 
 Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelGrid& map,
@@ -762,6 +779,7 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
   std::vector<double> s_lo, s_hi;
   int total_obstacles = 0, seeds_grown = 0, seeds_skipped = 0;
   RowCache cache(map);
+  Scratch ws;
   struct Grown {
     Polytope P;
     int j = 0;
@@ -772,7 +790,7 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
     if (it != grown.end()) return it->second;
     int no = 0;
     Grown g;
-    g.P = decomposeInBox(params_, pts[i], pts[i + 1], map, &cache, &no, true);
+    g.P = decomposeInBox(params_, pts[i], pts[i + 1], map, &cache, &ws, &no, true);
     total_obstacles += no;
     ++seeds_grown;
     g.j = i + 1;
@@ -781,7 +799,7 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
   };
   if (nseg == 0) {
     int no = 0;
-    polys.push_back(decomposeInBox(params_, pts[0], pts[0], map, &cache, &no, true));
+    polys.push_back(decomposeInBox(params_, pts[0], pts[0], map, &cache, &ws, &no, true));
     total_obstacles += no;
     ++seeds_grown;
     s_lo.push_back(0.0);
