@@ -5,10 +5,10 @@
 // corridor statistics; every corridor is re-checked (path inside, no occupied voxel centre of
 // the inflated map inside any polytope, consecutive overlaps >= min_overlap_radius).
 //   bench_corridor [--maps N] [--repeats R] [--types maze,obstacles,real] [--realmaps DIR]
-//                  [--config YAML] [--dump FILE] [--frontend-timeout S]
+//                  [--config YAML] [--dump FILE] [--frontend-timeout S] [--corridor-timeout S]
 // --dump writes every default-variant corridor (faces at full precision) for A/B equality checks.
-// --frontend-timeout lifts the JPS budget (pipeline.frontend_timeout) so that the same paths are
-// planned under valgrind, where the default budget fails some mazes.
+// --frontend-timeout / --corridor-timeout lift the stage budgets (pipeline.frontend_timeout,
+// corridor_timeout) so that valgrind runs plan the same paths and finish every corridor.
 // "obstacles" is the corridor's stat: surface voxel centres its plane step examined (since the
 // shell-by-shell gathering, not every surface voxel of the local boxes).
 #include <algorithm>
@@ -82,7 +82,7 @@ std::string recheck(const Corridor& c, const Path& path, const VoxelGrid& map, d
 int main(int argc, char** argv) {
   int maps = 10, repeats = 3;
   std::string config, types = "maze,obstacles", realmaps = "../shared/realmaps", dump;
-  double frontend_timeout = 0.0;
+  double frontend_timeout = 0.0, corridor_timeout = 0.0;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--maps")) maps = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--repeats")) repeats = std::atoi(argv[i + 1]);
@@ -91,13 +91,14 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--realmaps")) realmaps = argv[i + 1];
     else if (!std::strcmp(argv[i], "--dump")) dump = argv[i + 1];
     else if (!std::strcmp(argv[i], "--frontend-timeout")) frontend_timeout = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--corridor-timeout")) corridor_timeout = std::atof(argv[i + 1]);
     else {
       std::fprintf(stderr, "bench_corridor: error: unknown option %s\n", argv[i]);
       return 2;
     }
   }
-  if (maps < 1 || repeats < 1 || frontend_timeout < 0.0) {
-    std::fprintf(stderr, "bench_corridor: error: --maps and --repeats must be >= 1, --frontend-timeout >= 0\n");
+  if (maps < 1 || repeats < 1 || frontend_timeout < 0.0 || corridor_timeout < 0.0) {
+    std::fprintf(stderr, "bench_corridor: error: --maps and --repeats must be >= 1, timeouts >= 0\n");
     return 2;
   }
   setLogLevel(LogLevel::kWarn);
@@ -111,6 +112,7 @@ int main(int argc, char** argv) {
   getloadavg(load, 3);
   PipelineConfig cfg;
   if (frontend_timeout > 0.0) cfg.pipeline.frontend_timeout = frontend_timeout;
+  if (corridor_timeout > 0.0) cfg.pipeline.corridor_timeout = corridor_timeout;
   const std::vector<bench::ProductCase> cases =
       bench::productCases(type_list, maps, realmaps, cfg);
   std::printf("bench_corridor: %zu generated maps (JPS stage paths), %d runs each; load average "
