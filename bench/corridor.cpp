@@ -10,7 +10,8 @@
 // --frontend-timeout / --corridor-timeout lift the stage budgets (pipeline.frontend_timeout,
 // corridor_timeout) so that valgrind runs plan the same paths and finish every corridor.
 // "obstacles" is the corridor's stat: surface voxel centres its plane step examined (since the
-// shell-by-shell gathering, not every surface voxel of the local boxes).
+// shell-by-shell gathering, not every surface voxel of the local boxes). "unpruned": polytopes
+// before pruning, look-ahead skips counted; "grown": polytopes actually computed.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
