@@ -5,10 +5,13 @@
 // corridor statistics; every corridor is re-checked (path inside, no occupied voxel centre of
 // the inflated map inside any polytope, consecutive overlaps >= min_overlap_radius).
 //   bench_corridor [--maps N] [--repeats R] [--types maze,obstacles,real] [--realmaps DIR]
-//                  [--config YAML] [--dump FILE]
+//                  [--config YAML] [--dump FILE] [--frontend-timeout S] [--corridor-timeout S]
 // --dump writes every default-variant corridor (faces at full precision) for A/B equality checks.
+// --frontend-timeout / --corridor-timeout lift the stage budgets (pipeline.frontend_timeout,
+// corridor_timeout) so that valgrind runs plan the same paths and finish every corridor.
 // "obstacles" is the corridor's stat: surface voxel centres its plane step examined (since the
-// shell-by-shell gathering, not every surface voxel of the local boxes).
+// shell-by-shell gathering, not every surface voxel of the local boxes). "unpruned": polytopes
+// before pruning, look-ahead skips counted; "grown": polytopes actually computed.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -80,6 +83,7 @@ std::string recheck(const Corridor& c, const Path& path, const VoxelGrid& map, d
 int main(int argc, char** argv) {
   int maps = 10, repeats = 3;
   std::string config, types = "maze,obstacles", realmaps = "../shared/realmaps", dump;
+  double frontend_timeout = 0.0, corridor_timeout = 0.0;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--maps")) maps = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--repeats")) repeats = std::atoi(argv[i + 1]);
@@ -87,13 +91,15 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--types")) types = argv[i + 1];
     else if (!std::strcmp(argv[i], "--realmaps")) realmaps = argv[i + 1];
     else if (!std::strcmp(argv[i], "--dump")) dump = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--frontend-timeout")) frontend_timeout = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--corridor-timeout")) corridor_timeout = std::atof(argv[i + 1]);
     else {
       std::fprintf(stderr, "bench_corridor: error: unknown option %s\n", argv[i]);
       return 2;
     }
   }
-  if (maps < 1 || repeats < 1) {
-    std::fprintf(stderr, "bench_corridor: error: --maps and --repeats must be >= 1\n");
+  if (maps < 1 || repeats < 1 || frontend_timeout < 0.0 || corridor_timeout < 0.0) {
+    std::fprintf(stderr, "bench_corridor: error: --maps and --repeats must be >= 1, timeouts >= 0\n");
     return 2;
   }
   setLogLevel(LogLevel::kWarn);
@@ -105,14 +111,16 @@ int main(int argc, char** argv) {
   }
   double load[3] = {0, 0, 0};
   getloadavg(load, 3);
-  const PipelineConfig cfg;
+  PipelineConfig cfg;
+  if (frontend_timeout > 0.0) cfg.pipeline.frontend_timeout = frontend_timeout;
+  if (corridor_timeout > 0.0) cfg.pipeline.corridor_timeout = corridor_timeout;
   const std::vector<bench::ProductCase> cases =
       bench::productCases(type_list, maps, realmaps, cfg);
   std::printf("bench_corridor: %zu generated maps (JPS stage paths), %d runs each; load average "
               "%.2f %.2f %.2f\n",
               cases.size(), repeats, load[0], load[1], load[2]);
-  std::printf("%-10s %-8s %5s %9s %8s %8s %8s %10s %9s %7s %9s %10s\n", "map", "variant", "ok",
-              "wall[ms]", "cpu[ms]", "p90[ms]", "max[ms]", "polytopes", "unpruned", "faces",
+  std::printf("%-10s %-8s %5s %9s %8s %8s %8s %10s %9s %6s %7s %9s %10s\n", "map", "variant", "ok",
+              "wall[ms]", "cpu[ms]", "p90[ms]", "max[ms]", "polytopes", "unpruned", "grown", "faces",
               "obstacles", "overlap[m]");
   struct Variant {
     const char* name;
@@ -127,7 +135,7 @@ int main(int argc, char** argv) {
       auto gen = corridorRegistry().create(cfg.pipeline.corridor);
       std::string yaml = config.empty() ? cfg.plannerYaml(cfg.pipeline.corridor) : config;
       if (!gen->configure(yaml).empty() || !gen->configure(v.yaml).empty()) continue;
-      std::vector<double> wall, cpu, polys, unpruned, faces, obstacles, overlap;
+      std::vector<double> wall, cpu, polys, unpruned, grown, faces, obstacles, overlap;
       int ok = 0, n = 0;
       for (const bench::ProductCase& c : cases) {
         if (c.type != type) continue;
@@ -162,14 +170,15 @@ int main(int argc, char** argv) {
         cpu.push_back(median(u) * 1e3);
         polys.push_back(r.stats["polytopes"]);
         unpruned.push_back(r.stats["polytopes_unpruned"]);
+        grown.push_back(r.stats["seeds_grown"]);
         faces.push_back(r.stats["faces"]);
         obstacles.push_back(r.stats["obstacles"]);
         overlap.push_back(r.stats["min_overlap_radius"]);
       }
-      std::printf("%-10s %-8s %2d/%-2d %9.2f %8.2f %8.2f %8.2f %10.1f %9.1f %7.0f %9.0f %10.3f\n",
+      std::printf("%-10s %-8s %2d/%-2d %9.2f %8.2f %8.2f %8.2f %10.1f %9.1f %6.1f %7.0f %9.0f %10.3f\n",
                   type.c_str(), v.name, ok, n, median(wall), median(cpu), quantile(wall, 0.9),
                   wall.empty() ? NAN : *std::max_element(wall.begin(), wall.end()), median(polys),
-                  median(unpruned), median(faces), median(obstacles), median(overlap));
+                  median(unpruned), median(grown), median(faces), median(obstacles), median(overlap));
       if (!config.empty()) break;
     }
   }

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <vector>
@@ -279,6 +280,9 @@ struct Planes {
   std::vector<Vec3> normal;
   std::vector<double> offset, support, lim;  // lim = offset - kInsideEps + support
   size_t size() const { return normal.size(); }
+  void clear() {
+    normal.clear(), offset.clear(), support.clear(), lim.clear();
+  }
 
   // Row bounds, prepared by prepare() for the planes then present: x < a + b y + c z for the
   // planes with n.x >= kMinNx (upper), x > a + b y + c z for n.x <= -kMinNx (lower), and the
@@ -326,6 +330,14 @@ struct Planes {
   static constexpr double kRowSlack = 1e-9;  // [m]
 };
 
+// Per-seed buffers, kept across the seeds of one generate() call: fresh vectors per seed
+// regrew (and page-faulted) the same few thousand points each time.
+struct Scratch {
+  Points all, ball, inside, pts, reached;
+  std::vector<double> dist, fit_dist;
+  Planes planes;
+};
+
 // Squared ellipsoid distances of all points, d[i] = |R^T (p_i - c) ./ r|^2 (the same
 // operations as Ellipsoid::dist2, so ties break the same way), written per coordinate so the
 // loop vectorises.
@@ -356,7 +368,8 @@ void ellipsoidDist2(const Ellipsoid& E, const Points& P, std::vector<double>* d)
 // loop only ever looks at these (E only shrinks: no obstacle re-enters).
 double ballRadius2(double len) { return 0.25 * len * len * (1.0 - kInsideEps); }
 
-Ellipsoid fitSegmentEllipsoid(const Vec3& a, const Vec3& b, Points inside) {
+Ellipsoid fitSegmentEllipsoid(const Vec3& a, const Vec3& b, Points& inside,
+                               std::vector<double>& d) {
   Ellipsoid E;
   E.c = 0.5 * (a + b);
   const double len = (b - a).norm();
@@ -366,7 +379,6 @@ Ellipsoid fitSegmentEllipsoid(const Vec3& a, const Vec3& b, Points inside) {
   E.R.col(1) = e2;
   E.R.col(2) = e1.cross(e2);
   E.r = Vec3::Constant(0.5 * len);
-  std::vector<double> d;
   // The closest point strictly inside E (first on ties) after dropping those on or outside
   // its boundary; -1 if none is left.
   auto refilter = [&]() {
@@ -453,7 +465,7 @@ std::string EllipsoidDecomposition::configure(const std::string& yaml) {
 // decomposeSegment() over a row cache shared by the seeds of one path.
 static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3& a,
                                const Vec3& b, const VoxelGrid& map, RowCache* cache,
-                               int* obstacles, bool in_shells) {
+                               Scratch* ws, int* obstacles, bool in_shells) {
   Box box;
   box.lo = a.cwiseMin(b) - Vec3(p.local_xy_half, p.local_xy_half, p.local_z_down);
   box.hi = a.cwiseMax(b) + Vec3(p.local_xy_half, p.local_xy_half, p.local_z_up);
@@ -483,7 +495,8 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
     for (int k = k0; k <= k1; ++k)
       for (int j = j0; j <= j1; ++j) f(j, k, c0.y() + j * res, c0.z() + k * res);
   };
-  Planes planes;
+  Planes& planes = ws->planes;
+  planes.clear();
   // Surface voxel centres of the rows' parts inside the quadric (p - c)^T Q (p - c) <= D
   // (enlarged against rounding; D = inf: whole rows) and admitted by every plane so far.
   // Qi: the diagonal of Q's inverse (the quadric's y and z extents are sqrt(D Qi)).
@@ -512,14 +525,17 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
   const int64_t box_voxels = static_cast<int64_t>(std::max(hi.x() - lo.x() + 1, 0)) *
                              std::max(hi.y() - lo.y() + 1, 0) * std::max(hi.z() - lo.z() + 1, 0);
   const bool one_pass = !in_shells || len < kPointSeed || box_voxels > kOnePassVoxels;
-  Points all;  // one_pass: every surface voxel centre of the box, in z, y, x order
+  Points& all = ws->all;  // one_pass: every surface voxel centre of the box, in z, y, x order
+  all.clear();
   Ellipsoid E;
   if (one_pass) gather(Eigen::Matrix3d::Identity(), Vec3::Ones(), a, inf, &all);
   if (len < kPointSeed) {
     E = fitPointBall(a, b, all, 0.5 * box.size().minCoeff());
   } else {
     // The obstacles strictly inside the ball on [a, b] (else gathered in its rows only).
-    Points ball, inside;
+    Points &ball = ws->ball, &inside = ws->inside;
+    ball.clear();
+    inside.clear();
     const Vec3 c = 0.5 * (a + b);
     const double r2 = ballRadius2(len);
     if (!one_pass) gather(Eigen::Matrix3d::Identity(), Vec3::Ones(), c, r2, &ball);
@@ -529,7 +545,7 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
       const double dx = from.x[i] - c.x(), dy = from.y[i] - c.y(), dz = from.z[i] - c.z();
       if (dx * dx + dy * dy + dz * dz < r2) inside.push(from.x[i], from.y[i], from.z[i]);
     }
-    E = fitSegmentEllipsoid(a, b, std::move(inside));
+    E = fitSegmentEllipsoid(a, b, inside, ws->fit_dist);
   }
 
   const double h = 0.5 * map.resolution();
@@ -599,14 +615,14 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
   // gives the planes of one pass over the whole box (test
   // Corridor.ShellGatheringGivesTheSinglePassPlanes) from a fraction of its voxels.
   constexpr double kShells[] = {4.0, std::numeric_limits<double>::infinity()};
-  Points pts;
-  std::vector<double> dist;
+  Points& pts = ws->pts;
+  std::vector<double>& dist = ws->dist;
   size_t examined = 0;
   double inner = -inf;
   for (double D : kShells) {
     if (!shells || one_pass) D = inf;
     if (one_pass)
-      pts = std::move(all);
+      std::swap(pts, all);
     else
       gather(M, Mi, E.c, D, &pts);
     ellipsoidDist2(E, pts, &dist);
@@ -654,7 +670,8 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
   // and +36 % on mazes in bench_corridor). Rows are bounded by the planes grown by the
   // half-cube support (every cube that meets the polytope), and rows whose classified part
   // has no interior voxel but covers that bound are skipped.
-  Points reached;
+  Points& reached = ws->reached;
+  reached.clear();
   Planes grown = planes;
   for (size_t pl = 0; pl < grown.size(); ++pl)
     grown.lim[pl] = grown.offset[pl] - kInsideEps + h * grown.normal[pl].cwiseAbs().sum();
@@ -693,7 +710,8 @@ Polytope EllipsoidDecomposition::decomposeSegment(const Vec3& a, const Vec3& b,
                                                   const VoxelGrid& map, int* obstacles,
                                                   bool in_shells) const {
   RowCache cache(map);
-  return decomposeInBox(params_, a, b, map, &cache, obstacles, in_shells);
+  Scratch ws;
+  return decomposeInBox(params_, a, b, map, &cache, &ws, obstacles, in_shells);
 }
 
 Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelGrid& map,
@@ -751,32 +769,6 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
     return r;
   };
 
-  // Greedy seeding: polytope k covers the path on [s_lo[k], s_hi[k]].
-  std::vector<Polytope> polys;
-  std::vector<double> s_lo, s_hi;
-  int total_obstacles = 0;
-  RowCache cache(map);
-  if (nseg == 0) {
-    int no = 0;
-    polys.push_back(decomposeInBox(params_, pts[0], pts[0], map, &cache, &no, true));
-    total_obstacles += no;
-    s_lo.push_back(0.0);
-    s_hi.push_back(0.0);
-  }
-  for (int i = 0; i < nseg;) {
-    if (stop.shouldStop()) return stopped();
-    int no = 0;
-    Polytope P = decomposeInBox(params_, pts[i], pts[i + 1], map, &cache, &no, true);
-    total_obstacles += no;
-    int j = i + 1;
-    while (j < nseg && P.contains(pts[j + 1], kContainTol)) ++j;
-    polys.push_back(std::move(P));
-    s_lo.push_back(cum[i]);
-    s_hi.push_back(cum[j]);
-    i = j;
-  }
-  const int unpruned = static_cast<int>(polys.size());
-
   // How far the path stays inside P going forward from s (inside) / backward from s.
   auto reach = [&](const Polytope& P, double s, bool forward) {
     if (nseg <= 0) return s;
@@ -803,6 +795,82 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
     return cur;
   };
   const double cap = kRadiusCapFactor * params_.local_xy_half;
+  // Greedy seeding: polytope k covers the path on [s_lo[k], s_hi[k]]. A seed's polytope, and
+  // the last segment j it covers from its seed segment i on (every vertex up to j inside), are
+  // computed once (the look-ahead below may ask for one twice).
+  std::vector<Polytope> polys;
+  std::vector<double> s_lo, s_hi;
+  int total_obstacles = 0, seeds_grown = 0, seeds_skipped = 0;
+  RowCache cache(map);
+  Scratch ws;
+  struct Grown {
+    Polytope P;
+    int j = 0;
+  };
+  std::map<int, Grown> grown;
+  auto grow = [&](int i) -> Grown& {
+    auto it = grown.find(i);
+    if (it != grown.end()) return it->second;
+    int no = 0;
+    Grown g;
+    g.P = decomposeInBox(params_, pts[i], pts[i + 1], map, &cache, &ws, &no, true);
+    total_obstacles += no;
+    ++seeds_grown;
+    g.j = i + 1;
+    while (g.j < nseg && g.P.contains(pts[g.j + 1], kContainTol)) ++g.j;
+    return grown.emplace(i, std::move(g)).first->second;
+  };
+  if (nseg == 0) {
+    int no = 0;
+    polys.push_back(decomposeInBox(params_, pts[0], pts[0], map, &cache, &ws, &no, true));
+    total_obstacles += no;
+    ++seeds_grown;
+    s_lo.push_back(0.0);
+    s_hi.push_back(0.0);
+  }
+  for (int i = 0; i < nseg;) {
+    if (stop.shouldStop()) return stopped();
+    // Look-ahead (with prune): segment i leaves the previous polytope. If that polytope and
+    // the next segment's together cover segment i and overlap, segment i's own polytope would
+    // likely be pruned later, so it is not grown. On mazes nearly every segment (a turn)
+    // seeded a polytope and ~30 % of them were pruned. Tried only where segment i is shorter
+    // than the next (a corner piece between two legs: 30 of 33 successful look-aheads on the
+    // maze and obstacle benches), since a failed look-ahead grows the next polytope early,
+    // wasted if segment i's polytope reaches past it, and a segment grown ahead is used as it
+    // is (skipping it would save nothing; prune decides).
+    if (look_ahead_ && params_.prune && !polys.empty() && i + 1 < nseg && !grown.count(i) &&
+        cum[i + 1] - cum[i] < cum[i + 2] - cum[i + 1]) {
+      Grown& next = grow(i + 1);
+      const double r = reach(polys.back(), s_hi.back(), true);
+      const double l = reach(next.P, cum[i + 1], false);
+      if (l <= r) {
+        const double lo = std::max(l, s_lo.back()), hi = std::min(r, cum[next.j]);
+        const double split = 0.5 * (lo + hi);
+        const ChebyshevBall ball =
+            chebyshevCenter(intersect(polys.back(), next.P), cap, pointAt(split));
+        if (ball.ok && ball.radius >= params_.min_overlap_radius) {
+          ++seeds_skipped;
+          s_hi.back() = split;
+          polys.push_back(std::move(next.P));
+          s_lo.push_back(split);
+          s_hi.push_back(cum[next.j]);
+          const int j = next.j;
+          grown.erase(i + 1);
+          i = j;
+          continue;
+        }
+      }
+    }
+    Grown& g = grow(i);
+    polys.push_back(std::move(g.P));
+    s_lo.push_back(cum[i]);
+    s_hi.push_back(cum[g.j]);
+    const int j = g.j;
+    grown.erase(i);
+    i = j;
+  }
+  const int unpruned = static_cast<int>(polys.size()) + seeds_skipped;
+
   if (params_.prune) {
     for (size_t k = 1; k + 1 < polys.size();) {
       if (stop.shouldStop()) return stopped();
@@ -838,6 +906,7 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
   for (const Polytope& P : polys) faces += P.numFaces();
   stats["polytopes"] = static_cast<double>(polys.size());
   stats["polytopes_unpruned"] = unpruned;
+  stats["seeds_grown"] = seeds_grown;
   stats["faces"] = faces;
   stats["obstacles"] = total_obstacles;
   stats["min_overlap_radius"] = std::isfinite(min_overlap) ? min_overlap : 0.0;
