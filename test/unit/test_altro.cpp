@@ -377,6 +377,67 @@ TEST(AltroSolver, TrackingInitialGuessFollowsTheReference) {
   EXPECT_LE(std::abs(ra.cost - rb.cost), 0.01 * rb.cost);
 }
 
+namespace {
+// An L-shaped timed polyline without velocities, like JPS's and RRT*'s references: (0, 0, 1)
+// -> (6, 0, 1) -> (6, 6, 1) at 1.2 m/s, in two boxes whose time windows overlap at the corner.
+BackEndInput timedPolylineInput() {
+  BackEndInput in;
+  in.start.pos = Vec3(0, 0, 1);
+  in.goal.pos = Vec3(6, 6, 1);
+  in.reference.positions = {Vec3(0, 0, 1), Vec3(6, 0, 1), Vec3(6, 6, 1)};
+  in.reference.times = {0.0, 5.0, 10.0};
+  in.corridor.polytopes.push_back(Polytope::fromBox({Vec3(-1, -1, 0), Vec3(7, 1, 2)}));
+  in.corridor.polytopes.push_back(Polytope::fromBox({Vec3(5, -1, 0), Vec3(7, 7, 2)}));
+  in.corridor.time_windows = {{0.0, 5.5}, {4.5, 10.0}};
+  return in;
+}
+// Largest position gap between the rollout of the tracking guess and the reference.
+double trackingGuessLag(const AltroProblem& p) {
+  const std::vector<InputVec> U = trackingInitialGuess(p);
+  StateVec x = p.start();
+  double err = 0.0;
+  for (int k = 0; k < p.N(); ++k) {
+    x = p.model().step(x, U[k], p.dt());
+    err = std::max(err, (x.segment<3>(kP) - p.reference()[k + 1].segment<3>(kP)).norm());
+  }
+  return err;
+}
+}  // namespace
+
+TEST(AltroProblem, TimedPolylineGetsSmoothedVelocities) {
+  const BackEndInput in = timedPolylineInput();
+  AltroParams params;
+  AltroProblem p;
+  ASSERT_EQ(p.setup(in, params), "");
+  ASSERT_EQ(p.N(), 100);
+  const auto vel = [&](int k) { return Vec3(p.reference()[k].segment<3>(kV)); };
+  // The segments' velocities away from the corner, at rest at both ends.
+  EXPECT_LT((vel(25) - Vec3(1.2, 0, 0)).norm(), 1e-9);
+  EXPECT_LT((vel(75) - Vec3(0, 1.2, 0)).norm(), 1e-9);
+  EXPECT_LT(vel(0).norm(), 1e-12);
+  EXPECT_LT(vel(p.N()).norm(), 1e-12);
+  // The corner's velocity jump (1.2 sqrt 2 m/s) spread over the 0.4 s window: at most a fifth
+  // of it per knot (central differences alone: half of it).
+  double step = 0.0;
+  for (int k = 40; k < 60; ++k) step = std::max(step, (vel(k + 1) - vel(k)).norm());
+  EXPECT_LT(step, 0.21 * 1.2 * std::sqrt(2.0));
+  // The tracking guess follows the reference; without the derived velocities (smoothing 0, as
+  // before) the reference is at rest along the path and the guess lags behind it by metres.
+  // (The largest gap is at the corner, which the closed loop cuts by about half a metre.)
+  const double lag = trackingGuessLag(p);
+  EXPECT_LT(lag, 0.6);
+  params.reference_velocity_smoothing = 0.0;
+  AltroProblem p0;
+  ASSERT_EQ(p0.setup(in, params), "");
+  for (const StateVec& x : p0.reference()) EXPECT_EQ(x.segment<3>(kV).norm(), 0.0);
+  EXPECT_GT(trackingGuessLag(p0), 3.0 * lag);
+  // The back-end plans it (every constraint met, post-check passed).
+  AltroBackEnd be;
+  const auto r = be.optimize(in, StopCondition());
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_LE(r.stats.at("violation"), be.params().constraint_tol);
+}
+
 TEST(AltroBackEnd, ReferenceEndingMovingIsBroughtToRestInTheGoalRegion) {
   // A timed reference that arrives at the goal at 1.5 m/s (like SST's): the back-end appends
   // knots, stops at the goal and its post-check accepts the at-rest end.

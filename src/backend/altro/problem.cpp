@@ -74,6 +74,30 @@ std::string knotPolytopes(const Corridor& corridor, int N, double dt,
   return "";
 }
 
+std::vector<Vec3> derivedVelocities(const std::vector<Vec3>& p, double dt, double window,
+                                    bool rest_ends) {
+  const int n = static_cast<int>(p.size());
+  std::vector<Vec3> v(n, Vec3::Zero());
+  if (n < 2) return v;
+  for (int k = 0; k < n; ++k) {
+    const int a = std::max(0, k - 1), b = std::min(n - 1, k + 1);
+    v[k] = (p[b] - p[a]) / ((b - a) * dt);
+  }
+  if (rest_ends) v.front().setZero(), v.back().setZero();
+  const int h = static_cast<int>(std::lround(0.5 * window / dt));
+  if (h <= 0) return v;
+  // Prefix sums: the mean over [k - r, k + r] with r = min(h, distance to an end), so the
+  // window stays centred (no lag) and the end values stay what they are.
+  std::vector<Vec3> S(n + 1, Vec3::Zero());
+  for (int k = 0; k < n; ++k) S[k + 1] = S[k] + v[k];
+  std::vector<Vec3> out(n);
+  for (int k = 0; k < n; ++k) {
+    const int r = std::min({h, k, n - 1 - k});
+    out[k] = (S[k + r + 1] - S[k - r]) / (2 * r + 1);
+  }
+  return out;
+}
+
 namespace {
 // Linear interpolation of the timed path at t (clamped).
 void sampleReference(const Path& path, double t, Vec3* p, Vec3* v) {
@@ -119,11 +143,23 @@ std::string AltroProblem::setup(const BackEndInput& input, const AltroParams& pa
   }
   xr[N].segment<3>(kP) = input.goal.pos;
   xr[N].segment<3>(kV).setZero();
+  // A polyline with time stamps (JPS, RRT*; they come with zero or no velocities): velocities from its knot positions, at rest at
+  // both ends (the front-ends' timing starts and ends at rest).
+  // (Such a path carries no velocities, or all zero ones.)
+  bool has_velocity = false;
+  for (const Vec3& v : ref.velocities) has_velocity |= v.squaredNorm() > 1e-12;
+  if (!has_velocity && params.reference_velocity_smoothing > 0.0) {
+    std::vector<Vec3> pk(N + 1);
+    for (int k = 0; k <= N; ++k) pk[k] = xr[k].segment<3>(kP);
+    const std::vector<Vec3> vk =
+        derivedVelocities(pk, params.dt, params.reference_velocity_smoothing, true);
+    for (int k = 0; k <= N; ++k) xr[k].segment<3>(kV) = vk[k];
+  }
   std::vector<Polytope> polys;
   std::vector<Vec3> ref_positions(N + 1);
   for (int k = 0; k <= N; ++k) ref_positions[k] = xr[k].segment<3>(kP);
   std::vector<bool> switch_knots;
-  const std::string e =
+  std::string e =
       knotPolytopes(input.corridor, N, params.dt, ref_positions, &polys, &switch_knots);
   if (!e.empty()) return e;
   // Start: the given position and velocity, attitude that produces the start acceleration

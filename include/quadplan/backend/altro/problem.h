@@ -12,7 +12,8 @@
 //        terminal: v_N = 0, w_N = 0, |p_N - goal|_inf <= goal_tolerance
 // Norms |y|^2_W = y^T diag(W) y in the full 13 coordinates (the quaternion as a 4-vector
 // against the hover attitude). xr_k: the front-end's timed reference sampled at t_k
-// (position, velocity; identity attitude, zero rate), u_h the hover input. N = ceil(T / dt)
+// (position, velocity; identity attitude, zero rate; a reference without velocities gets
+// smoothed ones from its positions, derivedVelocities()), u_h the hover input. N = ceil(T / dt)
 // with T the reference duration: no time compression. w_s, tilt_s are the post-check's
 // limits shrunk by limit_margin so the interpolated trajectory stays inside them; v_s =
 // min(v_max, max((1 - limit_margin) v_max, v_ref / (1 - limit_margin))) keeps that headroom
@@ -65,6 +66,12 @@ struct AltroParams {
   int polish_max_rows = 1500;        // more active rows than this: no polish (dense J J^T)
   // --- initial guess -----------------------------------------------------------------------
   bool tracking_guess = true;        // closed-loop tracking rollout (false: hover inputs)
+  // A timed reference without velocities (JPS, RRT*: a polyline with time stamps) gets them
+  // from its knot positions: central differences smoothed by a centred moving average over
+  // this time (its corners turn into finite accelerations). 0: such a reference keeps zero
+  // velocities (before this release; the tracker and the cost then pulled the vehicle
+  // towards rest along the whole path).
+  double reference_velocity_smoothing = 0.4;  // [s]
   // --- iLQR --------------------------------------------------------------------------------
   int max_inner_iterations = 60;    // per outer iteration
   int max_total_iterations = 400;   // iLQR iterations over all outer iterations
@@ -142,6 +149,9 @@ struct AltroParams {
       ParamRange::between(1, 100000));
     v("tracking_guess", tracking_guess, "-",
       "initial guess by a closed-loop tracking rollout (false: hover inputs)");
+    v("reference_velocity_smoothing", reference_velocity_smoothing, "s",
+      "moving-average window of the velocities derived for a reference without them (0: none)",
+      ParamRange::atLeast(0));
     v("max_inner_iterations", max_inner_iterations, "-", "iLQR iterations per outer iteration",
       ParamRange::between(1, 10000));
     v("max_total_iterations", max_total_iterations, "-", "iLQR iterations in total",
@@ -244,6 +254,12 @@ class AltroProblem {
 // windows whose reference position is deepest inside both, gets their intersection, so each
 // interval lies in one convex cell. Empty time windows: "" error (the corridor needs them).
 // switch_knots (optional): true at the knots that got an intersection.
+// Velocities of knot positions p_0..p_N at spacing dt: central differences (one-sided at the
+// ends, zero at the ends if rest_ends), then a centred moving average over `window` seconds
+// (shrunk at the ends). Used for references without velocities.
+std::vector<Vec3> derivedVelocities(const std::vector<Vec3>& p, double dt, double window,
+                                    bool rest_ends);
+
 std::string knotPolytopes(const Corridor& corridor, int N, double dt,
                           const std::vector<Vec3>& reference, std::vector<Polytope>* out,
                           std::vector<bool>* switch_knots = nullptr);
