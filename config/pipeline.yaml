@@ -282,6 +282,7 @@ altro:
   polish_iterations: 6                    # Gauss-Newton steps per polish ([1, 100])
   polish_max_rows: 1500                   # largest active set the polish takes on ([1, 100000])
   tracking_guess: true                    # initial guess by a closed-loop tracking rollout (false: hover inputs)
+  reference_velocity_smoothing: 0.4       # [s] moving-average window of the velocities derived for a reference without them (0: none) (>= 0)
   max_inner_iterations: 60                # iLQR iterations per outer iteration ([1, 10000])
   max_total_iterations: 400               # iLQR iterations in total ([1, 100000])
   cost_tol: 0.0001                        # relative cost decrease ending an inner solve (> 0)
