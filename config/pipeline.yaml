@@ -289,6 +289,7 @@ altro:
   cost_tol_intermediate: 0.0001           # cost_tol of outer iterations that start above intermediate_violation (> 0)
   intermediate_violation: 0.1             # violation above which an outer iteration uses cost_tol_intermediate (> 0)
   gradient_tol: 1.0e-05                   # expected decrease ending an inner solve (> 0)
+  extrapolated_stop_first_outer: true     # first outer iteration: end the inner solve when the extrapolated next decrease is below cost_tol
   reg_initial: 1.0e-06                    # initial iLQR regularisation (>= 0)
   reg_min: 1.0e-08                        # smallest iLQR regularisation (>= 0)
   reg_max: 100000000.0                    # largest iLQR regularisation (> 0)

@@ -438,6 +438,24 @@ TEST(AltroProblem, TimedPolylineGetsSmoothedVelocities) {
   EXPECT_LE(r.stats.at("violation"), be.params().constraint_tol);
 }
 
+TEST(AltroSolver, ExtrapolatedStopSavesFirstOuterIterations) {
+  // The timed polyline above: its first outer iteration converges fast enough that the
+  // extrapolated next decrease is below cost_tol one iteration before the actual one is.
+  AltroParams params;
+  AltroProblem p;
+  ASSERT_EQ(p.setup(timedPolylineInput(), params), "");
+  params.extrapolated_stop_first_outer = false;
+  AltroProblem p_off;
+  ASSERT_EQ(p_off.setup(timedPolylineInput(), params), "");
+  AlIlqrSolver a(p), b(p_off);
+  const SolveReport ra = a.solve(trackingInitialGuess(p), StopCondition());
+  const SolveReport rb = b.solve(trackingInitialGuess(p_off), StopCondition());
+  ASSERT_TRUE(ra.converged && rb.converged);
+  EXPECT_LT(ra.iterations, rb.iterations);
+  EXPECT_LE(ra.violation, params.constraint_tol);
+  EXPECT_LE(std::abs(ra.cost - rb.cost), 1e-3 * rb.cost);
+}
+
 TEST(AltroBackEnd, ReferenceEndingMovingIsBroughtToRestInTheGoalRegion) {
   // A timed reference that arrives at the goal at 1.5 m/s (like SST's): the back-end appends
   // knots, stops at the goal and its post-check accepts the at-rest end.

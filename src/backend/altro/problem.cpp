@@ -143,9 +143,8 @@ std::string AltroProblem::setup(const BackEndInput& input, const AltroParams& pa
   }
   xr[N].segment<3>(kP) = input.goal.pos;
   xr[N].segment<3>(kV).setZero();
-  // A polyline with time stamps (JPS, RRT*; they come with zero or no velocities): velocities from its knot positions, at rest at
-  // both ends (the front-ends' timing starts and ends at rest).
-  // (Such a path carries no velocities, or all zero ones.)
+  // A polyline with time stamps (JPS, RRT*: no or all-zero velocities): velocities from its
+  // knot positions, at rest at both ends (the front-ends' timing starts and ends at rest).
   bool has_velocity = false;
   for (const Vec3& v : ref.velocities) has_velocity |= v.squaredNorm() > 1e-12;
   if (!has_velocity && params.reference_velocity_smoothing > 0.0) {

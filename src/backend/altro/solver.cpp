@@ -466,6 +466,7 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
         violation_start > prm.intermediate_violation && prm.polish
             ? std::max(prm.cost_tol, prm.cost_tol_intermediate)
             : prm.cost_tol;
+    double dJ_prev = 0.0;  // the last accepted full step's decrease in this inner solve
     for (int inner = 0; inner < prm.max_inner_iterations; ++inner) {
       if (stop.shouldStop()) {
         rep.stopped = true;
@@ -510,9 +511,17 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
         const double dJ = J - Jn;
         J = Jn;
         rho = std::max(prm.reg_min, rho / prm.reg_factor);
-        if (dJ < inner_tol * (1.0 + std::abs(J))) break;
+        const double threshold = inner_tol * (1.0 + std::abs(J));
+        if (dJ < threshold) break;
+        // The iLQR converges at least linearly here (the decreases shrink 10-100x per
+        // iteration): dJ^2 / dJ_prev bounds the next one (AltroParams).
+        if (prm.extrapolated_stop_first_outer && outer == 0 && alpha == 1.0 && dJ_prev > 0.0 &&
+            dJ < dJ_prev && dJ * (dJ / dJ_prev) < threshold)
+          break;
+        dJ_prev = alpha == 1.0 ? dJ : 0.0;
       } else {
         rho = std::max(rho * prm.reg_factor, 1e-8);
+        dJ_prev = 0.0;
         if (rho > prm.reg_max) break;
       }
     }

@@ -81,6 +81,12 @@ struct AltroParams {
                                          // (= cost_tol): 1e-2 saves 1-2 iterations after JPS
                                          // and RRT* but costs 4-8 after MPL (docs/altro.md)
   double gradient_tol = 1e-5;       // expected decrease below this ends an inner solve
+  // The first outer iteration (from the initial guess, zero multipliers) also ends its inner
+  // solve after two accepted full steps when the next decrease extrapolated at their rate,
+  // dJ^2 / dJ_prev, is below the cost_tol threshold: it saves the confirming iteration. Its
+  // solution only seeds the multiplier update; in every outer iteration it cost iterations
+  // (an unfinished last inner solve made the polish fail; docs/altro.md).
+  bool extrapolated_stop_first_outer = true;
   double reg_initial = 1e-6;        // rho added to Quu
   double reg_min = 1e-8;
   double reg_max = 1e8;
@@ -166,6 +172,9 @@ struct AltroParams {
       ParamRange::greaterThan(0));
     v("gradient_tol", gradient_tol, "-", "expected decrease ending an inner solve",
       ParamRange::greaterThan(0));
+    v("extrapolated_stop_first_outer", extrapolated_stop_first_outer, "-",
+      "first outer iteration: end the inner solve when the extrapolated next decrease is "
+      "below cost_tol");
     v("reg_initial", reg_initial, "-", "initial iLQR regularisation", ParamRange::atLeast(0));
     v("reg_min", reg_min, "-", "smallest iLQR regularisation", ParamRange::atLeast(0));
     v("reg_max", reg_max, "-", "largest iLQR regularisation", ParamRange::greaterThan(0));
@@ -248,18 +257,18 @@ class AltroProblem {
   double v_bound_ = 0.0, w_bound_ = 0.0, cos_tilt_ = 0.0;
 };
 
-// For the input's corridor and the reference positions at the knots t_k = k dt (k = 0..N):
-// the faces each knot must satisfy. Each knot lies in one polytope whose time window contains
-// it, in corridor order; at each switch from polytope j to j + 1 one knot, the one in both time
-// windows whose reference position is deepest inside both, gets their intersection, so each
-// interval lies in one convex cell. Empty time windows: "" error (the corridor needs them).
-// switch_knots (optional): true at the knots that got an intersection.
 // Velocities of knot positions p_0..p_N at spacing dt: central differences (one-sided at the
 // ends, zero at the ends if rest_ends), then a centred moving average over `window` seconds
 // (shrunk at the ends). Used for references without velocities.
 std::vector<Vec3> derivedVelocities(const std::vector<Vec3>& p, double dt, double window,
                                     bool rest_ends);
 
+// For the input's corridor and the reference positions at the knots t_k = k dt (k = 0..N):
+// the faces each knot must satisfy. Each knot lies in one polytope whose time window contains
+// it, in corridor order; at each switch from polytope j to j + 1 one knot, the one in both time
+// windows whose reference position is deepest inside both, gets their intersection, so each
+// interval lies in one convex cell. Empty time windows: "" error (the corridor needs them).
+// switch_knots (optional): true at the knots that got an intersection.
 std::string knotPolytopes(const Corridor& corridor, int N, double dt,
                           const std::vector<Vec3>& reference, std::vector<Polytope>* out,
                           std::vector<bool>* switch_knots = nullptr);
