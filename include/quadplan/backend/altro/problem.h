@@ -12,7 +12,8 @@
 //        terminal: v_N = 0, w_N = 0, |p_N - goal|_inf <= goal_tolerance
 // Norms |y|^2_W = y^T diag(W) y in the full 13 coordinates (the quaternion as a 4-vector
 // against the hover attitude). xr_k: the front-end's timed reference sampled at t_k
-// (position, velocity; identity attitude, zero rate), u_h the hover input. N = ceil(T / dt)
+// (position, velocity; identity attitude, zero rate; a reference without velocities gets
+// smoothed ones from its positions, derivedVelocities()), u_h the hover input. N = ceil(T / dt)
 // with T the reference duration: no time compression. w_s, tilt_s are the post-check's
 // limits shrunk by limit_margin so the interpolated trajectory stays inside them; v_s =
 // min(v_max, max((1 - limit_margin) v_max, v_ref / (1 - limit_margin))) keeps that headroom
@@ -65,6 +66,12 @@ struct AltroParams {
   int polish_max_rows = 1500;        // more active rows than this: no polish (dense J J^T)
   // --- initial guess -----------------------------------------------------------------------
   bool tracking_guess = true;        // closed-loop tracking rollout (false: hover inputs)
+  // A timed reference without velocities (JPS, RRT*: a polyline with time stamps) gets them
+  // from its knot positions: central differences smoothed by a centred moving average over
+  // this time (its corners turn into finite accelerations). 0: such a reference keeps zero
+  // velocities (before this release; the tracker and the cost then pulled the vehicle
+  // towards rest along the whole path).
+  double reference_velocity_smoothing = 0.4;  // [s]
   // --- iLQR --------------------------------------------------------------------------------
   int max_inner_iterations = 60;    // per outer iteration
   int max_total_iterations = 400;   // iLQR iterations over all outer iterations
@@ -74,6 +81,12 @@ struct AltroParams {
                                          // (= cost_tol): 1e-2 saves 1-2 iterations after JPS
                                          // and RRT* but costs 4-8 after MPL (docs/altro.md)
   double gradient_tol = 1e-5;       // expected decrease below this ends an inner solve
+  // The first outer iteration (from the initial guess, zero multipliers) also ends its inner
+  // solve after two accepted full steps when the next decrease extrapolated at their rate,
+  // dJ^2 / dJ_prev, is below the cost_tol threshold: it saves the confirming iteration. Its
+  // solution only seeds the multiplier update; in every outer iteration it cost iterations
+  // (an unfinished last inner solve made the polish fail; docs/altro.md).
+  bool extrapolated_stop_first_outer = true;
   double reg_initial = 1e-6;        // rho added to Quu
   double reg_min = 1e-8;
   double reg_max = 1e8;
@@ -142,6 +155,9 @@ struct AltroParams {
       ParamRange::between(1, 100000));
     v("tracking_guess", tracking_guess, "-",
       "initial guess by a closed-loop tracking rollout (false: hover inputs)");
+    v("reference_velocity_smoothing", reference_velocity_smoothing, "s",
+      "moving-average window of the velocities derived for a reference without them (0: none)",
+      ParamRange::atLeast(0));
     v("max_inner_iterations", max_inner_iterations, "-", "iLQR iterations per outer iteration",
       ParamRange::between(1, 10000));
     v("max_total_iterations", max_total_iterations, "-", "iLQR iterations in total",
@@ -156,6 +172,9 @@ struct AltroParams {
       ParamRange::greaterThan(0));
     v("gradient_tol", gradient_tol, "-", "expected decrease ending an inner solve",
       ParamRange::greaterThan(0));
+    v("extrapolated_stop_first_outer", extrapolated_stop_first_outer, "-",
+      "first outer iteration: end the inner solve when the extrapolated next decrease is "
+      "below cost_tol");
     v("reg_initial", reg_initial, "-", "initial iLQR regularisation", ParamRange::atLeast(0));
     v("reg_min", reg_min, "-", "smallest iLQR regularisation", ParamRange::atLeast(0));
     v("reg_max", reg_max, "-", "largest iLQR regularisation", ParamRange::greaterThan(0));
@@ -237,6 +256,12 @@ class AltroProblem {
   double f_min_ = 0.0, f_max_ = 0.0;   // [N] per rotor
   double v_bound_ = 0.0, w_bound_ = 0.0, cos_tilt_ = 0.0;
 };
+
+// Velocities of knot positions p_0..p_N at spacing dt: central differences (one-sided at the
+// ends, zero at the ends if rest_ends), then a centred moving average over `window` seconds
+// (shrunk at the ends). Used for references without velocities.
+std::vector<Vec3> derivedVelocities(const std::vector<Vec3>& p, double dt, double window,
+                                    bool rest_ends);
 
 // For the input's corridor and the reference positions at the knots t_k = k dt (k = 0..N):
 // the faces each knot must satisfy. Each knot lies in one polytope whose time window contains
