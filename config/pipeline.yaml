@@ -320,7 +320,7 @@ gcopter:
   max_body_rate: 2.1                      # [rad/s] maximum body-rate norm (> 0)
   max_tilt: 1.05                          # [rad] maximum tilt angle ((0, 3.14159265358979))
   optimizer: "lbfgs"                      # lbfgs (hand-written) or ceres
-  rel_cost_tol: 0.0001                    # relative cost tolerance (> 0)
+  rel_cost_tol: 0.0002                    # relative cost tolerance (> 0)
   max_iterations: 5000                    # iteration limit per attempt ([1, 1000000])
   lbfgs_memory: 16                        # L-BFGS history length ([1, 1000])
   lbfgs_past: 3                           # window of the relative cost decrease test ([1, 1000])
