@@ -101,6 +101,23 @@ Problem makeProblem(const VoxelGrid& g, const Vec3& start, const Vec3& goal, dou
   return p;
 }
 
+// Centres of the free voxels of g (start and goal candidates of the random-map tests).
+std::vector<Vec3> freeCentres(const VoxelGrid& g) {
+  std::vector<Vec3> free;
+  for (int64_t i = 0; i < g.numVoxels(); ++i)
+    if (!g.occupiedLinear(i)) free.push_back(g.center(g.unlinear(i)));
+  return free;
+}
+
+// A wall across axis `ax` at voxel index `pos`, each voxel left open with probability
+// `hole` (long straight jumps and forced neighbours far along a row).
+void wallWithHoles(VoxelGrid* g, int ax, int pos, double hole, Rng* rng) {
+  for (int64_t i = 0; i < g->numVoxels(); ++i) {
+    const Vec3i q = g->unlinear(i);
+    if (q(ax) == pos && !rng->bernoulli(hole)) g->setOccupied(q);
+  }
+}
+
 }  // namespace
 
 TEST(JpsRules, MoveRequirementIsTheNoSqueezeRule) {
@@ -343,16 +360,10 @@ TEST(Jps, MatchesAStarOnRandomMaps) {
     if (it % 3 == 0) {
       const int ax = static_cast<int>(rng.integer(0, 2));
       if (g.dims()(ax) > 2) {
-        const int pos = static_cast<int>(rng.integer(1, g.dims()(ax) - 2));
-        for (int64_t i = 0; i < g.numVoxels(); ++i) {
-          const Vec3i q = g.unlinear(i);
-          if (q(ax) == pos && !rng.bernoulli(0.05)) g.setOccupied(q);
-        }
+        wallWithHoles(&g, ax, static_cast<int>(rng.integer(1, g.dims()(ax) - 2)), 0.05, &rng);
       }
     }
-    std::vector<Vec3> free;
-    for (int64_t i = 0; i < g.numVoxels(); ++i)
-      if (!g.occupiedLinear(i)) free.push_back(g.center(g.unlinear(i)));
+    const std::vector<Vec3> free = freeCentres(g);
     if (free.size() < 2) continue;
     const Vec3 s = free[rng.integer(0, static_cast<int64_t>(free.size()) - 1)] +
                    Vec3(rng.uniform(-0.4, 0.4), rng.uniform(-0.4, 0.4), rng.uniform(-0.4, 0.4));
@@ -398,9 +409,7 @@ TEST(Jps, MatchesAStarOnLargeAndMazeMaps) {
     const double density = rng.uniform(0.0, 0.3);
     for (int64_t i = 0; i < g.numVoxels(); ++i)
       if (rng.bernoulli(density)) g.setOccupied(g.unlinear(i));
-    std::vector<Vec3> free;
-    for (int64_t i = 0; i < g.numVoxels(); ++i)
-      if (!g.occupiedLinear(i)) free.push_back(g.center(g.unlinear(i)));
+    const std::vector<Vec3> free = freeCentres(g);
     const Problem p = makeProblem(g, free[rng.integer(0, static_cast<int64_t>(free.size()) - 1)],
                                   free[rng.integer(0, static_cast<int64_t>(free.size()) - 1)],
                                   rng.bernoulli(0.5) ? 0.0 : 2.0);
@@ -492,9 +501,7 @@ TEST(Jps, CandidateMemoryAcrossPlansOnOneMap) {
   VoxelGrid g = makeGrid(Vec3(70, 40, 12), 1.0);  // rows longer than one 64-bit word along x
   for (int64_t i = 0; i < g.numVoxels(); ++i)
     if (rng.bernoulli(0.25)) g.setOccupied(g.unlinear(i));
-  std::vector<Vec3> free;
-  for (int64_t i = 0; i < g.numVoxels(); ++i)
-    if (!g.occupiedLinear(i)) free.push_back(g.center(g.unlinear(i)));
+  const std::vector<Vec3> free = freeCentres(g);
   JpsFrontEnd jps;
   AStarFrontEnd astar;
   int solved = 0;
@@ -527,9 +534,7 @@ TEST(Jps, LazyRowBlocksFollowMapChanges) {
     const double density = 0.1 + 0.1 * version;
     for (int64_t i = 0; i < g.numVoxels(); ++i)
       if (rng.bernoulli(density)) g.setOccupied(g.unlinear(i));
-    std::vector<Vec3> free;
-    for (int64_t i = 0; i < g.numVoxels(); ++i)
-      if (!g.occupiedLinear(i)) free.push_back(g.center(g.unlinear(i)));
+    const std::vector<Vec3> free = freeCentres(g);
     for (int it = 0; it < 4; ++it) {
       const Problem p = makeProblem(g, free[rng.integer(0, static_cast<int64_t>(free.size()) - 1)],
                                     free[rng.integer(0, static_cast<int64_t>(free.size()) - 1)],
@@ -589,15 +594,9 @@ TEST(Jps, MatchesAStarOnSparseMultiWordMaps) {
       if (rng.bernoulli(density)) g.setOccupied(g.unlinear(i));
     // Two walls across the long axis with a few holes: forced neighbours far along a row.
     for (int wall = 0; wall < 2; ++wall) {
-      const int pos = static_cast<int>(rng.integer(20, g.dims()(ax) - 20));
-      for (int64_t i = 0; i < g.numVoxels(); ++i) {
-        const Vec3i q = g.unlinear(i);
-        if (q(ax) == pos && !rng.bernoulli(0.03)) g.setOccupied(q);
-      }
+      wallWithHoles(&g, ax, static_cast<int>(rng.integer(20, g.dims()(ax) - 20)), 0.03, &rng);
     }
-    std::vector<Vec3> free;
-    for (int64_t i = 0; i < g.numVoxels(); ++i)
-      if (!g.occupiedLinear(i)) free.push_back(g.center(g.unlinear(i)));
+    const std::vector<Vec3> free = freeCentres(g);
     const Problem p = makeProblem(g, free[rng.integer(0, static_cast<int64_t>(free.size()) - 1)],
                                   free[rng.integer(0, static_cast<int64_t>(free.size()) - 1)],
                                   it % 4 == 3 ? 2.0 : 0.0);
