@@ -357,41 +357,42 @@ class Orchestrator:
         return rec
 
     def _record_latencies(self, doc, rid, t0):
-        """Request-to-answer latency of each node stage [s] in its stats (stored in the runs'
-        stats JSON): from the request (front-end, sent at wall time t0) or from the previous
-        stage's publish (corridor, back-end: its input leaves that node on the same topic; the
-        node stamps `node_published_wall`) to this stage's answer reaching the orchestrator,
-        and `node_overhead` = latency - the stage's own compute time (transport, serialisation
-        and map lookups of the node graph), split into `node_in_node` and `node_transport`.
-        Taking the previous stage's arrival here instead made the back-end's overhead
-        negative when its node heard the corridor before the orchestrator did. The back-end
-        node also runs the validation and verify stages before it answers: their times are
-        compute, not overhead."""
+        """Per node stage, in its stats (the runs' stats JSON), in s: `latency`, from the
+        stage's input leaving its sender (the request, sent at wall time t0, or the previous
+        node's publish, stamped `node_published_wall`) to this stage's answer reaching the
+        orchestrator; and `node_overhead` = what the node graph adds to the pipeline beyond
+        the stage's compute: the span from the input leaving to this node's publish (to the
+        orchestrator's receipt for the back-end, whose answer the orchestrator and the tracker
+        wait for) minus the compute, split into `node_in_node` (the node's callback, entry to
+        publish, minus the compute) and `node_transport` (the rest: the input's serialisation,
+        wire and wake-up). The corridor's and the back-end's answers reaching this measuring
+        client are not part of the pipeline, so they are in `latency` only; timing from the
+        orchestrator's receipt of the previous answer instead made the back-end's overhead
+        negative when its node heard the corridor first. The back-end node also runs the
+        validation and verify stages before it answers: their times are compute."""
         sent = t0
         for stage, kind in (("frontend", "path"), ("corridor", "corridor"),
                             ("backend", "trajectory")):
             arrived = self.col.arrived.get((kind, rid))
             if arrived is None:
                 break
-            latency = arrived - sent
             st = doc["stages"].get(stage)
             stats = st.setdefault("stats", {}) if st is not None else {}
             published = stats.pop("node_published_wall", None)
-            sent = float(published) if published is not None else arrived
-            if st is None:
-                continue
-            stats["latency"] = latency
-            own = float(st.get("time") or 0.0)
-            if stage == "backend":
-                own += sum(float((doc["stages"].get(s) or {}).get("time") or 0.0)
-                           for s in ("validation", "verify"))
-            stats["node_overhead"] = latency - own
-            # The node's `node_handling` (callback entry to publish) splits the overhead
-            # into the node's own work besides the stage and the transport around it.
-            handling = stats.get("node_handling")
-            if handling is not None:
-                stats["node_in_node"] = float(handling) - own
-                stats["node_transport"] = latency - float(handling)
+            published = float(published) if published is not None else None
+            if st is not None:
+                own = float(st.get("time") or 0.0)
+                if stage == "backend":
+                    own += sum(float((doc["stages"].get(s) or {}).get("time") or 0.0)
+                               for s in ("validation", "verify"))
+                span = (arrived if stage == "backend" or published is None else published) - sent
+                stats["latency"] = arrived - sent
+                stats["node_overhead"] = span - own
+                handling = stats.get("node_handling")
+                if handling is not None:
+                    stats["node_in_node"] = float(handling) - own
+                    stats["node_transport"] = span - float(handling)
+            sent = published if published is not None else arrived
 
     def _episode(self, rid, combo, seed, start, goal):
         msg = PlanRequest()

@@ -313,11 +313,13 @@ def node_graph_table(runs):
                   "node overhead median (ms)", "overhead p90 (ms)", "of which in the node (ms)",
                   "of which transport (ms)"], rows,
                  "Node graph: request-to-answer latency per stage",
-                 "Latency from the request (front-end) or the previous node's publish of this "
-                 "stage's input to this stage's answer reaching the orchestrator; overhead = latency - compute "
+                 "Latency: from the stage's input leaving its sender (the request, or the previous "
+                 "node's publish) to this stage's answer reaching the orchestrator. Overhead: "
+                 "what the node graph adds to the pipeline, from the input leaving to this "
+                 "node's publish (the back-end: to the orchestrator's receipt), minus compute "
                  "(the back-end's validation and verify count as compute); in the node = the "
                  "node's callback (entry to publish) minus compute, transport = the rest "
-                 "(serialisation, the wire, the subscriber's wake-up).")
+                 "(the input's serialisation, the wire, the wake-up).")
 
 
 def verdict_line(runs):
