@@ -74,16 +74,11 @@ std::string knotPolytopes(const Corridor& corridor, int N, double dt,
   return "";
 }
 
-std::vector<Vec3> derivedVelocities(const std::vector<Vec3>& p, double dt, double window,
-                                    bool rest_ends) {
+std::vector<Vec3> derivedVelocities(const std::vector<Vec3>& p, double dt, double window) {
   const int n = static_cast<int>(p.size());
   std::vector<Vec3> v(n, Vec3::Zero());
   if (n < 2) return v;
-  for (int k = 0; k < n; ++k) {
-    const int a = std::max(0, k - 1), b = std::min(n - 1, k + 1);
-    v[k] = (p[b] - p[a]) / ((b - a) * dt);
-  }
-  if (rest_ends) v.front().setZero(), v.back().setZero();
+  for (int k = 1; k + 1 < n; ++k) v[k] = (p[k + 1] - p[k - 1]) / (2.0 * dt);
   const int h = static_cast<int>(std::lround(0.5 * window / dt));
   if (h <= 0) return v;
   // Prefix sums: the mean over [k - r, k + r] with r = min(h, distance to an end), so the
@@ -151,7 +146,7 @@ std::string AltroProblem::setup(const BackEndInput& input, const AltroParams& pa
     std::vector<Vec3> pk(N + 1);
     for (int k = 0; k <= N; ++k) pk[k] = xr[k].segment<3>(kP);
     const std::vector<Vec3> vk =
-        derivedVelocities(pk, params.dt, params.reference_velocity_smoothing, true);
+        derivedVelocities(pk, params.dt, params.reference_velocity_smoothing);
     for (int k = 0; k <= N; ++k) xr[k].segment<3>(kV) = vk[k];
   }
   std::vector<Polytope> polys;

@@ -257,11 +257,10 @@ class AltroProblem {
   double v_bound_ = 0.0, w_bound_ = 0.0, cos_tilt_ = 0.0;
 };
 
-// Velocities of knot positions p_0..p_N at spacing dt: central differences (one-sided at the
-// ends, zero at the ends if rest_ends), then a centred moving average over `window` seconds
+// Velocities of knot positions p_0..p_N at spacing dt: central differences, zero at both ends
+// (references start and end at rest), then a centred moving average over `window` seconds
 // (shrunk at the ends). Used for references without velocities.
-std::vector<Vec3> derivedVelocities(const std::vector<Vec3>& p, double dt, double window,
-                                    bool rest_ends);
+std::vector<Vec3> derivedVelocities(const std::vector<Vec3>& p, double dt, double window);
 
 // For the input's corridor and the reference positions at the knots t_k = k dt (k = 0..N):
 // the faces each knot must satisfy. Each knot lies in one polytope whose time window contains
