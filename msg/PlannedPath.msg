@@ -10,6 +10,9 @@ float64[] times            # [s]
 # within pipeline.goal_tolerance of it.
 geometry_msgs/Point goal
 bool goal_given
+# The requested velocity at the goal (planning frame; zero: stop there). The back-end ends
+# with it at the path's last position, whatever velocity the path arrives with.
+geometry_msgs/Vector3 goal_velocity
 string planner
 string backend            # back-end requested for this episode (forwarded)
 uint64 seed

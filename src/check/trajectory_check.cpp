@@ -216,8 +216,8 @@ TrajectoryCheckReport checkTrajectory(const Trajectory& traj, const CheckTarget&
   start_err.add((traj.evaluate(0.0) - target.start.pos).norm(), 0.0);
   goal_err.add((traj.evaluate(total) - target.goal.pos).norm(), total);
   start_vel.add((traj.evaluate(0.0, 1) - target.start.vel).norm(), 0.0);
-  // Ending at rest is always an accepted end: a moving goal state is where a front-end's
-  // reference arrived (SST), not a requirement to keep flying (the ALTRO-style back-end stops).
+  // The goal's velocity is the request's (the pipeline's default: at rest). Ending at rest is
+  // always an accepted end: the ALTRO-style back-end stops whatever the request.
   const Vec3 v_end = traj.evaluate(total, 1);
   goal_vel.add(std::min((v_end - target.goal.vel).norm(), v_end.norm()), total);
 

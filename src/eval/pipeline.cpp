@@ -190,6 +190,15 @@ State boundaryState(const Path& p, size_t i) {
   if (p.timed()) s.t = p.times[i];
   return s;
 }
+
+// Where the back-end must end: the path's last position and time, the requested velocity,
+// no acceleration.
+State requestedEnd(const Path& p, const Vec3& goal_velocity) {
+  State s = boundaryState(p, p.size() - 1);
+  s.vel = goal_velocity;
+  s.acc = Vec3::Zero();
+  return s;
+}
 }  // namespace
 
 Result<Corridor> runCorridorStage(CorridorGenerator& gen, const Path& timed_path,
@@ -205,7 +214,7 @@ Result<Corridor> runCorridorStage(CorridorGenerator& gen, const Path& timed_path
 
 Result<Trajectory> runBackEndStage(BackEnd* backend, const Path& timed_path,
                                    const Corridor& corridor, const PlanningMap& map,
-                                   const PipelineConfig& cfg) {
+                                   const PipelineConfig& cfg, const Vec3& goal_velocity) {
   Stopwatch sw;
   if (!backend) {
     Trajectory t = timedPathToTrajectory(timed_path);
@@ -217,7 +226,7 @@ Result<Trajectory> runBackEndStage(BackEnd* backend, const Path& timed_path,
   }
   BackEndInput in;
   in.start = boundaryState(timed_path, 0);
-  in.goal = boundaryState(timed_path, timed_path.size() - 1);
+  in.goal = requestedEnd(timed_path, goal_velocity);
   in.reference = timed_path;
   in.corridor = corridor;
   in.limits = cfg.pipeline.limits;
@@ -231,17 +240,19 @@ Result<Trajectory> runBackEndStage(BackEnd* backend, const Path& timed_path,
 }
 
 TrajectoryCheckReport runValidationStage(const Trajectory& traj, const Path& timed_path,
-                                         const PlanningMap& map, const PipelineConfig& cfg) {
+                                         const PlanningMap& map, const PipelineConfig& cfg,
+                                         const Vec3& goal_velocity) {
   CheckTarget target;
   target.start = boundaryState(timed_path, 0);
-  target.goal = boundaryState(timed_path, timed_path.size() - 1);
+  target.goal = requestedEnd(timed_path, goal_velocity);
   target.map = map.collision.get();
   target.vehicle = cfg.vehicle;
   return checkTrajectory(traj, target, cfg.limits, cfg.check);
 }
 
 VerifyReport runVerifyStage(const Trajectory& traj, const PlanningMap& map,
-                            const PipelineConfig& cfg, const Vec3* goal) {
+                            const PipelineConfig& cfg, const Vec3* goal,
+                            const Vec3& goal_velocity) {
   VerifyLimits L;
   L.v_max = cfg.limits.v_max;
   L.a_max = cfg.limits.a_max;
@@ -265,6 +276,8 @@ VerifyReport runVerifyStage(const Trajectory& traj, const PlanningMap& map,
     target.check_goal = true;
     target.goal = *goal;
     target.goal_tolerance = cfg.pipeline.goal_tolerance;
+    target.goal_velocity = goal_velocity;
+    target.goal_velocity_tolerance = cfg.check.endpoint_vel_tol;
   }
   return verifyTrajectory(traj, target, L, cfg.verify);
 }
@@ -350,7 +363,7 @@ EpisodeResult runEpisode(const PlanningMap& map, const EpisodeRequest& req,
   }
   e.corridor = corridor.value;
 
-  auto traj = runBackEndStage(backend.get(), e.path, e.corridor, map, cfg);
+  auto traj = runBackEndStage(backend.get(), e.path, e.corridor, map, cfg, req.goal.vel);
   record(&e, "backend", traj);
   if (!traj.ok()) {
     failStage(&e, "backend", traj.status);
@@ -360,7 +373,7 @@ EpisodeResult runEpisode(const PlanningMap& map, const EpisodeRequest& req,
   e.distance_to_goal = (e.trajectory.evaluate(e.trajectory.duration()) - req.goal.pos).norm();
 
   Stopwatch sw;
-  e.check = runValidationStage(e.trajectory, e.path, map, cfg);
+  e.check = runValidationStage(e.trajectory, e.path, map, cfg, req.goal.vel);
   StageRecord v{e.check->ok ? Status::kSuccess : Status::kValidationFailed,
                 sw.seconds(),
                 e.check->message,
@@ -372,7 +385,7 @@ EpisodeResult runEpisode(const PlanningMap& map, const EpisodeRequest& req,
 
   // The independent verdict runs whatever the check said, so disagreements are counted.
   Stopwatch vw;
-  e.verify = runVerifyStage(e.trajectory, map, cfg, &req.goal.pos);
+  e.verify = runVerifyStage(e.trajectory, map, cfg, &req.goal.pos, req.goal.vel);
   StageRecord vr{e.verify->ok ? Status::kSuccess : Status::kValidationFailed,
                  vw.seconds(),
                  e.verify->message,

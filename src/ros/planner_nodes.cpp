@@ -409,6 +409,7 @@ void FrontEndServer::onRequest(const PlanRequestConstPtr& req) {
     goal.vel = T.linear() * goal.vel;
     out.goal = ros_conv::toPoint(goal.pos);
     out.goal_given = true;
+    out.goal_velocity = ros_conv::toVector3(goal.vel);
     out.params = lease.params;
     auto r = runFrontEndStage(*planner, *snap.map, start, goal, req->seed, cfg);
     out.result = ros_conv::toStageStatus("frontend", r.status);
@@ -573,15 +574,17 @@ void BackEndServer::onCorridor(const quadplan::SafeCorridorConstPtr& corridor) {
   } else {
     params = lease.params;
     const Path ref = ros_conv::fromPathMsg(corridor->reference);
+    const Vec3 goal_velocity = ros_conv::fromVector3(corridor->reference.goal_velocity);
     auto r = runBackEndStage(backend, ref, ros_conv::fromCorridorMsg(*corridor), *snap.map,
-                             cfg);
+                             cfg, goal_velocity);
     stats = r.stats;
     code = r.status;
     message = r.message;
     if (r.ok()) {
       traj = r.value;
       Stopwatch sw;
-      const TrajectoryCheckReport check = runValidationStage(traj, ref, *snap.map, cfg);
+      const TrajectoryCheckReport check =
+          runValidationStage(traj, ref, *snap.map, cfg, goal_velocity);
       stats["validation_time"] = sw.seconds();
       stats["max_speed"] = check.max_speed;
       stats["max_acc"] = check.max_acc;
@@ -592,7 +595,8 @@ void BackEndServer::onCorridor(const quadplan::SafeCorridorConstPtr& corridor) {
       Stopwatch vw;
       const Vec3 goal = ros_conv::fromPoint(corridor->reference.goal);
       const VerifyReport ver =
-          runVerifyStage(traj, *snap.map, cfg, corridor->reference.goal_given ? &goal : nullptr);
+          runVerifyStage(traj, *snap.map, cfg, corridor->reference.goal_given ? &goal : nullptr,
+                         goal_velocity);
       stats["verify_time"] = vw.seconds();
       stats["verify_ok"] = ver.ok ? 1.0 : 0.0;
       stats["min_clearance"] = ver.min_clearance;

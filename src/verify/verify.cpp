@@ -156,8 +156,9 @@ VerifyReport verifyTrajectory(const Trajectory& traj, const VerifyTarget& target
   if (err.empty()) err = params.validate();
   if (err.empty() && !(target.robot_radius >= 0.0)) err = "verify: robot_radius must be >= 0";
   if (err.empty() && target.check_goal &&
-      (!target.goal.allFinite() || !(target.goal_tolerance >= 0.0)))
-    err = "verify: the goal must be finite and its tolerance >= 0";
+      (!target.goal.allFinite() || !(target.goal_tolerance >= 0.0) ||
+       !target.goal_velocity.allFinite() || !(target.goal_velocity_tolerance >= 0.0)))
+    err = "verify: the goal and its velocity must be finite and their tolerances >= 0";
   if (!err.empty()) return fail("params", err);
   bool finite = !traj.empty();
   for (size_t i = 0; finite && i < traj.numPieces(); ++i)
@@ -249,9 +250,11 @@ VerifyReport verifyTrajectory(const Trajectory& traj, const VerifyTarget& target
   rep.min_thrust = thr_min.value;
   rep.max_body_rate = rate.value;
   rep.max_tilt = tilt.value;
-  if (target.check_goal)
-    rep.goal_distance =
-        (evalPiece(traj.coeffs().back(), traj.durations().back()).p - target.goal).norm();
+  if (target.check_goal) {
+    const PieceEval end = evalPiece(traj.coeffs().back(), traj.durations().back());
+    rep.goal_distance = (end.p - target.goal).norm();
+    rep.goal_velocity_error = std::min((end.v - target.goal_velocity).norm(), end.v.norm());
+  }
 
   const double up = 1.0 + limits.relative_tol, down = 1.0 - limits.relative_tol;
   char buf[256];
@@ -281,6 +284,9 @@ VerifyReport verifyTrajectory(const Trajectory& traj, const VerifyTarget& target
        "rad"},
       {"goal", !target.check_goal || rep.goal_distance <= target.goal_tolerance,
        rep.goal_distance, target.goal_tolerance, traj.duration(), "m"},
+      {"goal_velocity",
+       !target.check_goal || rep.goal_velocity_error <= target.goal_velocity_tolerance,
+       rep.goal_velocity_error, target.goal_velocity_tolerance, traj.duration(), "m/s"},
   };
   rep.ok = true;
   for (const Item& it : items) {

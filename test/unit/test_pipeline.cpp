@@ -413,3 +413,59 @@ TEST(Pipeline, FrontEndsAimInsideTheGoalRegionByTheMargin) {
   cfg.pipeline.goal_margin = -0.1;
   EXPECT_NE(cfg.pipeline.validate(), "");
 }
+
+// A kinodynamic reference (SST) may reach the goal region at speed. The back-ends still end
+// at the request's goal velocity (default: at rest), and the check and verify reject an end
+// that keeps flying: the flown sweep had an SST + GCOPTER trajectory that ended at 2.6 m/s
+// 0.8 m before a maze's outer wall, passed both, and crashed after its end.
+TEST(Pipeline, BackEndsEndAtTheRequestedGoalVelocityWhateverTheReferenceArrivesWith) {
+  GridSpec grid;
+  grid.origin = Vec3(0, 0, 0);
+  grid.size = Vec3(8, 3, 3);
+  const PlanningMap m = boxMap({Vec3(7.9, 2.9, 2.9)}, grid, 0.3);
+  PipelineConfig cfg;
+  cfg.pipeline.grid = grid;
+  // Constant acceleration 0.5 m/s^2 from rest along x: 4 m in 4 s, arriving at 2 m/s.
+  Path ref;
+  for (int i = 0; i <= 20; ++i) {
+    const double t = 0.2 * i;
+    ref.positions.emplace_back(1.0 + 0.25 * t * t, 1.5, 1.5);
+    ref.velocities.emplace_back(0.5 * t, 0.0, 0.0);
+    ref.accelerations.emplace_back(0.5, 0.0, 0.0);
+    ref.times.push_back(t);
+  }
+  const Vec3 goal = ref.positions.back();
+  auto gen = corridorRegistry().create(cfg.pipeline.corridor);
+  ASSERT_TRUE(gen);
+  const auto corridor = runCorridorStage(*gen, ref, m, cfg);
+  testing_util::requireOk(corridor);
+  for (const char* name : {"gcopter", "altro"}) {
+    auto backend = backEndRegistry().create(name);
+    ASSERT_TRUE(backend);
+    const auto traj = runBackEndStage(backend.get(), ref, corridor.value, m, cfg);
+    testing_util::requireOk(traj, name);
+    const double T = traj.value.duration();
+    EXPECT_LT(traj.value.evaluate(T, 1).norm(), 0.05) << name;
+    EXPECT_TRUE(runValidationStage(traj.value, ref, m, cfg).ok) << name;
+    EXPECT_TRUE(runVerifyStage(traj.value, m, cfg, &goal).ok) << name;
+  }
+  // A requested velocity at the goal is met (GCOPTER's end state is exact).
+  auto gcopter = backEndRegistry().create("gcopter");
+  const Vec3 through(1.0, 0.0, 0.0);
+  const auto moving = runBackEndStage(gcopter.get(), ref, corridor.value, m, cfg, through);
+  testing_util::requireOk(moving);
+  const Vec3 v_end = moving.value.evaluate(moving.value.duration(), 1);
+  EXPECT_LT((v_end - through).norm(), 1e-6);
+  EXPECT_TRUE(runValidationStage(moving.value, ref, m, cfg, through).ok);
+  EXPECT_TRUE(runVerifyStage(moving.value, m, cfg, &goal, through).ok);
+  // Asked to stop, a trajectory that arrives at 1 m/s fails both verdicts.
+  EXPECT_FALSE(runValidationStage(moving.value, ref, m, cfg).ok);
+  EXPECT_EQ(runVerifyStage(moving.value, m, cfg, &goal).failed, "goal_velocity");
+  // The timed reference itself (back-end "none") keeps the front-end's arrival: 2 m/s.
+  const auto none = runBackEndStage(nullptr, ref, corridor.value, m, cfg);
+  testing_util::requireOk(none);
+  const TrajectoryCheckReport check = runValidationStage(none.value, ref, m, cfg);
+  EXPECT_FALSE(check.ok);
+  ASSERT_TRUE(check.find("goal_velocity"));
+  EXPECT_FALSE(check.find("goal_velocity")->ok);
+}

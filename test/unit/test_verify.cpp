@@ -212,6 +212,7 @@ TEST(Verify, TrajectoryMustEndInsideTheGoalRegion) {
   EXPECT_TRUE(c.run(t).ok);  // no goal given: the end is not checked
   c.target.check_goal = true;
   c.target.goal_tolerance = 1.0;
+  c.target.goal_velocity = Vec3(1.0, 0.0, 0.0);  // t flies through its end at 1 m/s
   c.target.goal = Vec3(4.0, 0.99, 1.0);
   VerifyReport r = c.run(t);
   EXPECT_TRUE(r.ok) << r.message;
@@ -222,5 +223,26 @@ TEST(Verify, TrajectoryMustEndInsideTheGoalRegion) {
   EXPECT_EQ(r.failed, "goal");
   EXPECT_NEAR(r.goal_distance, 1.01, 1e-12);
   c.target.goal = Vec3(NAN, 0, 1);
+  EXPECT_EQ(c.run(t).failed, "params");
+}
+
+TEST(Verify, TrajectoryMustEndAtTheRequestedVelocityOrAtRest) {
+  VerifyCase c({});
+  const Trajectory t = constantVelocity(Vec3(0, 0, 1), Vec3(4, 0, 1), 4.0);  // ends at 1 m/s
+  c.target.check_goal = true;
+  c.target.goal_tolerance = 1.0;
+  c.target.goal = Vec3(4.0, 0.0, 1.0);
+  VerifyReport r = c.run(t);  // asked to stop there
+  EXPECT_EQ(r.failed, "goal_velocity");
+  EXPECT_NEAR(r.goal_velocity_error, 1.0, 1e-12);
+  c.target.goal_velocity = Vec3(0.95, 0.0, 0.0);  // within goal_velocity_tolerance 0.1
+  r = c.run(t);
+  EXPECT_TRUE(r.ok) << r.message;
+  EXPECT_NEAR(r.goal_velocity_error, 0.05, 1e-12);
+  c.target.goal_velocity = Vec3(0.0, 1.0, 0.0);
+  EXPECT_EQ(c.run(t).failed, "goal_velocity");
+  // Stopping is always accepted.
+  EXPECT_TRUE(c.run(testing_util::restToRest(Vec3(0, 0, 1), Vec3(4, 0, 1), 4.0)).ok);
+  c.target.goal_velocity = Vec3(NAN, 0, 0);
   EXPECT_EQ(c.run(t).failed, "params");
 }

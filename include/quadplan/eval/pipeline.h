@@ -142,18 +142,25 @@ Result<Path> runFrontEndStage(FrontEnd& frontend, const PlanningMap& map, const 
 Result<Corridor> runCorridorStage(CorridorGenerator& gen, const Path& timed_path,
                                   const PlanningMap& map, const PipelineConfig& cfg);
 // backend == nullptr ("none"): the timed reference itself becomes the trajectory.
+// The back-end starts at the path's first knot and ends at its last position with the
+// requested `goal_velocity` (default: at rest) and zero acceleration, whatever velocity a
+// kinodynamic front-end arrived with: its reference may reach the goal region at speed.
 Result<Trajectory> runBackEndStage(BackEnd* backend, const Path& timed_path,
                                    const Corridor& corridor, const PlanningMap& map,
-                                   const PipelineConfig& cfg);
+                                   const PipelineConfig& cfg,
+                                   const Vec3& goal_velocity = Vec3::Zero());
 // Independent check on the collision map (not the corridor: every back-end is judged the
-// same way) against the vehicle limits and the path's end points.
+// same way) against the vehicle limits, the path's end points and the requested goal velocity.
 TrajectoryCheckReport runValidationStage(const Trajectory& traj, const Path& timed_path,
-                                         const PlanningMap& map, const PipelineConfig& cfg);
+                                         const PlanningMap& map, const PipelineConfig& cfg,
+                                         const Vec3& goal_velocity = Vec3::Zero());
 // Independent verdict (module verify): clearance from the raw points and the floor, bounds
 // and limits, computed without the check's code, and with a requested `goal` the end inside
-// its region (pipeline.goal_tolerance).
+// its region (pipeline.goal_tolerance) at the requested `goal_velocity` or at rest
+// (check.endpoint_vel_tol).
 VerifyReport runVerifyStage(const Trajectory& traj, const PlanningMap& map,
-                            const PipelineConfig& cfg, const Vec3* goal = nullptr);
+                            const PipelineConfig& cfg, const Vec3* goal = nullptr,
+                            const Vec3& goal_velocity = Vec3::Zero());
 
 struct EpisodeRequest {
   State start;  // position, velocity, acceleration (zero: at rest); t ignored

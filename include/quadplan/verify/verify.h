@@ -79,12 +79,17 @@ struct VerifyTarget {
   bool check_goal = false;
   Vec3 goal = Vec3::Zero();
   double goal_tolerance = 0.0;
+  // With check_goal, the end velocity must be within goal_velocity_tolerance [m/s] of
+  // goal_velocity [m/s] or of rest (stopping is always an accepted end).
+  Vec3 goal_velocity = Vec3::Zero();
+  double goal_velocity_tolerance = 0.1;
 };
 
 struct VerifyReport {
   bool ok = false;
   std::string failed;   // first failed item: params, finite, samples, clearance, floor,
-                        // bounds, speed, acceleration, thrust_max, thrust_min, body_rate, tilt, goal
+                        // bounds, speed, acceleration, thrust_max, thrust_min, body_rate, tilt, goal,
+                        // goal_velocity
   std::string message;  // "ok" or what failed, with the worst value and its time
   int64_t samples = 0;
   double max_arc_step = 0.0;   // [m] largest bound on the arc between two samples
@@ -96,6 +101,8 @@ struct VerifyReport {
   double max_speed = 0.0, max_acc = 0.0, max_thrust = 0.0, min_thrust = 0.0;
   double max_body_rate = 0.0, max_tilt = 0.0;
   double goal_distance = 0.0;  // [m] from the end to the goal (0 when not checked)
+  // [m/s] min(|v_end - goal_velocity|, |v_end|) (0 when not checked)
+  double goal_velocity_error = 0.0;
 };
 
 VerifyReport verifyTrajectory(const Trajectory& traj, const VerifyTarget& target,
