@@ -131,7 +131,14 @@ struct Samples {
   std::vector<double> per_map_cpu;     // thread CPU time (where measured)
   int successes = 0;
   int attempts = 0;
+  std::map<std::string, std::vector<double>> counts;  // size statistics of the first run, per map
 };
+
+// Size statistics printed per stage (where the stage reports them): where the time goes.
+const std::map<std::string, std::vector<std::string>> kCountStats = {
+    {"frontend", {"points"}},
+    {"corridor", {"seeds", "polytopes", "faces"}},
+    {"backend", {"pieces", "iterations", "evaluations"}}};
 using Key = std::tuple<std::string, std::string, std::string>;  // map type, row, stage
 
 }  // namespace
@@ -250,6 +257,7 @@ int main(int argc, char** argv) {
           const std::string combo = fe + "+" + be;
           std::map<std::string, std::vector<double>> times, cpu_times;
           std::string status;
+          Json jcounts = Json::object();
           for (int r = 0; r < opt.reps; ++r) {
             qp::EpisodeRequest req;
             req.start = m.value.start;
@@ -269,9 +277,23 @@ int main(int argc, char** argv) {
             if (r == 0) {
               status = e.status;
               for (const auto& [stage, rec] : e.stages) {
+                auto names = kCountStats.find(stage);
+                if (names == kCountStats.end()) continue;
+                for (const std::string& n : names->second) {
+                  auto v = rec.stats.find(n);
+                  if (v != rec.stats.end()) jcounts[stage + "_" + n] = v->second;
+                }
+              }
+              for (const auto& [stage, rec] : e.stages) {
                 Samples& s = table[{type, combo, stage}];
                 s.attempts += 1;
                 s.successes += rec.status == qp::Status::kSuccess ? 1 : 0;
+                auto names = kCountStats.find(stage);
+                if (names == kCountStats.end()) continue;
+                for (const std::string& n : names->second) {
+                  auto v = rec.stats.find(n);
+                  if (v != rec.stats.end()) s.counts[n].push_back(v->second);
+                }
               }
               Samples& s = table[{type, combo, "episode"}];
               s.attempts += 1;
@@ -279,6 +301,7 @@ int main(int argc, char** argv) {
             }
           }
           Json jc = {{"status", status}};
+          for (const auto& [name, v] : jcounts.items()) jc[name] = v;
           for (const auto& [stage, v] : times) {
             const double med = qp::bench::median(v);
             table[{type, combo, stage}].per_map_median.push_back(med);
@@ -355,6 +378,23 @@ int main(int argc, char** argv) {
         << s.successes << ',' << s.attempts << ',' << med << ',' << p90 << ',' << mx << ','
         << (std::isnan(cpu) ? std::string() : std::to_string(cpu)) << ','
         << (std::isnan(cpu90) ? std::string() : std::to_string(cpu90)) << '\n';
+  }
+  // Size statistics (first run per map, median over the maps where the stage reported them).
+  std::printf("\nsizes (first run per map): median [max] over maps\n");
+  for (const Key& k : keys) {
+    const Samples& s = table[k];
+    if (s.counts.empty()) continue;
+    const auto& [type, row, stage] = k;
+    std::printf("%-10s %-22s %-15s", type.c_str(), row.c_str(), stage.c_str());
+    Json jc = Json::object();
+    for (const auto& [name, v] : s.counts) {
+      const double mx = *std::max_element(v.begin(), v.end());
+      std::printf(" %s %.0f [%.0f]", name.c_str(), qp::bench::median(v), mx);
+      jc[name] = {{"median", qp::bench::median(v)}, {"max", mx}, {"maps", v.size()}};
+    }
+    std::printf("\n");
+    for (auto& jr : rows)
+      if (jr["map_type"] == type && jr["row"] == row && jr["stage"] == stage) jr["sizes"] = jc;
   }
   // The paper's Table II (authors' machine, their maps, all map types pooled): context only.
   const Json paper = {{"source", "paper Table II, total computation time of successful runs [ms]"},

@@ -255,6 +255,7 @@ ellipsoid:
   voxel_margin: false                     # shift planes by the voxel half-size support so whole voxels stay outside
   prune: true                             # remove redundant polytopes
   min_overlap_radius: 0.01                # [m] minimum inscribed-ball radius of consecutive polytope overlaps ([0, 10])
+  seed_tolerance: 0.1                     # [m] drop path points within this distance of a collision-free seed segment replacing them (0: only collinear points) ([0, 1])
 
 altro:
   dt: 0.1                                 # [s] knot spacing ([0.01, 1])

@@ -202,6 +202,36 @@ class RowCache {
   std::vector<uint8_t> interior_, pool_, ones_, cur_;
 };
 
+// Indices of the points of p kept as seed vertices: from each kept point i, the farthest j
+// such that every point between lies within tol of the chord [p_i, p_j] and the chord is free
+// on the map (tested in that order: the distances are cheaper). The distance of a polyline
+// from a segment is largest at a vertex, so the whole dropped piece lies within tol.
+std::vector<int> simplifySeeds(const std::vector<Vec3>& p, const VoxelGrid& map, double tol) {
+  const int n = static_cast<int>(p.size());
+  std::vector<int> keep;
+  if (n == 0) return keep;
+  keep.push_back(0);
+  const double tol2 = tol * tol;
+  for (int i = 0; i + 1 < n;) {
+    int best = i + 1;
+    for (int j = i + 2; j < n; ++j) {
+      const Vec3 ab = p[j] - p[i];
+      const double L2 = ab.squaredNorm();
+      bool close = true;
+      for (int m = i + 1; m < j && close; ++m) {
+        const Vec3 am = p[m] - p[i];
+        const double t = L2 > 0.0 ? std::clamp(am.dot(ab) / L2, 0.0, 1.0) : 0.0;
+        close = (am - t * ab).squaredNorm() <= tol2;
+      }
+      if (!close || map.segmentCollides(p[i], p[j])) break;
+      best = j;
+    }
+    keep.push_back(best);
+    i = best;
+  }
+  return keep;
+}
+
 // One seed's local box [lo, hi] (voxel indices) over a RowCache.
 class LocalBox {
  public:
@@ -747,9 +777,30 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
     poly.positions = pts;
     pts = removeCollinear(poly, kCollinearTol).positions;
   }
+  // path_s[i]: arclength of seed vertex i along the path (collinear removal keeps it).
+  std::vector<double> path_s(pts.size(), 0.0);
+  for (size_t i = 1; i < pts.size(); ++i) path_s[i] = path_s[i - 1] + (pts[i] - pts[i - 1]).norm();
+  if (params_.seed_tolerance > 0.0 && pts.size() > 2) {
+    const std::vector<int> keep = simplifySeeds(pts, map, params_.seed_tolerance);
+    std::vector<Vec3> kept_pts;
+    std::vector<double> kept_s;
+    for (int i : keep) kept_pts.push_back(pts[i]), kept_s.push_back(path_s[i]);
+    pts = std::move(kept_pts);
+    path_s = std::move(kept_s);
+  }
   const int nseg = static_cast<int>(pts.size()) - 1;
   std::vector<double> cum(pts.size(), 0.0);
   for (int i = 0; i < nseg; ++i) cum[i + 1] = cum[i] + (pts[i + 1] - pts[i]).norm();
+  // Seed-polyline arclength -> path arclength (by the fraction along the chord).
+  auto pathArclength = [&](double s) -> double {
+    if (nseg <= 0) return path_s[0];
+    const int i =
+        std::clamp(static_cast<int>(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin()) - 1,
+                   0, nseg - 1);
+    const double L = cum[i + 1] - cum[i];
+    const double t = L > 0.0 ? std::clamp((s - cum[i]) / L, 0.0, 1.0) : 0.0;
+    return path_s[i] + t * (path_s[i + 1] - path_s[i]);
+  };
   auto pointAt = [&](double s) -> Vec3 {
     if (nseg <= 0) return pts[0];
     const int i =
@@ -904,6 +955,7 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
   }
   int faces = 0;
   for (const Polytope& P : polys) faces += P.numFaces();
+  stats["seeds"] = static_cast<double>(pts.size());
   stats["polytopes"] = static_cast<double>(polys.size());
   stats["polytopes_unpruned"] = unpruned;
   stats["seeds_grown"] = seeds_grown;
@@ -937,8 +989,8 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
     };
     const size_t n = corridor.polytopes.size();
     for (size_t k = 0; k < n; ++k) {
-      const double t0 = k == 0 ? path.times.front() : timeAt(s_lo[k]);
-      const double t1 = k + 1 == n ? path.times.back() : timeAt(s_hi[k]);
+      const double t0 = k == 0 ? path.times.front() : timeAt(pathArclength(s_lo[k]));
+      const double t1 = k + 1 == n ? path.times.back() : timeAt(pathArclength(s_hi[k]));
       corridor.time_windows.emplace_back(t0, t1);
     }
   }

@@ -177,6 +177,7 @@ Result<Path> runFrontEndStage(FrontEnd& frontend, const PlanningMap& map, const 
     }
     r.value = timed.value;
   }
+  r.stats["points"] = static_cast<double>(r.value.size());  // of the timed reference
   return r;
 }
 

@@ -37,16 +37,21 @@
 // >= min_overlap_radius (else the result is kInfeasible), no polytope contains an occupied
 // voxel centre of the inflated map (with voxel_margin no occupied voxel at all meets one's
 // interior, up to the seed clamp).
-// Seeds are the segments of the geometric polyline (collinear points of a densely sampled,
-// timed reference are dropped first; geometry and arclength are unchanged). Time windows come from
-// the timed reference: the time at the arclength where the path passes from one polytope to the
-// next.
+// Seeds are the segments of a simplified polyline: collinear points are dropped first (geometry
+// and arclength unchanged), then, with seed_tolerance > 0, every point that lies within
+// seed_tolerance of a chord free on the inflated map (greedy, farthest chord from each kept
+// point). Kinodynamic front-ends (MPL, SST) return hundreds of closely spaced samples along
+// curves; each short seed grew a polytope that the curve soon left (measured on mazes: 225 / 604
+// seeds, 18 / 24 polytopes after MPL / SST against 14 / 9 after JPS). The guarantees above hold for
+// the seed polyline; the path itself stays within seed_tolerance of it. Time windows come from
+// the timed reference: the time where the path passes from one polytope to the next (a point on
+// a chord maps to the path by its arclength fraction between the chord's end points).
 //
 // The local box is classified lazily: the ellipsoid's ball, then obstacles within twice the
 // ellipsoid, then only what those planes still admit (same planes as one pass over the box);
 // boxes above 2e5 voxels take one pass. The seeds of one path share the classified map rows.
 // Stats: "time" [s], "polytopes", "polytopes_unpruned" (before pruning, look-ahead skips
-// counted), "seeds_grown" (polytopes computed), "faces" (total), "obstacles" (surface voxel
+// counted), "seeds" (seed polyline points), "seeds_grown" (polytopes computed), "faces" (total), "obstacles" (surface voxel
 // centres the plane step examined, summed over seeds), "min_overlap_radius" [m].
 #pragma once
 
@@ -65,6 +70,9 @@ struct EllipsoidDecompositionParams {
   bool voxel_margin = false;         // keep whole obstacle voxels out, not only their centres
   bool prune = true;                 // remove polytopes whose neighbours already cover the path
   double min_overlap_radius = 0.01;  // [m] required inscribed ball of consecutive overlaps
+  // [m] seeds: a path point is dropped when it lies within this distance of the seed segment
+  // that replaces it and that segment is free on the inflated map (0: collinear points only)
+  double seed_tolerance = 0.1;
 
   template <class V>
   void visit(V& v) {
@@ -82,6 +90,10 @@ struct EllipsoidDecompositionParams {
     v("min_overlap_radius", min_overlap_radius, "m",
       "minimum inscribed-ball radius of consecutive polytope overlaps",
       ParamRange::between(0, 10));
+    v("seed_tolerance", seed_tolerance, "m",
+      "drop path points within this distance of a collision-free seed segment replacing them "
+      "(0: only collinear points)",
+      ParamRange::between(0, 1));
   }
   std::string validate() const;
 };
