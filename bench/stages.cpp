@@ -137,7 +137,7 @@ struct Samples {
 // Size statistics printed per stage (where the stage reports them): where the time goes.
 const std::map<std::string, std::vector<std::string>> kCountStats = {
     {"frontend", {"points"}},
-    {"corridor", {"seeds", "polytopes", "faces"}},
+    {"corridor", {"seeds", "seed_time", "polytopes", "faces"}},
     {"backend", {"pieces", "iterations", "evaluations"}}};
 using Key = std::tuple<std::string, std::string, std::string>;  // map type, row, stage
 
@@ -389,7 +389,7 @@ int main(int argc, char** argv) {
     Json jc = Json::object();
     for (const auto& [name, v] : s.counts) {
       const double mx = *std::max_element(v.begin(), v.end());
-      std::printf(" %s %.0f [%.0f]", name.c_str(), qp::bench::median(v), mx);
+      std::printf(" %s %.4g [%.4g]", name.c_str(), qp::bench::median(v), mx);
       jc[name] = {{"median", qp::bench::median(v)}, {"max", mx}, {"maps", v.size()}};
     }
     std::printf("\n");

@@ -780,6 +780,7 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
   // path_s[i]: arclength of seed vertex i along the path (collinear removal keeps it).
   std::vector<double> path_s(pts.size(), 0.0);
   for (size_t i = 1; i < pts.size(); ++i) path_s[i] = path_s[i - 1] + (pts[i] - pts[i - 1]).norm();
+  Stopwatch seed_watch;
   if (params_.seed_tolerance > 0.0 && pts.size() > 2) {
     const std::vector<int> keep = simplifySeeds(pts, map, params_.seed_tolerance);
     std::vector<Vec3> kept_pts;
@@ -788,6 +789,7 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
     pts = std::move(kept_pts);
     path_s = std::move(kept_s);
   }
+  const double seed_time = seed_watch.seconds();
   const int nseg = static_cast<int>(pts.size()) - 1;
   std::vector<double> cum(pts.size(), 0.0);
   for (int i = 0; i < nseg; ++i) cum[i + 1] = cum[i] + (pts[i + 1] - pts[i]).norm();
@@ -956,6 +958,7 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
   int faces = 0;
   for (const Polytope& P : polys) faces += P.numFaces();
   stats["seeds"] = static_cast<double>(pts.size());
+  stats["seed_time"] = seed_time;
   stats["polytopes"] = static_cast<double>(polys.size());
   stats["polytopes_unpruned"] = unpruned;
   stats["seeds_grown"] = seeds_grown;

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 
+#include "quadplan/eval/map_feasibility.h"
 #include "quadplan/eval/pipeline.h"
 #include "quadplan/mapgen/mapgen.h"
 #include "test_util.h"

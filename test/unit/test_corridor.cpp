@@ -10,6 +10,7 @@
 #include "quadplan/corridor/polytope_utils.h"
 #include "quadplan/frontend/frontend.h"
 #include "quadplan/frontend/time_parametrization.h"
+#include "episode_test_util.h"
 #include "test_util.h"
 
 using namespace quadplan;
@@ -406,4 +407,59 @@ TEST(Corridor, ShellGatheringGivesTheSinglePassPlanes) {
   }
   EXPECT_GE(compared, 150);
   EXPECT_GE(fewer, segments / 2);  // the shells do skip part of the box
+}
+
+// Kinodynamic references (MPL, SST) are hundreds of closely spaced samples along curves. The
+// corridor seeds from the polyline of chords within seed_tolerance of them (free on the
+// inflated map), so it grows far fewer, longer polytopes than from every sample, and the
+// reference stays within seed_tolerance of the corridor. On main every non-collinear sample
+// was a seed (maze maps: 225 / 604 seeds after MPL / SST, 18 / 24 polytopes).
+TEST(Corridor, KinodynamicReferencesSeedFromChords) {
+  PipelineConfig simplified, every_sample;
+  every_sample.planner_yaml["ellipsoid"] = "{seed_tolerance: 0}";
+  const double tol = EllipsoidDecompositionParams().seed_tolerance;
+  ASSERT_GT(tol, 0.0);
+  double polys_simplified = 0, polys_every = 0;
+  int compared = 0;
+  for (const char* fe : {"mpl", "sst"})
+    for (uint64_t seed : {1u, 2u}) {
+      const EpisodeResult a =
+          testing_util::episodeOnGeneratedMap("maze", seed, fe, "gcopter", simplified);
+      const EpisodeResult b =
+          testing_util::episodeOnGeneratedMap("maze", seed, fe, "gcopter", every_sample);
+      if (a.stages.count("backend") == 0 || b.stages.count("backend") == 0) continue;
+      ++compared;
+      const Path& ref = a.path;
+      ASSERT_EQ(b.path.positions, ref.positions) << fe << " " << seed;  // same reference
+      auto& cs = a.stages.at("corridor").stats;
+      EXPECT_GT(cs.at("seeds"), 1.0);
+      EXPECT_LE(4.0 * cs.at("seeds"), static_cast<double>(ref.size())) << fe << " " << seed;
+      polys_simplified += static_cast<double>(a.corridor.size());
+      polys_every += static_cast<double>(b.corridor.size());
+      // Windows still partition the reference's time span.
+      const Corridor& c = a.corridor;
+      ASSERT_EQ(c.time_windows.size(), c.size());
+      EXPECT_EQ(c.time_windows.front().first, ref.times.front());
+      EXPECT_EQ(c.time_windows.back().second, ref.times.back());
+      for (size_t k = 0; k + 1 < c.size(); ++k) {
+        EXPECT_LE(c.time_windows[k].first, c.time_windows[k].second);
+        EXPECT_EQ(c.time_windows[k].second, c.time_windows[k + 1].first);
+      }
+      // Every reference sample is within seed_tolerance of some polytope (of the chord point
+      // it was replaced by), and the corridor's start / goal are in the end polytopes.
+      for (size_t i = 0; i < ref.size(); ++i) {
+        double v = INFINITY;
+        for (const Polytope& P : c.polytopes) v = std::min(v, P.violation(ref.positions[i]));
+        EXPECT_LE(v, tol + 1e-9) << fe << " " << seed << " sample " << i;
+      }
+      EXPECT_TRUE(c.polytopes.front().contains(ref.positions.front(), 1e-9));
+      EXPECT_TRUE(c.polytopes.back().contains(ref.positions.back(), 1e-9));
+      EXPECT_TRUE(a.success()) << fe << " " << seed << ": " << a.status;
+      if (a.success()) {
+        EXPECT_TRUE(a.check && a.check->ok);
+        EXPECT_TRUE(a.verify && a.verify->ok);
+      }
+    }
+  ASSERT_GE(compared, 2);
+  EXPECT_LT(polys_simplified, 0.85 * polys_every);
 }

@@ -51,7 +51,8 @@
 // ellipsoid, then only what those planes still admit (same planes as one pass over the box);
 // boxes above 2e5 voxels take one pass. The seeds of one path share the classified map rows.
 // Stats: "time" [s], "polytopes", "polytopes_unpruned" (before pruning, look-ahead skips
-// counted), "seeds" (seed polyline points), "seeds_grown" (polytopes computed), "faces" (total), "obstacles" (surface voxel
+// counted), "seeds" (seed polyline points), "seed_time" [s] (simplifying them), "seeds_grown"
+// (polytopes computed), "faces" (total), "obstacles" (surface voxel
 // centres the plane step examined, summed over seeds), "min_overlap_radius" [m].
 #pragma once
 
