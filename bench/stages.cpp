@@ -138,7 +138,7 @@ struct Samples {
 const std::map<std::string, std::vector<std::string>> kCountStats = {
     {"frontend", {"points"}},
     {"corridor", {"seeds", "seed_time", "polytopes", "faces"}},
-    {"backend", {"pieces", "iterations", "evaluations"}}};
+    {"backend", {"pieces", "iterations", "evaluations", "duration"}}};
 using Key = std::tuple<std::string, std::string, std::string>;  // map type, row, stage
 
 }  // namespace
