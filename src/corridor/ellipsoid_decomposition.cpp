@@ -205,7 +205,10 @@ class RowCache {
 // Indices of the points of p kept as seed vertices: from each kept point i, the farthest j
 // such that every point between lies within tol of the chord [p_i, p_j] and the chord is free
 // on the map (tested in that order: the distances are cheaper). The distance of a polyline
-// from a segment is largest at a vertex, so the whole dropped piece lies within tol.
+// from a segment is largest at a vertex, so the whole dropped piece lies within tol. A chord
+// spans at most kMaxSeedSpan points, which bounds the work by n * kMaxSeedSpan^2 for any input
+// (a dense recorded path within tol of one line would otherwise cost n^3).
+constexpr int kMaxSeedSpan = 64;
 std::vector<int> simplifySeeds(const std::vector<Vec3>& p, const VoxelGrid& map, double tol) {
   const int n = static_cast<int>(p.size());
   std::vector<int> keep;
@@ -214,7 +217,7 @@ std::vector<int> simplifySeeds(const std::vector<Vec3>& p, const VoxelGrid& map,
   const double tol2 = tol * tol;
   for (int i = 0; i + 1 < n;) {
     int best = i + 1;
-    for (int j = i + 2; j < n; ++j) {
+    for (int j = i + 2; j < n && j - i <= kMaxSeedSpan; ++j) {
       const Vec3 ab = p[j] - p[i];
       const double L2 = ab.squaredNorm();
       bool close = true;
