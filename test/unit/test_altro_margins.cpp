@@ -49,6 +49,107 @@ TEST(AltroMargins, CorridorMarginKeepsTheReferenceInsideAThinOverlap) {
   EXPECT_TRUE(intersect(first, second).contains(s.states()[j].segment<3>(kP), 1e-6));
 }
 
+namespace {
+// A box around the flight from (0, 0, 1) to (3, 0, 1) whose tip at the start is pinched by two
+// faces, as where two obstacles are near the end of a corridor's first seed segment: the
+// start lies on z <= 1 + 0.1 x, and z >= 1 - gap - 0.1 x leaves a slab `gap` thick there
+// that widens by 0.2 m per m of x.
+Polytope pinchedStart(double gap) {
+  Polytope P = Polytope::fromBox({Vec3(-0.5, -0.5, 0.2), Vec3(3.5, 0.5, 1.8)});
+  P.addHalfspace(Vec3(-0.1, 0, 1), 1.0);
+  P.addHalfspace(Vec3(-0.1, 0, -1), -(1.0 - gap));
+  return P;
+}
+}  // namespace
+
+TEST(AltroMargins, StartOnAFaceOfAPinchedTipConverges) {
+  // The start on a face and 1.8 cm from another (obstacle map seed 1799170003 after JPS:
+  // the flown sweep's `knot 1 of 166` failures). Shrunk by the full 2 cm the start's
+  // neighbourhood is empty and knot 1, 0.1 s after a start at rest, cannot reach the part of
+  // the slab 4 cm thick: the AL loop stalled at knot 1. Near the start the margin is at most
+  // half the start's (and the reference's) distance to the face.
+  AltroParams params;
+  ASSERT_DOUBLE_EQ(params.corridor_margin, 0.02);
+  const VehicleModel vehicle;
+  const QuadModel model(vehicle);
+  const Vec3 a(0, 0, 1), b(3, 0, 1);
+  const std::vector<StateVec> ref = testing_util::minimumJerkReference(model, params, a, b, 3.0);
+  const int N = static_cast<int>(ref.size()) - 1;
+  const Polytope P = pinchedStart(0.018);
+  ASSERT_TRUE(P.contains(a, 1e-12));
+  AltroProblem p;
+  ASSERT_EQ(p.setupDirect(vehicle, params, model.hoverState(a), b, ref,
+                          std::vector<Polytope>(N + 1, P), 3.0),
+            "");
+  AlIlqrSolver s(p);
+  const SolveReport r = s.solve(trackingInitialGuess(p), StopCondition());
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_FALSE(r.acceptable);
+  EXPECT_LE(r.violation, params.constraint_tol);
+  for (const StateVec& x : s.states()) EXPECT_TRUE(P.contains(x.segment<3>(kP), 1e-6));
+  // Past the start's neighbourhood the full margin holds again.
+  const Vec3 mid = s.states()[N / 2].segment<3>(kP);
+  EXPECT_LE(P.violation(mid), -params.corridor_margin + 1e-6);
+}
+
+TEST(AltroMargins, StartOutsideThePolytopeStillFails) {
+  // The relaxation keeps what the start allows; a start 5 cm outside a face (z <= 0.95) is
+  // no start the dynamics can leave in time: a clean failure, no NaN.
+  AltroParams params;
+  params.max_outer_iterations = 6;
+  const VehicleModel vehicle;
+  const QuadModel model(vehicle);
+  const Vec3 a(0, 0, 1), b(3, 0, 0.9);
+  const std::vector<StateVec> ref = testing_util::minimumJerkReference(model, params, a, b, 3.0);
+  const int N = static_cast<int>(ref.size()) - 1;
+  Polytope P = Polytope::fromBox({Vec3(-0.5, -0.5, 0.2), Vec3(3.5, 0.5, 0.95)});
+  AltroProblem p;
+  ASSERT_EQ(p.setupDirect(vehicle, params, model.hoverState(a), b, ref,
+                          std::vector<Polytope>(N + 1, P), 3.0),
+            "");
+  AlIlqrSolver s(p);
+  const SolveReport r = s.solve(trackingInitialGuess(p), StopCondition());
+  EXPECT_FALSE(r.converged);
+  EXPECT_TRUE(std::isfinite(r.violation));
+  EXPECT_GT(r.violation, 1e-3);
+  for (const auto& x : s.states()) EXPECT_TRUE(x.allFinite());
+}
+
+TEST(AltroMargins, StartsOnPinchedCorridorTipsOfObstacleMapsSucceed) {
+  // The two obstacle maps of the flown sweep whose ALTRO runs stalled at knot 1 (start near
+  // the floor or the ceiling, on a face of the first polytope).
+  struct Case {
+    uint64_t map_seed, seed;
+    Vec3 start, goal;
+  };
+  const Case cases[] = {{1799170003, 1958934606, {-3.95, 4.05, 0.55}, {9.25, -1.05, 3.45}},
+                        {156459557, 1863316625, {-5.65, 2.05, 4.25}, {8.75, 1.85, 4.35}}};
+  PipelineConfig cfg;
+  cfg.pipeline.frontend_timeout = 5.0;
+  cfg.pipeline.corridor_timeout = 5.0;
+  for (const Case& c : cases) {
+    auto gm = generateMap("obstacles", c.map_seed, MapGenParams(), nullptr,
+                          productMapGenHooks(MapGenParams()));
+    testing_util::requireOk(gm);
+    PipelineParams pp;
+    pp.grid = gm.value.box;
+    auto pm = buildPlanningMap(gm.value.points, pp, cfg.vehicle.radius);
+    testing_util::requireOk(pm);
+    EpisodeRequest req;
+    req.start.pos = c.start;
+    req.goal.pos = c.goal;
+    req.frontend = "jps";
+    req.backend = "altro";
+    req.seed = c.seed;
+    const EpisodeResult e = runEpisode(pm.value, req, cfg);
+    ASSERT_EQ(e.stages.count("backend"), 1u) << c.map_seed << " " << e.status;
+    EXPECT_TRUE(e.success()) << c.map_seed << ": " << e.status << " "
+                             << e.stages.at("backend").message;
+    EXPECT_TRUE(e.check && e.check->ok) << c.map_seed;
+    EXPECT_TRUE(e.verify && e.verify->ok) << c.map_seed;
+  }
+}
+
 TEST(AltroMargins, SpeedBoundLeavesHeadroomAboveTheReference) {
   // A reference at 0.95 v_max: the speed row allows up to v_max, not only 0.9 v_max (the
   // knots must catch up after corners); a slow reference keeps the full limit_margin.
