@@ -65,31 +65,44 @@ Polytope pinchedStart(double gap) {
 TEST(AltroMargins, StartOnAFaceOfAPinchedTipConverges) {
   // The start on a face and 1.8 cm from another (obstacle map seed 1799170003 after JPS:
   // the flown sweep's `knot 1 of 166` failures). Shrunk by the full 2 cm the start's
-  // neighbourhood is empty and knot 1, 0.1 s after a start at rest, cannot reach the part of
-  // the slab 4 cm thick: the AL loop stalled at knot 1. Near the start the margin is at most
-  // half the start's (and the reference's) distance to the face.
+  // neighbourhood is empty, and knot 1, 0.1 s after a start at rest, cannot reach the part of
+  // the slab 4 cm thick: the AL loop stalled at knot 1. Two references: minimum jerk (slow
+  // start), and constant speed from t = 0 (JPS's and RRT*'s timing), which is 4 cm deep
+  // after 2 knots while the vehicle is still near the start (a margin that returned once the
+  // reference was deep stalled at knot 2: obstacle map 27 after RRT*).
   AltroParams params;
   ASSERT_DOUBLE_EQ(params.corridor_margin, 0.02);
   const VehicleModel vehicle;
   const QuadModel model(vehicle);
   const Vec3 a(0, 0, 1), b(3, 0, 1);
-  const std::vector<StateVec> ref = testing_util::minimumJerkReference(model, params, a, b, 3.0);
-  const int N = static_cast<int>(ref.size()) - 1;
   const Polytope P = pinchedStart(0.018);
   ASSERT_TRUE(P.contains(a, 1e-12));
-  AltroProblem p;
-  ASSERT_EQ(p.setupDirect(vehicle, params, model.hoverState(a), b, ref,
-                          std::vector<Polytope>(N + 1, P), 3.0),
-            "");
-  AlIlqrSolver s(p);
-  const SolveReport r = s.solve(trackingInitialGuess(p), StopCondition());
-  ASSERT_TRUE(r.converged) << r.message;
-  EXPECT_FALSE(r.acceptable);
-  EXPECT_LE(r.violation, params.constraint_tol);
-  for (const StateVec& x : s.states()) EXPECT_TRUE(P.contains(x.segment<3>(kP), 1e-6));
-  // Past the start's neighbourhood the full margin holds again.
-  const Vec3 mid = s.states()[N / 2].segment<3>(kP);
-  EXPECT_LE(P.violation(mid), -params.corridor_margin + 1e-6);
+  std::vector<StateVec> constant_speed;
+  const double speed = 1.3, T = (b - a).norm() / speed;
+  for (int k = 0; k * params.dt < T + 1.0; ++k) {
+    const double t = std::min(k * params.dt, T);
+    constant_speed.push_back(model.hoverState(a + t * speed * (b - a).normalized()));
+    if (k * params.dt < T) constant_speed.back().segment<3>(kV) = speed * (b - a).normalized();
+  }
+  for (const auto& ref : {testing_util::minimumJerkReference(model, params, a, b, 3.0),
+                          constant_speed}) {
+    const int N = static_cast<int>(ref.size()) - 1;
+    AltroProblem p;
+    ASSERT_EQ(p.setupDirect(vehicle, params, model.hoverState(a), b, ref,
+                            std::vector<Polytope>(N + 1, P), 3.0),
+              "");
+    AlIlqrSolver s(p);
+    const SolveReport r = s.solve(trackingInitialGuess(p), StopCondition());
+    ASSERT_TRUE(r.converged) << r.message;
+    EXPECT_FALSE(r.acceptable);
+    EXPECT_LE(r.violation, params.constraint_tol);
+    for (const StateVec& x : s.states()) EXPECT_TRUE(P.contains(x.segment<3>(kP), 1e-6));
+    // A face far from the start keeps the full margin: 1 cm inside the box's end x <= 3.5
+    // violates a row at knot N / 2.
+    Eigen::VectorXd c(p.numConstraints(N / 2));
+    p.constraints(N / 2, model.hoverState(Vec3(3.49, 0, 1)), p.hoverInput(), &c);
+    EXPECT_GT(c.segment(8, P.numFaces()).maxCoeff(), 0.0);
+  }
 }
 
 TEST(AltroMargins, StartOutsideThePolytopeStillFails) {

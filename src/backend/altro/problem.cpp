@@ -186,40 +186,44 @@ std::string AltroProblem::setupDirect(const VehicleModel& vehicle, const AltroPa
   goal_ = goal;
   ref_ = std::move(reference);
   polys_ = std::move(knot_polytopes);
-  // Faces shrunk by corridor_margin; at a relaxed knot by at most half the reference
-  // position's distance to the face, which keeps the reference strictly inside. Relaxed are:
-  // - the switch knots (the intersection of two consecutive polytopes): where the two overlap
-  //   by less than twice the margin, the full margin leaves an empty or sliver cell and the AL
-  //   loop stalls a few mm outside it (SST references on obstacle maps);
-  // - the end zones: the knots before the first knot whose reference lies 2 margins inside
-  //   every face of its polytope, and those after the last such knot. The start and the goal
-  //   are end points of the corridor's first and last seed segments, which lie on their
-  //   ellipsoids, so a face can pass through them, and two faces drawn at obstacles on both
-  //   sides can pinch the polytope's tip to a slab thinner than twice the margin (1.8 cm at
-  //   `generate obstacles --seed 1799170003`'s start). x_0 is fixed and at rest, so knot 1 could
-  //   not get 2 cm inside such a face in 0.1 s: the AL loop stalled at knot 1. Past the zone
-  //   the relaxation changes nothing (half the distance is at least the margin there).
-  // Elsewhere the full margin stays (relaxed at every knot, trajectories grazed faces the
-  // corridor draws at obstacles: a map collision after dispersion). The post-check tests the
-  // unshrunk corridor (within corridor_tol).
+  // Faces shrunk by corridor_margin, with two exceptions that keep what must be met
+  // strictly inside the shrunk face:
+  // - At a switch knot (the intersection of two consecutive polytopes) by at most half the
+  //   reference position's distance to the face: where the two overlap by less than twice the
+  //   margin, the full margin leaves an empty or sliver cell and the AL loop stalls a few mm
+  //   outside it (SST references on obstacle maps).
+  // - At the knots of the first polytope (before the first switch knot), a face that passes
+  //   within twice the margin of the start (or less than the margin outside it) by at most
+  //   half the smaller of the start's and the reference's distance to it. The start is the end
+  //   point of the corridor's first seed segment, which lies on its ellipsoid, so a face can
+  //   pass through it, and faces drawn at obstacles on both sides can pinch the polytope's tip
+  //   to a slab thinner than twice the margin (1.8 cm at `generate obstacles --seed
+  //   1799170003`'s start). x_0 is fixed and at rest: with the full margin, knot 1 (or 2) had
+  //   to be where the slab is 4 cm thick, which the vehicle cannot reach in 0.1-0.2 s while
+  //   the reference (at speed from t = 0) is already there, and the AL loop stalled at knot 1
+  //   or 2. Half the smaller distance keeps the start, the reference and the segment between
+  //   them inside (each face is linear along it). The goal is not pinned (terminal box, time
+  //   to stop) and keeps the full margin (relaxing its faces too only perturbed other solves).
+  // Elsewhere the full margin stays (relaxed at every knot and face, trajectories grazed
+  // faces the corridor draws at obstacles: a map collision after dispersion). The post-check
+  // tests the unshrunk corridor (within corridor_tol).
   const double m = params.corridor_margin;
-  auto depth = [&](int k) {  // the reference's smallest distance to a face of knot k
-    return -polys_[k].violation(ref_[k].segment<3>(kP));
-  };
-  std::vector<bool> relax(n_ + 1, false);
-  for (int k = 0; k <= n_; ++k) relax[k] = !switch_knots.empty() && switch_knots[k];
-  std::vector<int> zone(n_ + 1, 0);  // 1: start zone, 2: goal zone
-  for (int k = 1; k <= n_ && !relax[k] && depth(k) < 2.0 * m; ++k) relax[k] = true, zone[k] = 1;
-  for (int k = n_; k >= 1 && !relax[k] && depth(k) < 2.0 * m; --k) relax[k] = true, zone[k] = 2;
+  int first_switch = n_;
+  for (int k = 0; k <= n_ && !switch_knots.empty(); ++k)
+    if (switch_knots[k]) first_switch = std::min(first_switch, k);
   const Vec3 p0 = start_.segment<3>(kP);
   for (int k = 0; k <= n_; ++k) {
     Polytope& P = polys_[k];
+    const bool at_switch = !switch_knots.empty() && switch_knots[k];
     const Vec3 pr = ref_[k].segment<3>(kP);
     for (int i = 0; i < P.numFaces(); ++i) {
-      double d = P.b(i) - P.A.row(i).dot(pr);
-      if (zone[k] == 1) d = std::min(d, P.b(i) - P.A.row(i).dot(p0));
-      if (zone[k] == 2) d = std::min(d, P.b(i) - P.A.row(i).dot(goal_));
-      P.b(i) -= relax[k] ? std::clamp(0.5 * d, 0.0, m) : m;
+      const double d_ref = P.b(i) - P.A.row(i).dot(pr);
+      double d = at_switch ? d_ref : INFINITY;
+      if (k >= 1 && k < first_switch) {
+        const double d_start = P.b(i) - P.A.row(i).dot(p0);
+        if (d_start > -m && d_start < 2.0 * m) d = std::min({d, d_start, d_ref});
+      }
+      P.b(i) -= std::clamp(0.5 * d, 0.0, m);
     }
   }
   f_min_ = vehicle.minRotorThrust();
