@@ -355,7 +355,7 @@ double AltroProblem::addAlExpansion(int k, const StateVec& x, const InputVec& u,
       *y = yb;
       *h = m;
     } else {
-      al -= lam * lam / (2.0 * m);
+      if (lam != 0.0) al -= lam * lam / (2.0 * m);
       *y = 0.0;
       *h = 0.0;
     }

@@ -42,18 +42,19 @@ Eigen::Matrix<double, R, kNe> projectCols(const Eigen::Matrix<double, R, kNx>& M
   T.template rightCols<6>() = M.template rightCols<6>();
   return T;
 }
-// Solves (L L^T) Y = B in place for a 4 x C block B, L the lower Cholesky factor (4 x 4):
-// fixed-size substitution (Eigen's LLT::solve on a matrix right-hand side goes through its
-// general blocked triangular solver, slower for these sizes).
+// Solves (L L^T) Y = B in place for a 4 x C block B, L the lower Cholesky factor (4 x 4) and
+// Linv its inverse diagonal: fixed-size substitution (Eigen's LLT::solve on a matrix
+// right-hand side goes through its general blocked triangular solver, slower for these
+// sizes), multiplying by 1 / L(i, i) (4 divisions per knot instead of 8 C).
 template <int C>
-void choleskySolve4(const MatUU& L, Eigen::Matrix<double, kNu, C>* B) {
+void choleskySolve4(const MatUU& L, const InputVec& Linv, Eigen::Matrix<double, kNu, C>* B) {
   for (int i = 0; i < kNu; ++i) {
     for (int j = 0; j < i; ++j) B->row(i) -= L(i, j) * B->row(j);
-    B->row(i) /= L(i, i);
+    B->row(i) *= Linv(i);
   }
   for (int i = kNu - 1; i >= 0; --i) {
     for (int j = i + 1; j < kNu; ++j) B->row(i) -= L(j, i) * B->row(j);
-    B->row(i) /= L(i, i);
+    B->row(i) *= Linv(i);
   }
 }
 // Lower Cholesky factor of a 4 x 4 symmetric matrix; false if not positive definite.
@@ -155,7 +156,9 @@ double AlIlqrSolver::knotAl(int k, const Eigen::VectorXd& c) const {
     if (i < ne) {
       s += lam(i) * c(i) + 0.5 * mu(i) * c(i) * c(i);
     } else {
+      // Most inequality rows are inactive with a zero multiplier: no term (and no division).
       const double y = std::max(0.0, lam(i) + mu(i) * c(i));
+      if (y == 0.0 && lam(i) == 0.0) continue;
       s += (y * y - lam(i) * lam(i)) / (2.0 * mu(i));
     }
   }
@@ -244,22 +247,31 @@ bool AlIlqrSolver::backwardPass(double rho, double* dv1, double* dv2) {
   *dv2 = 0.0;
   Eigen::Matrix<double, kNu, kNe + 1> KD;  // [K d] solved together
   MatUU L;
+  InputVec Linv;
   const double h = prob_.dt();
   for (int k = N_ - 1; k >= 0; --k) {
     const MatEE& A = Ae_[k];
     const MatEU& B = Be_[k];
-    const ErrVec Qx = lx_[k] + A.transpose() * p;
-    const InputVec Qu = lu_[k] + Be_t_[k] * p;
     // A's position and velocity columns are [I 0 0 0]^T and [h I, 0, I, 0]^T (model.cpp):
     // only its attitude and rate columns (3-5, 9-11) take products, which halves P A and
-    // A^T (P A).
+    // A^T (P A). The attitude columns' rate rows are zero (w' does not depend on q), so
+    // their products run over the first 9 rows only.
     Eigen::Matrix<double, kNe, 6> Aqw;
     Aqw.leftCols<3>() = A.middleCols<3>(3);
     Aqw.rightCols<3>() = A.middleCols<3>(9);
-    const Eigen::Matrix<double, kNe, 6> PAqw = P.lazyProduct(Aqw);
+    ErrVec Qx = lx_[k];
+    Qx.segment<3>(0) += p.segment<3>(0);
+    Qx.segment<3>(6) += h * p.segment<3>(0) + p.segment<3>(6);
+    Qx.segment<3>(3) += Aqw.topLeftCorner<9, 3>().transpose() * p.head<9>();
+    Qx.segment<3>(9) += Aqw.rightCols<3>().transpose() * p;
+    const InputVec Qu = lu_[k] + Be_t_[k] * p;
+    Eigen::Matrix<double, kNe, 6> PAqw;
+    PAqw.leftCols<3>() = P.leftCols<9>().lazyProduct(Aqw.topLeftCorner<9, 3>());
+    PAqw.rightCols<3>() = P.lazyProduct(Aqw.rightCols<3>());
     // Qxx = lxx + A^T P A (symmetric). Its p and v rows are rows of P A (A's p, v columns);
-    // of the q, w rows only the q, w columns take a product, Aqw^T (P Aqw); their p, v columns
-    // are the transposes of the p, v rows' q, w columns.
+    // of the q, w rows only the q, w columns take a product, Aqw^T (P Aqw) (symmetric: its
+    // lower triangle, mirrored); their p, v columns are the transposes of the p, v rows' q, w
+    // columns.
     MatEE Qxx = lxx_[k];
     const Eigen::Matrix3d PApv = h * P.block<3, 3>(0, 0) + P.block<3, 3>(0, 6);  // (P A)_pv
     Qxx.block<3, 3>(0, 0) += P.block<3, 3>(0, 0);
@@ -271,7 +283,13 @@ bool AlIlqrSolver::backwardPass(double rho, double* dv1, double* dv2) {
     const Eigen::Matrix<double, 3, 6> PAqw_v = h * PAqw.topRows<3>() + PAqw.middleRows<3>(6);
     Qxx.block<3, 3>(6, 3) += PAqw_v.leftCols<3>();
     Qxx.block<3, 3>(6, 9) += PAqw_v.rightCols<3>();
-    const Eigen::Matrix<double, 6, 6> AqwtPAqw = Aqw.transpose().lazyProduct(PAqw);
+    Eigen::Matrix<double, 6, 6> AqwtPAqw;
+    for (int c = 0; c < 6; ++c)
+      for (int r = c; r < 6; ++r) {
+        const int n = r < 3 ? 9 : kNe;  // Aqw's attitude columns: first 9 rows nonzero
+        AqwtPAqw(r, c) = Aqw.col(r).head(n).dot(PAqw.col(c).head(n));
+        AqwtPAqw(c, r) = AqwtPAqw(r, c);
+      }
     Qxx.block<3, 3>(3, 3) += AqwtPAqw.block<3, 3>(0, 0);
     Qxx.block<3, 3>(3, 9) += AqwtPAqw.block<3, 3>(0, 3);
     Qxx.block<3, 3>(9, 3) += AqwtPAqw.block<3, 3>(3, 0);
@@ -281,7 +299,12 @@ bool AlIlqrSolver::backwardPass(double rho, double* dv1, double* dv2) {
         Qxx.block<3, 3>(r, c) = Qxx.block<3, 3>(c, r).transpose();
     // Qux = B^T P A = (P B)^T A, with the same column structure of A.
     const MatEU PB = P.lazyProduct(B);
-    const MatUU Quu = luu_[k] + Be_t_[k].lazyProduct(PB);
+    MatUU Quu = luu_[k];
+    for (int c = 0; c < kNu; ++c)
+      for (int r = c; r < kNu; ++r) {
+        Quu(r, c) += Be_t_[k].row(r).dot(PB.col(c));
+        if (r != c) Quu(c, r) = Quu(r, c);
+      }
     MatUE Qux;  // no state-input cross term in the cost
     Qux.middleCols<3>(0) = PB.topRows<3>().transpose();
     Qux.middleCols<3>(6) = h * PB.topRows<3>().transpose() + PB.middleRows<3>(6).transpose();
@@ -289,9 +312,10 @@ bool AlIlqrSolver::backwardPass(double rho, double* dv1, double* dv2) {
     Qux.middleCols<3>(3) = PBtAqw.leftCols<3>();
     Qux.middleCols<3>(9) = PBtAqw.rightCols<3>();
     if (!cholesky4(Quu + rho * MatUU::Identity(), &L)) return false;
+    Linv = L.diagonal().cwiseInverse();
     KD.leftCols<kNe>() = -Qux;
     KD.col(kNe) = -Qu;
-    choleskySolve4<kNe + 1>(L, &KD);
+    choleskySolve4<kNe + 1>(L, Linv, &KD);
     if (!KD.allFinite()) return false;
     K_[k] = KD.leftCols<kNe>();
     d_[k] = KD.col(kNe);
@@ -300,12 +324,17 @@ bool AlIlqrSolver::backwardPass(double rho, double* dv1, double* dv2) {
     // P = Qxx + K^T Quu K + K^T Qux + Qux^T K and p = Qx + K^T Quu d + K^T Qu + Qux^T d
     // (the form that stays exact with rho > 0), simplified with (Quu + rho I) [K d] =
     // -[Qux Qu]: Quu K + Qux = -rho K and Quu d + Qu = -rho d, so P = Qxx + K^T (Qux - rho K)
-    // and p = Qx + (Qux - rho K)^T d. One 12 x 4 x 12 product instead of three.
+    // and p = Qx + (Qux - rho K)^T d. K^T (Qux - rho K) = -Qux^T (Quu + rho I)^-1 Qux -
+    // rho K^T K is symmetric: its lower triangle (12 x 4 x 12 / 2), mirrored, makes P
+    // symmetric by construction (Qxx is symmetric up to rounding: its upper triangle is
+    // dropped).
     const MatUE Qr = Qux - rho * K_[k];
-    const MatEE KtQr = K_[k].transpose().lazyProduct(Qr);
-    P = Qxx + KtQr;
+    for (int c = 0; c < kNe; ++c)
+      for (int r = c; r < kNe; ++r) {
+        P(r, c) = Qxx(r, c) + K_[k].col(r).dot(Qr.col(c));
+        P(c, r) = P(r, c);
+      }
     p = Qx + Qr.transpose() * d_[k];
-    P = 0.5 * (P + P.transpose()).eval();
   }
   return true;
 }
@@ -326,7 +355,7 @@ bool AlIlqrSolver::polish(double tol, SolveReport* rep) {
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Jm;
   for (int it = 0; it < prm.polish_iterations && viol > tol; ++it) {
     linearizeDynamics();
-    for (int k = 0; k < N_; ++k) Acl[k] = Ae_[k] + Be_[k] * K_[k];
+    for (int k = 0; k < N_; ++k) Acl[k] = Ae_[k] + Be_[k].lazyProduct(K_[k]);
     rows.clear();
     for (int k = 0; k <= N_; ++k) {
       prob_.constraints(k, X_[k], k < N_ ? U_[k] : none, &c_[k], &cx_[k], &cu_[k]);
@@ -359,7 +388,7 @@ bool AlIlqrSolver::polish(double tol, SolveReport* rep) {
           for (; j >= 0; --j) {
             if (g.norm() < 1e-9 * scale) break;  // the closed loop has damped it out
             Jm.block<1, kNu>(r, kNu * j) = (Be_t_[j] * g).transpose();
-            g = Acl[j].transpose() * g;
+            g = Acl[j].transpose().lazyProduct(g).eval();
           }
           rows[r].lo = std::max(0, j + 1);
           ++r;

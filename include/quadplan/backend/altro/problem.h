@@ -7,7 +7,10 @@
 //        A_j p_k <= b_j - m_kj             for the polytope j whose time window contains
 //                                          t_k = k dt (k >= 1; see knotPolytopes()); m_kj =
 //                                          corridor_margin, at a switch knot at most half
-//                                          the reference's distance to the face
+//                                          the reference's distance to the face, in the
+//                                          first polytope on a face within 2 margins of the
+//                                          start at most half the smaller of the start's
+//                                          and the reference's distance to it
 //        |v_k|^2 <= v_s^2 (optional), |w_k|^2 <= w_s^2, 1 - 2(qx^2 + qy^2) >= cos(tilt_s)
 //        terminal: v_N = 0, w_N = 0, |p_N - goal|_inf <= goal_tolerance
 // Norms |y|^2_W = y^T diag(W) y in the full 13 coordinates (the quaternion as a 4-vector
