@@ -338,8 +338,8 @@ void AltroProblem::constraints(int k, const StateVec& x, const InputVec& u, Eige
 double AltroProblem::addAlExpansion(int k, const StateVec& x, const InputVec& u,
                                     const Eigen::VectorXd& lambda, const Eigen::VectorXd& mu,
                                     Eigen::VectorXd* cp, StateVec* gx, InputVec* gu, MatXX* Hxx,
-                                    MatUU* Huu) const {
-  constraints(k, x, u, cp);
+                                    MatUU* Huu, bool c_current) const {
+  if (!c_current) constraints(k, x, u, cp);
   const Eigen::VectorXd& c = *cp;
   const int ne = numEqualities(k);
   double al = 0.0;

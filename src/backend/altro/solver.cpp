@@ -179,6 +179,7 @@ double AlIlqrSolver::alCost(const std::vector<StateVec>& X, const std::vector<In
 
 double AlIlqrSolver::rollout(double alpha, bool jacobians) {
   const double dt = prob_.dt();
+  constraints_current_ = false;  // alCost below writes c_ at the trial Xn_
   Xn_[0] = prob_.start();
   for (int k = 0; k < N_; ++k) {
     const ErrVec dx = difference(Xn_[k], X_[k]);
@@ -227,7 +228,8 @@ void AlIlqrSolver::linearize(PhaseTimes* times) {
     MatXX Hxx = prob_.stateWeights(k).asDiagonal();
     MatUU Huu = MatUU::Zero();
     if (k < N_) Huu = prob_.inputWeights().asDiagonal();
-    prob_.addAlExpansion(k, X_[k], u, lambda_[k], mu_[k], &c_[k], &gx, &gu, &Hxx, &Huu);
+    prob_.addAlExpansion(k, X_[k], u, lambda_[k], mu_[k], &c_[k], &gx, &gu, &Hxx, &Huu,
+                         constraints_current_);
     // Hxx is block diagonal in (p, q, v w) (problem.h): project the quaternion block only.
     lx_[k] = projectRows<1>(G, gx);
     MatEE& L = lxx_[k];
@@ -238,6 +240,7 @@ void AlIlqrSolver::linearize(PhaseTimes* times) {
     lu_[k] = gu;
     luu_[k] = Huu;
   }
+  constraints_current_ = true;
 }
 
 bool AlIlqrSolver::backwardPass(double rho, double* dv1, double* dv2) {
@@ -344,6 +347,7 @@ bool AlIlqrSolver::polish(double tol, SolveReport* rep) {
   const double dt = prob_.dt();
   const InputVec none = InputVec::Zero();
   double viol = prob_.maxViolation(X_, U_);
+  constraints_current_ = false;  // c_ is written at each projection step's X_, which moves
   struct Row {
     int k;
     double c;
@@ -358,10 +362,16 @@ bool AlIlqrSolver::polish(double tol, SolveReport* rep) {
     for (int k = 0; k < N_; ++k) Acl[k] = Ae_[k] + Be_[k].lazyProduct(K_[k]);
     rows.clear();
     for (int k = 0; k <= N_; ++k) {
-      prob_.constraints(k, X_[k], k < N_ ? U_[k] : none, &c_[k], &cx_[k], &cu_[k]);
+      // Values first; the dense row Jacobians only at knots with an active row (the 10-90
+      // active rows lie at a few knots: filling m x 13 Jacobians at every knot was most of
+      // this loop).
+      const InputVec& u = k < N_ ? U_[k] : none;
+      prob_.constraints(k, X_[k], u, &c_[k]);
       const int ne = prob_.numEqualities(k);
+      const size_t before = rows.size();
       for (int i = 0; i < c_[k].size(); ++i)
         if (i < ne || c_[k](i) > -prm.polish_active_margin) rows.push_back({k, c_[k](i), 0});
+      if (rows.size() > before) prob_.constraints(k, X_[k], u, &c_[k], &cx_[k], &cu_[k]);
     }
     const int m = static_cast<int>(rows.size());
     if (m == 0 || m > prm.polish_max_rows) return false;
@@ -372,6 +382,7 @@ bool AlIlqrSolver::polish(double tol, SolveReport* rep) {
     {
       int r = 0;
       for (int k = 0; k <= N_; ++k) {
+        if (r == m || rows[r].k != k) continue;  // no active row at knot k
         const Mat43 G = attitudeJacobian(X_[k].segment<4>(kQ));
         const int ne = prob_.numEqualities(k);
         for (int i = 0; i < c_[k].size(); ++i) {
@@ -468,6 +479,7 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
       mu_[k].setConstant(prm.penalty_initial);
     }
     J = alCost(X_, U_);
+    constraints_current_ = true;
   }
   if (!std::isfinite(J)) {
     rep.numerical_failure = true;
@@ -537,6 +549,7 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
       }
       if (accepted) {
         acceptRollout(accepted_with_jacobians);
+        constraints_current_ = true;  // the accepted trial was the last AL cost evaluated
         const double dJ = J - Jn;
         J = Jn;
         rho = std::max(prm.reg_min, rho / prm.reg_factor);
@@ -597,6 +610,7 @@ SolveReport AlIlqrSolver::solve(const std::vector<InputVec>& U0, const StopCondi
       }
     }
     J = alCost(X_, U_);
+    constraints_current_ = true;
     violation_start = rep.violation;
     rho = std::max(rho, prm.reg_initial);
   }

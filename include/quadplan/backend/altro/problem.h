@@ -233,11 +233,13 @@ class AltroProblem {
   // full coordinates. Uses the row structure instead of dense Jacobians: every row depends on
   // one block (thrust row: one rotor; face: position; speed: velocity; rate: body rate; tilt:
   // qx, qy; terminal: one coordinate), so Hxx stays block diagonal (p, q, v, w blocks) and there
-  // is no state-input cross term. Returns the knot's AL value. No allocation.
+  // is no state-input cross term. Returns the knot's AL value. No allocation. c_current: c
+  // already holds the row values at (x, u) (the solver's accepted rollout computed them), so
+  // they are not evaluated again.
   double addAlExpansion(int k, const StateVec& x, const InputVec& u,
                         const Eigen::VectorXd& lambda, const Eigen::VectorXd& mu,
                         Eigen::VectorXd* c, StateVec* gx, InputVec* gu, MatXX* Hxx,
-                        MatUU* Huu) const;
+                        MatUU* Huu, bool c_current = false) const;
   // max(|equality|, max(inequality, 0)) over all knots of a trajectory; optionally where.
   double maxViolation(const std::vector<StateVec>& X, const std::vector<InputVec>& U,
                       int* knot = nullptr, int* row = nullptr) const;

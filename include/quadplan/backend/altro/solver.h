@@ -103,6 +103,9 @@ class AlIlqrSolver {
   // line-search trial, i.e. most steps, needs no separate linearisation; the polish and the
   // next outer iteration reuse them).
   bool jacobians_current_ = false;
+  // c_ holds the row values at X_, U_: the AL cost of the accepted rollout (or of X_ after a
+  // multiplier update) computed them, so the expansion does not evaluate them again.
+  bool constraints_current_ = false;
   std::vector<Eigen::Matrix<double, kNu, kNe>> K_;
   std::vector<InputVec> d_;
   // Per-knot AL expansion: gradient and GN Hessian in error coordinates.
