@@ -7,7 +7,10 @@
 //        A_j p_k <= b_j - m_kj             for the polytope j whose time window contains
 //                                          t_k = k dt (k >= 1; see knotPolytopes()); m_kj =
 //                                          corridor_margin, at a switch knot at most half
-//                                          the reference's distance to the face
+//                                          the reference's distance to the face, in the
+//                                          first polytope on a face within 2 margins of the
+//                                          start at most half the smaller of the start's
+//                                          and the reference's distance to it
 //        |v_k|^2 <= v_s^2 (optional), |w_k|^2 <= w_s^2, 1 - 2(qx^2 + qy^2) >= cos(tilt_s)
 //        terminal: v_N = 0, w_N = 0, |p_N - goal|_inf <= goal_tolerance
 // Norms |y|^2_W = y^T diag(W) y in the full 13 coordinates (the quaternion as a 4-vector
@@ -230,11 +233,13 @@ class AltroProblem {
   // full coordinates. Uses the row structure instead of dense Jacobians: every row depends on
   // one block (thrust row: one rotor; face: position; speed: velocity; rate: body rate; tilt:
   // qx, qy; terminal: one coordinate), so Hxx stays block diagonal (p, q, v, w blocks) and there
-  // is no state-input cross term. Returns the knot's AL value. No allocation.
+  // is no state-input cross term. Returns the knot's AL value. No allocation. c_current: c
+  // already holds the row values at (x, u) (the solver's accepted rollout computed them), so
+  // they are not evaluated again.
   double addAlExpansion(int k, const StateVec& x, const InputVec& u,
                         const Eigen::VectorXd& lambda, const Eigen::VectorXd& mu,
                         Eigen::VectorXd* c, StateVec* gx, InputVec* gu, MatXX* Hxx,
-                        MatUU* Huu) const;
+                        MatUU* Huu, bool c_current = false) const;
   // max(|equality|, max(inequality, 0)) over all knots of a trajectory; optionally where.
   double maxViolation(const std::vector<StateVec>& X, const std::vector<InputVec>& U,
                       int* knot = nullptr, int* row = nullptr) const;
