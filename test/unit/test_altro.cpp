@@ -15,6 +15,7 @@
 #include "quadplan/eval/flight.h"
 #include "quadplan/mapgen/mapgen.h"
 #include "altro_test_util.h"
+#include "episode_test_util.h"
 #include "test_util.h"
 
 using namespace quadplan;
@@ -605,20 +606,15 @@ TEST(AltroEndToEnd, FrontEndCorridorAltroOnGeneratedMapsVerifiedIndependently) {
   for (const char* type : {"maze", "obstacles"})
     for (const char* fe : {"jps", "rrt_star"})
       for (uint64_t seed : {1, 2}) {
-        auto gm = generateMap(type, seed, MapGenParams(), nullptr,
-                              productMapGenHooks(MapGenParams()));
-        testing_util::requireOk(gm);
-        PipelineParams pp;
-        pp.grid = gm.value.box;
-        auto pm = buildPlanningMap(gm.value.points, pp, cfg.vehicle.radius);
-        testing_util::requireOk(pm);
+        GeneratedMap gm;
+        const PlanningMap pm = testing_util::planningMapOfGenerated(type, seed, cfg, &gm);
         EpisodeRequest req;
-        req.start.pos = gm.value.start.pos;
-        req.goal.pos = gm.value.goal.pos;
+        req.start.pos = gm.start.pos;
+        req.goal.pos = gm.goal.pos;
         req.frontend = fe;
         req.backend = "altro";
         req.seed = seed;
-        const EpisodeResult e = runEpisode(pm.value, req, cfg);
+        const EpisodeResult e = runEpisode(pm, req, cfg);
         if (e.stages.count("backend") == 0) continue;  // front-end or corridor failed
         ++runs;
         if (!e.success()) continue;
@@ -628,7 +624,7 @@ TEST(AltroEndToEnd, FrontEndCorridorAltroOnGeneratedMapsVerifiedIndependently) {
         ASSERT_TRUE(e.check && e.check->ok) << type << seed << fe;
         ASSERT_TRUE(e.verify && e.verify->ok) << type << seed << fe;
         ASSERT_NE(e.trajectory.knots(), nullptr);
-        const SphereCollisionChecker sphere(*pm.value.raw, cfg.vehicle.radius);
+        const SphereCollisionChecker sphere(*pm.raw, cfg.vehicle.radius);
         const double T = e.trajectory.duration();
         for (double t = 0.0; t <= T; t += 5e-3) {
           const Vec3 p = e.trajectory.evaluate(t);
@@ -636,7 +632,7 @@ TEST(AltroEndToEnd, FrontEndCorridorAltroOnGeneratedMapsVerifiedIndependently) {
           ASSERT_FALSE(sphere.collides(p)) << type << seed << fe << " t = " << t;
           ASSERT_LE(e.trajectory.evaluate(t, 1).norm(), cfg.pipeline.limits.v_max * 1.05);
         }
-        EXPECT_LE((e.trajectory.evaluate(T) - gm.value.goal.pos).norm(),
+        EXPECT_LE((e.trajectory.evaluate(T) - gm.goal.pos).norm(),
                   cfg.pipeline.goal_tolerance + 1e-9);
         EXPECT_LT(e.trajectory.evaluate(T, 1).norm(), 0.1);
       }

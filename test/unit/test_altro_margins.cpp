@@ -141,20 +141,14 @@ TEST(AltroMargins, StartsOnPinchedCorridorTipsOfObstacleMapsSucceed) {
   cfg.pipeline.frontend_timeout = 5.0;
   cfg.pipeline.corridor_timeout = 5.0;
   for (const Case& c : cases) {
-    auto gm = generateMap("obstacles", c.map_seed, MapGenParams(), nullptr,
-                          productMapGenHooks(MapGenParams()));
-    testing_util::requireOk(gm);
-    PipelineParams pp;
-    pp.grid = gm.value.box;
-    auto pm = buildPlanningMap(gm.value.points, pp, cfg.vehicle.radius);
-    testing_util::requireOk(pm);
+    const PlanningMap pm = testing_util::planningMapOfGenerated("obstacles", c.map_seed, cfg);
     EpisodeRequest req;
     req.start.pos = c.start;
     req.goal.pos = c.goal;
     req.frontend = "jps";
     req.backend = "altro";
     req.seed = c.seed;
-    const EpisodeResult e = runEpisode(pm.value, req, cfg);
+    const EpisodeResult e = runEpisode(pm, req, cfg);
     ASSERT_EQ(e.stages.count("backend"), 1u) << c.map_seed << " " << e.status;
     EXPECT_TRUE(e.success()) << c.map_seed << ": " << e.status << " "
                              << e.stages.at("backend").message;
