@@ -138,7 +138,8 @@ struct Samples {
 const std::map<std::string, std::vector<std::string>> kCountStats = {
     {"frontend", {"points"}},
     {"corridor", {"seeds", "seed_time", "polytopes", "faces"}},
-    {"backend", {"pieces", "iterations", "evaluations", "duration"}}};
+    {"backend", {"pieces", "variables", "iterations", "evaluations", "duration", "attempts", "setup_time",
+                 "opt_time", "check_time"}}};
 using Key = std::tuple<std::string, std::string, std::string>;  // map type, row, stage
 
 }  // namespace

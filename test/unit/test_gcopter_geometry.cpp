@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 
 #include "quadplan/backend/gcopter/geometry.h"
 #include "quadplan/core/rng.h"
@@ -43,6 +44,51 @@ Polytope randomPolytope(Rng& rng, const Vec3& centre, int faces) {
     p.addHalfspace(n, n.normalized().dot(centre) * n.norm() + rng.uniform(0.3, 2.0) * n.norm());
   }
   return p;
+}
+
+// The line clipping enumerateVertices did before the hinted, row-contiguous loop (the faces
+// in input order, Eigen dot products on the column-major rows): the new loop must find the
+// same vertices, bit for bit and in the same order (GCOPTER's waypoint coordinates index them).
+std::vector<Vec3> referenceLineClipping(const Polytope& p, double tol) {
+  const int m = p.numFaces();
+  std::vector<Vec3> verts;
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < m; ++j) {
+    const Vec3 nj = p.A.row(j).transpose();
+    for (int k = j + 1; k < m; ++k) {
+      const Vec3 nk = p.A.row(k).transpose();
+      const Vec3 d = nj.cross(nk);
+      const double dn2 = d.squaredNorm();
+      if (dn2 < 1e-18) continue;
+      const Vec3 x0 = (p.b(j) * nk.cross(d) + p.b(k) * d.cross(nj)) / dn2;
+      const Vec3 u = d / std::sqrt(dn2);
+      double lo = -inf, hi = inf;
+      bool empty = false;
+      for (int l = 0; l < m && !empty; ++l) {
+        if (l == j || l == k) continue;
+        const double a = p.A.row(l).dot(u);
+        const double c = p.b(l) - p.A.row(l).dot(x0);
+        if (std::abs(a) < 1e-9) {
+          if (c < -tol) empty = true;
+        } else if (a > 0.0) {
+          hi = std::min(hi, c / a);
+        } else {
+          lo = std::max(lo, c / a);
+        }
+        if (lo > hi + tol) empty = true;
+      }
+      if (empty) continue;
+      verts.push_back(x0 + lo * u);
+      verts.push_back(x0 + hi * u);
+    }
+  }
+  std::vector<Vec3> unique;
+  for (const Vec3& v : verts) {
+    bool dup = false;
+    for (const Vec3& w : unique) dup = dup || (v - w).squaredNorm() <= 1e-14;
+    if (!dup && p.violation(v) <= 10.0 * tol + 1e-7) unique.push_back(v);
+  }
+  return unique;
 }
 
 }  // namespace
@@ -163,4 +209,35 @@ TEST(GcopterGeometry, TimeMapIsPositiveSmoothAndInvertible) {
   const double d2m = (dTimeDTau(-e) - dTimeDTau(-2 * e)) / e;
   EXPECT_NEAR(d2p, 1.0, 1e-3);
   EXPECT_NEAR(d2m, 1.0, 1e-3);
+}
+
+TEST(GcopterGeometry, VerticesBitIdenticalToPlainLineClipping) {
+  // Random polytopes, their pairwise overlaps (the back-end's case: many faces, most of them
+  // redundant) and an axis-aligned box with parallel faces.
+  Rng rng(77);
+  std::vector<Polytope> cases{Polytope::fromBox({Vec3(-1, 0, 2), Vec3(3, 1, 5)})};
+  for (int trial = 0; trial < 30; ++trial) {
+    const Vec3 centre(rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-5, 5));
+    const Polytope a = randomPolytope(rng, centre, static_cast<int>(rng.integer(3, 30)));
+    const Vec3 shift(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    const Polytope b = randomPolytope(rng, centre + shift, static_cast<int>(rng.integer(3, 30)));
+    cases.push_back(a);
+    cases.push_back(intersect(a, b));
+  }
+  int compared = 0;
+  for (size_t c = 0; c < cases.size(); ++c) {
+    const auto v = enumerateVertices(cases[c], 1e-9);
+    const auto ref = referenceLineClipping(cases[c], 1e-9);
+    if (ref.empty()) {
+      EXPECT_EQ(v.status, Status::kInfeasible) << "case " << c;
+      continue;
+    }
+    ASSERT_TRUE(v.ok()) << "case " << c << ": " << v.message;
+    ASSERT_EQ(static_cast<size_t>(v.value.cols()), ref.size()) << "case " << c;
+    for (size_t i = 0; i < ref.size(); ++i)
+      for (int r = 0; r < 3; ++r)
+        ASSERT_EQ(v.value(r, static_cast<int>(i)), ref[i](r)) << "case " << c << " vertex " << i;
+    ++compared;
+  }
+  EXPECT_GE(compared, 50);
 }

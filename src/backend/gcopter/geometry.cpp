@@ -1,5 +1,6 @@
 #include "quadplan/backend/gcopter/geometry.h"
 
+#include <algorithm>
 #include <Eigen/Dense>
 #include <cmath>
 #include <limits>
@@ -30,8 +31,34 @@ Result<Eigen::Matrix3Xd> enumerateVertices(const Polytope& p, double tol, double
     if (svd.singularValues().size() < 3 || svd.singularValues()(2) < kParallelSin)
       return R::failure(Status::kInvalidInput, "polytope is unbounded (normals span < 3-D)");
   }
+  // Faces as contiguous rows: the line clipping below is O(m^3) and was a third of the
+  // back-end's instructions. Dot products keep Eigen's order (x + (y + z)) so the vertices are
+  // bit-identical to the column-major form's.
+  std::vector<double> f(4 * static_cast<size_t>(m));
+  for (int l = 0; l < m; ++l) {
+    f[4 * l] = p.A(l, 0);
+    f[4 * l + 1] = p.A(l, 1);
+    f[4 * l + 2] = p.A(l, 2);
+    f[4 * l + 3] = p.b(l);
+  }
+  // Faces tightest around a rough centre (least squares A c ~ b) first: they empty most lines
+  // within a few tests, the far ones (the closing box) rarely do.
+  std::vector<int> order(m);
+  {
+    const Vec3 c = (p.A.transpose() * p.A).ldlt().solve(p.A.transpose() * p.b);
+    std::vector<double> slack(m);
+    for (int l = 0; l < m; ++l) {
+      order[l] = l;
+      slack[l] = p.b(l) - p.A.row(l).dot(c);
+    }
+    std::sort(order.begin(), order.end(), [&](int x, int y) { return slack[x] < slack[y]; });
+  }
   std::vector<Vec3> verts;
   const double inf = std::numeric_limits<double>::infinity();
+  // The two faces that emptied the last empty line are tried first: neighbouring lines tend
+  // to die on the same pair. lo only grows and hi only shrinks, so the order of the faces
+  // changes neither the emptiness test nor the end points.
+  int hint_lo = -1, hint_hi = -1;
   for (int j = 0; j < m; ++j) {
     const Vec3 nj = p.A.row(j).transpose();
     for (int k = j + 1; k < m; ++k) {
@@ -43,21 +70,33 @@ Result<Eigen::Matrix3Xd> enumerateVertices(const Polytope& p, double tol, double
       const Vec3 x0 = (p.b(j) * nk.cross(d) + p.b(k) * d.cross(nj)) / dn2;
       const Vec3 u = d / std::sqrt(dn2);
       double lo = -inf, hi = inf;
+      int arg_lo = -1, arg_hi = -1;
       bool empty = false;
-      for (int l = 0; l < m && !empty; ++l) {
-        if (l == j || l == k) continue;
-        const double a = p.A.row(l).dot(u);
-        const double c = p.b(l) - p.A.row(l).dot(x0);
+      auto clip = [&](int l) {
+        const double* r = &f[4 * l];
+        const double a = r[0] * u.x() + (r[1] * u.y() + r[2] * u.z());
+        const double c = r[3] - (r[0] * x0.x() + (r[1] * x0.y() + r[2] * x0.z()));
         if (std::abs(a) < kParallelSin) {
           if (c < -tol) empty = true;
         } else if (a > 0.0) {
-          hi = std::min(hi, c / a);
+          const double t = c / a;
+          if (t < hi) hi = t, arg_hi = l;
         } else {
-          lo = std::max(lo, c / a);
+          const double t = c / a;
+          if (t > lo) lo = t, arg_lo = l;
         }
         if (lo > hi + tol) empty = true;
+      };
+      for (int l : {hint_lo, hint_hi})
+        if (l >= 0 && l != j && l != k && !empty) clip(l);
+      for (int i = 0; i < m && !empty; ++i) {
+        const int l = order[i];
+        if (l != j && l != k) clip(l);
       }
-      if (empty) continue;
+      if (empty) {
+        if (arg_lo >= 0 && arg_hi >= 0) hint_lo = arg_lo, hint_hi = arg_hi;
+        continue;
+      }
       if (!std::isfinite(lo) || !std::isfinite(hi))
         return R::failure(Status::kInvalidInput, "polytope is unbounded");
       verts.push_back(x0 + lo * u);
