@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "quadplan/ecs/ecs_bits.h"
+#include "quadplan/map/detail/column_bound.h"
 
 namespace quadplan {
 namespace ecs_detail {
@@ -23,7 +24,7 @@ namespace {
 // Offsets up to kMaxCap - 1 voxels per axis keep the sums below 2^15 (int16: a SIMD min in
 // plain SSE2, 16 lanes per AVX2 register).
 constexpr int kMaxCap = 100;
-constexpr int kRun = 64;    // z pass: runs of 64 voxels of a plane
+constexpr int kRun = detail::kColumnRun;  // z pass: runs of voxels of a plane
 
 struct Scratch {
   std::vector<int16_t> g1;                // one plane of x-pass values
@@ -188,47 +189,12 @@ QP_ECS_CLONES void runStats(const int16_t* g2, int64_t plane, int16_t* mins, int
   }
 }
 
-// max(best, max over the n voxels off.. of plane k of D = min_dz g2(plane k + dz) + dz^2) for
-// run r of the plane: all lanes of the run at once (contiguous loads; one voxel's column alone
-// costs a cache miss per plane), stopping as soon as no lane is above best (the run cannot
-// raise the maximum) or dz^2 reaches the largest lane (no farther plane lowers any). A plane
-// whose run minimum + dz^2 reaches the largest lane is not read (open space above and below:
-// the sky of real windows). planes[k] / mins[k]: plane k's 2-D values and run minima.
+// Run r of plane k (n voxels from off) through the shared branch and bound; planes[k] /
+// mins[k]: plane k's 2-D values and run minima.
 QP_ECS_CLONES int evaluateRun(const int16_t* const* planes, const int16_t* const* mins,
                               int64_t off, int64_t r, int n, int k, int nz, int best) {
-  int16_t m[kRun];
-  int16_t top = 0;
-  const int16_t* own = planes[k] + off;
-  for (int i = 0; i < n; ++i) {
-    m[i] = own[i];
-    top = m[i] > top ? m[i] : top;
-  }
-  for (int dz = 1; dz * dz < top; ++dz) {
-    if (k - dz < 0 && k + dz >= nz) break;
-    const int16_t dd = static_cast<int16_t>(dz * dz);
-    bool lowered = false;
-    if (k - dz >= 0 && mins[k - dz][r] + dd < top) {
-      const int16_t* o = planes[k - dz] + off;
-      for (int i = 0; i < n; ++i) {
-        const int16_t a = static_cast<int16_t>(o[i] + dd);
-        m[i] = a < m[i] ? a : m[i];
-      }
-      lowered = true;
-    }
-    if (k + dz < nz && mins[k + dz][r] + dd < top) {
-      const int16_t* o = planes[k + dz] + off;
-      for (int i = 0; i < n; ++i) {
-        const int16_t a = static_cast<int16_t>(o[i] + dd);
-        m[i] = a < m[i] ? a : m[i];
-      }
-      lowered = true;
-    }
-    if (!lowered) continue;
-    top = 0;
-    for (int i = 0; i < n; ++i) top = m[i] > top ? m[i] : top;
-    if (top <= best) return best;
-  }
-  return std::max<int>(best, top);
+  return detail::maxOverRunColumns([&](int kk) { return planes[kk] + off; },
+                                   [&](int kk) { return mins[kk][r]; }, n, k, nz, best);
 }
 
 // max over voxels of the squared distance to the nearest occupied voxel, exact when it is

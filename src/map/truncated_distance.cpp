@@ -5,6 +5,7 @@
 #include <limits>
 #include <vector>
 
+#include "quadplan/map/detail/column_bound.h"
 #include "quadplan/map/voxel_grid.h"
 
 namespace quadplan {
@@ -182,49 +183,14 @@ QP_AVX2_CLONES void yPassEarlyExit(const int16_t* g1, int16_t* g2, int nx, int n
     }
 }
 
-// max(best, max over the n voxels idx.. of plane k of D2 = min_dz g2(. + dz plane) + dz^2):
-// the column minima of a run of voxels along x at once (vectorised, contiguous loads: one
-// voxel's column alone costs a cache miss per dz), stopping as soon as no minimum is above
-// best (D2 cannot raise the maximum) or dz^2 reaches the largest one (no farther plane lowers
-// any). A plane whose run minimum (run_min[dz * runs], the same run in plane k + dz) + dz^2
-// reaches the largest minimum cannot lower any lane and is not read: open space above and
-// below (the sky of real windows) costs a comparison per plane. Same integers as one column at
-// a time, so the same maximum.
-constexpr int kRun = 64;
+// The n voxels idx.. of plane k through the shared branch and bound; run_min[dz * runs] is
+// the same run's minimum in plane k + dz.
+constexpr int kRun = detail::kColumnRun;
 QP_AVX2_CLONES int evaluateRun(const int16_t* g2, const int16_t* run_min, int64_t runs,
                                int64_t idx, int n, int k, int nz, int64_t plane, int best) {
-  int16_t m[kRun];
-  int16_t top = 0;
-  for (int i = 0; i < n; ++i) {
-    m[i] = g2[idx + i];
-    top = m[i] > top ? m[i] : top;
-  }
-  for (int dz = 1; dz * dz < top; ++dz) {
-    if (k - dz < 0 && k + dz >= nz) break;
-    const int16_t dd = static_cast<int16_t>(dz * dz);
-    bool lowered = false;
-    if (k - dz >= 0 && run_min[-dz * runs] + dd < top) {
-      const int16_t* o = g2 + idx - dz * plane;
-      for (int i = 0; i < n; ++i) {
-        const int16_t a = static_cast<int16_t>(o[i] + dd);
-        m[i] = a < m[i] ? a : m[i];
-      }
-      lowered = true;
-    }
-    if (k + dz < nz && run_min[dz * runs] + dd < top) {
-      const int16_t* o = g2 + idx + dz * plane;
-      for (int i = 0; i < n; ++i) {
-        const int16_t a = static_cast<int16_t>(o[i] + dd);
-        m[i] = a < m[i] ? a : m[i];
-      }
-      lowered = true;
-    }
-    if (!lowered) continue;
-    top = 0;
-    for (int i = 0; i < n; ++i) top = m[i] > top ? m[i] : top;
-    if (top <= best) return best;
-  }
-  return std::max<int>(best, top);
+  return detail::maxOverRunColumns([&](int kk) { return g2 + idx + (kk - k) * plane; },
+                                   [&](int kk) { return run_min[(kk - k) * runs]; }, n, k, nz,
+                                   best);
 }
 
 // max over voxels of the squared distance (voxel units) to the nearest occupied voxel, exact
