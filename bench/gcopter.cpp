@@ -3,13 +3,15 @@
 //   bench_gcopter [--runs N] [--seed S] [--optimizer lbfgs|ceres|both]
 //                 [--piece-length L|inf|sweep] [--width W] [--config YAML]
 //   bench_gcopter --maps N [--repeats R] [--types maze,obstacles,real] [--realmaps DIR]
-//                 [--frontend jps] [--config YAML]
+//                 [--frontend jps[,rrt_star,...]] [--config YAML] [--compare YAML]
 //
 // --maps: the product's inputs instead of synthetic corridors: N generated maps per type (same
 // seeds as bench_stages), the front-end and corridor stages once, then the back-end stage as
 // the pipeline runs it R times per map; every success goes through the validation and verify
 // stages. Prints the median of per-map medians (wall, CPU), p90, iterations, evaluations and
-// the setup / optimise / post-check split.
+// the setup / optimise / post-check split, and the corridor stage's CPU time.
+// --compare: a second pipeline configuration B run on the same front-end paths, A and B
+// alternating map by map, with the per-map ratios B / A (time, iterations, cost, duration).
 //
 // --config applies a YAML mapping of GcopterParams keys first (e.g. "rel_cost_tol: 1e-6").
 // Prints per set: success rate, median back-end time (wall and thread CPU time), median
@@ -130,97 +132,183 @@ void print(const char* set, const char* config, const SetResult& r, double targe
 }
 
 
-int productMain(int maps, int repeats, const std::string& types, const std::string& realmaps,
-                const std::string& frontend, const std::string& config_yaml, bool verbose) {
-  std::vector<std::string> type_list;
-  {
-    std::stringstream ss(types);
-    for (std::string t; std::getline(ss, t, ',');)
-      if (!t.empty()) type_list.push_back(t);
+// One map's back-end measurement under one configuration.
+struct MapRun {
+  bool ok = false, valid = false;
+  double wall = NAN, cpu = NAN, corridor_cpu = NAN, iters = NAN, evals = NAN, setup = NAN,
+         opt = NAN, check = NAN, pieces = NAN, duration = NAN, jerk = NAN, cost = NAN;
+  std::string failure;
+};
+
+// The corridor and back-end stages as the pipeline runs them, each `repeats` times (medians of
+// the CPU time), then validation and verify of the last trajectory.
+MapRun runMap(const bench::ProductCase& c, const PipelineConfig& cfg, int repeats) {
+  MapRun m;
+  auto gen = corridorRegistry().create(cfg.pipeline.corridor);
+  gen->configure(cfg.plannerYaml(cfg.pipeline.corridor));
+  Result<Corridor> corridor;
+  std::vector<double> cu;
+  for (int k = 0; k < repeats; ++k) {
+    corridor = runCorridorStage(*gen, c.path, c.map, cfg);
+    cu.push_back(corridor.stats["cpu_time"]);
   }
-  PipelineConfig cfg;
-  if (!config_yaml.empty()) {
-    auto c = PipelineConfig::fromYaml(config_yaml);
-    if (!c.ok()) {
-      std::fprintf(stderr, "bench_gcopter: error: --config: %s\n", c.message.c_str());
-      return 2;
-    }
-    cfg = c.value;
+  if (!corridor.ok()) {
+    m.failure = "corridor: " + corridor.message.substr(0, 60);
+    return m;
   }
-  double load[3] = {0, 0, 0};
-  getloadavg(load, 3);
-  const auto cases = bench::productCases(type_list, maps, realmaps, cfg, 1, frontend);
-  std::printf("bench_gcopter: %zu generated maps, %s paths, %d back-end runs each; load average "
-              "%.2f %.2f %.2f\n",
-              cases.size(), frontend.c_str(), repeats, load[0], load[1], load[2]);
-  std::printf("%-10s %7s %6s %9s %8s %8s %8s %6s %6s %7s %7s %7s %7s %9s %8s %8s\n", "map",
-              "ok", "valid", "wall[ms]", "cpu[ms]", "p90[ms]", "max[ms]", "iters", "evals",
-              "setup", "opt", "check", "pieces", "dur[s]", "jerk", "cost");
-  int invalid = 0;
-  for (const std::string& type : type_list) {
-    std::vector<double> wall, cpu, iters, evals, setup, opt, check, pieces, duration, jerk,
-        attempts, cost;
-    int n = 0, ok = 0, valid = 0;
-    std::map<std::string, int> failures;
-    for (const auto& c : cases) {
-      if (c.type != type) continue;
-      auto gen = corridorRegistry().create(cfg.pipeline.corridor);
-      gen->configure(cfg.plannerYaml(cfg.pipeline.corridor));
-      const auto corridor = runCorridorStage(*gen, c.path, c.map, cfg);
-      if (!corridor.ok()) continue;
-      ++n;
-      auto be = backEndRegistry().create("gcopter");
-      be->configure(cfg.plannerYaml("gcopter"));
-      std::vector<double> w, u;
-      Result<Trajectory> r;
-      for (int k = 0; k < repeats; ++k) {
-        r = runBackEndStage(be.get(), c.path, corridor.value, c.map, cfg);
-        w.push_back(r.stats["time"]);
-        u.push_back(r.stats["cpu_time"]);
-      }
-      if (!r.ok()) {
-        ++failures[std::string(toString(r.status)) + ": " + r.message.substr(0, 60)];
-        continue;
-      }
-      ++ok;
-      const auto v = runValidationStage(r.value, c.path, c.map, cfg);
-      const auto vr = runVerifyStage(r.value, c.map, cfg);
-      if (v.ok && vr.ok) {
-        ++valid;
-      } else {
-        ++invalid;
-        std::fprintf(stderr, "bench_gcopter: %s seed %llu: success NOT valid: %s %s\n",
-                     type.c_str(), static_cast<unsigned long long>(c.seed), v.message.c_str(),
-                     vr.message.c_str());
-      }
-      wall.push_back(1e3 * median(w));
-      cpu.push_back(1e3 * median(u));
-      iters.push_back(r.stats["iterations"]);
-      evals.push_back(r.stats["evaluations"]);
-      setup.push_back(1e3 * r.stats["setup_time"]);
-      opt.push_back(1e3 * r.stats["opt_time"]);
-      check.push_back(1e3 * r.stats["check_time"]);
-      pieces.push_back(r.stats["pieces"]);
-      duration.push_back(r.value.duration());
-      attempts.push_back(r.stats["attempts"]);
-      jerk.push_back(r.value.integralSquaredDerivative(3));
-      cost.push_back(r.stats["cost"]);
+  m.corridor_cpu = 1e3 * median(cu);
+  auto be = backEndRegistry().create("gcopter");
+  be->configure(cfg.plannerYaml("gcopter"));
+  std::vector<double> w, u;
+  Result<Trajectory> r;
+  for (int k = 0; k < repeats; ++k) {
+    r = runBackEndStage(be.get(), c.path, corridor.value, c.map, cfg);
+    w.push_back(r.stats["time"]);
+    u.push_back(r.stats["cpu_time"]);
+  }
+  if (!r.ok()) {
+    m.failure = std::string(toString(r.status)) + ": " + r.message.substr(0, 60);
+    return m;
+  }
+  m.ok = true;
+  const auto v = runValidationStage(r.value, c.path, c.map, cfg);
+  const auto vr = runVerifyStage(r.value, c.map, cfg);
+  m.valid = v.ok && vr.ok;
+  if (!m.valid)
+    std::fprintf(stderr, "bench_gcopter: %s seed %llu: success NOT valid: %s %s\n",
+                 c.type.c_str(), static_cast<unsigned long long>(c.seed), v.message.c_str(),
+                 vr.message.c_str());
+  m.wall = 1e3 * median(w);
+  m.cpu = 1e3 * median(u);
+  m.iters = r.stats["iterations"];
+  m.evals = r.stats["evaluations"];
+  m.setup = 1e3 * r.stats["setup_time"];
+  m.opt = 1e3 * r.stats["opt_time"];
+  m.check = 1e3 * r.stats["check_time"];
+  m.pieces = r.stats["pieces"];
+  m.duration = r.value.duration();
+  m.jerk = r.value.integralSquaredDerivative(3);
+  m.cost = r.stats["cost"];
+  return m;
+}
+
+void printRow(const std::string& label, const std::vector<MapRun>& runs, bool verbose) {
+  std::vector<double> wall, cpu, corr, iters, evals, setup, opt, check, pieces, duration, jerk,
+      cost;
+  std::map<std::string, int> failures;
+  int ok = 0, valid = 0;
+  for (const MapRun& m : runs) {
+    if (!std::isnan(m.corridor_cpu)) corr.push_back(m.corridor_cpu);
+    if (!m.ok) {
+      ++failures[m.failure];
+      continue;
     }
-    std::printf(
-        "%-10s %3d/%-3d %6d %9.2f %8.2f %8.2f %8.2f %6.0f %6.0f %7.2f %7.2f %7.2f %7.1f %9.3f "
-        "%8.2f %8.2f\n",
-        type.c_str(), ok, n, valid, median(wall), median(cpu), quantile(wall, 0.9),
-        wall.empty() ? NAN : *std::max_element(wall.begin(), wall.end()), median(iters),
-        median(evals), median(setup), median(opt), median(check), median(pieces),
-        median(duration), median(jerk), median(cost));
-    if (verbose)
-      for (size_t i = 0; i < duration.size(); ++i)
+    ++ok;
+    valid += m.valid;
+    wall.push_back(m.wall);
+    cpu.push_back(m.cpu);
+    iters.push_back(m.iters);
+    evals.push_back(m.evals);
+    setup.push_back(m.setup);
+    opt.push_back(m.opt);
+    check.push_back(m.check);
+    pieces.push_back(m.pieces);
+    duration.push_back(m.duration);
+    jerk.push_back(m.jerk);
+    cost.push_back(m.cost);
+  }
+  std::printf(
+      "%-12s %3d/%-3d %6d %9.2f %8.2f %8.2f %8.2f %6.0f %6.0f %7.2f %7.2f %7.2f %7.1f %9.3f "
+      "%8.2f %8.2f %8.2f\n",
+      label.c_str(), ok, static_cast<int>(runs.size()), valid, median(wall), median(cpu),
+      quantile(cpu, 0.9), cpu.empty() ? NAN : *std::max_element(cpu.begin(), cpu.end()),
+      median(iters), median(evals), median(setup), median(opt), median(check), median(pieces),
+      median(duration), median(jerk), median(cost), median(corr));
+  if (verbose)
+    for (size_t i = 0; i < runs.size(); ++i)
+      if (runs[i].ok)
         std::printf("  %s map %zu: duration %.4f s jerk %.3f cost %.4f iterations %.0f "
-                    "evaluations %.0f attempts %.0f cpu %.2f ms\n",
-                    type.c_str(), i, duration[i], jerk[i], cost[i], iters[i], evals[i],
-                    attempts[i], cpu[i]);
-    for (const auto& kv : failures)
-      std::printf("%12s failure x%d: %s\n", "", kv.second, kv.first.c_str());
+                    "evaluations %.0f cpu %.2f ms corridor %.2f ms\n",
+                    label.c_str(), i, runs[i].duration, runs[i].jerk, runs[i].cost, runs[i].iters,
+                    runs[i].evals, runs[i].cpu, runs[i].corridor_cpu);
+  for (const auto& kv : failures)
+    std::printf("%14s failure x%d: %s\n", "", kv.second, kv.first.c_str());
+}
+
+// Paired ratios B / A over the maps where both succeeded: the front-end paths are the same,
+// so the ratio removes the map-to-map spread that dominates a difference of two medians.
+void printPaired(const std::string& type, const std::vector<MapRun>& a,
+                 const std::vector<MapRun>& b) {
+  std::vector<double> cpu, corr, iters, cost, duration;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (!std::isnan(a[i].corridor_cpu) && !std::isnan(b[i].corridor_cpu))
+      corr.push_back(b[i].corridor_cpu / a[i].corridor_cpu);
+    if (!a[i].ok || !b[i].ok) continue;
+    cpu.push_back(b[i].cpu / a[i].cpu);
+    iters.push_back(b[i].iters / a[i].iters);
+    cost.push_back(b[i].cost / a[i].cost);
+    duration.push_back(b[i].duration / a[i].duration);
+  }
+  std::printf("%-12s B/A over %zu maps, median [p10, p90]: back-end cpu %.3f [%.3f, %.3f]  "
+              "iterations %.3f  cost %.4f [%.4f, %.4f]  duration %.4f  corridor cpu %.3f\n",
+              type.c_str(), cpu.size(), median(cpu), quantile(cpu, 0.1), quantile(cpu, 0.9),
+              median(iters), median(cost), quantile(cost, 0.1), quantile(cost, 0.9),
+              median(duration), median(corr));
+}
+
+Result<PipelineConfig> configFrom(const std::string& yaml) {
+  if (yaml.empty()) return Result<PipelineConfig>::success(PipelineConfig());
+  return PipelineConfig::fromYaml(yaml);
+}
+
+int productMain(int maps, int repeats, const std::string& types, const std::string& realmaps,
+                const std::string& frontends, const std::string& config_yaml,
+                const std::string& compare_yaml, bool verbose) {
+  auto split = [](const std::string& s) {
+    std::vector<std::string> out;
+    std::stringstream ss(s);
+    for (std::string t; std::getline(ss, t, ',');)
+      if (!t.empty()) out.push_back(t);
+    return out;
+  };
+  const std::vector<std::string> type_list = split(types);
+  const auto cfg_a = configFrom(config_yaml);
+  const auto cfg_b = configFrom(compare_yaml);
+  if (!cfg_a.ok() || !cfg_b.ok()) {
+    std::fprintf(stderr, "bench_gcopter: error: %s: %s\n", cfg_a.ok() ? "--compare" : "--config",
+                 (cfg_a.ok() ? cfg_b : cfg_a).message.c_str());
+    return 2;
+  }
+  const bool paired = !compare_yaml.empty();
+  int invalid = 0;
+  double load[3] = {0, 0, 0};
+  for (const std::string& frontend : split(frontends)) {
+    getloadavg(load, 3);
+    const auto cases = bench::productCases(type_list, maps, realmaps, cfg_a.value, 1, frontend);
+    std::printf("bench_gcopter: %zu generated maps, %s paths, %d back-end runs each%s; load "
+                "average %.2f %.2f %.2f\n",
+                cases.size(), frontend.c_str(), repeats,
+                paired ? " per configuration, A (--config) and B (--compare) alternating per map"
+                       : "",
+                load[0], load[1], load[2]);
+    std::printf("%-12s %7s %6s %9s %8s %8s %8s %6s %6s %7s %7s %7s %7s %9s %8s %8s %8s\n", "map",
+                "ok", "valid", "wall[ms]", "cpu[ms]", "p90[ms]", "max[ms]", "iters", "evals",
+                "setup", "opt", "check", "pieces", "dur[s]", "jerk", "cost", "corr[ms]");
+    for (const std::string& type : type_list) {
+      std::vector<MapRun> a, b;
+      for (const auto& c : cases) {
+        if (c.type != type) continue;
+        a.push_back(runMap(c, cfg_a.value, repeats));
+        if (paired) b.push_back(runMap(c, cfg_b.value, repeats));
+      }
+      for (const auto* runs : {&a, &b})
+        for (const MapRun& m : *runs) invalid += m.ok && !m.valid;
+      printRow(paired ? type + " A" : type, a, verbose);
+      if (paired) {
+        printRow(type + " B", b, verbose);
+        printPaired(type, a, b);
+      }
+    }
   }
   getloadavg(load, 3);
   std::printf("load average after: %.2f %.2f %.2f; targets (issue #11): <= 5 ms mazes, <= 8 ms "
@@ -236,7 +324,7 @@ int main(int argc, char** argv) {
     if (std::string(argv[i]) == "--maps") {
       int maps = 10, repeats = 3;
       std::string types = "maze,obstacles", realmaps = "../shared/realmaps", frontend = "jps",
-                  config;
+                  config, compare;
       for (int j = 1; j + 1 < argc; j += 2) {
         const std::string k = argv[j], v = argv[j + 1];
         if (k == "--maps") maps = std::atoi(v.c_str());
@@ -245,6 +333,7 @@ int main(int argc, char** argv) {
         else if (k == "--realmaps") realmaps = v;
         else if (k == "--frontend") frontend = v;
         else if (k == "--config") config = v;
+        else if (k == "--compare") compare = v;
         else {
           std::fprintf(stderr, "bench_gcopter: error: unknown option %s\n", k.c_str());
           return 2;
@@ -255,7 +344,7 @@ int main(int argc, char** argv) {
         return 2;
       }
       setLogLevel(LogLevel::kWarn);
-      return productMain(maps, repeats, types, realmaps, frontend, config,
+      return productMain(maps, repeats, types, realmaps, frontend, config, compare,
                          std::getenv("BENCH_VERBOSE") != nullptr);
     }
 
