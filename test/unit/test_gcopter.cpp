@@ -7,10 +7,13 @@
 #include <cstring>
 
 #include "quadplan/backend/gcopter/gcopter.h"
+#include "quadplan/backend/gcopter/geometry.h"
+#include "quadplan/backend/gcopter/problem.h"
 #include "quadplan/backend/gcopter/synthetic_corridors.h"
 #include "quadplan/core/rng.h"
 #include "quadplan/core/yaml_params.h"
 #include "quadplan/check/trajectory_check.h"
+#include "episode_test_util.h"
 
 using namespace quadplan;
 using namespace quadplan::gcopter;
@@ -196,6 +199,53 @@ TEST(Gcopter, PrunesPolytopesThePathBarelyCrosses) {
   EXPECT_EQ(r.stats.at("pruned"), 1.0);
   EXPECT_EQ(r.value.numPieces(), 2u);
   expectValid(in, r.value, *be, "pruned");
+}
+
+TEST(Gcopter, OverlapVerticesAreThoseOfTheFullIntersection) {
+  // The problem drops faces that hold on the other polytope's axis-aligned bounds before it
+  // enumerates an overlap; the vertices must be those of the full intersection (a face
+  // dropped wrongly would add vertices outside it). Corridors of the product on generated
+  // maps and synthetic ones; pruning off, so every neighbouring pair is an overlap.
+  PipelineConfig cfg;
+  cfg.pipeline.frontend_timeout = 5.0;
+  std::vector<BackEndInput> inputs;
+  for (const char* type : {"maze", "obstacles"})
+    for (uint64_t seed : {3, 4}) {
+      const EpisodeResult e =
+          testing_util::episodeOnGeneratedMap(type, seed, "jps", "gcopter", cfg);
+      ASSERT_GE(e.corridor.size(), 2u) << type << seed;
+      BackEndInput in;
+      in.start.pos = e.path.positions.front();
+      in.goal.pos = e.path.positions.back();
+      in.reference = e.path;
+      in.corridor = e.corridor;
+      inputs.push_back(in);
+    }
+  Rng rng(5);
+  for (int i = 0; i < 4; ++i) inputs.push_back(makeMazeCorridor(rng, MazeCorridorSpec()));
+  GcopterParams params;
+  params.prune_length = 0.0;
+  int compared = 0;
+  for (size_t c = 0; c < inputs.size(); ++c) {
+    const auto& polys = inputs[c].corridor.polytopes;
+    GcopterProblem prob;
+    ASSERT_TRUE(prob.setup(inputs[c], params).ok()) << "input " << c;
+    ASSERT_EQ(prob.overlapVertices().size() + 1, polys.size());
+    for (size_t i = 0; i + 1 < polys.size(); ++i) {
+      const auto ref = enumerateVertices(intersect(polys[i], polys[i + 1]), params.vertex_tol);
+      ASSERT_TRUE(ref.ok()) << ref.message;
+      const Eigen::Matrix3Xd& got = prob.overlapVertices()[i];
+      ASSERT_EQ(got.cols(), ref.value.cols()) << "input " << c << " overlap " << i;
+      for (int a = 0; a < got.cols(); ++a) {
+        double nearest = INFINITY;
+        for (int b = 0; b < ref.value.cols(); ++b)
+          nearest = std::min(nearest, (got.col(a) - ref.value.col(b)).norm());
+        EXPECT_LE(nearest, 1e-9) << "input " << c << " overlap " << i << " vertex " << a;
+      }
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 40);
 }
 
 TEST(Gcopter, SplitsLongPolytopesIntoSeveralPieces) {

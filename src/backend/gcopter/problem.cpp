@@ -19,6 +19,43 @@ MinimizerReport minimize(const std::string& name, const Objective& f, Eigen::Vec
 }
 
 namespace {
+// The axis-aligned box given by p's axis-aligned faces (infinite where it has none): a
+// superset of p.
+Box axisBounds(const Polytope& p) {
+  const double inf = std::numeric_limits<double>::infinity();
+  Box box{Vec3::Constant(-inf), Vec3::Constant(inf)};
+  for (int f = 0; f < p.numFaces(); ++f)
+    for (int d = 0; d < 3; ++d) {
+      const double n = p.A(f, d);
+      if (std::abs(n) < 1.0 - 1e-12) continue;
+      if (n > 0.0) box.hi(d) = std::min(box.hi(d), p.b(f) / n);
+      else box.lo(d) = std::max(box.lo(d), p.b(f) / n);
+    }
+  return box;
+}
+
+// The faces of p that cut into `box` or touch it (within 1e-7 m): every other face holds on
+// all of the box, so it is redundant in p ∩ Q for any Q inside the box.
+Polytope keepFacesCutting(const Polytope& p, const Box& box) {
+  std::vector<int> keep;
+  for (int f = 0; f < p.numFaces(); ++f) {
+    double top = -p.b(f);
+    for (int d = 0; d < 3; ++d) {
+      const double n = p.A(f, d);
+      if (n != 0.0) top += n * (n > 0.0 ? box.hi(d) : box.lo(d));
+    }
+    if (!(top <= -1e-7)) keep.push_back(f);  // an infinite side keeps the face
+  }
+  Polytope out;
+  out.A.resize(static_cast<int>(keep.size()), 3);
+  out.b.resize(static_cast<int>(keep.size()));
+  for (size_t i = 0; i < keep.size(); ++i) {
+    out.A.row(static_cast<int>(i)) = p.A.row(keep[i]);
+    out.b(static_cast<int>(i)) = p.b(keep[i]);
+  }
+  return out;
+}
+
 bool finiteState(const State& s) {
   return s.pos.allFinite() && s.vel.allFinite() && s.acc.allFinite();
 }
@@ -94,11 +131,18 @@ Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& 
   std::map<std::pair<int, int>, Result<Eigen::Matrix3Xd>> overlap_cache;
   auto overlap = [&](int a, int b) -> const Result<Eigen::Matrix3Xd>& {
     auto it = overlap_cache.find({a, b});
-    if (it == overlap_cache.end())
-      it = overlap_cache
-               .emplace(std::make_pair(a, b),
-                        enumerateVertices(intersect(polys_[a], polys[b]), params_.vertex_tol))
-               .first;
+    if (it == overlap_cache.end()) {
+      // Faces of one polytope that hold on the other's axis-aligned bounds are redundant in
+      // the overlap; dropping them first cut the O(m^3) enumeration's faces from ~48 to ~15
+      // on maze corridors (the same vertices). Any failure is decided on the full face set.
+      const Box ba = axisBounds(polys_[a]), bb = axisBounds(polys_[b]);
+      const Box both{ba.lo.cwiseMax(bb.lo), ba.hi.cwiseMin(bb.hi)};
+      const Polytope reduced =
+          intersect(keepFacesCutting(polys_[a], both), keepFacesCutting(polys[b], both));
+      Result<Eigen::Matrix3Xd> v = enumerateVertices(reduced, params_.vertex_tol);
+      if (!v.ok()) v = enumerateVertices(intersect(polys_[a], polys[b]), params_.vertex_tol);
+      it = overlap_cache.emplace(std::make_pair(a, b), std::move(v)).first;
+    }
     return it->second;
   };
   for (int i = 0; i + 1 < n_; ++i) {
