@@ -35,11 +35,12 @@ struct GcopterParams {
   double max_tilt = 1.05;      // [rad]
   // --- optimiser --------------------------------------------------------------------------
   std::string optimizer = "lbfgs";  // "lbfgs" (hand-written, Lewis-Overton) or "ceres"
-  // 2e-4 (was 1e-4, 5e-5, 1e-5 before that): with the interpolating line search, on the
-  // generated maps (bench_gcopter --maps 10 --repeats 2) 12 % (mazes) / 3 % (obstacle maps)
-  // fewer evaluations than 1e-4, median cost +0.08 % / +0.11 %, duration +0.01 %, every success
-  // valid (branch ecsgc7's measurement; 1e-4 against 5e-5 had saved 6 % / 20 %).
-  double rel_cost_tol = 2e-4;       // relative cost decrease that counts as converged
+  // 4e-4 (was 2e-4, 1e-4, 5e-5, 1e-5 before that). Together with init_rel_cost_tol 1e-3,
+  // paired on the same front-end paths (bench_gcopter --maps 30 --compare, mazes and obstacle
+  // maps after JPS, RRT*, MPL, SST, dispersion): back-end CPU x0.68-0.88 per map (median),
+  // median cost -0.4 % ... +0.4 % per row, the same successes, every success valid. The
+  // authors ran 1e-5 (GUIDE §5) with the same test (relative decrease over `past` iterations).
+  double rel_cost_tol = 4e-4;       // relative cost decrease that counts as converged
   int max_iterations = 5000;        // per optimisation attempt
   // 16 (was 32): the two-loop recursion was a sixth to a quarter of the back-end's time; on
   // the generated maps 8 % more evaluations on mazes, 9 % fewer on obstacle maps
@@ -50,7 +51,10 @@ struct GcopterParams {
   double init_speed_ratio = 0.5;        // initial durations = distance / (ratio * v_max)
   double init_min_duration = 0.5;       // [s] floor on initial piece durations (tiny pieces
                                         // start very stiff: energy ~ T^-5)
-  double init_rel_cost_tol = 1e-6;      // shortest-path optimisation tolerance
+  // 1e-3 (was 1e-6): the shortest path only seeds the waypoints and the pruning; a path
+  // within 0.1 % of the shortest changed the median final cost by -0.7 % ... +0.3 % and made
+  // the back-end x0.78-0.97 (same pairing as rel_cost_tol, alone).
+  double init_rel_cost_tol = 1e-3;      // shortest-path optimisation tolerance
   // L-BFGS history of the shortest-path and waypoint-inversion problems: smooth and cheap to
   // evaluate, so the two-loop recursion of a 32-pair history was most of their time.
   int init_lbfgs_memory = 8;
