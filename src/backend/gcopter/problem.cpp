@@ -61,10 +61,76 @@ bool finiteState(const State& s) {
 }
 }  // namespace
 
+// Vertices of P_a ∩ P_b (input indices), each pair enumerated once. The overlap takes the
+// closing box from P_a only: a second copy doubled the O(m^3) enumeration's work for the same
+// vertices, found in the same order.
+class GcopterProblem::OverlapCache {
+ public:
+  OverlapCache(const std::vector<Polytope>& closed, const std::vector<Polytope>& input,
+               double vertex_tol)
+      : closed_(closed), input_(input), vertex_tol_(vertex_tol) {}
+  const Result<Eigen::Matrix3Xd>& get(int a, int b) {
+    auto it = cache_.find({a, b});
+    if (it != cache_.end()) return it->second;
+    // Faces of one polytope that hold on the other's axis-aligned bounds are redundant in the
+    // overlap; dropping them first cut the enumeration's faces from 48 to 36 on maze
+    // corridors (the same vertices: the faces that bound `both` are kept, so the reduced set
+    // lies in it, where the dropped faces hold).
+    const Box ba = axisBounds(closed_[a]), bb = axisBounds(closed_[b]);
+    const Box both{ba.lo.cwiseMax(bb.lo), ba.hi.cwiseMin(bb.hi)};
+    const Polytope reduced =
+        intersect(keepFacesCutting(closed_[a], both), keepFacesCutting(input_[b], both));
+    return cache_.emplace(std::make_pair(a, b), enumerateVertices(reduced, vertex_tol_))
+        .first->second;
+  }
+
+ private:
+  const std::vector<Polytope>& closed_;
+  const std::vector<Polytope>& input_;
+  double vertex_tol_;
+  std::map<std::pair<int, int>, Result<Eigen::Matrix3Xd>> cache_;
+};
+
 Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& params,
                                    const StopCondition& stop) {
-  using R = Result<bool>;
   params_ = params;
+  Result<bool> r = checkInput(in);
+  if (!r.ok()) return r;
+  start_ = in.start;
+  goal_ = in.goal;
+  closePolytopes(in);
+  r = checkEndpoints();
+  if (!r.ok()) return r;
+  setupPenalties(in);
+  OverlapCache overlaps(polys_, in.corridor.polytopes, params_.vertex_tol);
+  for (int i = 0; i + 1 < n_; ++i) {
+    const auto& v = overlaps.get(i, i + 1);
+    if (v.ok()) continue;
+    std::ostringstream os;
+    os << "gcopter: polytopes " << i << " and " << i + 1;
+    if (v.status == Status::kInfeasible) {
+      os << " do not overlap";
+    } else {
+      os << ": " << v.message;
+    }
+    return Result<bool>::failure(
+        v.status == Status::kInfeasible ? Status::kInfeasible : Status::kInvalidInput, os.str());
+  }
+  std::vector<Vec3> path;
+  Eigen::VectorXd xi;
+  r = shortestPathAndPrune(&overlaps, stop, &path, &xi);
+  if (!r.ok()) return r;
+  r = layoutPieces(path, xi, stop);
+  if (!r.ok()) return r;
+  Eigen::Matrix3d head, tail;
+  head << start_.pos, start_.vel, start_.acc;
+  tail << goal_.pos, goal_.vel, goal_.acc;
+  minco_.reset(head, tail, m_);
+  return Result<bool>::success(true);
+}
+
+Result<bool> GcopterProblem::checkInput(const BackEndInput& in) {
+  using R = Result<bool>;
   const auto& polys = in.corridor.polytopes;
   n_ = static_cast<int>(polys.size());
   if (n_ == 0) return R::failure(Status::kInvalidInput, "gcopter: empty corridor");
@@ -78,9 +144,10 @@ Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& 
       return R::failure(Status::kInvalidInput,
                         "gcopter: polytope " + std::to_string(i) + " is empty or not finite");
   }
-  start_ = in.start;
-  goal_ = in.goal;
+  return R::success(true);
+}
 
+void GcopterProblem::closePolytopes(const BackEndInput& in) {
   // Box that closes unbounded cells: everything the problem mentions plus a margin.
   Box box{start_.pos.cwiseMin(goal_.pos), start_.pos.cwiseMax(goal_.pos)};
   for (const Vec3& p : in.reference.positions) {
@@ -95,21 +162,24 @@ Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& 
   box.lo.array() -= params_.bounding_margin;
   box.hi.array() += params_.bounding_margin;
   polys_.clear();
-  for (const Polytope& p : polys) polys_.push_back(clipToBox(p, box));
+  for (const Polytope& p : in.corridor.polytopes) polys_.push_back(clipToBox(p, box));
+}
 
+Result<bool> GcopterProblem::checkEndpoints() const {
   const double vs = polys_.front().violation(start_.pos);
   const double vg = polys_.back().violation(goal_.pos);
+  std::ostringstream os;
   if (vs > params_.endpoint_tol) {
-    std::ostringstream os;
     os << "gcopter: start lies " << vs << " m outside the first polytope";
-    return R::failure(Status::kInfeasible, os.str());
-  }
-  if (vg > params_.endpoint_tol) {
-    std::ostringstream os;
+  } else if (vg > params_.endpoint_tol) {
     os << "gcopter: goal lies " << vg << " m outside the last polytope";
-    return R::failure(Status::kInfeasible, os.str());
+  } else {
+    return Result<bool>::success(true);
   }
+  return Result<bool>::failure(Status::kInfeasible, os.str());
+}
 
+void GcopterProblem::setupPenalties(const BackEndInput& in) {
   pen_ = PenaltySetup();
   pen_.samples = params_.samples_per_piece;
   pen_.smoothing = params_.smoothing;
@@ -124,53 +194,20 @@ Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& 
   pen_.body_rate_max = params_.max_body_rate;
   pen_.tilt_max = params_.max_tilt;
   pen_.vehicle = in.vehicle;
+}
 
-  // Overlap vertices by (polytope, polytope) of the input order, computed once. The overlap
-  // is closed by the box faces of polys_[a] only (a second copy of the box doubled the work
-  // of the O(m^3) enumeration for the same vertices, found in the same order).
-  std::map<std::pair<int, int>, Result<Eigen::Matrix3Xd>> overlap_cache;
-  auto overlap = [&](int a, int b) -> const Result<Eigen::Matrix3Xd>& {
-    auto it = overlap_cache.find({a, b});
-    if (it == overlap_cache.end()) {
-      // Faces of one polytope that hold on the other's axis-aligned bounds are redundant in
-      // the overlap; dropping them first cut the O(m^3) enumeration's faces from 48 to 36
-      // on maze corridors (the same vertices: the faces that bound `both` are kept, so the
-      // reduced set lies in it, where the dropped faces hold).
-      const Box ba = axisBounds(polys_[a]), bb = axisBounds(polys_[b]);
-      const Box both{ba.lo.cwiseMax(bb.lo), ba.hi.cwiseMin(bb.hi)};
-      const Polytope reduced =
-          intersect(keepFacesCutting(polys_[a], both), keepFacesCutting(polys[b], both));
-      Result<Eigen::Matrix3Xd> v = enumerateVertices(reduced, params_.vertex_tol);
-      it = overlap_cache.emplace(std::make_pair(a, b), std::move(v)).first;
-    }
-    return it->second;
-  };
-  for (int i = 0; i + 1 < n_; ++i) {
-    const auto& v = overlap(i, i + 1);
-    if (!v.ok()) {
-      std::ostringstream os;
-      os << "gcopter: polytopes " << i << " and " << i + 1;
-      if (v.status == Status::kInfeasible) {
-        os << " do not overlap";
-      } else {
-        os << ": " << v.message;
-      }
-      return R::failure(
-          v.status == Status::kInfeasible ? Status::kInfeasible : Status::kInvalidInput, os.str());
-    }
-  }
-
-  // Shortest path through the overlaps of the kept polytopes; polytopes the path crosses for
-  // less than prune_length are dropped when their neighbours overlap (or, at the ends, when
-  // the start/goal lies in the neighbour), and the path is recomputed. Dropping a polytope
-  // only shrinks the region the trajectory may use, and removes near-zero-length pieces that
-  // make the problem very stiff.
+// Shortest path through the overlaps of the kept polytopes; polytopes the path crosses for
+// less than prune_length are dropped when their neighbours overlap (or, at the ends, when the
+// start/goal lies in the neighbour), and the path is recomputed. Dropping a polytope only
+// shrinks the region the trajectory may use, and removes near-zero-length pieces that make
+// the problem very stiff. Leaves polys_ and overlap_vertices_ to the kept polytopes.
+Result<bool> GcopterProblem::shortestPathAndPrune(OverlapCache* overlaps,
+                                                  const StopCondition& stop,
+                                                  std::vector<Vec3>* path, Eigen::VectorXd* xi) {
   std::vector<int> kept(n_);
   for (int i = 0; i < n_; ++i) kept[i] = i;
   const std::vector<Polytope> all_polys = polys_;
   std::map<std::pair<int, int>, Eigen::VectorXd> warm;  // overlap coordinates of the last pass
-  Eigen::VectorXd xi;
-  std::vector<Vec3> path;
   init_report_ = MinimizerReport();
   init_report_.status = MinimizerStatus::kConverged;
   pruned_ = 0;
@@ -181,14 +218,15 @@ Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& 
     int overlap_dim = 0;
     for (int i = 0; i + 1 < n_; ++i) {
       overlap_offset_.push_back(overlap_dim);
-      overlap_vertices_.push_back(overlap(kept[i], kept[i + 1]).value);
+      overlap_vertices_.push_back(overlaps->get(kept[i], kept[i + 1]).value);
       overlap_dim += static_cast<int>(overlap_vertices_.back().cols());
     }
-    xi.resize(overlap_dim);
+    xi->resize(overlap_dim);
     for (int i = 0; i + 1 < n_; ++i) {
       const int k = static_cast<int>(overlap_vertices_[i].cols());
       auto it = warm.find({kept[i], kept[i + 1]});
-      xi.segment(overlap_offset_[i], k) = it != warm.end() ? it->second : centroidSphereCoords(k);
+      xi->segment(overlap_offset_[i], k) =
+          it != warm.end() ? it->second : centroidSphereCoords(k);
     }
     if (overlap_dim > 0) {
       MinimizerOptions o;
@@ -199,27 +237,27 @@ Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& 
       const Objective f = [this](const Eigen::VectorXd& z, Eigen::VectorXd* g) {
         return pathLength(z, g);
       };
-      const MinimizerReport rep = minimize(params_.optimizer, f, &xi, o, stop);
+      const MinimizerReport rep = minimize(params_.optimizer, f, xi, o, stop);
       init_report_.iterations += rep.iterations;
       init_report_.evaluations += rep.evaluations;
       init_report_.status = rep.status;
       if (rep.status == MinimizerStatus::kStopped)
-        return R::failure(stop.cancelled() ? Status::kCancelled : Status::kTimeout,
-                          "gcopter: stopped during the initial guess");
+        return Result<bool>::failure(stop.cancelled() ? Status::kCancelled : Status::kTimeout,
+                                     "gcopter: stopped during the initial guess");
     }
-    path.assign(1, start_.pos);
+    path->assign(1, start_.pos);
     for (int i = 0; i + 1 < n_; ++i) {
       const int k = static_cast<int>(overlap_vertices_[i].cols());
-      path.push_back(sphereToHull(overlap_vertices_[i], xi.segment(overlap_offset_[i], k)));
-      warm[{kept[i], kept[i + 1]}] = xi.segment(overlap_offset_[i], k);
+      path->push_back(sphereToHull(overlap_vertices_[i], xi->segment(overlap_offset_[i], k)));
+      warm[{kept[i], kept[i + 1]}] = xi->segment(overlap_offset_[i], k);
     }
-    path.push_back(goal_.pos);
+    path->push_back(goal_.pos);
     if (!(params_.prune_length > 0.0) || n_ < 2) break;
     // Candidates, shortest crossing first; non-adjacent ones can go in the same pass because
     // each one's neighbours stay.
     std::vector<std::pair<double, int>> cand;
     for (int i = 0; i < n_; ++i) {
-      const double len = (path[i + 1] - path[i]).norm();
+      const double len = ((*path)[i + 1] - (*path)[i]).norm();
       if (len < params_.prune_length) cand.emplace_back(len, i);
     }
     std::sort(cand.begin(), cand.end());
@@ -235,7 +273,7 @@ Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& 
       } else if (i == n_ - 1) {
         ok = all_polys[kept[n_ - 2]].violation(goal_.pos) <= params_.endpoint_tol;
       } else {
-        ok = overlap(kept[i - 1], kept[i + 1]).ok();
+        ok = overlaps->get(kept[i - 1], kept[i + 1]).ok();
       }
       if (ok) {
         drop[i] = true;
@@ -251,8 +289,12 @@ Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& 
   }
   polys_.clear();
   for (int i : kept) polys_.push_back(all_polys[i]);
+  return Result<bool>::success(true);
+}
 
-  // Pieces per polytope, waypoint layout, and the initial guess.
+// Pieces per polytope, the waypoint layout, and the initial guess x0_.
+Result<bool> GcopterProblem::layoutPieces(const std::vector<Vec3>& path,
+                                          const Eigen::VectorXd& xi, const StopCondition& stop) {
   std::vector<int> split(n_, 1);
   poly_vertices_.assign(n_, Eigen::Matrix3Xd());
   for (int i = 0; i < n_; ++i) {
@@ -262,7 +304,7 @@ Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& 
     if (split[i] > 1) {
       auto v = enumerateVertices(polys_[i], params_.vertex_tol);
       if (!v.ok())
-        return R::failure(
+        return Result<bool>::failure(
             v.status == Status::kInfeasible ? Status::kInfeasible : Status::kInvalidInput,
             "gcopter: polytope " + std::to_string(i) + ": " + v.message);
       poly_vertices_[i] = std::move(v.value);
@@ -310,12 +352,7 @@ Result<bool> GcopterProblem::setup(const BackEndInput& in, const GcopterParams& 
   }
   for (size_t w = 0; w < waypoints_.size(); ++w)
     x0_.segment(waypoints_[w].offset, waypoints_[w].k) = xi_init[w];
-
-  Eigen::Matrix3d head, tail;
-  head << start_.pos, start_.vel, start_.acc;
-  tail << goal_.pos, goal_.vel, goal_.acc;
-  minco_.reset(head, tail, m_);
-  return R::success(true);
+  return Result<bool>::success(true);
 }
 
 Eigen::VectorXd GcopterProblem::invertSphereToHull(const Eigen::Matrix3Xd& V, const Vec3& target,

@@ -70,6 +70,16 @@ class GcopterProblem {
   const CostTerms& lastTerms() const { return terms_; }
 
  private:
+  class OverlapCache;
+  // The steps of setup(), in order.
+  Result<bool> checkInput(const BackEndInput& in);  // sets n_
+  void closePolytopes(const BackEndInput& in);      // polys_ = input closed by the box
+  Result<bool> checkEndpoints() const;              // start in the first, goal in the last
+  void setupPenalties(const BackEndInput& in);
+  Result<bool> shortestPathAndPrune(OverlapCache* overlaps, const StopCondition& stop,
+                                    std::vector<Vec3>* path, Eigen::VectorXd* xi);
+  Result<bool> layoutPieces(const std::vector<Vec3>& path, const Eigen::VectorXd& xi,
+                            const StopCondition& stop);
   // xi with sphereToHull(V, xi) ~ target (least squares from the centroid coordinates).
   Eigen::VectorXd invertSphereToHull(const Eigen::Matrix3Xd& V, const Vec3& target,
                                      const StopCondition& stop) const;
