@@ -170,8 +170,11 @@ Result<Path> DispersionFrontEnd::plan(const Problem& problem, const StopConditio
   const VoxelGrid& map = *problem.map;
   const double spacing = P.check_spacing * map.resolution();
   const double L = G.build.tile_size;
-  // Tile lattice anchored at the map origin; a 2-D graph lives at the start height.
-  Vec3 anchor = map.origin();
+  // Tile lattice anchored half a voxel inside the map origin: anchored at the origin, every
+  // tile corner (where the graph's rest vertex sits) was an exact voxel corner, on the boundary
+  // of up to eight voxels, and the corridor built on such paths changed with 1e-15 m of
+  // rounding. A 2-D graph lives at the start height.
+  Vec3 anchor = map.origin() + Vec3::Constant(0.5 * map.resolution());
   if (dim == 2) anchor.z() = start.pos.z();
   auto tileOrigin = [&](const Vec3i& k) -> Vec3 { return anchor + k.cast<double>() * L; };
   const Vec3& goal = problem.goal.pos;
@@ -361,6 +364,7 @@ Result<Path> DispersionFrontEnd::plan(const Problem& problem, const StopConditio
         } else {
           PolySegment s = edge_seg[n.edge];
           s.c.col(0) += tileOrigin(nodes[n.parent].tile);
+          s.end = n.s.pos;  // where the next segment starts, bit for bit
           segs.push_back(s);
         }
       }
@@ -375,6 +379,7 @@ Result<Path> DispersionFrontEnd::plan(const Problem& problem, const StopConditio
     if (e.edge >= 0) {
       PolySegment seg = edge_seg[e.edge];
       seg.c.col(0) += tileOrigin(nodes[e.parent].tile);
+      seg.end = nodes[e.id].s.pos;
       ++edges_checked;
       if (checkSegment(seg, map, lim, spacing, &chord_checks) != SegmentCheck::kFree) {
         ++edges_rejected;

@@ -20,7 +20,7 @@ Vec3 PolySegment::eval(double t, int derivative) const {
 
 State PolySegment::state(double t) const {
   State s;
-  s.pos = eval(t, 0);
+  s.pos = position(t);
   s.vel = eval(t, 1);
   s.acc = eval(t, 2);
   s.t = t;
@@ -82,6 +82,7 @@ PolySegment quinticConnection(const State& from, const State& to, double duratio
   seg.c.col(4) = (-30 * dp + (14 * to.vel + 16 * from.vel) * T + (3 * from.acc - 2 * to.acc) * T2) /
                  (2 * T4);
   seg.c.col(5) = (12 * dp - 6 * (to.vel + from.vel) * T - (from.acc - to.acc) * T2) / (2 * T5);
+  seg.end = to.pos;
   return seg;
 }
 
@@ -158,7 +159,7 @@ SegmentCheck checkSegment(const PolySegment& seg, const VoxelGrid& map,
   Vec3 prev = seg.eval(0.0);
   if (map.pointCollides(prev)) return SegmentCheck::kCollision;
   for (size_t i = 1; i < ts.size(); ++i) {
-    const Vec3 q = seg.eval(ts[i]);
+    const Vec3 q = seg.position(ts[i]);
     if (checks) ++*checks;
     if (segmentCollidesConservative(map, prev, q)) return SegmentCheck::kCollision;
     prev = q;
@@ -185,7 +186,7 @@ Path sampleSegments(const State& start, const std::vector<PolySegment>& segments
     const size_t m = std::max<size_t>(1, static_cast<size_t>(std::floor(dt / (seg.duration / n))));
     size_t prev = 0;
     for (size_t i = std::min(m, n);; i = std::min(i + m, n)) {
-      const Vec3 q = seg.eval(fine[i]);
+      const Vec3 q = seg.position(fine[i]);
       if (segmentCollidesConservative(map, path.positions.back(), q))
         for (size_t k = prev + 1; k < i; ++k) push(seg.state(fine[k]), t0 + fine[k]);
       push(seg.state(fine[i]), t0 + fine[i]);

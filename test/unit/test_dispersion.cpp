@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 
+#include "episode_test_util.h"
 #include "kino_test_util.h"
 #include "quadplan/frontend/dispersion.h"
 
@@ -215,6 +216,36 @@ TEST(Dispersion, PlansFromAMovingStartWithTheDefault3dGraph) {
   EXPECT_EQ(r.value.accelerations[0], p.start.acc);
   EXPECT_GT(r.stats.at("graph_edges"), 0);
   EXPECT_EQ(fe.graph()->build.dimension, 3);
+}
+
+TEST(Dispersion, ChainedSegmentsMeetAtTheExactNodePositions) {
+  // A lattice vertex on an exact voxel corner (tile origins sit on voxel boundaries): the
+  // previous edge's polynomial evaluated at its end is 1e-15 m off that vertex, and the chord
+  // from there to the next sample crossed the corner into occupied voxels that the checked
+  // chords (from the exact vertex) never touched. The corridor stage refused the path
+  // ("path segment ending at point 23 collides with the map", generated obstacle map 1000038).
+  // Every output chord must be free under the corridor's own test, on that map and others.
+  PipelineConfig cfg;
+  cfg.pipeline.frontend_timeout = 5.0;
+  for (uint64_t seed : {1000038ull, 1000003ull, 1000010ull}) {
+    GeneratedMap gm;
+    const PlanningMap pm = testing_util::planningMapOfGenerated("obstacles", seed, cfg, &gm);
+    auto fe = frontEndRegistry().create("dispersion");
+    ASSERT_EQ(fe->configure(cfg.plannerYaml("dispersion")), "");
+    State start, goal;
+    start.pos = gm.start.pos;
+    goal.pos = gm.goal.pos;
+    const auto path = runFrontEndStage(*fe, pm, start, goal, seed, cfg);
+    ASSERT_TRUE(path.ok()) << seed << ": " << path.message;
+    for (size_t i = 1; i < path.value.size(); ++i)
+      ASSERT_FALSE(pm.inflated->segmentCollides(path.value.positions[i - 1],
+                                                path.value.positions[i]))
+          << "map " << seed << ", chord ending at point " << i;
+    auto gen = corridorRegistry().create(cfg.pipeline.corridor);
+    gen->configure(cfg.plannerYaml(cfg.pipeline.corridor));
+    const auto corridor = runCorridorStage(*gen, path.value, pm, cfg);
+    EXPECT_NE(corridor.status, Status::kInvalidInput) << seed << ": " << corridor.message;
+  }
 }
 
 // Relative graph names resolve against $QUADPLAN_DATA_DIR first, then the source maps/;

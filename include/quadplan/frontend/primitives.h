@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "quadplan/core/limits.h"
@@ -21,9 +22,16 @@ namespace quadplan {
 struct PolySegment {
   Eigen::Matrix<double, 3, 6> c = Eigen::Matrix<double, 3, 6>::Zero();
   double duration = 0.0;  // [s]
+  // The exact end position where the segment is built to meet one (quinticConnection's
+  // target, a graph node), NaN otherwise. The polynomial at `duration` misses it by rounding
+  // (~1e-15 m), and a chord from that point can cross a voxel corner the checked chords from
+  // the exact point do not; position() and state() return it at the end, so chained segments
+  // meet bit for bit where the next one starts.
+  Vec3 end = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
 
   Vec3 eval(double t, int derivative = 0) const;
-  State state(double t) const;  // pos, vel, acc at t (State::t = t)
+  Vec3 position(double t) const { return t >= duration && end.allFinite() ? end : eval(t); }
+  State state(double t) const;  // position(t), vel, acc at t (State::t = t)
   // Upper bound of the speed over [0, duration] (sum of |derivative coefficient| terms).
   double speedBound() const;
   // Upper bound of the path length over [0, duration] (sampled speeds + an acceleration bound
