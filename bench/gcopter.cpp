@@ -279,6 +279,20 @@ int productMain(int maps, int repeats, const std::string& types, const std::stri
                  (cfg_a.ok() ? cfg_b : cfg_a).message.c_str());
     return 2;
   }
+  // Planner sections are YAML text until a planner reads them: configure both here, so that a
+  // bad value is an error, not a default silently used.
+  for (const auto* c : {&cfg_a, &cfg_b}) {
+    std::string err = backEndRegistry().create("gcopter")->configure(c->value.plannerYaml("gcopter"));
+    if (err.empty())
+      err = corridorRegistry()
+                .create(c->value.pipeline.corridor)
+                ->configure(c->value.plannerYaml(c->value.pipeline.corridor));
+    if (!err.empty()) {
+      std::fprintf(stderr, "bench_gcopter: error: %s: %s\n",
+                   c == &cfg_a ? "--config" : "--compare", err.c_str());
+      return 2;
+    }
+  }
   const bool paired = !compare_yaml.empty();
   int invalid = 0;
   double load[3] = {0, 0, 0};
