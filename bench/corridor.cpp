@@ -1,11 +1,15 @@
 // Corridor benchmark on the product's inputs: maps from generateMap() (same seeds and maze
-// spread as bench_stages), buildPlanningMap(), the JPS stage's timed path, then the corridor
-// stage (runCorridorStage, as the pipeline runs it) R times per map. Prints per map type and
+// spread as bench_stages), buildPlanningMap(), a front-end stage's timed path (JPS unless
+// --frontend), then the corridor stage (runCorridorStage, as the pipeline runs it) R times per map. Prints per map type and
 // variant the median of per-map medians (wall and thread CPU time), the p90 and max, and the
 // corridor statistics; every corridor is re-checked (path inside, no occupied voxel centre of
 // the inflated map inside any polytope, consecutive overlaps >= min_overlap_radius).
 //   bench_corridor [--maps N] [--repeats R] [--types maze,obstacles,real] [--realmaps DIR]
 //                  [--config YAML] [--dump FILE] [--frontend-timeout S] [--corridor-timeout S]
+//                  [--frontend NAME] [--pipeline YAML] [--variants default,no_prune,voxels]
+// --config: the corridor generator's YAML (replaces the pipeline's); --pipeline: a pipeline
+// document (PipelineConfig::fromYaml, e.g. "sst: {max_iterations: 3000, time_budget: 100}" for
+// reproducible SST paths) applied before the timeouts.
 // --dump writes every default-variant corridor (faces at full precision) for A/B equality checks.
 // --frontend-timeout / --corridor-timeout lift the stage budgets (pipeline.frontend_timeout,
 // corridor_timeout) so that valgrind runs plan the same paths and finish every corridor.
@@ -15,6 +19,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <cmath>
 #include <cstring>
 #include <memory>
 #include <sstream>
@@ -25,6 +30,7 @@
 #include "product_cases.h"
 #include "quadplan/core/log.h"
 #include "quadplan/corridor/corridor_generator.h"
+#include "quadplan/corridor/ellipsoid_decomposition.h"
 #include "quadplan/corridor/polytope_utils.h"
 
 using namespace quadplan;
@@ -34,8 +40,11 @@ using bench::quantile;
 namespace {
 
 
-// "" if the corridor keeps its guarantees, else what is wrong.
-std::string recheck(const Corridor& c, const Path& path, const VoxelGrid& map, double min_overlap) {
+// "" if the corridor keeps its guarantees, else what is wrong. The path may leave the corridor
+// by path_tol (the corridor's seed_tolerance: it contains the simplified seed polyline, which
+// stays within that distance of the path), measured as the largest face violation.
+std::string recheck(const Corridor& c, const Path& path, const VoxelGrid& map, double min_overlap,
+                    double path_tol) {
   for (size_t i = 0; i + 1 < path.size(); ++i) {
     bool in = false;
     for (const Polytope& P : c.polytopes) {
@@ -52,9 +61,9 @@ std::string recheck(const Corridor& c, const Path& path, const VoxelGrid& map, d
       const int n = 1 + static_cast<int>((b - a).norm() / 0.01);
       for (int k = 0; k <= n; ++k) {
         const Vec3 p = a + (b - a) * (static_cast<double>(k) / n);
-        bool pin = false;
-        for (const Polytope& P : c.polytopes) pin = pin || P.contains(p, 1e-6);
-        if (!pin) return "path point outside the corridor";
+        double v = INFINITY;
+        for (const Polytope& P : c.polytopes) v = std::min(v, P.violation(p));
+        if (!(v <= path_tol + 1e-6)) return "path point outside the corridor";
       }
     }
   }
@@ -78,11 +87,17 @@ std::string recheck(const Corridor& c, const Path& path, const VoxelGrid& map, d
   return "";
 }
 
+double seedTolerance(const CorridorGenerator& gen) {
+  const auto* e = dynamic_cast<const EllipsoidDecomposition*>(&gen);
+  return e ? e->params().seed_tolerance : 0.0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int maps = 10, repeats = 3;
   std::string config, types = "maze,obstacles", realmaps = "../shared/realmaps", dump;
+  std::string frontend = "jps", pipeline_yaml, variant_names = "default,no_prune,voxels";
   double frontend_timeout = 0.0, corridor_timeout = 0.0;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--maps")) maps = std::atoi(argv[i + 1]);
@@ -93,6 +108,9 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--dump")) dump = argv[i + 1];
     else if (!std::strcmp(argv[i], "--frontend-timeout")) frontend_timeout = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--corridor-timeout")) corridor_timeout = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--frontend")) frontend = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--pipeline")) pipeline_yaml = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--variants")) variant_names = argv[i + 1];
     else {
       std::fprintf(stderr, "bench_corridor: error: unknown option %s\n", argv[i]);
       return 2;
@@ -112,13 +130,25 @@ int main(int argc, char** argv) {
   double load[3] = {0, 0, 0};
   getloadavg(load, 3);
   PipelineConfig cfg;
+  if (!pipeline_yaml.empty()) {
+    auto parsed = PipelineConfig::fromYaml(pipeline_yaml);
+    if (!parsed.ok()) {
+      std::fprintf(stderr, "bench_corridor: error: --pipeline: %s\n", parsed.message.c_str());
+      return 2;
+    }
+    cfg = parsed.value;
+  }
+  if (!frontEndRegistry().has(frontend)) {
+    std::fprintf(stderr, "bench_corridor: error: unknown front-end %s\n", frontend.c_str());
+    return 2;
+  }
   if (frontend_timeout > 0.0) cfg.pipeline.frontend_timeout = frontend_timeout;
   if (corridor_timeout > 0.0) cfg.pipeline.corridor_timeout = corridor_timeout;
   const std::vector<bench::ProductCase> cases =
-      bench::productCases(type_list, maps, realmaps, cfg);
-  std::printf("bench_corridor: %zu generated maps (JPS stage paths), %d runs each; load average "
+      bench::productCases(type_list, maps, realmaps, cfg, 1, frontend);
+  std::printf("bench_corridor: %zu generated maps (%s stage paths), %d runs each; load average "
               "%.2f %.2f %.2f\n",
-              cases.size(), repeats, load[0], load[1], load[2]);
+              cases.size(), frontend.c_str(), repeats, load[0], load[1], load[2]);
   std::printf("%-10s %-8s %5s %9s %8s %8s %8s %10s %9s %6s %7s %9s %10s\n", "map", "variant", "ok",
               "wall[ms]", "cpu[ms]", "p90[ms]", "max[ms]", "polytopes", "unpruned", "grown", "faces",
               "obstacles", "overlap[m]");
@@ -132,6 +162,8 @@ int main(int argc, char** argv) {
   FILE* dump_file = dump.empty() ? nullptr : std::fopen(dump.c_str(), "w");
   for (const std::string& type : type_list) {
     for (const Variant& v : variants) {
+      if (("," + variant_names + ",").find("," + std::string(v.name) + ",") == std::string::npos)
+        continue;
       auto gen = corridorRegistry().create(cfg.pipeline.corridor);
       std::string yaml = config.empty() ? cfg.plannerYaml(cfg.pipeline.corridor) : config;
       if (!gen->configure(yaml).empty() || !gen->configure(v.yaml).empty()) continue;
@@ -159,7 +191,7 @@ int main(int argc, char** argv) {
         }
         if (!r.ok()) continue;
         const std::string err =
-            recheck(r.value, c.path, *c.map.inflated, 0.01);
+            recheck(r.value, c.path, *c.map.inflated, 0.01, seedTolerance(*gen));
         if (!err.empty() && std::string(v.name) != "voxels") {
           ++bad;
           std::fprintf(stderr, "bench_corridor: %s seed %llu (%s): %s\n", type.c_str(),
