@@ -10,7 +10,8 @@
 // --config: the corridor generator's YAML (replaces the pipeline's); --pipeline: a pipeline
 // document (PipelineConfig::fromYaml, e.g. "sst: {max_iterations: 3000, time_budget: 100}" for
 // reproducible SST paths) applied before the timeouts.
-// --dump writes every default-variant corridor (faces at full precision) for A/B equality checks.
+// --dump writes every corridor of the variants run (faces and time windows at full precision) for
+// A/B equality checks.
 // --frontend-timeout / --corridor-timeout lift the stage budgets (pipeline.frontend_timeout,
 // corridor_timeout) so that valgrind runs plan the same paths and finish every corridor.
 // "obstacles" is the corridor's stat: surface voxel centres its plane step examined (since the
@@ -179,10 +180,13 @@ int main(int argc, char** argv) {
           w.push_back(r.stats["time"]);
           u.push_back(r.stats["cpu_time"]);
         }
-        if (dump_file && v.yaml == std::string("")) {
-          std::fprintf(dump_file, "%s %llu status %d polytopes %zu\n", type.c_str(),
+        if (dump_file) {
+          std::fprintf(dump_file, "%s %s %llu status %d polytopes %zu\n", type.c_str(), v.name,
                        static_cast<unsigned long long>(c.seed), static_cast<int>(r.status),
                        r.ok() ? r.value.size() : 0);
+          if (r.ok())
+            for (const auto& w : r.value.time_windows)
+              std::fprintf(dump_file, "window %.17g %.17g\n", w.first, w.second);
           if (r.ok())
             for (const Polytope& P : r.value.polytopes)
               for (int f = 0; f < P.numFaces(); ++f)

@@ -757,17 +757,18 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
   std::vector<Vec3> pts;
   for (size_t i = 0; i < path.size(); ++i) {
     const Vec3& q = path.positions[i];
-    std::ostringstream os;
+    // The message stream only on failure: constructing one per point (its locale set-up) was
+    // 5 % of the corridor's instructions on SST's 600-point references.
+    auto fail = [&](Status st, const char* what) {
+      std::ostringstream os;
+      os << "corridor: path point " << i << " " << q.transpose() << what;
+      return R::failure(st, os.str());
+    };
     if (!q.allFinite()) return R::failure(Status::kInvalidInput, "corridor: non-finite point");
-    if (!map.inBounds(q)) {
-      os << "corridor: path point " << i << " " << q.transpose() << " is outside the map";
-      return R::failure(Status::kOutOfBounds, os.str());
-    }
-    if (map.pointCollides(q)) {
-      os << "corridor: path point " << i << " " << q.transpose() << " is in collision";
-      return R::failure(Status::kInvalidInput, os.str());
-    }
+    if (!map.inBounds(q)) return fail(Status::kOutOfBounds, " is outside the map");
+    if (map.pointCollides(q)) return fail(Status::kInvalidInput, " is in collision");
     if (!pts.empty() && map.segmentCollides(pts.back(), q)) {
+      std::ostringstream os;
       os << "corridor: path segment ending at point " << i << " collides with the map";
       return R::failure(Status::kInvalidInput, os.str());
     }
