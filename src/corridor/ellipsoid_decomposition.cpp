@@ -102,7 +102,9 @@ class RowCache {
         cur_(static_cast<size_t>(std::max(dims_.x(), 0)) + 2) {
     // Room for every row: growing the pool reallocated and copied it, and each fresh block
     // page-faulted again (measured: +0.3 ms on the real windows, whose boxes span the map).
-    pool_.reserve(static_cast<size_t>(std::max<int64_t>(map.numVoxels(), 0)));
+    // Left uninitialised (only classified flags are read unmasked) with 8 bytes of padding
+    // for the last row's word reads.
+    pool_.reset(new uint8_t[static_cast<size_t>(std::max<int64_t>(map.numVoxels(), 0)) + 8]);
   }
 
   // Flags of map row (j, k) with x indices [u, v] classified (and the rest of the hull); a row
@@ -114,7 +116,6 @@ class RowCache {
       slot_[r] = static_cast<int>(done_.size());
       done_.emplace_back();
       interior_.push_back(0);
-      pool_.resize(pool_.size() + dims_.x());
     }
     const size_t sl = static_cast<size_t>(slot_[r]);
     Span& d = done_[sl];
@@ -133,7 +134,7 @@ class RowCache {
       d.lo = std::min(d.lo, u);
       d.hi = std::max(d.hi, v);
     }
-    return pool_.data() + sl * dims_.x();
+    return pool_.get() + sl * dims_.x();
   }
   // Whether row (j, k) may have an interior voxel in x indices s: false only if the classified
   // part of the row covers s and has no interior voxel.
@@ -151,7 +152,7 @@ class RowCache {
     const int64_t sy = dims_.x(), sz = static_cast<int64_t>(dims_.x()) * dims_.y();
     const int64_t base = k * sz + j * sy;
     const int n = v - u + 1;
-    uint8_t* __restrict out = pool_.data() + sl * dims_.x() + u;
+    uint8_t* __restrict out = pool_.get() + sl * dims_.x() + u;
     {
       // A span without an occupied voxel is free.
       const uint8_t* __restrict r = occ + base + u;
@@ -199,7 +200,8 @@ class RowCache {
   Vec3i dims_;
   std::vector<int> slot_;  // per map row: its index in done_ / interior_ / pool_, or -1
   std::vector<Span> done_;
-  std::vector<uint8_t> interior_, pool_, ones_, cur_;
+  std::vector<uint8_t> interior_, ones_, cur_;
+  std::unique_ptr<uint8_t[]> pool_;  // the flags of row slot sl at sl * dims_.x()
 };
 
 // Indices of the points of p kept as seed vertices: from each kept point i, the farthest j
@@ -241,21 +243,28 @@ class LocalBox {
   LocalBox(RowCache* cache, const VoxelGrid& map, const Vec3i& lo, const Vec3i& hi)
       : cache_(*cache), lo_(lo), hi_(hi) {
     res_ = map.resolution();
+    inv_res_ = 1.0 / res_;
     c0_ = map.origin() + Vec3::Constant(0.5 * res_);
   }
   double res() const { return res_; }
   const Vec3& firstCentre() const { return c0_; }  // centre of voxel (0, 0, 0)
 
   // Index interval of the voxel centres x with xlo <= x <= xhi (widened by one voxel against
-  // rounding: callers test the points exactly), clipped to the box.
+  // rounding: callers test the points exactly, so a product by 1 / res instead of the
+  // division is as good), clipped to the box. Two divisions and the floor / ceil sequences
+  // per row were a fifth of the gathering's time.
   Span span(double xlo, double xhi) const {
     Span s;
     if (!(xlo <= xhi)) return s;
     // Clamped in double before the cast: bounds from near-zero normals are far outside int.
-    s.lo = static_cast<int>(std::clamp(std::floor((xlo - c0_.x()) / res_) - 1.0,
-                                       double(lo_.x()), double(hi_.x()) + 1.0));
-    s.hi = static_cast<int>(std::clamp(std::ceil((xhi - c0_.x()) / res_) + 1.0,
-                                       double(lo_.x()) - 1.0, double(hi_.x())));
+    // floor(t) - 1 clipped to [lo, hi + 1], ceil(t) + 1 clipped to [lo - 1, hi].
+    const double tl = std::clamp((xlo - c0_.x()) * inv_res_, lo_.x() + 1.0, hi_.x() + 2.0);
+    const double th = std::clamp((xhi - c0_.x()) * inv_res_, lo_.x() - 2.0, hi_.x() - 1.0);
+    int il = static_cast<int>(tl), ih = static_cast<int>(th);  // truncation towards zero
+    il -= il > tl;
+    ih += ih < th;
+    s.lo = il - 1;
+    s.hi = ih + 1;
     return s;
   }
   bool mayHaveInterior(int j, int k, Span s) const { return cache_.mayHaveInterior(j, k, s); }
@@ -269,33 +278,33 @@ class LocalBox {
     // relies on the hull holding the last shell's spans).
     const uint8_t* fl = cache_.ensure(j, k, s.lo, s.hi, hi_.x() - lo_.x() + 1);
     const double y = c0_.y() + j * res_, z = c0_.z() + k * res_;
-    // Flags are 0, 1, 2: bit want - 1 of every byte, 8 bytes at a time.
+    // Flags are 0, 1, 2: bit want - 1 of every byte, 8 bytes at a time; the last word's bytes
+    // past s.hi (the next flags, or the pool's padding) are masked off.
     const uint64_t mask = 0x0101010101010101ULL << (want - 1);
-    int i = s.lo;
-    for (; i + 8 <= s.hi + 1; i += 8) {
+    for (int i = s.lo; i <= s.hi; i += 8) {
       uint64_t w;
       std::memcpy(&w, fl + i, 8);
       w &= mask;
+      const int left = s.hi + 1 - i;
+      if (left < 8) w &= (uint64_t{1} << (8 * left)) - 1;
       while (w) {
         const int t = i + __builtin_ctzll(w) / 8;
         f(c0_.x() + t * res_, y, z);
         w &= w - 1;
       }
     }
-    for (; i <= s.hi; ++i)
-      if (fl[i] == want) f(c0_.x() + i * res_, y, z);
   }
 
  private:
   RowCache& cache_;
   Vec3i lo_, hi_;
-  double res_ = 1.0;
+  double res_ = 1.0, inv_res_ = 1.0;
   Vec3 c0_;
 };
 
 // x-interval of the row (y, z) inside the quadric (p - c)^T M (p - c) <= D (M symmetric
-// positive definite); false if the row misses it.
-bool quadricRow(const Eigen::Matrix3d& M, const Vec3& c, double D, double y, double z,
+// positive definite, ia = 1 / M(0, 0)); false if the row misses it.
+bool quadricRow(const Eigen::Matrix3d& M, double ia, const Vec3& c, double D, double y, double z,
                 double* xlo, double* xhi) {
   const double dy = y - c.y(), dz = z - c.z();
   const double a = M(0, 0), b = M(0, 1) * dy + M(0, 2) * dz;
@@ -303,8 +312,8 @@ bool quadricRow(const Eigen::Matrix3d& M, const Vec3& c, double D, double y, dou
   const double disc = b * b - a * q;
   if (!(disc >= 0.0)) return false;
   const double s = std::sqrt(disc);
-  *xlo = c.x() + (-b - s) / a;
-  *xhi = c.x() + (-b + s) / a;
+  *xlo = c.x() + (-b - s) * ia;
+  *xhi = c.x() + (-b + s) * ia;
   return true;
 }
 
@@ -323,8 +332,13 @@ struct Planes {
   static constexpr double kMinNx = 1e-6;
   std::vector<double> ua, ub, uc, la, lb, lc;
   std::vector<size_t> flat;
+  // The rows come slice by slice (z fixed): uz = ua + uc z and lz = la + lc z are formed once
+  // per slice, and a row costs one product and one sum per plane.
+  std::vector<double> uz, lz;
+  double slice_z = kInf;
   void prepare() {
     ua.clear(), ub.clear(), uc.clear(), la.clear(), lb.clear(), lc.clear(), flat.clear();
+    slice_z = kInf;
     for (size_t pl = 0; pl < normal.size(); ++pl) {
       const Vec3& n = normal[pl];
       const double r = lim[pl] + kRowSlack;
@@ -339,8 +353,17 @@ struct Planes {
   }
   // x-interval of the row (y, z) admitted by every prepared plane, widened by kRowSlack (and
   // the rounding of the prepared form, < 1e-7 m) so it holds every point the exact test keeps;
-  // false if empty. An interval narrower than its rounding comes back as one point.
-  bool row(double y, double z, double* xlo, double* xhi) const {
+  // false if empty. An interval narrower than its rounding comes back as one point. Callers
+  // widen it by a voxel and test every point they keep exactly, so the rounding of the bound
+  // (here: the order of the sums) never changes which points are kept.
+  bool row(double y, double z, double* xlo, double* xhi) {
+    if (z != slice_z) {
+      slice_z = z;
+      uz.resize(ua.size());
+      lz.resize(la.size());
+      for (size_t i = 0; i < ua.size(); ++i) uz[i] = ua[i] + uc[i] * z;
+      for (size_t i = 0; i < la.size(); ++i) lz[i] = la[i] + lc[i] * z;
+    }
     double lo = -kInf, hi = kInf;
     for (size_t pl : flat) {
       const Vec3& n = normal[pl];
@@ -352,8 +375,13 @@ struct Planes {
       else if (!(r > 0.0))
         return false;
     }
-    for (size_t i = 0; i < ua.size(); ++i) hi = std::min(hi, ua[i] + ub[i] * y + uc[i] * z);
-    for (size_t i = 0; i < la.size(); ++i) lo = std::max(lo, la[i] + lb[i] * y + lc[i] * z);
+    const size_t nu = uz.size(), nl = lz.size();
+    const double* __restrict u0 = uz.data();
+    const double* __restrict u1 = ub.data();
+    const double* __restrict l0 = lz.data();
+    const double* __restrict l1 = lb.data();
+    for (size_t i = 0; i < nu; ++i) hi = std::min(hi, u0[i] + u1[i] * y);
+    for (size_t i = 0; i < nl; ++i) lo = std::max(lo, l0[i] + l1[i] * y);
     if (!(lo <= hi + 1e-6)) return false;
     if (lo > hi) lo = hi = 0.5 * (lo + hi);
     *xlo = lo;
@@ -538,11 +566,12 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
     out->clear();
     planes.prepare();
     const double Dq = D * (1.0 + 1e-6) + 1e-9;
+    const double Qia = 1.0 / Q(0, 0);
     const double ey = std::sqrt(Dq * Qi.y()) * (1.0 + 1e-9), ez = std::sqrt(Dq * Qi.z()) * (1.0 + 1e-9);
     forRows(
         [&](int j, int k, double y, double z) {
           double xlo = -inf, xhi = inf;
-          if (std::isfinite(D) && !quadricRow(Q, c, Dq, y, z, &xlo, &xhi)) return;
+          if (std::isfinite(D) && !quadricRow(Q, Qia, c, Dq, y, z, &xlo, &xhi)) return;
           double plo, phi;
           if (!planes.row(y, z, &plo, &phi)) return;
           local.visit(j, k, local.span(std::max(xlo, plo), std::min(xhi, phi)), 1,
