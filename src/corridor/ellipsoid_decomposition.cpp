@@ -356,7 +356,10 @@ struct Planes {
   // false if empty. An interval narrower than its rounding comes back as one point. Callers
   // widen it by a voxel and test every point they keep exactly, so the rounding of the bound
   // (here: the order of the sums) never changes which points are kept.
-  bool row(double y, double z, double* xlo, double* xhi) {
+  // On false, *excess is by how much the row misses: lo - hi - 1e-6, or -r for a plane with
+  // n.x = 0 (either is >= 0). Along the rows of one z slice the exact excess (the computed
+  // terms evaluated without rounding) is a convex function of y, the maximum of affine ones.
+  bool row(double y, double z, double* xlo, double* xhi, double* excess) {
     if (z != slice_z) {
       slice_z = z;
       uz.resize(ua.size());
@@ -372,8 +375,10 @@ struct Planes {
         hi = std::min(hi, r / n.x());
       else if (n.x() < 0.0)
         lo = std::max(lo, r / n.x());
-      else if (!(r > 0.0))
+      else if (!(r > 0.0)) {
+        *excess = -r;
         return false;
+      }
     }
     const size_t nu = uz.size(), nl = lz.size();
     const double* __restrict u0 = uz.data();
@@ -382,7 +387,10 @@ struct Planes {
     const double* __restrict l1 = lb.data();
     for (size_t i = 0; i < nu; ++i) hi = std::min(hi, u0[i] + u1[i] * y);
     for (size_t i = 0; i < nl; ++i) lo = std::max(lo, l0[i] + l1[i] * y);
-    if (!(lo <= hi + 1e-6)) return false;
+    if (!(lo <= hi + 1e-6)) {
+      *excess = lo - hi - 1e-6;
+      return false;
+    }
     if (lo > hi) lo = hi = 0.5 * (lo + hi);
     *xlo = lo;
     *xhi = hi;
@@ -396,6 +404,7 @@ struct Planes {
 struct Scratch {
   Points all, ball, inside, pts, reached;
   std::vector<double> dist, fit_dist;
+  std::vector<uint8_t> keep;
   Planes planes;
 };
 
@@ -543,9 +552,20 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
   const Vec3 c0 = local.firstCentre();
   constexpr double inf = std::numeric_limits<double>::infinity();
   // f(j, k, y, z) for every row of the box whose centre line has y in [ylo, yhi] and z in
-  // [zlo, zhi] (widened by a voxel).
+  // [zlo, zhi] (widened by a voxel), except the rows that the planes provably reject: f returns
+  // -inf where Planes::row() admitted the row, its excess where it rejected it (NaN where it
+  // was not asked). Along a slice the exact excess is convex in y, so once it has been <= 0
+  // (up to rounding) and then exceeds kStopExcess, it exceeds 0 at every later row of the
+  // slice: the rest of the slice is skipped. The margin is far above the rounding of the
+  // excess (< 1e-7 m for the extreme prepared coefficients of |n.x| = 1e-6), so the skipped
+  // rows are exactly rows that row() would reject; on mazes a third to half of a box's rows
+  // lie beyond the polytope's. With `probe` (the planes f asks, if any), the rows before a
+  // slice's first admitted one are skipped the same way: from the previous slice's first
+  // admitted row (first: the row of y = hint_y), if the probe admits it, downwards until the
+  // excess exceeds kStopExcess. f still sees the rows in increasing j.
+  constexpr double kStopExcess = 1e-3;  // [m]
   auto forRows = [&](auto&& f, double ylo = -kInf, double yhi = kInf, double zlo = -kInf,
-                     double zhi = kInf) {
+                     double zhi = kInf, Planes* probe = nullptr, double hint_y = 0.0) {
     auto range = [&](double l, double h, double o, int il, int ih, int* a, int* b) {
       *a = static_cast<int>(std::clamp(std::floor((l - o) / res) - 1.0, double(il), ih + 1.0));
       *b = static_cast<int>(std::clamp(std::ceil((h - o) / res) + 1.0, il - 1.0, double(ih)));
@@ -553,8 +573,32 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
     int j0, j1, k0, k1;
     range(ylo, yhi, c0.y(), lo.y(), hi.y(), &j0, &j1);
     range(zlo, zhi, c0.z(), lo.z(), hi.z(), &k0, &k1);
-    for (int k = k0; k <= k1; ++k)
-      for (int j = j0; j <= j1; ++j) f(j, k, c0.y() + j * res, c0.z() + k * res);
+    const bool probing = probe && probe->size() > 0;
+    int hint = probing ? static_cast<int>(std::clamp(std::floor((hint_y - c0.y()) * (1.0 / res)),
+                                                     double(j0), double(j1)))
+                       : j0;
+    for (int k = k0; k <= k1; ++k) {
+      const double z = c0.z() + k * res;
+      int start = j0;
+      double xl, xh, e;
+      if (probing && hint > j0 && probe->row(c0.y() + hint * res, z, &xl, &xh, &e)) {
+        start = hint - 1;
+        while (start >= j0 && (probe->row(c0.y() + start * res, z, &xl, &xh, &e) ||
+                               !(e > kStopExcess)))
+          --start;
+        ++start;
+      }
+      bool admitted = false;
+      for (int j = start; j <= j1; ++j) {
+        e = f(j, k, c0.y() + j * res, z);
+        if (e > kStopExcess) {
+          if (admitted) break;
+        } else if (e == -kInf) {
+          if (!admitted) hint = j;
+          admitted = true;
+        }
+      }
+    }
   };
   Planes& planes = ws->planes;
   planes.clear();
@@ -571,13 +615,15 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
     forRows(
         [&](int j, int k, double y, double z) {
           double xlo = -inf, xhi = inf;
-          if (std::isfinite(D) && !quadricRow(Q, Qia, c, Dq, y, z, &xlo, &xhi)) return;
-          double plo, phi;
-          if (!planes.row(y, z, &plo, &phi)) return;
+          if (std::isfinite(D) && !quadricRow(Q, Qia, c, Dq, y, z, &xlo, &xhi))
+            return std::numeric_limits<double>::quiet_NaN();
+          double plo, phi, excess;
+          if (!planes.row(y, z, &plo, &phi, &excess)) return excess;
           local.visit(j, k, local.span(std::max(xlo, plo), std::min(xhi, phi)), 1,
                       [&](double x, double yy, double zz) { out->push(x, yy, zz); });
+          return -kInf;
         },
-        c.y() - ey, c.y() + ey, c.z() - ez, c.z() + ez);
+        c.y() - ey, c.y() + ey, c.z() - ez, c.z() + ez, &planes, c.y());
   };
 
   const double len = (b - a).norm();
@@ -688,20 +734,32 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
     else
       gather(M, Mi, E.c, D, &pts);
     ellipsoidDist2(E, pts, &dist);
-    // Exactly this shell's obstacles that no plane cuts off.
-    size_t k = 0;
-    for (size_t i = 0; i < pts.size(); ++i) {
-      const double x = pts.x[i], y = pts.y[i], z = pts.z[i];
-      bool keep = dist[i] > inner && dist[i] <= D;
-      for (size_t pl = 0; pl < planes.size() && keep; ++pl) {
-        const Vec3& n = planes.normal[pl];
-        keep = n.x() * x + n.y() * y + n.z() * z < planes.lim[pl];
+    // Exactly this shell's obstacles that no plane cuts off. Plane by plane over all points
+    // (the loop vectorises): the points come from rows bounded by these planes, so nearly all
+    // pass every plane and a per-point early exit saved little but mispredicted.
+    const size_t np = pts.size();
+    std::vector<uint8_t>& keep = ws->keep;
+    keep.resize(np);
+    {
+      const double* __restrict px = pts.x.data();
+      const double* __restrict py = pts.y.data();
+      const double* __restrict pz = pts.z.data();
+      const double* __restrict pd = dist.data();
+      uint8_t* __restrict kp = keep.data();
+      for (size_t i = 0; i < np; ++i) kp[i] = (pd[i] > inner) & (pd[i] <= D);
+      for (size_t pl = 0; pl < planes.size(); ++pl) {
+        const double nx = planes.normal[pl].x(), ny = planes.normal[pl].y(),
+                     nz = planes.normal[pl].z(), lim = planes.lim[pl];
+        for (size_t i = 0; i < np; ++i) kp[i] &= nx * px[i] + ny * py[i] + nz * pz[i] < lim;
       }
-      pts.x[k] = x;
-      pts.y[k] = y;
-      pts.z[k] = z;
+    }
+    size_t k = 0;
+    for (size_t i = 0; i < np; ++i) {
+      pts.x[k] = pts.x[i];
+      pts.y[k] = pts.y[i];
+      pts.z[k] = pts.z[i];
       dist[k] = dist[i];
-      k += keep;
+      k += keep[i];
     }
     pts.x.resize(k);
     pts.y.resize(k);
@@ -739,10 +797,10 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
     grown.lim[pl] = grown.offset[pl] - kInsideEps + h * grown.normal[pl].cwiseAbs().sum();
   grown.prepare();
   forRows([&](int j, int k, double y, double z) {
-    double xlo, xhi;
-    if (!grown.row(y, z, &xlo, &xhi)) return;
+    double xlo, xhi, excess;
+    if (!grown.row(y, z, &xlo, &xhi, &excess)) return excess;
     const Span s = local.span(xlo, xhi);
-    if (!local.mayHaveInterior(j, k, s)) return;
+    if (!local.mayHaveInterior(j, k, s)) return -kInf;
     local.visit(j, k, s, 2, [&](double x, double yy, double zz) {
       const Vec3 q(x, yy, zz);
       bool meets = true;
@@ -750,7 +808,8 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
         meets = grown.normal[pl].dot(q) < grown.lim[pl];
       if (meets && box.contains(q, h)) reached.push(q.x(), q.y(), q.z());
     });
-  });
+    return -kInf;
+  }, -kInf, kInf, -kInf, kInf, &grown, E.c.y());
   ellipsoidDist2(E, reached, &dist);
   addPlanes(reached, dist, true);
   Polytope poly;
