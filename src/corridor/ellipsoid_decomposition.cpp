@@ -154,10 +154,19 @@ class RowCache {
     const int n = v - u + 1;
     uint8_t* __restrict out = pool_.get() + sl * dims_.x() + u;
     {
-      // A span without an occupied voxel is free.
+      // A span without an occupied voxel is free. Words of 8 voxels, the last one moved back
+      // to end at n (a vector loop's set-up and tail cost more on these short spans).
       const uint8_t* __restrict r = occ + base + u;
-      uint8_t any = 0;
-      for (int t = 0; t < n; ++t) any |= r[t];
+      uint64_t any = 0;
+      if (n >= 8) {
+        for (int t = 0; t < n; t += 8) {
+          uint64_t w;
+          std::memcpy(&w, r + std::min(t, n - 8), 8);
+          any |= w;
+        }
+      } else {
+        for (int t = 0; t < n; ++t) any |= r[t];
+      }
       if (!any) {
         std::memset(out, 0, n);
         return;
@@ -404,7 +413,7 @@ struct Planes {
 struct Scratch {
   Points all, ball, inside, pts, reached;
   std::vector<double> dist, fit_dist;
-  std::vector<uint8_t> keep;
+  std::vector<double> keep;
   Planes planes;
 };
 
@@ -738,19 +747,22 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
     // (the loop vectorises): the points come from rows bounded by these planes, so nearly all
     // pass every plane and a per-point early exit saved little but mispredicted.
     const size_t np = pts.size();
-    std::vector<uint8_t>& keep = ws->keep;
+    // The flags are doubles (1 keep, 0 not) selected by the compares: GCC 12 vectorises that
+    // with SSE2 but not compares into integer flags.
+    std::vector<double>& keep = ws->keep;
     keep.resize(np);
     {
       const double* __restrict px = pts.x.data();
       const double* __restrict py = pts.y.data();
       const double* __restrict pz = pts.z.data();
       const double* __restrict pd = dist.data();
-      uint8_t* __restrict kp = keep.data();
-      for (size_t i = 0; i < np; ++i) kp[i] = (pd[i] > inner) & (pd[i] <= D);
+      double* __restrict kp = keep.data();
+      for (size_t i = 0; i < np; ++i) kp[i] = pd[i] > inner ? (pd[i] <= D ? 1.0 : 0.0) : 0.0;
       for (size_t pl = 0; pl < planes.size(); ++pl) {
         const double nx = planes.normal[pl].x(), ny = planes.normal[pl].y(),
                      nz = planes.normal[pl].z(), lim = planes.lim[pl];
-        for (size_t i = 0; i < np; ++i) kp[i] &= nx * px[i] + ny * py[i] + nz * pz[i] < lim;
+        for (size_t i = 0; i < np; ++i)
+          kp[i] = nx * px[i] + ny * py[i] + nz * pz[i] < lim ? kp[i] : 0.0;
       }
     }
     size_t k = 0;
@@ -759,7 +771,7 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
       pts.y[k] = pts.y[i];
       pts.z[k] = pts.z[i];
       dist[k] = dist[i];
-      k += keep[i];
+      k += keep[i] != 0.0;
     }
     pts.x.resize(k);
     pts.y.resize(k);
