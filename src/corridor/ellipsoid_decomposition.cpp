@@ -572,7 +572,9 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
   // slice's first admitted one are skipped the same way: from the previous slice's first
   // admitted row (first: the row of y = hint_y), if the probe admits it, downwards until the
   // excess exceeds kStopExcess. f still sees the rows in increasing j.
+  // in_shells = false (the tests' reference) visits every row.
   constexpr double kStopExcess = 1e-3;  // [m]
+  const bool skip_rows = in_shells;
   auto forRows = [&](auto&& f, double ylo = -kInf, double yhi = kInf, double zlo = -kInf,
                      double zhi = kInf, Planes* probe = nullptr, double hint_y = 0.0) {
     auto range = [&](double l, double h, double o, int il, int ih, int* a, int* b) {
@@ -582,7 +584,7 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
     int j0, j1, k0, k1;
     range(ylo, yhi, c0.y(), lo.y(), hi.y(), &j0, &j1);
     range(zlo, zhi, c0.z(), lo.z(), hi.z(), &k0, &k1);
-    const bool probing = probe && probe->size() > 0;
+    const bool probing = skip_rows && probe && probe->size() > 0;
     int hint = probing ? static_cast<int>(std::clamp(std::floor((hint_y - c0.y()) * (1.0 / res)),
                                                      double(j0), double(j1)))
                        : j0;
@@ -601,7 +603,7 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
       for (int j = start; j <= j1; ++j) {
         e = f(j, k, c0.y() + j * res, z);
         if (e > kStopExcess) {
-          if (admitted) break;
+          if (admitted && skip_rows) break;
         } else if (e == -kInf) {
           if (!admitted) hint = j;
           admitted = true;

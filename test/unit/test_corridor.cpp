@@ -356,7 +356,10 @@ TEST(Corridor, GuaranteesOnObstacleMaps) {
 // The shell-by-shell gathering of decomposeSegment (ball, obstacles within twice the
 // ellipsoid, then what the planes admit) must give exactly the planes of one pass over the
 // whole local box: random seeds (points, short and long segments, almost axis-parallel ones)
-// on random maps of several densities and on a maze, with and without voxel_margin.
+// on random maps of several densities and on a maze, with and without voxel_margin. The
+// reference also visits every row, so the skipping of rows the planes reject (before and
+// after a slice's admitted rows) is held to it too: starting a slice at the previous slice's
+// first admitted row, or stopping at the first rejected row before any was admitted, fails.
 TEST(Corridor, ShellGatheringGivesTheSinglePassPlanes) {
   int compared = 0, segments = 0, fewer = 0;
   auto compare = [&](const EllipsoidDecomposition& gen, const Vec3& a, const Vec3& b,

@@ -110,7 +110,8 @@ class EllipsoidDecomposition : public CorridorGenerator {
 
   // One polytope around the seed segment [a, b] (a == b allowed), exposed for tests.
   // *obstacles: the surface voxel centres the plane step examined. in_shells = false gathers
-  // the whole local box in one pass (the reference the shell-by-shell gathering must equal).
+  // the whole local box in one pass and visits every row (the reference the shell-by-shell
+  // gathering and the skipping of rows the planes reject must equal).
   Polytope decomposeSegment(const Vec3& a, const Vec3& b, const VoxelGrid& map,
                             int* obstacles = nullptr, bool in_shells = true) const;
 
