@@ -181,9 +181,10 @@ int main(int argc, char** argv) {
           u.push_back(r.stats["cpu_time"]);
         }
         if (dump_file) {
-          std::fprintf(dump_file, "%s %s %llu status %d polytopes %zu\n", type.c_str(), v.name,
-                       static_cast<unsigned long long>(c.seed), static_cast<int>(r.status),
-                       r.ok() ? r.value.size() : 0);
+          std::fprintf(dump_file, "%s %s %llu status %d polytopes %zu overlap %.17g\n",
+                       type.c_str(), v.name, static_cast<unsigned long long>(c.seed),
+                       static_cast<int>(r.status), r.ok() ? r.value.size() : 0,
+                       r.stats["min_overlap_radius"]);
           if (r.ok())
             for (const auto& w : r.value.time_windows)
               std::fprintf(dump_file, "window %.17g %.17g\n", w.first, w.second);

@@ -959,6 +959,11 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
   // computed once (the look-ahead below may ask for one twice).
   std::vector<Polytope> polys;
   std::vector<double> s_lo, s_hi;
+  // overlap[k]: the Chebyshev radius of polys[k] and polys[k + 1] as the look-ahead or pruning
+  // measured it at the switch point s_hi[k] (NaN: not measured). Both change only together
+  // with the pair, so the final check reuses it (the same LP on the same input).
+  std::vector<double> overlap;
+  constexpr double kUnmeasured = std::numeric_limits<double>::quiet_NaN();
   int total_obstacles = 0, seeds_grown = 0, seeds_skipped = 0;
   RowCache cache(map);
   Scratch ws;
@@ -986,6 +991,7 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
     ++seeds_grown;
     s_lo.push_back(0.0);
     s_hi.push_back(0.0);
+    overlap.push_back(kUnmeasured);
   }
   for (int i = 0; i < nseg;) {
     if (stop.shouldStop()) return stopped();
@@ -1010,9 +1016,11 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
         if (ball.ok && ball.radius >= params_.min_overlap_radius) {
           ++seeds_skipped;
           s_hi.back() = split;
+          overlap.back() = ball.radius;
           polys.push_back(std::move(next.P));
           s_lo.push_back(split);
           s_hi.push_back(cum[next.j]);
+          overlap.push_back(kUnmeasured);
           const int j = next.j;
           grown.erase(i + 1);
           i = j;
@@ -1024,6 +1032,7 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
     polys.push_back(std::move(g.P));
     s_lo.push_back(cum[i]);
     s_hi.push_back(cum[g.j]);
+    overlap.push_back(kUnmeasured);
     const int j = g.j;
     grown.erase(i);
     i = j;
@@ -1045,9 +1054,11 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
         if (ball.ok && ball.radius >= params_.min_overlap_radius) {
           s_hi[k - 1] = split;
           s_lo[k + 1] = split;
+          overlap[k - 1] = ball.radius;
           polys.erase(polys.begin() + k);
           s_lo.erase(s_lo.begin() + k);
           s_hi.erase(s_hi.begin() + k);
+          overlap.erase(overlap.begin() + k);
           removed = true;
         }
       }
@@ -1057,6 +1068,10 @@ Result<Corridor> EllipsoidDecomposition::generate(const Path& path, const VoxelG
 
   double min_overlap = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k + 1 < polys.size(); ++k) {
+    if (!std::isnan(overlap[k])) {
+      min_overlap = std::min(min_overlap, overlap[k]);
+      continue;
+    }
     const ChebyshevBall ball =
         chebyshevCenter(intersect(polys[k], polys[k + 1]), cap, pointAt(s_hi[k]));
     min_overlap = std::min(min_overlap, ball.ok ? ball.radius : -1.0);
