@@ -59,7 +59,8 @@ ChebyshevBall chebyshevCenter(const Polytope& poly, double radius_cap, const Vec
   at(m, nv + m) = 1.0;
   at(m, rhs) = std::max(radius_cap - r0, 0.0);
   at(rows, 6) = -1.0;  // objective row: maximise r'
-  std::vector<int> basis(rows);
+  std::vector<int> basis(rows), nz;
+  nz.reserve(cols);
   for (int i = 0; i < rows; ++i) basis[i] = nv + i;
 
   for (int it = 0;; ++it) {
@@ -85,12 +86,20 @@ ChebyshevBall chebyshevCenter(const Polytope& poly, double radius_cap, const Vec
     }
     if (leave < 0) return out;  // unbounded: cannot happen with the cap
     const double piv = at(leave, enter);
-    for (int j = 0; j < cols; ++j) at(leave, j) /= piv;
+    // The pivot row is mostly zeros (its slack columns): the other rows are updated only in
+    // its non-zero columns (x - f * 0 is x, up to the sign of a zero).
+    nz.clear();
+    for (int j = 0; j < cols; ++j) {
+      at(leave, j) /= piv;
+      if (at(leave, j) != 0.0) nz.push_back(j);
+    }
+    const double* lr = &at(leave, 0);
     for (int i = 0; i <= rows; ++i) {
       if (i == leave) continue;
       const double f = at(i, enter);
       if (f == 0.0) continue;
-      for (int j = 0; j < cols; ++j) at(i, j) -= f * at(leave, j);
+      double* row = &at(i, 0);
+      for (int j : nz) row[j] -= f * lr[j];
     }
     basis[leave] = enter;
   }
