@@ -42,24 +42,31 @@ struct Ellipsoid {
 };
 
 // Obstacle points in structure-of-arrays form: the per-point loops below (ball test,
-// ellipsoid distance, plane filtering) then run over contiguous doubles and vectorise.
+// ellipsoid distance, plane filtering) then run over contiguous doubles and vectorise. The
+// first n entries of x, y, z are the points; the storage only grows (it lives across the seeds
+// of a path), so a push is one capacity test and shrinking zero-fills nothing.
 struct Points {
   std::vector<double> x, y, z;
-  size_t size() const { return x.size(); }
-  void clear() {
-    x.clear();
-    y.clear();
-    z.clear();
-  }
-  void reserve(size_t n) {
-    x.reserve(n);
-    y.reserve(n);
-    z.reserve(n);
+  size_t n = 0;
+  size_t size() const { return n; }
+  void clear() { n = 0; }
+  void reserve(size_t m) {
+    if (x.size() >= m) return;
+    x.resize(m);
+    y.resize(m);
+    z.resize(m);
   }
   void push(double px, double py, double pz) {
-    x.push_back(px);
-    y.push_back(py);
-    z.push_back(pz);
+    if (n == x.size()) reserve(std::max<size_t>(256, 2 * n));
+    x[n] = px;
+    y[n] = py;
+    z[n] = pz;
+    ++n;
+  }
+  void truncate(size_t k) { n = std::min(n, k); }
+  void erase(size_t i) {  // order kept
+    for (size_t t = i; t + 1 < n; ++t) x[t] = x[t + 1], y[t] = y[t + 1], z[t] = z[t + 1];
+    --n;
   }
   Vec3 at(size_t i) const { return Vec3(x[i], y[i], z[i]); }
 };
@@ -417,12 +424,12 @@ struct Scratch {
   Planes planes;
 };
 
-// Squared ellipsoid distances of all points, d[i] = |R^T (p_i - c) ./ r|^2 (the same
-// operations as Ellipsoid::dist2, so ties break the same way), written per coordinate so the
-// loop vectorises.
+// Squared ellipsoid distances of all points, d[i] = |R^T (p_i - c) ./ r|^2 for i < P.size()
+// (the same operations as Ellipsoid::dist2, so ties break the same way), written per
+// coordinate so the loop vectorises.
 void ellipsoidDist2(const Ellipsoid& E, const Points& P, std::vector<double>* d) {
   const size_t n = P.size();
-  d->resize(n);
+  if (d->size() < n) d->resize(n);  // never shrunk: regrowing zero-filled it per seed
   const Eigen::Matrix3d& R = E.R;
   const double r00 = R(0, 0), r10 = R(1, 0), r20 = R(2, 0), r01 = R(0, 1), r11 = R(1, 1),
                r21 = R(2, 1), r02 = R(0, 2), r12 = R(1, 2), r22 = R(2, 2);
@@ -476,18 +483,12 @@ Ellipsoid fitSegmentEllipsoid(const Vec3& a, const Vec3& b, Points& inside,
       inside.z[k] = inside.z[i];
       ++k;
     }
-    inside.x.resize(k);
-    inside.y.resize(k);
-    inside.z.resize(k);
+    inside.truncate(k);
     return nearest;
   };
   // The obstacle that defined the last shrink lies on the boundary; rounding may leave it a
   // hair inside, so it is dropped explicitly.
-  auto drop = [&](int i) {
-    inside.x.erase(inside.x.begin() + i);
-    inside.y.erase(inside.y.begin() + i);
-    inside.z.erase(inside.z.begin() + i);
-  };
+  auto drop = [&](int i) { inside.erase(static_cast<size_t>(i)); };
   int p = refilter();
   if (p >= 0) {
     // Axis 2 towards the closest obstacle, shrunk to put it on the boundary.
@@ -752,7 +753,7 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
     // The flags are doubles (1 keep, 0 not) selected by the compares: GCC 12 vectorises that
     // with SSE2 but not compares into integer flags.
     std::vector<double>& keep = ws->keep;
-    keep.resize(np);
+    if (keep.size() < np) keep.resize(np);
     {
       const double* __restrict px = pts.x.data();
       const double* __restrict py = pts.y.data();
@@ -775,10 +776,7 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
       dist[k] = dist[i];
       k += keep[i] != 0.0;
     }
-    pts.x.resize(k);
-    pts.y.resize(k);
-    pts.z.resize(k);
-    dist.resize(k);
+    pts.truncate(k);
     examined += k;
     addPlanes(pts, dist, false);
     if (!std::isfinite(D)) break;
