@@ -50,6 +50,9 @@
 // The local box is classified lazily: the ellipsoid's ball, then obstacles within twice the
 // ellipsoid, then only what those planes still admit (same planes as one pass over the box);
 // boxes above 2e5 voxels take one pass. The seeds of one path share the classified map rows.
+// Rows the planes provably reject are not visited: along a z slice a row's excess over the
+// planes is convex in y, so the rows before and after a slice's admitted ones are skipped once
+// one misses by more than 1 mm (the same rows are then admitted as by visiting all).
 // Stats: "time" [s], "polytopes", "polytopes_unpruned" (before pruning, look-ahead skips
 // counted), "seeds" (seed polyline points), "seed_time" [s] (simplifying them), "seeds_grown"
 // (polytopes computed), "faces" (total), "obstacles" (surface voxel
