@@ -421,7 +421,8 @@ struct Scratch {
   Points all, ball, inside, pts, reached;
   std::vector<double> dist, fit_dist;
   std::vector<double> keep;
-  Planes planes;
+  std::vector<size_t> cut;
+  Planes planes, grown;
 };
 
 // Squared ellipsoid distances of all points, d[i] = |R^T (p_i - c) ./ r|^2 for i < P.size()
@@ -804,7 +805,8 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
   // has no interior voxel but covers that bound are skipped.
   Points& reached = ws->reached;
   reached.clear();
-  Planes grown = planes;
+  Planes& grown = ws->grown;
+  grown = planes;  // copy-assigned: reuses the buffers of the previous seed
   for (size_t pl = 0; pl < grown.size(); ++pl)
     grown.lim[pl] = grown.offset[pl] - kInsideEps + h * grown.normal[pl].cwiseAbs().sum();
   grown.prepare();
@@ -824,19 +826,39 @@ static Polytope decomposeInBox(const EllipsoidDecompositionParams& p, const Vec3
   }, -kInf, kInf, -kInf, kInf, &grown, E.c.y());
   ellipsoidDist2(E, reached, &dist);
   addPlanes(reached, dist, true);
-  Polytope poly;
+  // The planes that cut the local box (some corner violates them), then the six box faces:
+  // the faces of intersect(those planes, Polytope::fromBox(box)) as Polytope::addHalfspace
+  // writes them, in one allocation.
+  std::vector<size_t>& cut = ws->cut;
+  cut.clear();
   for (size_t f = 0; f < planes.size(); ++f) {
-    // Drop planes that do not cut the local box (every corner satisfies them).
+    const double nn = planes.normal[f].norm();
+    if (!(nn > 0.0) || !std::isfinite(nn)) continue;  // addHalfspace would drop it
     bool cuts = false;
     for (int c = 0; c < 8 && !cuts; ++c) {
       const Vec3 corner((c & 1) ? box.hi.x() : box.lo.x(), (c & 2) ? box.hi.y() : box.lo.y(),
                         (c & 4) ? box.hi.z() : box.lo.z());
       cuts = planes.normal[f].dot(corner) > planes.offset[f];
     }
-    if (cuts) poly.addHalfspace(planes.normal[f], planes.offset[f]);
+    if (cuts) cut.push_back(f);
   }
-  const Polytope bp = Polytope::fromBox(box);
-  return intersect(poly, bp);
+  Polytope poly;
+  const int nc = static_cast<int>(cut.size());
+  poly.A.resize(nc + 6, 3);
+  poly.b.resize(nc + 6);
+  for (int r = 0; r < nc; ++r) {
+    const Vec3& n = planes.normal[cut[r]];
+    const double nn = n.norm();
+    poly.A.row(r) = (n / nn).transpose();
+    poly.b(r) = planes.offset[cut[r]] / nn;
+  }
+  for (int a = 0; a < 3; ++a) {
+    poly.A.row(nc + 2 * a) = Vec3::Unit(a).transpose();
+    poly.b(nc + 2 * a) = box.hi(a);
+    poly.A.row(nc + 2 * a + 1) = -Vec3::Unit(a).transpose();
+    poly.b(nc + 2 * a + 1) = -box.lo(a);
+  }
+  return poly;
 }
 
 Polytope EllipsoidDecomposition::decomposeSegment(const Vec3& a, const Vec3& b,
