@@ -206,6 +206,14 @@ Result<Path> DispersionFrontEnd::plan(const Problem& problem, const StopConditio
   // One A* over the graph, with route nodes or without (see route_hops).
   auto search = [&](bool route_nodes) -> R {
   std::vector<Node> nodes;
+  // Graph edge `edge` from node `parent` to node `child`, placed in the map. It ends exactly at
+  // the child's position, where the child's own segments start (PolySegment::end).
+  auto placedEdge = [&](int edge, int parent, int child) {
+    PolySegment s = edge_seg[edge];
+    s.c.col(0) += tileOrigin(nodes[parent].tile);
+    s.end = nodes[child].s.pos;
+    return s;
+  };
   std::unordered_map<Key, int, KeyHash> index;
   std::vector<PolySegment> start_segs;
   std::vector<std::pair<int, PolySegment>> goals;
@@ -362,10 +370,7 @@ Result<Path> DispersionFrontEnd::plan(const Problem& problem, const StopConditio
         if (n.edge < 0) {
           segs.push_back(start_segs[n.start_seg]);
         } else {
-          PolySegment s = edge_seg[n.edge];
-          s.c.col(0) += tileOrigin(nodes[n.parent].tile);
-          s.end = n.s.pos;  // where the next segment starts, bit for bit
-          segs.push_back(s);
+          segs.push_back(placedEdge(n.edge, n.parent, v));
         }
       }
       std::reverse(segs.begin(), segs.end());
@@ -377,9 +382,7 @@ Result<Path> DispersionFrontEnd::plan(const Problem& problem, const StopConditio
     }
     if (nodes[e.id].closed) continue;
     if (e.edge >= 0) {
-      PolySegment seg = edge_seg[e.edge];
-      seg.c.col(0) += tileOrigin(nodes[e.parent].tile);
-      seg.end = nodes[e.id].s.pos;
+      const PolySegment seg = placedEdge(e.edge, e.parent, e.id);
       ++edges_checked;
       if (checkSegment(seg, map, lim, spacing, &chord_checks) != SegmentCheck::kFree) {
         ++edges_rejected;
